@@ -50,6 +50,28 @@ void Trajectory::record(std::int64_t step, double time, const std::vector<body::
     for (const auto& rec : contacts->records()) interactions_.push_back({step, rec});
 }
 
+void Trajectory::log_contacts(std::int64_t step, const contact::ContactModel* contacts) {
+  if (!contacts) return;
+  for (const auto& rec : contacts->records()) {
+    const double force = (rec.lubrication + rec.contact).norm();
+    if (!(force > 0) && !rec.touching) continue;  // in reach of the broad phase only
+    ContactEpisode* open = nullptr;
+    for (auto it = episodes_.rbegin(); it != episodes_.rend(); ++it)
+      if (it->a == rec.a && it->b == rec.b) {
+        if (it->last == step - 1) open = &*it;
+        break;
+      }
+    if (!open) {
+      episodes_.push_back({rec.a, rec.b, step, step, rec.gap, force, rec.touching});
+      continue;
+    }
+    open->last = step;
+    open->min_gap = std::min(open->min_gap, rec.gap);
+    open->peak_force = std::max(open->peak_force, force);
+    open->solid = open->solid || rec.touching;
+  }
+}
+
 void Trajectory::truncate_after(std::int64_t step) {
   for (auto& rows : rows_)
     rows.erase(
@@ -58,6 +80,10 @@ void Trajectory::truncate_after(std::int64_t step) {
   interactions_.erase(std::remove_if(interactions_.begin(), interactions_.end(),
                                      [&](const InteractionRow& r) { return r.step > step; }),
                       interactions_.end());
+  episodes_.erase(std::remove_if(episodes_.begin(), episodes_.end(),
+                                 [&](const ContactEpisode& e) { return e.first > step; }),
+                  episodes_.end());
+  for (auto& e : episodes_) e.last = std::min(e.last, step);
 }
 
 namespace {
@@ -148,6 +174,23 @@ void Trajectory::write(const fs::path& path) const {
     vec("point", [](const InteractionRow& r) { return a3(r.record.point); });
     vec("lubrication", [](const InteractionRow& r) { return a3(r.record.lubrication); });
     vec("contact", [](const InteractionRow& r) { return a3(r.record.contact); });
+    const auto& ep = episodes_;
+    std::vector<std::int64_t> first, last;
+    for (const auto& e : ep) first.push_back(e.first), last.push_back(e.last);
+    const std::vector<hsize_t> edims{hsize_t(ep.size())};
+    h5::write_dataset(file.id, tmp, "/episodes/first", edims, first.data(), H5T_STD_I64LE,
+                      H5T_NATIVE_INT64);
+    h5::write_dataset(file.id, tmp, "/episodes/last", edims, last.data(), H5T_STD_I64LE,
+                      H5T_NATIVE_INT64);
+    auto escalar = [&](const char* name, auto get) {
+      put(file.id, tmp, std::string("/episodes/") + name, ep.size(), 1,
+          column(ep, 1, [&](const ContactEpisode& e) { return std::array<double, 1>{get(e)}; }));
+    };
+    escalar("a", [](const ContactEpisode& e) { return double(e.a); });
+    escalar("b", [](const ContactEpisode& e) { return double(e.b); });
+    escalar("min_gap", [](const ContactEpisode& e) { return e.min_gap; });
+    escalar("peak_force", [](const ContactEpisode& e) { return e.peak_force; });
+    escalar("solid", [](const ContactEpisode& e) { return e.solid ? 1.0 : 0.0; });
     h5::check(H5Fflush(file.id, H5F_SCOPE_GLOBAL), tmp, "flush");
   }
   h5::atomic_replace(tmp, path);
@@ -224,6 +267,17 @@ Trajectory Trajectory::read(const fs::path& path) {
     r.record.lubrication = v3(lub, i);
     r.record.contact = v3(con, i);
     t.interactions_.push_back(r);
+  }
+  t.episodes_logged_ = H5Lexists(file.id, "/episodes", H5P_DEFAULT) > 0;
+  if (t.episodes_logged_) {
+    auto eget = [&](const char* n) {
+      return h5::read_doubles(file.id, path, std::string("/episodes/") + n);
+    };
+    const auto ea = eget("a"), eb = eget("b"), first = eget("first"), last = eget("last"),
+               min_gap = eget("min_gap"), peak = eget("peak_force"), solid = eget("solid");
+    for (std::size_t i = 0; i < ea.size(); ++i)
+      t.episodes_.push_back({int(ea[i]), int(eb[i]), std::int64_t(first[i]), std::int64_t(last[i]),
+                             min_gap[i], peak[i], solid[i] != 0});
   }
   return t;
 }

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "io/hdf5_util.hpp"
 #include "io/trajectory.hpp"
 
 using namespace settler;
@@ -38,6 +39,7 @@ io::Trajectory collide_and_record(int steps) {
   const std::vector<body::Wrench> hydro{{Vec3(1e-3, 0, 0), Vec3(0, 2e-3, 0)}, {}};
   for (int k = 0; k < steps; ++k) {
     model.advance(bodies, hydro, k, 1.0);
+    t.log_contacts(k + 1, &model);
     t.record(k + 1, k + 1.0, bodies, hydro, &model);
   }
   return t;
@@ -114,4 +116,49 @@ TEST(Trajectory, BadNamesAndBadFilesAreNamed) {
   // A directory that cannot be written: the error names the file, nothing is left behind.
   const auto t = collide_and_record(2);
   EXPECT_THROW(t.write(dir / "no-such-dir" / "t.h5"), std::runtime_error);
+}
+
+TEST(Trajectory, ContactEpisodesAreLoggedKeptAndTruncated) {
+  const auto dir = scratch("episodes");
+  auto t = collide_and_record(30);
+  // The head-on pair touches once: one episode, its steps those of the touching records.
+  ASSERT_EQ(t.episodes().size(), 1u);
+  const auto e = t.episodes()[0];
+  EXPECT_EQ(e.a, 0);
+  EXPECT_EQ(e.b, 1);
+  EXPECT_TRUE(e.solid);
+  EXPECT_LT(e.min_gap, 0);
+  EXPECT_GT(e.peak_force, 0);
+  std::int64_t first = -1, last = -1;
+  for (const auto& r : t.interactions())
+    if (r.record.touching) {
+      if (first < 0) first = r.step;
+      last = r.step;
+    }
+  EXPECT_EQ(e.first, first);
+  EXPECT_EQ(e.last, last);
+  t.write(dir / "t.h5");
+  const auto back = io::Trajectory::read(dir / "t.h5");
+  ASSERT_TRUE(back.episodes_logged());
+  ASSERT_EQ(back.episodes().size(), 1u);
+  EXPECT_EQ(back.episodes()[0].first, e.first);
+  EXPECT_EQ(back.episodes()[0].last, e.last);
+  EXPECT_EQ(back.episodes()[0].min_gap, e.min_gap);
+  EXPECT_EQ(back.episodes()[0].peak_force, e.peak_force);
+  // A resume at a step inside the episode ends it there; one before it drops it.
+  auto cut = t;
+  cut.truncate_after(e.first);
+  ASSERT_EQ(cut.episodes().size(), 1u);
+  EXPECT_EQ(cut.episodes()[0].last, e.first);
+  cut.truncate_after(e.first - 1);
+  EXPECT_TRUE(cut.episodes().empty());
+  // A file written before the log existed reads with episodes_logged() false.
+  {
+    io::h5::Handle f{H5Fopen((dir / "t.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose};
+    ASSERT_GE(f.id, 0);
+    ASSERT_GE(H5Ldelete(f.id, "/episodes", H5P_DEFAULT), 0);
+  }
+  const auto old = io::Trajectory::read(dir / "t.h5");
+  EXPECT_FALSE(old.episodes_logged());
+  EXPECT_TRUE(old.episodes().empty());
 }
