@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   settler::cli::add_bench(app);
   settler::cli::add_scene(app);
   settler::cli::add_run(app);
+  settler::cli::add_classify(app);
   // An unknown verb: name it and list the verbs (CLI11 would only say one is required).
   std::string verbs;
   bool known = false;

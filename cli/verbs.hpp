@@ -10,5 +10,6 @@ void add_bench(CLI::App& app);
 void add_demo(CLI::App& app);
 void add_scene(CLI::App& app);
 void add_run(CLI::App& app);
+void add_classify(CLI::App& app);
 
 }  // namespace settler::cli

@@ -1,6 +1,7 @@
 # engine/: the solver library. Knows nothing of queues, databases or HTTP.
 add_library(settler_engine
   run/checkpoint.cpp
+  run/classify_run.cpp
   run/run.cpp
   scene/effects.cpp
   scene/scene.cpp
@@ -10,7 +11,10 @@ add_library(settler_engine
   contact/contact_model.cpp
   contact/interaction_law.cpp
   coupling/body_coupling.cpp
+  analysis/classifier.cpp
+  analysis/features.cpp
   analysis/observables.cpp
+  analysis/signal.cpp
   body/drag_correlation.cpp
   body/rigid_body.cpp
   body/shape.cpp

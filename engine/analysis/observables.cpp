@@ -61,6 +61,7 @@ Observables observables(const io::Trajectory& t, double deq, double weight, doub
       auto& s = o.bodies[b];
       const Vec3 axis = r.pose.orientation * Vec3::UnitZ();
       s.z_star.push_back((r.pose.position.z() - rows[b][0].pose.position.z()) / deq);
+      s.x_star.push_back((r.pose.position.x() - rows[b][0].pose.position.x()) / deq);
       s.theta.push_back(pitch_degrees(axis));
       s.phi.push_back(yaw_degrees(axis));
       const double wl = r.pose.angular_velocity.dot(axis);
@@ -84,7 +85,7 @@ void write_csv(const Observables& o, const std::filesystem::path& path) {
     out << "step,Y*";
     if (!o.d_star.empty()) out << ",D*";
     for (const auto& b : o.bodies) {
-      out << fmt::format(",Z*_{0},theta_{0},phi_{0},omega_l/omega_d_{0}", b.name);
+      out << fmt::format(",Z*_{0},X*_{0},theta_{0},phi_{0},omega_l/omega_d_{0}", b.name);
       if (!b.fh_star.empty()) out << fmt::format(",F_H*_{0},F_L*_{0}", b.name);
     }
     out << "\n";
@@ -92,8 +93,8 @@ void write_csv(const Observables& o, const std::filesystem::path& path) {
       out << o.step[i] << "," << fmt::format("{:.6g}", o.y_star[i]);
       if (!o.d_star.empty()) out << fmt::format(",{:.6g}", o.d_star[i]);
       for (const auto& b : o.bodies) {
-        out << fmt::format(",{:.6g},{:.6g},{:.6g},{:.6g}", b.z_star[i], b.theta[i], b.phi[i],
-                           b.omega_ratio[i]);
+        out << fmt::format(",{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}", b.z_star[i], b.x_star[i],
+                           b.theta[i], b.phi[i], b.omega_ratio[i]);
         if (!b.fh_star.empty()) out << fmt::format(",{:.6g},{:.6g}", b.fh_star[i], b.fl_star[i]);
       }
       out << "\n";

@@ -1,6 +1,7 @@
 // The observables of the paper's section 5, per trajectory row, from a run's trajectory:
 //   Y*        fall of the leading (lowest) body since release, / d_eq (positive downwards)
 //   Z*_i      z displacement of body i since release, / d_eq
+//   X*_i      x displacement (out of the plane of release, y-z), / d_eq
 //   theta_i   pitch: angle from the vertical y to the projection l' of the axis on the y-z
 //             plane (Figure 6a), in (-90, 90] degrees (the axis is a line: a and -a agree)
 //   phi_i     yaw: angle from l' to the axis, in [-90, 90] degrees, positive towards +x
@@ -21,7 +22,7 @@ namespace settler::analysis {
 
 struct BodySeries {
   std::string name;
-  std::vector<double> z_star, theta, phi, fh_star, fl_star, omega_ratio;
+  std::vector<double> z_star, x_star, theta, phi, fh_star, fl_star, omega_ratio;
 };
 
 struct Observables {

@@ -14,6 +14,7 @@
 #include "io/field_output.hpp"
 #include "io/trajectory.hpp"
 #include "run/checkpoint.hpp"
+#include "run/classify_run.hpp"
 #include "scene/simulation.hpp"
 
 namespace settler::run {
@@ -64,15 +65,6 @@ std::string eta(double seconds) {
                    : fmt::format("{}m{:02d}s", s / 60, s % 60);
 }
 
-double equivalent_diameter(const scene::Scene& s) {
-  if (s.parameters.contains("deq")) return s.parameters["deq"].get<double>();
-  if (s.bodies.empty()) return 0;
-  const auto& b = s.bodies[0];
-  const double v = b.shape == "sphere" ? std::numbers::pi / 6 * std::pow(b.diameter, 3)
-                                       : std::numbers::pi / 4 * b.diameter * b.diameter * b.length;
-  return std::cbrt(6 * v / std::numbers::pi);
-}
-
 nlohmann::json read_json(const fs::path& p) {
   std::ifstream in(p);
   if (!in) throw std::runtime_error("cannot read " + p.string());
@@ -121,6 +113,7 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
     for (std::int64_t k = first; k <= steps; ++k) {
       sim.step();
       done = k;
+      trajectory.log_contacts(k, sim.contacts());
       if (stop_requested && k < steps) {
         // Drain: record this step, checkpoint it, stop; --resume goes on from here.
         if (k % s.output.trajectory_every == 0)
@@ -216,9 +209,19 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
       {"mass_drift", (sim.fluid().total_mass() - mass0) / double(s.shape.cells())},
       {"re_measured", std::isfinite(re) ? json(re) : json(nullptr)},
       {"re_method", "eq 5.2: mean -u_y of the lowest body over the second half, x d_eq / nu"},
-      {"pattern", "unclassified"},
-      {"contact_regime", "unclassified"},
-      {"classification_reason", "the classifier is not built yet (issue 6)"}};
+  };
+  // The phase-diagram label, from everything recorded so far (unclassified, with the reason,
+  // for runs that are not two settling disks or too short to tell).
+  try {
+    auto c = classify_trajectory(s, trajectory);
+    for (const char* k : {"pattern", "pattern_name", "contact_regime"}) r.json[k] = c[k];
+    if (c.contains("features")) r.json["features"] = c["features"];
+    c.erase("features");
+    r.json["classification"] = c;
+  } catch (const std::exception& e) {
+    r.json["pattern"] = r.json["contact_regime"] = "unclassified";
+    r.json["classification"] = {{"reason", std::string("the classifier failed: ") + e.what()}};
+  }
   write_json(o.out / "result.json", r.json);
   stop_requested = 0;  // a later run in this process starts afresh
   return r;

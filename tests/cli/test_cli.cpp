@@ -129,6 +129,15 @@ TEST(Cli, RunTakesASceneFromTheBuilderToItsResults) {
   EXPECT_TRUE(contains(r.output, "done after 20 steps")) << r.output;
   EXPECT_TRUE(fs::exists(dir / "out" / "result.json"));
   EXPECT_TRUE(fs::exists(dir / "out" / "trajectory.h5"));
+  // `classify` re-analyses the directory: JSON with the labels (too short here) and features.
+  const auto c = settler("classify " + (dir / "out").string());
+  ASSERT_EQ(c.code, 0) << c.output;
+  EXPECT_TRUE(contains(c.output, "\"pattern\": \"unclassified\"")) << c.output;
+  EXPECT_TRUE(contains(c.output, "too short")) << c.output;
+  EXPECT_TRUE(contains(c.output, "\"features\"")) << c.output;
+  const auto nodir = settler("classify " + (dir / "no-such-run").string());
+  EXPECT_EQ(nodir.code, 2);
+  EXPECT_TRUE(contains(nodir.output, "no-such-run")) << nodir.output;
   {
     std::FILE* f = std::fopen((dir / "bad.json").c_str(), "w");
     std::fputs("{\"settler_scene\": 1, \"domain\": {}}", f);

@@ -64,6 +64,11 @@ TEST(Run, SmallSceneRunsToItsResults) {
   EXPECT_EQ(t.bodies()[0].size(), 12u);
   EXPECT_EQ(t.bodies()[1].back().step, 60);
   EXPECT_TRUE(fs::exists(dir / "observables.csv"));
+  // Classified as far as 60 steps allow: not at all, and the reason says so.
+  EXPECT_EQ(j["pattern"], "unclassified");
+  EXPECT_NE(j["classification"]["reason"].get<std::string>().find("too short"), std::string::npos)
+      << j["classification"];
+  EXPECT_TRUE(j["features"]["bodies"].is_array());
   // The scene as run is kept, and reads back.
   EXPECT_NO_THROW(scene::scene_from_json(read_json(dir / "scene.json")));
   for (const auto& entry : fs::directory_iterator(dir))
@@ -129,6 +134,12 @@ TEST(Run, ResumedFromACheckpointItContinuesBitForBit) {
       EXPECT_EQ(x.pose.orientation.coeffs(), y.pose.orientation.coeffs());
       EXPECT_EQ(x.hydro.force, y.hydro.force) << "body " << k << " step " << x.step;
     }
+  }
+  ASSERT_EQ(a.episodes().size(), b.episodes().size());
+  for (std::size_t i = 0; i < a.episodes().size(); ++i) {
+    EXPECT_EQ(a.episodes()[i].first, b.episodes()[i].first);
+    EXPECT_EQ(a.episodes()[i].last, b.episodes()[i].last);
+    EXPECT_EQ(a.episodes()[i].min_gap, b.episodes()[i].min_gap);
   }
 }
 

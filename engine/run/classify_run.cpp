@@ -1,0 +1,83 @@
+// Classification of a run (see classify_run.hpp).
+#include "run/classify_run.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <stdexcept>
+
+#include "analysis/classifier.hpp"
+#include "analysis/observables.hpp"
+
+namespace settler::run {
+
+using nlohmann::json;
+
+double equivalent_diameter(const scene::Scene& s) {
+  if (s.parameters.contains("deq")) return s.parameters["deq"].get<double>();
+  if (s.bodies.empty()) return 0;
+  const auto& b = s.bodies[0];
+  const double v = b.shape == "sphere" ? std::numbers::pi / 6 * std::pow(b.diameter, 3)
+                                       : std::numbers::pi / 4 * b.diameter * b.diameter * b.length;
+  return std::cbrt(6 * v / std::numbers::pi);
+}
+
+namespace {
+
+json unclassified(const std::string& why) {
+  return {{"pattern", "unclassified"},
+          {"pattern_name", "unclassified"},
+          {"contact_regime", "unclassified"},
+          {"confidence", {{"pattern", 0.0}, {"contact_regime", 0.0}}},
+          {"reason", why}};
+}
+
+}  // namespace
+
+json classify_trajectory(const scene::Scene& s, const io::Trajectory& t) {
+  int free = 0;
+  for (const auto& b : s.bodies) free += b.motion == body::Motion::free;
+  if (s.bodies.size() != 2 || free != 2)
+    return unclassified("the classifier labels two free disks settling (this scene has " +
+                        std::to_string(s.bodies.size()) + " bodies, " + std::to_string(free) +
+                        " free)");
+  const auto& b = s.bodies[0];
+  const double volume = b.shape == "sphere"
+                            ? std::numbers::pi / 6 * std::pow(b.diameter, 3)
+                            : std::numbers::pi / 4 * b.diameter * b.diameter * b.length;
+  const double weight = std::abs(b.density - 1) * volume * s.gravity.norm();
+  if (!(weight > 0)) return unclassified("no buoyant weight: the disks do not settle");
+  if (t.bodies().empty() || t.bodies()[0].size() < 2)
+    return unclassified("too short: fewer than two trajectory rows");
+  if (s.contacts.mode == scene::ContactsMode::off)
+    return unclassified("the scene turns contacts off: disk-disk contacts cannot be counted");
+  const auto obs = analysis::observables(t, equivalent_diameter(s), weight, s.viscosity);
+  const analysis::Thresholds thresholds;
+  const auto features = analysis::compute_features(
+      obs, t.episodes_logged() ? t.episodes() : analysis::sampled_episodes(t), t.episodes_logged(),
+      weight, thresholds);
+  json j = analysis::to_json(analysis::classify(features, thresholds));
+  j["features"] = analysis::to_json(features);
+  j["thresholds"] = analysis::to_json(thresholds);
+  return j;
+}
+
+json classify_directory(const std::filesystem::path& dir) {
+  const auto scene_path = dir / "scene.json", trajectory_path = dir / "trajectory.h5";
+  if (!std::filesystem::is_directory(dir))
+    throw std::runtime_error(dir.string() + ": not a run directory");
+  std::ifstream in(scene_path);
+  if (!in) throw std::runtime_error(scene_path.string() + ": cannot read (not a run directory?)");
+  json doc;
+  try {
+    doc = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw std::runtime_error(scene_path.string() + ": not valid JSON: " + e.what());
+  }
+  const auto s = scene::scene_from_json(doc);
+  if (!std::filesystem::exists(trajectory_path))
+    throw std::runtime_error(trajectory_path.string() + ": missing (the run wrote no trajectory)");
+  return classify_trajectory(s, io::Trajectory::read(trajectory_path));
+}
+
+}  // namespace settler::run

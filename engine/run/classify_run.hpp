@@ -1,0 +1,27 @@
+// A run's place in the phase diagram: the classifier (analysis/classifier) applied to a run's
+// trajectory with its scene's scales. `settler run` stores this in result.json; `settler
+// classify DIR` recomputes it from DIR/scene.json and DIR/trajectory.h5.
+//
+// The JSON: the classification (pattern, pattern_name, contact_regime, confidence, reason,
+// decisions), the features it was made from and the thresholds used.
+#pragma once
+
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "io/trajectory.hpp"
+#include "scene/scene.hpp"
+
+namespace settler::run {
+
+// The diameter of the sphere of the first body's volume (the paper's d_eq).
+double equivalent_diameter(const scene::Scene& s);
+
+// Runs that are not two free bodies settling under gravity are "unclassified", with the reason.
+nlohmann::json classify_trajectory(const scene::Scene& s, const io::Trajectory& t);
+
+// Throws std::runtime_error naming the file when DIR lacks a readable scene or trajectory.
+nlohmann::json classify_directory(const std::filesystem::path& dir);
+
+}  // namespace settler::run
