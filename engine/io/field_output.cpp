@@ -4,6 +4,7 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <array>
 #include <fstream>
 #include <stdexcept>
@@ -210,6 +211,26 @@ void FieldSeriesWriter::write_index(const lattice::GridShape& shape) const {
     if (!out) throw std::runtime_error(fmt::format("cannot write {}", tmp.string()));
   }
   atomic_replace(tmp, index_path());
+}
+
+void FieldSeriesWriter::adopt_existing(std::uint64_t step) {
+  entries_.clear();
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir_, ec)) return;
+  const std::string head = prefix_ + "_";
+  for (const auto& e : std::filesystem::directory_iterator(dir_, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() != head.size() + 9 + 3 || name.compare(0, head.size(), head) != 0 ||
+        name.compare(name.size() - 3, 3, ".h5") != 0)
+      continue;
+    const std::string digits = name.substr(head.size(), 9);
+    if (!std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+      continue;
+    const std::uint64_t k = std::stoull(digits);
+    if (k <= step) entries_.push_back({name, k, double(k)});
+  }
+  std::sort(entries_.begin(), entries_.end(),
+            [](const Entry& a, const Entry& b) { return a.step < b.step; });
 }
 
 }  // namespace settler::io

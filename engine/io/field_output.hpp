@@ -37,6 +37,12 @@ class FieldSeriesWriter {
 
   std::filesystem::path index_path() const { return dir_ / (prefix_ + ".xmf"); }
 
+  // A run resumed at `step`: the snapshots already in the directory up to that step join the
+  // index again (time = step), so the next write lists the whole series. Later ones are left
+  // to be overwritten by the resumed run, which recomputes them bit for bit.
+  void adopt_existing(std::uint64_t step);
+  std::size_t snapshots() const { return entries_.size(); }
+
  private:
   struct Entry {
     std::string file;

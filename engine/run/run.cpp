@@ -102,6 +102,7 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
     fields = std::make_unique<io::FieldSeriesWriter>(o.out / "fields", "fields", s.output.volume,
                                                      s.output.slices);
   if (fields) fs::create_directories(o.out / "fields");
+  if (fields && first > 1) fields->adopt_existing(std::uint64_t(first - 1));
   const std::int64_t steps = o.steps > 0 ? o.steps : s.steps;
   const double mass0 = sim.fluid().total_mass();  // (of this leg, on a resume)
   const auto t0 = std::chrono::steady_clock::now();

@@ -143,6 +143,30 @@ TEST(Run, ResumedFromACheckpointItContinuesBitForBit) {
   }
 }
 
+TEST(Run, AResumedRunsFieldIndexListsTheWholeSeries) {
+  auto s = small_pair();
+  s.steps = 30;
+  s.checkpoint_every = 10;
+  s.output.fields_every = 5;
+  run::RunOptions o;
+  o.progress = false;
+  o.out = scratch("fields");
+  o.steps = 17;  // stopped after 17 steps: snapshots 5, 10, 15, the checkpoint at 10
+  ASSERT_EQ(run::run_scene(s, o).status, "done");
+  o.steps = 0;
+  o.resume = true;
+  ASSERT_EQ(run::run_scene(s, o).status, "done");
+  std::ifstream in(o.out / "fields" / "fields.xmf");
+  const std::string xmf((std::istreambuf_iterator<char>(in)), {});
+  // One collection (one slice): every step listed once, the snapshot at 15 recomputed, not
+  // added twice, and the ones before the checkpoint kept.
+  for (int k = 5; k <= 30; k += 5) {
+    const std::string time = "<Time Value=\"" + std::to_string(k) + "\"/>";
+    EXPECT_NE(xmf.find(time), std::string::npos) << time;
+    EXPECT_EQ(xmf.find(time), xmf.rfind(time)) << time;
+  }
+}
+
 TEST(Run, ResumeRefusesAnotherSceneOrNoCheckpoint) {
   auto s = small_pair();
   s.steps = 20;
