@@ -62,6 +62,17 @@ json classify_trajectory(const scene::Scene& s, const io::Trajectory& t) {
   return j;
 }
 
+void withhold_unless_done(json& c, const std::string& status) {
+  c["run_status"] = status;
+  if (status == "done") return;
+  c["pattern"] = "unclassified";
+  c["pattern_name"] = "unclassified";
+  c["contact_regime"] = "unclassified";
+  c["confidence"] = {{"pattern", 0.0}, {"contact_regime", 0.0}};
+  c["reason"] = "the run did not finish (status " + status +
+                "): only a finished run is labelled; the decisions show where it stood";
+}
+
 json classify_directory(const std::filesystem::path& dir) {
   const auto scene_path = dir / "scene.json", trajectory_path = dir / "trajectory.h5";
   if (!std::filesystem::is_directory(dir))
@@ -77,7 +88,18 @@ json classify_directory(const std::filesystem::path& dir) {
   const auto s = scene::scene_from_json(doc);
   if (!std::filesystem::exists(trajectory_path))
     throw std::runtime_error(trajectory_path.string() + ": missing (the run wrote no trajectory)");
-  return classify_trajectory(s, io::Trajectory::read(trajectory_path));
+  json c = classify_trajectory(s, io::Trajectory::read(trajectory_path));
+  std::string status = "unknown";
+  if (std::ifstream r(dir / "result.json"); r) {
+    try {
+      status = json::parse(r).value("status", "unknown");
+    } catch (const json::parse_error&) {
+      status = "unknown";
+    }
+  }
+  // A run still going (no result yet) or of unknown state is described, not labelled.
+  withhold_unless_done(c, status);
+  return c;
 }
 
 }  // namespace settler::run

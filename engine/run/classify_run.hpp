@@ -21,7 +21,13 @@ double equivalent_diameter(const scene::Scene& s);
 // Runs that are not two free bodies settling under gravity are "unclassified", with the reason.
 nlohmann::json classify_trajectory(const scene::Scene& s, const io::Trajectory& t);
 
+// A run that did not finish ("diverged", "failed", "interrupted") gets no label: its pattern
+// and contact regime become "unclassified" with the status as the reason; the decisions and
+// features stay, so one can see where it stood.
+void withhold_unless_done(nlohmann::json& classification, const std::string& run_status);
+
 // Throws std::runtime_error naming the file when DIR lacks a readable scene or trajectory.
+// The run's status is read from DIR/result.json where there is one.
 nlohmann::json classify_directory(const std::filesystem::path& dir);
 
 }  // namespace settler::run

@@ -215,6 +215,7 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
   // for runs that are not two settling disks or too short to tell).
   try {
     auto c = classify_trajectory(s, trajectory);
+    withhold_unless_done(c, r.status);
     for (const char* k : {"pattern", "pattern_name", "contact_regime"}) r.json[k] = c[k];
     if (c.contains("features")) r.json["features"] = c["features"];
     c.erase("features");

@@ -90,6 +90,10 @@ TEST(Run, UnstableSceneIsStoppedAndRecordedAsDiverged) {
   const auto j = read_json(dir / "result.json");
   EXPECT_EQ(j["status"], "diverged");
   EXPECT_EQ(j["message"], r.message);
+  // An unfinished run is not labelled, and says why.
+  EXPECT_EQ(j["pattern"], "unclassified");
+  EXPECT_NE(j["classification"]["reason"].get<std::string>().find("did not finish"),
+            std::string::npos);
   // What was computed before the stop is all there.
   const auto t = io::Trajectory::read(dir / "trajectory.h5");
   EXPECT_EQ(t.bodies()[0].size(), std::size_t(r.steps / s.output.trajectory_every));
