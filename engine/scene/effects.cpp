@@ -333,7 +333,7 @@ std::vector<contact::Wall> domain_walls(const lattice::FluidConfig& cfg) {
     const int axis = f / 2;
     const bool high = f % 2;
     body::Vec3 point = body::Vec3::Zero(), normal = body::Vec3::Zero();
-    point[axis] = high ? extent[axis] - 0.5 : -0.5;
+    point[axis] = high ? extent[axis] : 0.0;
     normal[axis] = high ? -1 : 1;
     walls.push_back({point, normal});
   }

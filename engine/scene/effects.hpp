@@ -65,8 +65,9 @@ std::unique_ptr<Effect<T>> make_integrate_bodies(
     bool average_hydrodynamic_force, double max_surface_speed = 0.25,
     std::shared_ptr<contact::ContactModel> contacts = nullptr);
 
-// The domain's wall faces as planes for the contact model: half-way bounce-back puts each
-// wall half a cell outside the outermost fluid nodes (x = -0.5 and x = nx - 0.5, ...).
+// The domain's wall faces as planes for the contact model. The coupling places node i at
+// i + 1/2 (cells span [i, i + 1)), and half-way bounce-back puts each wall half a cell outside
+// the outermost fluid nodes: at x = 0 and x = nx (and likewise in y and z).
 std::vector<contact::Wall> domain_walls(const lattice::FluidConfig& cfg);
 
 }  // namespace settler::scene

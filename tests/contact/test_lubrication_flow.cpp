@@ -35,8 +35,9 @@ Approach drive(bool towards_wall) {
   fluid.initialize([](int, int, int) { return std::array<double, 4>{0, 0, 0, 0}; });
   const double nu = lattice::viscosity_from_tau(cfg.collision.tau);
   auto shape = std::make_shared<body::Cylinder>(dc, lc);
-  // The surface the disk approaches: the wall at z = -0.5 or the fixed disk's top face.
-  const double target = towards_wall ? -0.5 : 8.0 + 0.5 * lc;
+  // The surface the disk approaches: the wall at z = 0 (half a cell below node 0, which sits
+  // at z = 0.5) or the fixed disk's top face.
+  const double target = towards_wall ? 0.0 : 8.0 + 0.5 * lc;
   const double gap0 = 2.0, z0 = target + gap0 + 0.5 * lc;
   std::vector<body::RigidBody> bodies;
   if (!towards_wall) {

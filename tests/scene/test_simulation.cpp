@@ -85,3 +85,28 @@ TEST(Simulation, PrescribedBodyMovesAtItsVelocity) {
   EXPECT_NEAR(sim.bodies()[0].pose().position.y(), 20.1, 1e-12);
   EXPECT_EQ(sim.active_effects().front(), "bounce_back+refill");
 }
+
+TEST(Simulation, ADiskFallingOntoTheFloorRestsOnItsContactLayerInsideTheDomain) {
+  // The contact model's wall planes must be where the fluid's walls are (half a cell outside
+  // the outer nodes): a disk that settles onto the floor rests on the lubrication / contact
+  // layer at y = 0, and never reaches a cell beyond the wall (with the planes half a cell off it
+  // reached cell -1 before the first contact force).
+  json b = disk("a", 8);
+  b["density"] = 1.5;
+  // One disk builds no contacts by default: wall contact is asked for.
+  auto s =
+      make(json::array({b}), closed, {{"gravity", {0, -3e-3, 0}}, {"contacts", {{"mode", "on"}}}});
+  scene::Simulation<double> sim(s);
+  ASSERT_NE(sim.contacts(), nullptr);
+  double lowest = 1e9;
+  for (int k = 0; k < 1500; ++k) {
+    ASSERT_NO_THROW(sim.step()) << "step " << k;
+    lowest = std::min(lowest, sim.bodies()[0].pose().position.y() - 4.0);
+  }
+  const auto& p = sim.bodies()[0].pose();
+  const double bottom = p.position.y() - 4.0;  // on its rim: the axis (z) lies horizontal
+  EXPECT_LT(bottom, 0.15) << "it did not reach the floor";
+  EXPECT_GT(lowest, -0.05) << "it sank into the floor";
+  EXPECT_LT(std::abs(p.velocity.y()), 1e-4) << "it is not at rest";
+  EXPECT_TRUE(sim.fluid().check_health().ok);
+}
