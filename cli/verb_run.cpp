@@ -28,8 +28,11 @@ void add_run(CLI::App& app) {
   run->add_option("--threads", *threads, "OpenMP threads (default: all cores)")
       ->check(CLI::NonNegativeNumber);
   run->add_flag("--quiet", *quiet, "No progress line");
+  auto progress_file = std::make_shared<std::string>();
+  run->add_option("--progress-file", *progress_file,
+                  "Write {step, steps, mlups, eta_seconds} there every ~2 s (for a supervisor)");
   run->add_flag("--resume", o->resume, "Continue from --out's checkpoint (the same scene)");
-  run->callback([scene_path, o, out, threads, quiet] {
+  run->callback([scene_path, o, out, threads, quiet, progress_file] {
     std::ifstream in(*scene_path);
     nlohmann::json doc;
     try {
@@ -41,6 +44,7 @@ void add_run(CLI::App& app) {
     if (*threads > 0) omp_set_num_threads(*threads);
     o->out = *out;
     o->progress = !*quiet;
+    o->progress_file = *progress_file;
     run::install_stop_handlers();  // SIGTERM / Ctrl-C: checkpoint, then stop (exit 4)
     const auto r = run::run_scene(s, *o);
     std::printf("%s after %lld steps%s%s; results in %s/result.json\n", r.status.c_str(),

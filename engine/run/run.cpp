@@ -106,7 +106,7 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
   const std::int64_t steps = o.steps > 0 ? o.steps : s.steps;
   const double mass0 = sim.fluid().total_mass();  // (of this leg, on a resume)
   const auto t0 = std::chrono::steady_clock::now();
-  auto last_print = t0;
+  auto last_print = t0, last_file = t0;
   RunResult r;
   r.status = "done";
   std::int64_t done = first - 1;
@@ -150,6 +150,16 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
             throw Diverged("bodies: a position or velocity is not finite");
       }
       const auto now = std::chrono::steady_clock::now();
+      if (!o.progress_file.empty() &&
+          (std::chrono::duration<double>(now - last_file).count() > 2 || k == steps)) {
+        last_file = now;
+        const double secs = std::chrono::duration<double>(now - t0).count();
+        const double run = double(k - first + 1);
+        write_json(o.progress_file, {{"step", k},
+                                     {"steps", steps},
+                                     {"mlups", run * double(s.shape.cells()) / secs * 1e-6},
+                                     {"eta_seconds", secs / run * double(steps - k)}});
+      }
       if (o.progress &&
           (std::chrono::duration<double>(now - last_print).count() > 1 || k == steps)) {
         last_print = now;

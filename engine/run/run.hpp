@@ -35,6 +35,9 @@ struct RunOptions {
   std::int64_t steps = 0;  // 0: the scene's
   bool resume = false;     // continue from DIR/checkpoint.h5 (same scene), bit for bit
   bool progress = true;    // a line on stderr about once a second
+  // If set, {"step", "steps", "mlups", "eta_seconds"} written there (atomically) about every two
+  // seconds: what a supervising daemon shows as progress and ETA.
+  std::filesystem::path progress_file;
   int health_every = 100;
 };
 
