@@ -5,6 +5,7 @@
 #include "perf/contact_bench.hpp"
 #include "perf/coupled_bench.hpp"
 #include "perf/lattice_bench.hpp"
+#include "queue_bench.hpp"
 #include "verbs.hpp"
 
 namespace settler::cli {
@@ -70,6 +71,19 @@ void add_bench(CLI::App& app) {
   con->callback([co, cojson] {
     const auto report = perf::run_contact_bench(*co);
     std::fputs((*cojson ? report.to_json() + "\n" : report.to_text()).c_str(), stdout);
+  });
+
+  auto* que = bench->add_subcommand(
+      "queue", "Jobs per second of the queue: submit, claim and complete N jobs (no simulation)");
+  auto qo = std::make_shared<orchestrator::QueueBenchOptions>();
+  auto qjson = std::make_shared<bool>(false);
+  que->add_option("--jobs", qo->jobs, "Jobs in the sweep")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  que->add_flag("--json", *qjson, "Print the report as JSON");
+  que->callback([qo, qjson] {
+    const auto report = orchestrator::run_queue_bench(*qo);
+    std::fputs((*qjson ? report.to_json() + "\n" : report.to_text()).c_str(), stdout);
   });
 }
 

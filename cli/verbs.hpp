@@ -11,5 +11,6 @@ void add_demo(CLI::App& app);
 void add_scene(CLI::App& app);
 void add_run(CLI::App& app);
 void add_classify(CLI::App& app);
+void add_queue(CLI::App& app);  // serve, submit, status, cancel, retry, export, refine
 
 }  // namespace settler::cli

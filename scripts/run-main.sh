@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
-# The main job: installs what it needs, builds, and runs the fluid demo (a lid-driven cavity)
-# with progress on the terminal; fields land in runs/demo (open runs/demo/fields.xmf in ParaView).
+# The main job: installs what it needs, builds, and starts the service (settler serve) on a
+# small default campaign (examples/default-campaign.json: 6 points at d_eq 6, a few minutes on
+# two cores) with its embedded SQLite store in runs/service. Each job's state change is printed;
+# `build/cli/settler status --state runs/service` shows progress and ETA from another terminal,
+# `build/cli/settler export --state runs/service` the labelled results. Ctrl-C drains (every
+# worker checkpoints) and a second start resumes where it stopped.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh
-exec build/cli/settler demo --out runs/demo "$@"
+exec build/cli/settler serve --state runs/service --submit examples/default-campaign.json "$@"

@@ -1,0 +1,255 @@
+// The service verbs: `settler serve` (the daemon) and the commands that work on its queue:
+// submit, status, cancel, retry, export, refine. They share the state directory (--state, or
+// $SETTLER_STATE, or ./settler-state); the queue is the SQLite file there, so a command works
+// whether the daemon runs or not and says which it is.
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "daemon.hpp"
+#include "refine.hpp"
+#include "report.hpp"
+#include "store.hpp"
+#include "sweep.hpp"
+#include "verbs.hpp"
+
+namespace settler::cli {
+
+namespace fs = std::filesystem;
+namespace orch = settler::orchestrator;
+using nlohmann::json;
+
+namespace {
+
+std::string default_state() {
+  const char* env = std::getenv("SETTLER_STATE");
+  return env && *env ? env : "settler-state";
+}
+
+void add_state_option(CLI::App* app, std::shared_ptr<std::string> state) {
+  app->add_option("--state", *state, "State directory (database and job directories)")
+      ->default_str(*state);
+}
+
+// The store of an existing state directory (commands other than serve and submit do not
+// create one).
+std::unique_ptr<orch::Store> open_store(const std::string& state, bool create) {
+  if (!create && !fs::exists(fs::path(state) / "settler.db"))
+    throw std::runtime_error(state +
+                             ": no settler state here (submit a sweep or start settler "
+                             "serve first, or pass --state)");
+  if (create) orch::prepare_state_directory(state);
+  return std::make_unique<orch::Store>(fs::path(state) / "settler.db");
+}
+
+json read_document(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot read");
+  try {
+    return json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw std::invalid_argument(path + ": not valid JSON: " + e.what());
+  }
+}
+
+fs::path self_binary() {
+  return fs::read_symlink("/proc/self/exe");
+}
+
+}  // namespace
+
+void add_queue(CLI::App& app) {
+  // serve
+  {
+    auto* c = app.add_subcommand("serve", "The daemon: runs the queued jobs on local cores");
+    auto state = std::make_shared<std::string>(default_state());
+    auto cores = std::make_shared<int>(0);
+    auto nice = std::make_shared<int>(10);
+    auto sweep = std::make_shared<std::string>();
+    add_state_option(c, state);
+    c->add_option("--cores", *cores, "Cores for jobs (threads per job x jobs; default: all)")
+        ->check(CLI::NonNegativeNumber);
+    c->add_option("--nice", *nice, "CPU priority of the workers below the daemon's")
+        ->check(CLI::Range(0, 19))
+        ->default_str("10");
+    c->add_option("--submit", *sweep, "Submit this sweep first (skipped if already submitted)");
+    c->callback([=] {
+      orch::DaemonOptions o;
+      o.state = *state;
+      o.cores = *cores;
+      o.nice = *nice;
+      o.settler_binary = self_binary();
+      orch::Daemon d(o);
+      if (!sweep->empty()) {
+        const auto s = orch::sweep_from_json(read_document(*sweep));
+        bool known = false;
+        for (const auto& c : d.store().campaigns()) known = known || c.name == s.name;
+        if (!known) {
+          const auto r = d.store().submit(s);
+          std::fprintf(stderr, "campaign '%s': %d new job(s), %d already known\n", s.name.c_str(),
+                       r.new_jobs, r.existing_jobs);
+        }
+      }
+      orch::Daemon::install_signal_handlers();
+      const int rc = d.run();
+      if (rc != 0) throw CLI::RuntimeError(rc);
+    });
+  }
+  // submit
+  {
+    auto* c = app.add_subcommand("submit", "Queue a sweep (JSON) as a campaign");
+    auto state = std::make_shared<std::string>(default_state());
+    auto file = std::make_shared<std::string>();
+    add_state_option(c, state);
+    c->add_option("sweep", *file, "Sweep document (schema/sweep.schema.json)")->required();
+    c->callback([=] {
+      const auto s = orch::sweep_from_json(read_document(*file));
+      auto store = open_store(*state, true);
+      const auto r = store->submit(s);
+      std::printf("campaign '%s' (id %lld): %d new job(s), %d already queued or run%s\n",
+                  s.name.c_str(), (long long)r.campaign_id, r.new_jobs, r.existing_jobs,
+                  orch::daemon_pid(*state) > 0 ? "" : "; no daemon is running (settler serve)");
+    });
+  }
+  // status
+  {
+    auto* c = app.add_subcommand("status", "Campaigns and running jobs, with progress and ETA");
+    auto state = std::make_shared<std::string>(default_state());
+    auto as_json = std::make_shared<bool>(false);
+    add_state_option(c, state);
+    c->add_flag("--json", *as_json, "JSON instead of a table");
+    c->callback([=] {
+      auto store = open_store(*state, false);
+      const auto s = orch::status(*store, *state, int(std::thread::hardware_concurrency()));
+      std::printf("%s\n", *as_json ? s.dump(2).c_str() : orch::status_table(s).c_str());
+    });
+  }
+  // cancel
+  {
+    auto* c = app.add_subcommand("cancel", "Cancel a job (by id) or a whole campaign");
+    auto state = std::make_shared<std::string>(default_state());
+    auto id = std::make_shared<long>(0);
+    auto campaign = std::make_shared<std::string>();
+    add_state_option(c, state);
+    c->add_option("job", *id, "Job id")->check(CLI::PositiveNumber);
+    c->add_option("--campaign", *campaign, "Cancel every job of this campaign");
+    c->callback([=] {
+      auto store = open_store(*state, false);
+      if (!campaign->empty()) {
+        std::printf("campaign '%s': %d job(s) cancelled or being cancelled\n", campaign->c_str(),
+                    store->cancel_campaign(*campaign));
+        return;
+      }
+      if (*id <= 0) throw std::invalid_argument("cancel: give a job id or --campaign NAME");
+      const auto j = store->job(*id);
+      if (!j) throw std::invalid_argument(fmt::format("cancel: no job {}", *id));
+      if (!store->request_cancel(*id))
+        throw std::invalid_argument(fmt::format(
+            "cancel: job {} is {} (only queued or running jobs can be cancelled)", *id, j->state));
+      std::printf(
+          "job %ld: %s\n", *id,
+          j->state == "running" ? "cancelling (the worker stops at its next step)" : "cancelled");
+    });
+  }
+  // retry
+  {
+    auto* c = app.add_subcommand("retry", "Queue a failed, diverged or cancelled job again");
+    auto state = std::make_shared<std::string>(default_state());
+    auto id = std::make_shared<long>(0);
+    add_state_option(c, state);
+    c->add_option("job", *id, "Job id")->required()->check(CLI::PositiveNumber);
+    c->callback([=] {
+      auto store = open_store(*state, false);
+      const auto j = store->job(*id);
+      if (!j) throw std::invalid_argument(fmt::format("retry: no job {}", *id));
+      if (!store->retry(*id))
+        throw std::invalid_argument(
+            fmt::format("retry: job {} is {} (only failed, diverged or cancelled jobs are retried)",
+                        *id, j->state));
+      std::printf("job %ld: queued again\n", *id);
+    });
+  }
+  // export
+  {
+    auto* c = app.add_subcommand("export", "Results with their labels as CSV or JSON");
+    auto state = std::make_shared<std::string>(default_state());
+    auto format = std::make_shared<std::string>("csv");
+    auto campaign = std::make_shared<std::string>();
+    auto out = std::make_shared<std::string>();
+    add_state_option(c, state);
+    c->add_option("--format", *format, "csv or json")->check(CLI::IsMember({"csv", "json"}));
+    c->add_option("--campaign", *campaign, "Only this campaign's jobs");
+    c->add_option("--out", *out, "File to write (default: standard output)");
+    c->callback([=] {
+      auto store = open_store(*state, false);
+      const json r = store->results(*campaign);
+      const std::string text = *format == "json" ? r.dump(2) + "\n" : orch::results_csv(r);
+      if (out->empty()) {
+        std::fputs(text.c_str(), stdout);
+        return;
+      }
+      const std::string tmp = *out + ".tmp";
+      {
+        std::ofstream f(tmp);
+        f << text;
+        if (!f) throw std::runtime_error(tmp + ": cannot write");
+      }
+      fs::rename(tmp, *out);
+      std::fprintf(stderr, "%zu result(s) written to %s\n", r.size(), out->c_str());
+    });
+  }
+  // refine
+  {
+    auto* c = app.add_subcommand(
+        "refine", "Propose (and with --queue submit) points between neighbours that disagree");
+    auto state = std::make_shared<std::string>(default_state());
+    auto campaign = std::make_shared<std::string>();
+    auto queue = std::make_shared<bool>(false);
+    add_state_option(c, state);
+    c->add_option("campaign", *campaign, "Campaign whose diagram to refine")->required();
+    c->add_flag("--queue", *queue, "Submit the proposals as a new campaign");
+    c->callback([=] {
+      auto store = open_store(*state, false);
+      json base;
+      bool found = false;
+      {
+        orch::Statement s(store->db(), "SELECT sweep FROM campaigns WHERE name = ?1");
+        s.bind(1, *campaign);
+        if (s.step()) base = json::parse(s.text(0)), found = true;
+      }
+      if (!found) throw std::invalid_argument("refine: no campaign named '" + *campaign + "'");
+      const auto proposals = orch::propose_refinement(store->results(*campaign));
+      for (const auto& p : proposals)
+        std::printf("I* %-10.4g Re %-8.4g  %s\n", p.istar, p.re, p.why.c_str());
+      if (proposals.empty()) {
+        std::printf("no neighbours disagree: nothing to refine\n");
+        return;
+      }
+      int n = 1;
+      std::string name;
+      do {
+        name = fmt::format("{}-refine-{}", *campaign, n++);
+      } while ([&] {
+        for (const auto& c : store->campaigns())
+          if (c.name == name) return true;
+        return false;
+      }());
+      const json sweep = orch::refinement_sweep(proposals, base, name);
+      if (!*queue) {
+        std::printf("\n%s\n(not queued: add --queue to submit it as campaign '%s')\n",
+                    sweep.dump(2).c_str(), name.c_str());
+        return;
+      }
+      const auto r = store->submit(orch::sweep_from_json(sweep));
+      std::printf("campaign '%s': %d new job(s)\n", name.c_str(), r.new_jobs);
+    });
+  }
+}
+
+}  // namespace settler::cli

@@ -1,0 +1,306 @@
+// The daemon's loop (see daemon.hpp).
+#include "daemon.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "scene/scene.hpp"
+#include "scene/two_disk.hpp"
+
+namespace settler::orchestrator {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+volatile std::sig_atomic_t stop_flag = 0;
+
+void on_signal(int) {
+  stop_flag = 1;
+}
+
+int local_minute() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&now, &tm);
+  return tm.tm_hour * 60 + tm.tm_min;
+}
+
+std::optional<json> read_json(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) return std::nullopt;
+  try {
+    return json::parse(in);
+  } catch (const json::parse_error&) {
+    return std::nullopt;
+  }
+}
+
+// The last lines of a worker's log: what a failed job's message shows.
+std::string log_tail(const fs::path& log, std::size_t max_chars = 600) {
+  std::ifstream in(log, std::ios::binary);
+  if (!in) return "";
+  std::string all((std::istreambuf_iterator<char>(in)), {});
+  // Progress lines use carriage returns; keep what is after the last one on each line.
+  std::string clean;
+  for (char c : all) {
+    if (c == '\r') {
+      const auto nl = clean.rfind('\n');
+      clean.erase(nl == std::string::npos ? 0 : nl + 1);
+    } else {
+      clean += c;
+    }
+  }
+  while (!clean.empty() && (clean.back() == '\n' || clean.back() == ' ')) clean.pop_back();
+  return clean.size() > max_chars ? "..." + clean.substr(clean.size() - max_chars) : clean;
+}
+
+bool process_alive(std::int64_t pid) {
+  return pid > 0 && (::kill(pid_t(pid), 0) == 0 || errno == EPERM);
+}
+
+// Is pid a worker of this job directory (and not a recycled pid of something else)?
+bool is_worker_of(std::int64_t pid, const fs::path& dir) {
+  std::ifstream in(fmt::format("/proc/{}/cmdline", pid), std::ios::binary);
+  std::string cmd((std::istreambuf_iterator<char>(in)), {});
+  return cmd.find(dir.string()) != std::string::npos;
+}
+
+}  // namespace
+
+fs::path job_directory(const fs::path& state, const std::string& key) {
+  return state / "jobs" / key;
+}
+
+void prepare_state_directory(const fs::path& state) {
+  std::error_code ec;
+  if (fs::exists(state, ec) && !fs::is_directory(state, ec))
+    throw std::runtime_error(state.string() + ": exists and is not a directory");
+  fs::create_directories(state / "jobs", ec);
+  if (ec)
+    throw std::runtime_error(
+        fmt::format("{}: cannot create the state directory: {}", state.string(), ec.message()));
+  const fs::path probe = state / ".write-test";
+  {
+    std::ofstream f(probe);
+    f << "settler";
+    if (!f)
+      throw std::runtime_error(fmt::format(
+          "{}: the state directory is not writable (permissions or a read-only file system)",
+          state.string()));
+  }
+  fs::remove(probe, ec);
+}
+
+Daemon::Daemon(DaemonOptions o) : o_(std::move(o)) {
+  if (o_.cores <= 0) o_.cores = int(std::max(1u, std::thread::hardware_concurrency()));
+  if (!o_.minute_of_day) o_.minute_of_day = local_minute;
+  prepare_state_directory(o_.state);
+  const fs::path lock = o_.state / "daemon.lock";
+  lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock_fd_ < 0)
+    throw std::runtime_error(fmt::format("{}: {}", lock.string(), std::strerror(errno)));
+  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+    std::ifstream in(lock);
+    std::string pid;
+    std::getline(in, pid);
+    ::close(lock_fd_);
+    throw std::runtime_error(
+        fmt::format("{}: another settler serve (pid {}) is using this state directory",
+                    o_.state.string(), pid.empty() ? "?" : pid));
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(lock_fd_, 0) != 0 || ::write(lock_fd_, pid.data(), pid.size()) < 0) {
+    // The lock holds either way; the pid is only for the message above.
+  }
+  store_ = std::make_unique<Store>(o_.state / "settler.db");
+  executor_ = std::make_unique<LocalExecutor>(o_.nice);
+}
+
+Daemon::~Daemon() {
+  if (lock_fd_ >= 0) ::close(lock_fd_);
+}
+
+void Daemon::request_stop() {
+  stop_flag = 1;
+}
+
+void Daemon::install_signal_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGINT, &sa, nullptr);
+}
+
+void Daemon::log(const std::string& line) const {
+  if (!o_.log) return;
+  std::time_t now = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%H:%M:%S", std::localtime(&now));
+  std::fprintf(stderr, "%s %s\n", stamp, line.c_str());
+}
+
+void Daemon::recover() {
+  // Jobs the last daemon left running: its workers got SIGTERM when it died and drain; wait for
+  // any still going, then ingest what finished and requeue the rest.
+  for (const auto& j : store_->jobs("", "running")) {
+    const fs::path dir = job_directory(o_.state, j.key);
+    if (j.pid && process_alive(*j.pid) && is_worker_of(*j.pid, dir)) {
+      log(fmt::format("job {}: waiting for worker {} of the last daemon to drain", j.id, *j.pid));
+      ::kill(pid_t(*j.pid), SIGTERM);
+      for (int i = 0; i < 1200 && process_alive(*j.pid); ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      if (process_alive(*j.pid)) ::kill(pid_t(*j.pid), SIGKILL);
+    }
+    const auto r = read_json(dir / "result.json");
+    const std::string status = r ? r->value("status", "") : "";
+    Outcome o;
+    if (status == "done" || status == "diverged") {
+      o.kind = status;
+      o.result = r;
+      o.message = r->value("message", "");
+    } else {
+      o.kind = "lost";
+      o.message = "the daemon stopped while it ran; resumes from its checkpoint";
+    }
+    store_->finish(j.id, o);
+    log(fmt::format("job {}: recovered as {}", j.id, o.kind == "lost" ? "queued" : o.kind));
+  }
+}
+
+void Daemon::start(const JobRow& j) {
+  const fs::path dir = job_directory(o_.state, j.key);
+  fs::create_directories(dir);
+  const fs::path scene_path = dir / "scene.json";
+  try {
+    if (!fs::exists(scene_path)) {
+      const auto spec = job_from_params(j.params);
+      const auto s = scene::two_disk_scene(spec.scene_parameters(j.checkpoint_every));
+      const fs::path tmp = scene_path.string() + ".tmp";
+      {
+        std::ofstream out(tmp);
+        out << scene::to_json(s).dump(2) << "\n";
+        if (!out) throw std::runtime_error("cannot write " + tmp.string());
+      }
+      fs::rename(tmp, scene_path);
+    }
+    const bool resume = fs::exists(dir / "checkpoint.h5");
+    std::vector<std::string> argv{o_.settler_binary.string(),
+                                  "run",
+                                  scene_path.string(),
+                                  "--out",
+                                  dir.string(),
+                                  "--threads",
+                                  std::to_string(j.threads),
+                                  "--quiet",
+                                  "--progress-file",
+                                  (dir / "progress.json").string()};
+    if (resume) argv.push_back("--resume");
+    const auto pid = executor_->start({j.id, dir, argv, j.threads});
+    resumed_[j.id] = resume;
+    store_->set_worker(j.id, pid, resume);
+    log(fmt::format("job {} (I* {}, Re {}, theta0 {}, d2 {}): attempt {}{}, pid {}", j.id, j.istar,
+                    j.re, j.theta0, j.d2, j.attempts, resume ? " resumed" : "", pid));
+  } catch (const std::exception& e) {
+    Outcome o;
+    o.kind = "failed";
+    o.message = std::string("could not start: ") + e.what();
+    store_->finish(j.id, o);
+    log(fmt::format("job {}: {}", j.id, o.message));
+  }
+}
+
+void Daemon::ingest(const Exit& e) {
+  const auto j = store_->job(e.job);
+  if (!j) return;
+  const fs::path dir = job_directory(o_.state, j->key);
+  const auto r = read_json(dir / "result.json");
+  Outcome o;
+  o.exit_code = e.exit_code;
+  o.signal = e.signal;
+  if (e.signal != 0) {
+    o.kind = "killed";
+    o.message =
+        fmt::format("the worker was killed by signal {} ({})", e.signal, strsignal(e.signal));
+  } else if (e.exit_code == 0 && r && r->value("status", "") == "done") {
+    o.kind = "done";
+    o.result = r;
+  } else if (e.exit_code == 3 && r && r->value("status", "") == "diverged") {
+    o.kind = "diverged";
+    o.result = r;
+    o.message = r->value("message", "");
+  } else if (e.exit_code == 4) {
+    o.kind = "interrupted";
+    o.message = "drained: checkpointed and stopped";
+  } else {
+    o.kind = "failed";
+    o.message = fmt::format("exit {}: {}", e.exit_code, log_tail(dir / "log.txt"));
+    // A resume that failed may have met a damaged checkpoint: the retry starts afresh.
+    if (resumed_[e.job] && fs::exists(dir / "checkpoint.h5"))
+      fs::rename(dir / "checkpoint.h5", dir / "checkpoint.h5.refused");
+  }
+  resumed_.erase(e.job);
+  store_->finish(e.job, o);
+  const auto after = store_->job(e.job);
+  std::string labels;
+  if (o.result)
+    labels = fmt::format(": pattern {}, contact {}", o.result->value("pattern", json("?")).dump(),
+                         o.result->value("contact_regime", "?"));
+  log(fmt::format("job {}: {} -> {}{}{}", e.job, o.kind, after ? after->state : "?", labels,
+                  o.kind == "failed" ? " (" + o.message.substr(0, 200) + ")" : ""));
+}
+
+void Daemon::tick() {
+  for (const auto& e : executor_->reap()) ingest(e);
+  const int minute = o_.minute_of_day();
+  for (const auto& j : store_->jobs("", "running")) {
+    if (j.cancel_requested) executor_->drain(j.id);
+  }
+  for (auto id : store_->out_of_window(minute)) {
+    log(fmt::format("job {}: outside its campaign's window; draining", id));
+    executor_->drain(id);
+  }
+  while (!stop_flag) {
+    const int free = o_.cores - executor_->busy_cores();
+    if (free <= 0) break;
+    const auto j = store_->claim(free, minute);
+    if (!j) break;
+    start(*j);
+  }
+}
+
+int Daemon::run() {
+  recover();
+  log(fmt::format("settler serve: state {}, {} cores", o_.state.string(), o_.cores));
+  const auto pause = std::chrono::milliseconds(int(o_.poll_seconds * 1000));
+  while (!stop_flag) {
+    tick();
+    std::this_thread::sleep_for(pause);
+  }
+  // Drain: every worker checkpoints and stops; their jobs return to the queue.
+  log(fmt::format("settler serve: stopping; draining {} worker(s)", executor_->running()));
+  for (const auto& j : store_->jobs("", "running")) executor_->drain(j.id);
+  while (executor_->running() > 0) {
+    for (const auto& e : executor_->reap()) ingest(e);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  log("settler serve: stopped");
+  stop_flag = 0;
+  return 0;
+}
+
+}  // namespace settler::orchestrator

@@ -1,0 +1,69 @@
+// `settler serve`'s core: owns the state directory (database, job directories, a lock so only
+// one daemon uses it), fills the cores with jobs from the queue, ingests what they leave, and
+// resumes after any stop.
+//
+//   STATE/settler.db        the store (store.hpp)
+//   STATE/jobs/<key>/       scene.json, log.txt, progress.json, checkpoint.h5, trajectory.h5,
+//                           observables.csv, result.json (settler run's files)
+//   STATE/daemon.lock       held (flock) while a daemon runs; holds its pid
+//
+// SIGTERM / SIGINT drain: every worker checkpoints and stops, its job goes back to the queue,
+// then the daemon exits. After a kill -9 of the daemon its workers get SIGTERM and drain; the
+// next start waits for any still draining, ingests finished results and requeues the rest,
+// which resume from their checkpoints. A campaign's nightly window pauses its jobs outside it
+// (drained, requeued) and starts them again inside it.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "executor.hpp"
+#include "store.hpp"
+
+namespace settler::orchestrator {
+
+struct DaemonOptions {
+  std::filesystem::path state;
+  std::filesystem::path settler_binary;  // the worker program (settler run)
+  int cores = 0;                         // 0: all of this machine's
+  double poll_seconds = 0.2;
+  int nice = 10;
+  bool log = true;                     // a line on stderr per state change
+  std::function<int()> minute_of_day;  // local time; replaceable for tests
+};
+
+// Ensures the state directory exists and is writable; throws std::runtime_error saying what
+// is wrong (a file in the way, no permission, a read-only file system).
+void prepare_state_directory(const std::filesystem::path& state);
+
+class Daemon {
+ public:
+  explicit Daemon(DaemonOptions o);  // takes the lock and opens the store; throws if it cannot
+  ~Daemon();
+
+  int run();  // until request_stop(); returns the exit code
+  static void request_stop();
+  static void install_signal_handlers();
+
+  Store& store() { return *store_; }
+
+ private:
+  void recover();
+  void tick();
+  void start(const JobRow& j);
+  void ingest(const Exit& e);
+  void log(const std::string& line) const;
+
+  DaemonOptions o_;
+  int lock_fd_ = -1;
+  std::unique_ptr<Store> store_;
+  std::unique_ptr<Executor> executor_;
+  std::map<std::int64_t, bool> resumed_;  // running job -> started from a checkpoint
+};
+
+// The job directory of a key under a state directory.
+std::filesystem::path job_directory(const std::filesystem::path& state, const std::string& key);
+
+}  // namespace settler::orchestrator

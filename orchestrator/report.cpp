@@ -1,0 +1,163 @@
+// Status and export (see report.hpp).
+#include "report.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "daemon.hpp"
+
+namespace settler::orchestrator {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+std::string duration(double s) {
+  if (!std::isfinite(s) || s < 0) return "-";
+  const long t = long(s);
+  if (t >= 86400) return fmt::format("{}d{:02d}h", t / 86400, (t / 3600) % 24);
+  if (t >= 3600) return fmt::format("{}h{:02d}m", t / 3600, (t / 60) % 60);
+  return fmt::format("{}m{:02d}s", t / 60, t % 60);
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+}  // namespace
+
+long daemon_pid(const fs::path& state) {
+  const fs::path lock = state / "daemon.lock";
+  const int fd = ::open(lock.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return 0;
+  long pid = 0;
+  if (::flock(fd, LOCK_SH | LOCK_NB) != 0) {  // held: a daemon runs
+    std::ifstream in(lock);
+    in >> pid;
+    if (pid <= 0) pid = -1;
+  }
+  ::close(fd);
+  return pid;
+}
+
+json status(Store& store, const fs::path& state, int cores) {
+  json running = json::array();
+  std::map<std::int64_t, double> remaining_fraction;  // running job -> share left
+  for (const auto& j : store.jobs("", "running")) {
+    json r = {{"job", j.id}, {"istar", j.istar},      {"re", j.re},          {"theta0", j.theta0},
+              {"d2", j.d2},  {"attempt", j.attempts}, {"threads", j.threads}};
+    std::ifstream in(job_directory(state, j.key) / "progress.json");
+    double left = 1;
+    if (in) {
+      try {
+        const json p = json::parse(in);
+        r["step"] = p["step"];
+        r["steps"] = p["steps"];
+        r["mlups"] = p["mlups"];
+        r["eta_seconds"] = p["eta_seconds"];
+        left = 1 - p["step"].get<double>() / std::max(1.0, p["steps"].get<double>());
+      } catch (const std::exception&) {  // being replaced this instant: shown without progress
+      }
+    }
+    remaining_fraction[j.id] = left;
+    running.push_back(r);
+  }
+  // Seconds a job takes here: the mean over finished results (per campaign where it has some).
+  const json results = store.results();
+  double all_seconds = 0;
+  int all_n = 0;
+  for (const auto& r : results)
+    if (r["seconds"].is_number()) all_seconds += r["seconds"].get<double>(), ++all_n;
+  json campaigns = json::array();
+  for (const auto& c : store.campaigns()) {
+    double per_job = all_n ? all_seconds / all_n : NAN, threads = 1;
+    double work = 0;  // jobs' worth of work left
+    for (const auto& j : store.jobs(c.name)) {
+      threads = j.threads;
+      if (j.state == "queued") work += 1;
+      if (j.state == "running")
+        work += remaining_fraction.count(j.id) ? remaining_fraction[j.id] : 1;
+    }
+    const double slots = std::max(1.0, std::floor(cores / threads));
+    const int finished = c.done + c.diverged + c.failed + c.cancelled;
+    campaigns.push_back({{"campaign", c.name},
+                         {"state", c.state},
+                         {"jobs", c.jobs},
+                         {"queued", c.queued},
+                         {"running", c.running},
+                         {"done", c.done},
+                         {"diverged", c.diverged},
+                         {"failed", c.failed},
+                         {"cancelled", c.cancelled},
+                         {"progress", c.jobs ? double(finished) / c.jobs : 1.0},
+                         {"eta_seconds", work == 0                ? json(0.0)
+                                         : std::isfinite(per_job) ? json(work * per_job / slots)
+                                                                  : json(nullptr)}});
+  }
+  const long pid = daemon_pid(state);
+  return {{"campaigns", campaigns},
+          {"running", running},
+          {"daemon", pid > 0 ? json(pid) : json(nullptr)}};
+}
+
+std::string status_table(const json& s) {
+  std::string out = s["daemon"].is_null()
+                        ? "daemon: not running (start it with settler serve)\n"
+                        : fmt::format("daemon: pid {}\n", s["daemon"].get<long>());
+  out += fmt::format("\n{:<24} {:>6} {:>6} {:>7} {:>6} {:>8} {:>6} {:>9} {:>6} {:>8}\n", "campaign",
+                     "jobs", "done", "running", "queued", "diverged", "failed", "cancelled", "prog",
+                     "ETA");
+  for (const auto& c : s["campaigns"])
+    out += fmt::format("{:<24} {:>6} {:>6} {:>7} {:>6} {:>8} {:>6} {:>9} {:>5.0f}% {:>8}\n",
+                       c["campaign"].get<std::string>().substr(0, 24), c["jobs"].get<int>(),
+                       c["done"].get<int>(), c["running"].get<int>(), c["queued"].get<int>(),
+                       c["diverged"].get<int>(), c["failed"].get<int>(), c["cancelled"].get<int>(),
+                       100 * c["progress"].get<double>(),
+                       c["eta_seconds"].is_null() ? "-" : duration(c["eta_seconds"].get<double>()));
+  if (!s["running"].empty()) {
+    out += fmt::format("\n{:>6} {:>10} {:>8} {:>7} {:>6} {:>15} {:>6} {:>8}\n", "job", "I*", "Re",
+                       "theta0", "d2", "step", "MLUPS", "ETA");
+    for (const auto& r : s["running"]) {
+      const std::string step =
+          r.contains("step") ? fmt::format("{}/{}", r["step"].get<long>(), r["steps"].get<long>())
+                             : "starting";
+      out +=
+          fmt::format("{:>6} {:>10.4g} {:>8.4g} {:>7.4g} {:>6.4g} {:>15} {:>6} {:>8}\n",
+                      r["job"].get<long>(), r["istar"].get<double>(), r["re"].get<double>(),
+                      r["theta0"].get<double>(), r["d2"].get<double>(), step,
+                      r.contains("mlups") ? fmt::format("{:.0f}", r["mlups"].get<double>()) : "-",
+                      r.contains("eta_seconds") ? duration(r["eta_seconds"].get<double>()) : "-");
+    }
+  }
+  return out;
+}
+
+std::string results_csv(const json& results) {
+  std::string out =
+      "job,key,istar,re,theta0,d2,status,re_measured,pattern,contact_regime,pattern_confidence,"
+      "contact_confidence,steps,seconds\n";
+  auto num = [](const json& v) { return v.is_null() ? std::string() : v.dump(); };
+  for (const auto& r : results)
+    out += fmt::format(
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r["job"].get<long>(),
+        r["key"].get<std::string>(), r["istar"].dump(), r["re"].dump(), r["theta0"].dump(),
+        r["d2"].dump(), csv_field(r["status"].get<std::string>()), num(r["re_measured"]),
+        r["pattern"].is_string() ? r["pattern"].get<std::string>() : r["pattern"].dump(),
+        csv_field(r["contact_regime"].get<std::string>()), num(r["pattern_confidence"]),
+        num(r["contact_confidence"]), num(r["steps"]), num(r["seconds"]));
+  return out;
+}
+
+}  // namespace settler::orchestrator

@@ -1,0 +1,25 @@
+// What the CLI shows of the store: the status of campaigns and running jobs (with progress
+// and ETA read from each worker's progress.json), and results exported as CSV or JSON.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "store.hpp"
+
+namespace settler::orchestrator {
+
+// {"campaigns": [...with counts, progress and eta_seconds], "running": [...with step, steps,
+//  mlups, eta_seconds], "daemon": pid or null}. cores: how many jobs' worth of threads run at
+// once (for the campaign ETA).
+nlohmann::json status(Store& store, const std::filesystem::path& state, int cores);
+std::string status_table(const nlohmann::json& status);
+
+std::string results_csv(const nlohmann::json& results);
+
+// The pid in STATE/daemon.lock if a daemon holds the lock now, else 0.
+long daemon_pid(const std::filesystem::path& state);
+
+}  // namespace settler::orchestrator

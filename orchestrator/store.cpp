@@ -1,0 +1,386 @@
+// The durable queue (see store.hpp).
+#include "store.hpp"
+
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "migrations.hpp"
+
+namespace settler::orchestrator {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr const char* kJobColumns =
+    "j.id, j.key, j.params, j.state, j.message, j.istar, j.re, j.theta0, j.d2, j.threads, "
+    "j.priority, j.attempts, j.failures, j.max_failures, j.cancel_requested, j.pid, "
+    "j.created_at, IFNULL(j.started_at, ''), IFNULL(j.finished_at, ''), j.checkpoint_every";
+
+JobRow job_row(const Statement& s) {
+  JobRow r;
+  r.id = s.integer(0);
+  r.key = s.text(1);
+  r.params = s.text(2);
+  r.state = s.text(3);
+  r.message = s.text(4);
+  r.istar = s.real(5);
+  r.re = s.real(6);
+  r.theta0 = s.real(7);
+  r.d2 = s.real(8);
+  r.threads = int(s.integer(9));
+  r.priority = int(s.integer(10));
+  r.attempts = int(s.integer(11));
+  r.failures = int(s.integer(12));
+  r.max_failures = int(s.integer(13));
+  r.cancel_requested = s.integer(14) != 0;
+  if (!s.is_null(15)) r.pid = s.integer(15);
+  r.created_at = s.text(16);
+  r.started_at = s.text(17);
+  r.finished_at = s.text(18);
+  r.checkpoint_every = int(s.integer(19));
+  return r;
+}
+
+// The SQL condition "campaign c may run jobs at minute ?1" (a window may span midnight).
+constexpr const char* kInWindow =
+    "(c.window_start IS NULL OR c.window_start = c.window_end OR "
+    "(c.window_start < c.window_end AND ?1 >= c.window_start AND ?1 < c.window_end) OR "
+    "(c.window_start > c.window_end AND (?1 >= c.window_start OR ?1 < c.window_end)))";
+
+constexpr const char* kNow = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
+
+}  // namespace
+
+Store::Store(const std::filesystem::path& path) : db_(path) {
+  migrate(db_);
+}
+
+void Store::event(std::int64_t job, const std::string& state, const std::string& detail) {
+  Statement s(db_, "INSERT INTO events (job_id, state, detail) VALUES (?1, ?2, ?3)");
+  s.bind(1, job).bind(2, state).bind(3, detail).run();
+}
+
+SubmitResult Store::submit(const Sweep& sweep) {
+  Transaction t(db_);
+  {
+    Statement taken(db_, "SELECT 1 FROM campaigns WHERE name = ?1");
+    taken.bind(1, sweep.name);
+    if (taken.step())
+      throw std::invalid_argument(
+          fmt::format("sweep.name: a campaign named '{}' exists already", sweep.name));
+  }
+  Statement add(db_,
+                "INSERT INTO campaigns (name, sweep, priority, window_start, window_end) "
+                "VALUES (?1, ?2, ?3, ?4, ?5)");
+  add.bind(1, sweep.name).bind(2, sweep.document.dump()).bind(3, sweep.priority);
+  if (sweep.window)
+    add.bind(4, sweep.window->start).bind(5, sweep.window->end);
+  else
+    add.bind_null(4).bind_null(5);
+  add.run();
+  SubmitResult r;
+  r.campaign_id = db_.last_insert_id();
+  Statement insert(db_,
+                   "INSERT INTO jobs (key, params, istar, re, theta0, d2, priority, threads, "
+                   "max_failures, checkpoint_every) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, "
+                   "?10) "
+                   "ON CONFLICT (params) DO NOTHING");
+  Statement find(db_, "SELECT id, priority FROM jobs WHERE params = ?1");
+  Statement raise(db_, "UPDATE jobs SET priority = MAX(priority, ?2) WHERE id = ?1");
+  Statement link(db_, "INSERT OR IGNORE INTO campaign_jobs (campaign_id, job_id) VALUES (?1, ?2)");
+  Statement queued(db_, "INSERT INTO events (job_id, state, detail) VALUES (?1, 'queued', ?2)");
+  for (const auto& j : sweep.jobs()) {
+    const std::string params = j.params();
+    insert.reset();
+    insert.bind(1, j.key()).bind(2, params).bind(3, j.istar).bind(4, j.re).bind(5, j.theta0);
+    insert.bind(6, j.d2).bind(7, sweep.priority).bind(8, sweep.threads).bind(9, sweep.max_failures);
+    insert.bind(10, sweep.checkpoint_every);
+    insert.run();
+    const bool fresh = db_.changes() == 1;
+    find.reset();
+    find.bind(1, params);
+    if (!find.step()) db_.fail(SQLITE_ERROR, "a job vanished during submit");
+    const std::int64_t id = find.integer(0);
+    if (fresh) {
+      ++r.new_jobs;
+      queued.reset();
+      queued.bind(1, id).bind(2, "submitted by " + sweep.name).run();
+    } else {
+      ++r.existing_jobs;
+      raise.reset();
+      raise.bind(1, id).bind(2, sweep.priority).run();
+    }
+    link.reset();
+    link.bind(1, r.campaign_id).bind(2, id).run();
+  }
+  t.commit();
+  return r;
+}
+
+std::optional<JobRow> Store::claim(int free_cores, int minute) {
+  Transaction t(db_);
+  const std::string sql = fmt::format(
+      "SELECT {} FROM jobs j WHERE j.state = 'queued' AND j.cancel_requested = 0 AND "
+      "j.threads <= ?2 AND EXISTS (SELECT 1 FROM campaign_jobs cj JOIN campaigns c ON c.id = "
+      "cj.campaign_id WHERE cj.job_id = j.id AND c.state = 'active' AND {}) "
+      "ORDER BY j.priority DESC, j.id LIMIT 1",
+      kJobColumns, kInWindow);
+  Statement pick(db_, sql.c_str());
+  pick.bind(1, minute).bind(2, free_cores);
+  if (!pick.step()) return std::nullopt;
+  JobRow r = job_row(pick);
+  pick.reset();
+  Statement run(db_, fmt::format("UPDATE jobs SET state = 'running', attempts = attempts + 1, "
+                                 "started_at = {}, pid = NULL, message = '' WHERE id = ?1",
+                                 kNow)
+                         .c_str());
+  run.bind(1, r.id).run();
+  Statement attempt(db_, "INSERT INTO attempts (job_id, number) VALUES (?1, ?2)");
+  attempt.bind(1, r.id).bind(2, r.attempts + 1).run();
+  event(r.id, "running", fmt::format("attempt {}", r.attempts + 1));
+  t.commit();
+  r.state = "running";
+  r.attempts += 1;
+  return r;
+}
+
+void Store::set_worker(std::int64_t job, std::int64_t pid, bool resumed) {
+  Transaction t(db_);
+  Statement s(db_, "UPDATE jobs SET pid = ?2 WHERE id = ?1 AND state = 'running'");
+  s.bind(1, job).bind(2, pid).run();
+  Statement a(db_,
+              "UPDATE attempts SET pid = ?2, resumed = ?3 WHERE job_id = ?1 AND number = "
+              "(SELECT attempts FROM jobs WHERE id = ?1)");
+  a.bind(1, job).bind(2, pid).bind(3, resumed ? 1 : 0).run();
+  t.commit();
+}
+
+void Store::finish(std::int64_t id, const Outcome& o) {
+  Transaction t(db_);
+  Statement get(db_, fmt::format("SELECT {} FROM jobs j WHERE j.id = ?1", kJobColumns).c_str());
+  get.bind(1, id);
+  if (!get.step()) throw std::invalid_argument(fmt::format("no job {}", id));
+  const JobRow j = job_row(get);
+  get.reset();
+  if (j.state != "running") return;  // finished already (a second report is ignored)
+  Statement close(db_, fmt::format("UPDATE attempts SET finished_at = {}, exit_code = ?2, "
+                                   "signal = ?3, outcome = ?4 WHERE job_id = ?1 AND number = ?5",
+                                   kNow)
+                           .c_str());
+  close.bind(1, id).bind(2, o.exit_code).bind(3, o.signal).bind(4, o.kind).bind(5, j.attempts);
+  close.run();
+  std::string next;
+  int failures = j.failures;
+  if (j.cancel_requested || o.kind == "cancelled") {
+    next = "cancelled";
+  } else if (o.kind == "done" || o.kind == "diverged") {
+    next = o.kind;
+  } else if (o.kind == "interrupted" || o.kind == "lost") {
+    next = "queued";  // drained or orphaned: resumes from its checkpoint, not a failure
+  } else {
+    failures += 1;  // failed, killed
+    next = failures < j.max_failures ? "queued" : "failed";
+  }
+  if ((next == "done" || next == "diverged") && o.result) {
+    const json& r = *o.result;
+    auto num = [&](const char* k) -> std::optional<double> {
+      return r.contains(k) && r[k].is_number() ? std::optional<double>(r[k].get<double>())
+                                               : std::nullopt;
+    };
+    std::optional<std::int64_t> pattern;
+    if (r.contains("pattern") && r["pattern"].is_number_integer()) pattern = r["pattern"];
+    std::optional<double> pc, cc;
+    if (r.contains("classification") && r["classification"].contains("confidence")) {
+      const auto& c = r["classification"]["confidence"];
+      if (c.contains("pattern")) pc = c["pattern"].get<double>();
+      if (c.contains("contact_regime")) cc = c["contact_regime"].get<double>();
+    }
+    Statement res(db_,
+                  "INSERT INTO results (job_id, status, re_measured, pattern, contact_regime, "
+                  "pattern_confidence, contact_confidence, steps, seconds, result) VALUES "
+                  "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
+    res.bind(1, id).bind(2, next).bind(3, num("re_measured")).bind(4, pattern);
+    res.bind(5, r.value("contact_regime", std::string("unclassified"))).bind(6, pc).bind(7, cc);
+    std::optional<std::int64_t> steps;
+    if (r.contains("steps") && r["steps"].is_number_integer()) steps = r["steps"];
+    res.bind(8, steps).bind(9, num("seconds")).bind(10, r.dump());
+    res.run();
+  }
+  const bool final = next != "queued";
+  Statement up(db_, fmt::format("UPDATE jobs SET state = ?2, failures = ?3, message = ?4, pid = "
+                                "NULL, finished_at = {} WHERE id = ?1",
+                                final ? kNow : "finished_at")
+                        .c_str());
+  up.bind(1, id).bind(2, next).bind(3, failures).bind(4, o.message).run();
+  event(id, next, o.kind == next ? o.message : o.kind + ": " + o.message);
+  t.commit();
+}
+
+bool Store::request_cancel(std::int64_t id) {
+  Transaction t(db_);
+  Statement now(db_, fmt::format("UPDATE jobs SET state = 'cancelled', finished_at = {} "
+                                 "WHERE id = ?1 AND state = 'queued'",
+                                 kNow)
+                         .c_str());
+  now.bind(1, id).run();
+  bool changed = db_.changes() == 1;
+  if (changed) event(id, "cancelled", "cancelled while queued");
+  Statement later(db_, "UPDATE jobs SET cancel_requested = 1 WHERE id = ?1 AND state = 'running'");
+  later.bind(1, id).run();
+  changed = changed || db_.changes() == 1;
+  t.commit();
+  return changed;
+}
+
+int Store::cancel_campaign(const std::string& name) {
+  std::vector<std::int64_t> ids;
+  {
+    Statement s(db_,
+                "SELECT cj.job_id FROM campaign_jobs cj JOIN campaigns c ON c.id = "
+                "cj.campaign_id WHERE c.name = ?1");
+    s.bind(1, name);
+    while (s.step()) ids.push_back(s.integer(0));
+  }
+  Transaction t(db_);
+  Statement c(db_, "UPDATE campaigns SET state = 'cancelled' WHERE name = ?1");
+  c.bind(1, name).run();
+  if (db_.changes() == 0) throw std::invalid_argument("no campaign named '" + name + "'");
+  // Jobs another active campaign still wants are left alone.
+  Statement shared(db_,
+                   "SELECT 1 FROM campaign_jobs cj JOIN campaigns c ON c.id = cj.campaign_id "
+                   "WHERE cj.job_id = ?1 AND c.state = 'active'");
+  Statement now(db_, fmt::format("UPDATE jobs SET state = 'cancelled', finished_at = {} WHERE "
+                                 "id = ?1 AND state = 'queued'",
+                                 kNow)
+                         .c_str());
+  Statement later(db_, "UPDATE jobs SET cancel_requested = 1 WHERE id = ?1 AND state = 'running'");
+  int n = 0;
+  for (auto id : ids) {
+    shared.reset();
+    shared.bind(1, id);
+    if (shared.step()) continue;
+    now.reset();
+    now.bind(1, id).run();
+    if (db_.changes() == 1) event(id, "cancelled", "campaign " + name + " cancelled"), ++n;
+    later.reset();
+    later.bind(1, id).run();
+    n += db_.changes();
+  }
+  t.commit();
+  return n;
+}
+
+bool Store::retry(std::int64_t id) {
+  Transaction t(db_);
+  Statement s(db_,
+              "UPDATE jobs SET state = 'queued', failures = 0, cancel_requested = 0, "
+              "message = '', finished_at = NULL WHERE id = ?1 AND state IN ('failed', "
+              "'diverged', 'cancelled')");
+  s.bind(1, id).run();
+  if (db_.changes() != 1) return false;
+  Statement drop(db_, "DELETE FROM results WHERE job_id = ?1");
+  drop.bind(1, id).run();
+  // A retried job's campaigns must be able to run it again.
+  Statement revive(db_,
+                   "UPDATE campaigns SET state = 'active' WHERE id IN (SELECT campaign_id FROM "
+                   "campaign_jobs WHERE job_id = ?1)");
+  revive.bind(1, id).run();
+  event(id, "queued", "retry");
+  t.commit();
+  return true;
+}
+
+std::optional<JobRow> Store::job(std::int64_t id) {
+  Statement s(db_, fmt::format("SELECT {} FROM jobs j WHERE j.id = ?1", kJobColumns).c_str());
+  s.bind(1, id);
+  if (!s.step()) return std::nullopt;
+  return job_row(s);
+}
+
+std::vector<JobRow> Store::jobs(const std::string& campaign, const std::string& state) {
+  const std::string sql = fmt::format(
+      "SELECT {} FROM jobs j WHERE (?1 = '' OR j.id IN (SELECT cj.job_id FROM campaign_jobs cj "
+      "JOIN campaigns c ON c.id = cj.campaign_id WHERE c.name = ?1)) AND (?2 = '' OR j.state = "
+      "?2) ORDER BY j.id",
+      kJobColumns);
+  Statement s(db_, sql.c_str());
+  s.bind(1, campaign).bind(2, state);
+  std::vector<JobRow> out;
+  while (s.step()) out.push_back(job_row(s));
+  return out;
+}
+
+std::vector<CampaignRow> Store::campaigns() {
+  Statement s(db_,
+              "SELECT c.id, c.name, c.state, c.created_at, c.priority, c.window_start, "
+              "c.window_end, COUNT(j.id), SUM(j.state = 'queued'), SUM(j.state = 'running'), "
+              "SUM(j.state = 'done'), SUM(j.state = 'diverged'), SUM(j.state = 'failed'), "
+              "SUM(j.state = 'cancelled') FROM campaigns c LEFT JOIN campaign_jobs cj ON "
+              "cj.campaign_id = c.id LEFT JOIN jobs j ON j.id = cj.job_id GROUP BY c.id "
+              "ORDER BY c.id");
+  std::vector<CampaignRow> out;
+  while (s.step()) {
+    CampaignRow c;
+    c.id = s.integer(0);
+    c.name = s.text(1);
+    c.state = s.text(2);
+    c.created_at = s.text(3);
+    c.priority = int(s.integer(4));
+    if (!s.is_null(5)) c.window = DayWindow{int(s.integer(5)), int(s.integer(6))};
+    c.jobs = int(s.integer(7));
+    c.queued = int(s.integer(8));
+    c.running = int(s.integer(9));
+    c.done = int(s.integer(10));
+    c.diverged = int(s.integer(11));
+    c.failed = int(s.integer(12));
+    c.cancelled = int(s.integer(13));
+    out.push_back(c);
+  }
+  return out;
+}
+
+std::vector<std::int64_t> Store::out_of_window(int minute) {
+  const std::string sql = fmt::format(
+      "SELECT j.id FROM jobs j WHERE j.state = 'running' AND NOT EXISTS (SELECT 1 FROM "
+      "campaign_jobs cj JOIN campaigns c ON c.id = cj.campaign_id WHERE cj.job_id = j.id AND "
+      "c.state = 'active' AND {})",
+      kInWindow);
+  Statement s(db_, sql.c_str());
+  s.bind(1, minute);
+  std::vector<std::int64_t> out;
+  while (s.step()) out.push_back(s.integer(0));
+  return out;
+}
+
+json Store::results(const std::string& campaign) {
+  Statement s(db_,
+              "SELECT j.id, j.key, j.params, j.istar, j.re, j.theta0, j.d2, r.status, "
+              "r.re_measured, r.pattern, r.contact_regime, r.pattern_confidence, "
+              "r.contact_confidence, r.steps, r.seconds FROM results r JOIN jobs j ON j.id = "
+              "r.job_id WHERE (?1 = '' OR j.id IN (SELECT cj.job_id FROM campaign_jobs cj JOIN "
+              "campaigns c ON c.id = cj.campaign_id WHERE c.name = ?1)) ORDER BY j.id");
+  s.bind(1, campaign);
+  json out = json::array();
+  auto opt = [&](int i) { return s.is_null(i) ? json(nullptr) : json(s.real(i)); };
+  while (s.step())
+    out.push_back({{"job", s.integer(0)},
+                   {"key", s.text(1)},
+                   {"params", json::parse(s.text(2))},
+                   {"istar", s.real(3)},
+                   {"re", s.real(4)},
+                   {"theta0", s.real(5)},
+                   {"d2", s.real(6)},
+                   {"status", s.text(7)},
+                   {"re_measured", opt(8)},
+                   {"pattern", s.is_null(9) ? json("unclassified") : json(s.integer(9))},
+                   {"contact_regime", s.text(10)},
+                   {"pattern_confidence", opt(11)},
+                   {"contact_confidence", opt(12)},
+                   {"steps", s.is_null(13) ? json(nullptr) : json(s.integer(13))},
+                   {"seconds", opt(14)}});
+  return out;
+}
+
+}  // namespace settler::orchestrator

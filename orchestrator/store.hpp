@@ -1,0 +1,91 @@
+// The durable queue: campaigns, jobs, attempts and results in one SQLite file (schema in
+// schema/migrations). Every change of more than one row is one transaction, so a crash, a full
+// disk or a refused request leaves no partial rows; all SQL is prepared statements.
+//
+// Job states: queued -> running -> done | diverged | failed | cancelled, and back to queued when
+// an attempt is interrupted (drain, window, restart) or fails with retries left.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "sqlite.hpp"
+#include "sweep.hpp"
+
+namespace settler::orchestrator {
+
+struct JobRow {
+  std::int64_t id = 0;
+  std::string key, params, state, message;
+  double istar = 0, re = 0, theta0 = 0, d2 = 0;
+  int threads = 1, priority = 0, attempts = 0, failures = 0, max_failures = 3;
+  int checkpoint_every = 2000;
+  bool cancel_requested = false;
+  std::optional<std::int64_t> pid;
+  std::string created_at, started_at, finished_at;
+};
+
+struct CampaignRow {
+  std::int64_t id = 0;
+  std::string name, state, created_at;
+  int priority = 0;
+  std::optional<DayWindow> window;
+  int jobs = 0, queued = 0, running = 0, done = 0, diverged = 0, failed = 0, cancelled = 0;
+};
+
+struct SubmitResult {
+  std::int64_t campaign_id = 0;
+  int new_jobs = 0, existing_jobs = 0;  // existing: already queued, running or finished
+};
+
+// How an attempt ended, as the worker pool saw it.
+struct Outcome {
+  std::string kind;  // done | diverged | failed | interrupted | killed | cancelled | lost
+  int exit_code = -1, signal = 0;
+  std::string message;
+  std::optional<nlohmann::json> result;  // result.json, for done and diverged
+};
+
+class Store {
+ public:
+  explicit Store(const std::filesystem::path& db_path);  // opens and migrates
+
+  // A campaign and its jobs; points that exist already are linked, not run again. A campaign
+  // name already taken is refused (std::invalid_argument naming sweep.name).
+  SubmitResult submit(const Sweep& sweep);
+
+  // The next queued job that fits in free_cores, of an active campaign inside its window at
+  // minute_of_day (local time), highest priority first: marked running, its attempt opened.
+  std::optional<JobRow> claim(int free_cores, int minute_of_day);
+  void set_worker(std::int64_t job, std::int64_t pid, bool resumed);
+
+  // Closes the running attempt and moves the job on; stores the result at most once.
+  void finish(std::int64_t job, const Outcome& outcome);
+
+  // User actions. Return false when the job is not in a state they apply to.
+  bool request_cancel(std::int64_t job);  // queued: cancelled now; running: on the worker's exit
+  int cancel_campaign(const std::string& name);
+  bool retry(std::int64_t job);  // failed, diverged or cancelled -> queued, failures reset
+
+  std::optional<JobRow> job(std::int64_t id);
+  std::vector<JobRow> jobs(const std::string& campaign = "", const std::string& state = "");
+  std::vector<CampaignRow> campaigns();
+  // Running jobs whose campaigns are all outside their windows at minute_of_day.
+  std::vector<std::int64_t> out_of_window(int minute_of_day);
+
+  // Results with their parameters and labels (for export, refine and the diagram).
+  nlohmann::json results(const std::string& campaign = "");
+
+  Db& db() { return db_; }
+
+ private:
+  void event(std::int64_t job, const std::string& state, const std::string& detail);
+  Db db_;
+};
+
+}  // namespace settler::orchestrator

@@ -1,0 +1,64 @@
+// The sweep document (schema/sweep.schema.json): a campaign's name, the grids or lists over
+// I*, Re, theta0 and d2, the fidelity, run lengths, threads per job, priority and an optional
+// nightly window. Validated on reading: every error names the field and the allowed range.
+// Expanded into jobs whose identity is their normalised parameters (JobSpec::key), so a point
+// already run or queued is not run again.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "scene/two_disk.hpp"
+
+namespace settler::orchestrator {
+
+struct Fidelity {
+  double deq = 8, u_ref = 0.04;
+  std::string precision = "float", collision = "mrt";
+  std::int64_t steps = 0;  // 0: the builder's (three domain heights at u_ref)
+  int trajectory_every = 50;
+};
+
+// A window of the day in local time, in minutes after midnight; end < start spans midnight.
+struct DayWindow {
+  int start = 0, end = 0;
+  bool contains(int minute_of_day) const;
+};
+
+struct JobSpec {
+  double istar = 0, re = 0, theta0 = 60, d2 = 2.82;
+  Fidelity fidelity;
+  std::string params() const;  // canonical JSON: the job's identity
+  std::string key() const;     // 16 hex digits of a 64-bit FNV-1a hash of params()
+  scene::TwoDiskParameters scene_parameters(int checkpoint_every) const;
+};
+
+struct Sweep {
+  std::string name;
+  std::vector<double> istar, re, theta0, d2;
+  // Instead of the istar x re grid, explicit (I*, Re) points (what `settler refine` proposes).
+  std::vector<std::pair<double, double>> points;
+  Fidelity fidelity;
+  int threads = 1, priority = 0, max_failures = 3, checkpoint_every = 2000;
+  std::optional<DayWindow> window;
+  nlohmann::json document;  // as submitted
+
+  std::vector<JobSpec> jobs() const;  // the grid (or the points), I* slowest, d2 fastest
+};
+
+struct SweepLimits {
+  std::size_t max_jobs = 100000;
+};
+
+// Throws std::invalid_argument("sweep.<field>: ...") for anything out of place, including
+// points whose scene the builder would refuse (the first few are named).
+Sweep sweep_from_json(const nlohmann::json& doc, const SweepLimits& limits = {});
+
+// Parameters from their canonical JSON (as stored in the jobs table).
+JobSpec job_from_params(const std::string& params);
+
+}  // namespace settler::orchestrator

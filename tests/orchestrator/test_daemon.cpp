@@ -1,0 +1,275 @@
+// The daemon with real processes and a real database file: the `settler` binary as daemon and
+// as workers. kill -9 of the daemon in the middle of a campaign, then a restart, ends with every
+// job done exactly once; kill -9 of a worker makes its job resume from its checkpoint; SIGTERM
+// drains; a campaign's window pauses and resumes its jobs; cancel stops a running job.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <thread>
+
+#include "daemon.hpp"
+#include "store.hpp"
+
+using namespace settler::orchestrator;
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+extern char** environ;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / "settler-test-daemon" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// Jobs of the smallest paper set-up (d_eq 4, 212 k cells): `steps` take about steps / 900 s
+// on one core here.
+fs::path write_sweep(const fs::path& dir, const std::string& name, json re, int steps,
+                     int checkpoint_every, json extra = json::object()) {
+  json d = {{"settler_sweep", 1},
+            {"name", name},
+            {"istar", {2.86e-2}},
+            {"re", re},
+            {"fidelity", {{"deq", 4}}},
+            {"run",
+             {{"steps", steps}, {"checkpoint_every", checkpoint_every}, {"trajectory_every", 20}}}};
+  d.update(extra);
+  const fs::path p = dir / (name + ".json");
+  std::ofstream(p) << d.dump();
+  return p;
+}
+
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
+  std::vector<char*> argv;
+  static const std::string bin = SETTLER_BINARY;
+  argv.push_back(const_cast<char*>(bin.c_str()));
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  pid_t pid = -1;
+  posix_spawn(&pid, bin.c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  return pid;
+}
+
+int run_settler(const std::vector<std::string>& args, const fs::path& log) {
+  const pid_t pid = spawn(args, log);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+bool wait_for(const std::function<bool()>& ok, std::chrono::seconds limit) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < end) {
+    if (ok()) return true;
+    std::this_thread::sleep_for(100ms);
+  }
+  return ok();
+}
+
+int count(Store& s, const std::string& sql) {
+  Statement st(s.db(), sql.c_str());
+  return st.step() ? int(st.integer(0)) : -1;
+}
+
+std::string file_text(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+int exit_code(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+TEST(Daemon, KillNineOfTheDaemonMidCampaignThenARestartRunsEveryJobExactlyOnce) {
+  const auto dir = scratch("kill-daemon");
+  const auto state = dir / "state";
+  const auto sweep = write_sweep(dir, "six", {20, 30, 40, 50, 60, 70}, 2000, 400);
+  ASSERT_EQ(run_settler({"submit", sweep.string(), "--state", state.string()}, dir / "cli.log"), 0)
+      << file_text(dir / "cli.log");
+  pid_t daemon = spawn({"serve", "--state", state.string(), "--cores", "2"}, dir / "serve.log");
+  {
+    Store store(state / "settler.db");
+    // In the middle: one job done, others running with a checkpoint.
+    ASSERT_TRUE(wait_for(
+        [&] {
+          return count(store, "SELECT COUNT(*) FROM jobs WHERE state = 'done'") >= 1 &&
+                 count(store, "SELECT COUNT(*) FROM jobs WHERE state = 'running'") >= 1;
+        },
+        120s))
+        << file_text(dir / "serve.log");
+    std::this_thread::sleep_for(1s);
+  }
+  ::kill(daemon, SIGKILL);
+  exit_code(daemon);
+  // Its workers drain on their own (SIGTERM from the dying parent): none keeps running.
+  daemon = spawn({"serve", "--state", state.string(), "--cores", "2"}, dir / "serve.log");
+  Store store(state / "settler.db");
+  ASSERT_TRUE(wait_for(
+      [&] { return count(store, "SELECT COUNT(*) FROM jobs WHERE state = 'done'") == 6; }, 240s))
+      << file_text(dir / "serve.log");
+  ::kill(daemon, SIGTERM);
+  EXPECT_EQ(exit_code(daemon), 0);
+  EXPECT_EQ(count(store, "SELECT COUNT(*) FROM results"), 6);
+  EXPECT_EQ(count(store, "SELECT COUNT(*) FROM results WHERE status = 'done'"), 6);
+  // Exactly once: one 'done' event per job, and every result is a full run.
+  EXPECT_EQ(count(store, "SELECT COUNT(DISTINCT job_id) FROM events WHERE state = 'done'"), 6);
+  EXPECT_EQ(count(store, "SELECT COUNT(*) FROM events WHERE state = 'done'"), 6);
+  EXPECT_EQ(count(store, "SELECT COUNT(*) FROM results WHERE steps = 2000"), 6);
+  // The jobs cut off by the kill went on from their checkpoints.
+  EXPECT_GE(count(store, "SELECT COUNT(*) FROM attempts WHERE resumed = 1"), 1)
+      << file_text(dir / "serve.log");
+  EXPECT_EQ(count(store, "SELECT COUNT(*) FROM jobs WHERE failures > 0"), 0);
+}
+
+TEST(Daemon, KillNineOfAWorkerResumesItsJobFromTheCheckpoint) {
+  const auto dir = scratch("kill-worker");
+  const auto state = dir / "state";
+  const auto sweep = write_sweep(dir, "one", {40}, 3000, 300);
+  ASSERT_EQ(run_settler({"submit", sweep.string(), "--state", state.string()}, dir / "cli.log"), 0);
+  const pid_t daemon =
+      spawn({"serve", "--state", state.string(), "--cores", "1"}, dir / "serve.log");
+  Store store(state / "settler.db");
+  std::int64_t worker = 0;
+  ASSERT_TRUE(wait_for(
+      [&] {
+        const auto j = store.job(1);
+        if (!j || !j->pid || !fs::exists(state / "jobs" / j->key / "checkpoint.h5")) return false;
+        worker = *j->pid;
+        return true;
+      },
+      120s))
+      << file_text(dir / "serve.log");
+  ::kill(pid_t(worker), SIGKILL);
+  ASSERT_TRUE(wait_for([&] { return store.job(1)->state == "done"; }, 180s))
+      << file_text(dir / "serve.log");
+  ::kill(daemon, SIGTERM);
+  exit_code(daemon);
+  const auto j = *store.job(1);
+  EXPECT_EQ(j.attempts, 2);
+  EXPECT_EQ(j.failures, 1);
+  EXPECT_EQ(count(store, "SELECT resumed FROM attempts WHERE number = 2"), 1);
+  EXPECT_EQ(count(store, "SELECT signal FROM attempts WHERE number = 1"), SIGKILL);
+  const json result = json::parse(file_text(state / "jobs" / j.key / "result.json"));
+  EXPECT_TRUE(result["resumed_from"].is_number()) << result.dump();
+  EXPECT_EQ(result["steps"], 3000);
+}
+
+TEST(Daemon, SigtermDrainsTheWorkersAndRequeuesTheirJobs) {
+  const auto dir = scratch("drain");
+  const auto state = dir / "state";
+  const auto sweep = write_sweep(dir, "long", {40}, 100000, 500);
+  ASSERT_EQ(run_settler({"submit", sweep.string(), "--state", state.string()}, dir / "cli.log"), 0);
+  const pid_t daemon =
+      spawn({"serve", "--state", state.string(), "--cores", "1"}, dir / "serve.log");
+  Store store(state / "settler.db");
+  ASSERT_TRUE(wait_for(
+      [&] {
+        const auto j = store.job(1);
+        return j && j->pid && fs::exists(state / "jobs" / j->key / "progress.json");
+      },
+      60s));
+  // A second daemon on the same state directory is refused while the first runs.
+  EXPECT_EQ(run_settler({"serve", "--state", state.string()}, dir / "second.log"), 2);
+  EXPECT_NE(file_text(dir / "second.log").find("another settler serve"), std::string::npos);
+  // status shows the running job with its progress.
+  ASSERT_EQ(run_settler({"status", "--state", state.string()}, dir / "status.log"), 0);
+  EXPECT_NE(file_text(dir / "status.log").find("/100000"), std::string::npos)
+      << file_text(dir / "status.log");
+  ::kill(daemon, SIGTERM);
+  EXPECT_EQ(exit_code(daemon), 0) << file_text(dir / "serve.log");
+  const auto j = *store.job(1);
+  EXPECT_EQ(j.state, "queued");
+  EXPECT_EQ(j.failures, 0);
+  EXPECT_TRUE(fs::exists(state / "jobs" / j.key / "checkpoint.h5"));
+  EXPECT_EQ(count(store, "SELECT COUNT(*) FROM attempts WHERE outcome = 'interrupted'"), 1);
+}
+
+TEST(Daemon, ACampaignWindowPausesItsJobsOutsideAndResumesThemInside) {
+  const auto dir = scratch("window");
+  const auto state = dir / "state";
+  std::atomic<int> minute{23 * 60};
+  DaemonOptions o;
+  o.state = state;
+  o.settler_binary = SETTLER_BINARY;
+  o.cores = 1;
+  o.log = false;
+  o.minute_of_day = [&] { return minute.load(); };
+  Daemon daemon(o);
+  json d = json::parse(file_text(write_sweep(
+      dir, "night", {40}, 4000, 300, {{"window", {{"start", "22:00"}, {"end", "06:00"}}}})));
+  daemon.store().submit(sweep_from_json(d));
+  std::thread loop([&] { daemon.run(); });
+  Store store(state / "settler.db");
+  ASSERT_TRUE(wait_for(
+      [&] {
+        const auto j = store.job(1);
+        return j && j->pid && fs::exists(state / "jobs" / j->key / "checkpoint.h5");
+      },
+      60s));
+  minute = 8 * 60;  // morning: outside the window
+  ASSERT_TRUE(wait_for([&] { return store.job(1)->state == "queued"; }, 60s));
+  std::this_thread::sleep_for(1s);
+  EXPECT_EQ(store.job(1)->state, "queued");  // and not started again
+  minute = 22 * 60 + 30;
+  ASSERT_TRUE(wait_for([&] { return store.job(1)->state == "done"; }, 120s));
+  Daemon::request_stop();
+  loop.join();
+  EXPECT_EQ(count(store, "SELECT COUNT(*) FROM attempts WHERE outcome = 'interrupted'"), 1);
+  EXPECT_EQ(count(store, "SELECT resumed FROM attempts WHERE number = 2"), 1);
+}
+
+TEST(Daemon, CancelStopsARunningJobAndExportListsTheResults) {
+  const auto dir = scratch("cancel");
+  const auto state = dir / "state";
+  const auto sweep = write_sweep(dir, "mix", {30, 40}, 300, 100);
+  const auto slow = write_sweep(dir, "slow", {50}, 100000, 1000, {{"priority", 10}});
+  ASSERT_EQ(run_settler({"submit", slow.string(), "--state", state.string()}, dir / "cli.log"), 0);
+  ASSERT_EQ(run_settler({"submit", sweep.string(), "--state", state.string()}, dir / "cli.log"), 0);
+  const pid_t daemon =
+      spawn({"serve", "--state", state.string(), "--cores", "2"}, dir / "serve.log");
+  Store store(state / "settler.db");
+  ASSERT_TRUE(wait_for([&] { return store.job(1)->pid.has_value(); }, 60s));
+  ASSERT_EQ(run_settler({"cancel", "1", "--state", state.string()}, dir / "cli.log"), 0);
+  ASSERT_TRUE(wait_for(
+      [&] {
+        return store.job(1)->state == "cancelled" && store.job(2)->state == "done" &&
+               store.job(3)->state == "done";
+      },
+      120s))
+      << file_text(dir / "serve.log");
+  ::kill(daemon, SIGTERM);
+  exit_code(daemon);
+  // Refused actions exit 2 and say why.
+  EXPECT_EQ(run_settler({"cancel", "2", "--state", state.string()}, dir / "refused.log"), 2);
+  EXPECT_NE(file_text(dir / "refused.log").find("job 2 is done"), std::string::npos);
+  EXPECT_EQ(run_settler({"retry", "1", "--state", state.string()}, dir / "cli.log"), 0);
+  EXPECT_EQ(store.job(1)->state, "queued");
+  ASSERT_EQ(run_settler({"export", "--state", state.string(), "--out", (dir / "r.csv").string()},
+                        dir / "cli.log"),
+            0);
+  const std::string csv = file_text(dir / "r.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;  // header + two results
+  EXPECT_NE(csv.find("contact_regime"), std::string::npos);
+}

@@ -1,0 +1,437 @@
+// The durable queue against a real SQLite file: migrations from empty and from each earlier
+// version, sweep validation naming the field, job identity and de-duplication, the state
+// machine of claim and finish (results stored exactly once, capped retries, cancel, windows),
+// and the failure paths: a newer database, a corrupted file, a read-only state directory and
+// a full disk each give a clear error and leave no partial rows.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/mount.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "daemon.hpp"
+#include "migrations.hpp"
+#include "refine.hpp"
+#include "store.hpp"
+
+using namespace settler::orchestrator;
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / "settler-test-store" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+json tiny_sweep(const std::string& name, json re = {30, 60}) {
+  return {{"settler_sweep", 1},
+          {"name", name},
+          {"istar", {2.86e-2}},
+          {"re", re},
+          {"fidelity", {{"deq", 4}}},
+          {"run", {{"steps", 300}, {"checkpoint_every", 100}, {"trajectory_every", 10}}}};
+}
+
+std::string error_of(const json& doc) {
+  try {
+    sweep_from_json(doc);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+int count(Db& db, const char* sql) {
+  Statement s(db, sql);
+  return s.step() ? int(s.integer(0)) : -1;
+}
+
+Outcome done_with(json result) {
+  Outcome o;
+  o.kind = "done";
+  o.exit_code = 0;
+  o.result = std::move(result);
+  return o;
+}
+
+}  // namespace
+
+TEST(Migrations, FromEmptyToTheLatest) {
+  const auto dir = scratch("empty");
+  Db db(dir / "a.db");
+  EXPECT_EQ(schema_version(db), 0);
+  EXPECT_EQ(migrate(db), latest_schema_version());
+  EXPECT_EQ(schema_version(db), latest_schema_version());
+  EXPECT_GE(latest_schema_version(), 2);
+  for (const char* t : {"campaigns", "jobs", "campaign_jobs", "attempts", "results", "events"}) {
+    Statement s(db, "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = ?1");
+    s.bind(1, t);
+    EXPECT_TRUE(s.step()) << t;
+  }
+  EXPECT_EQ(migrate(db), 0);  // nothing left to do
+  // WAL mode with foreign keys on.
+  Statement mode(db, "PRAGMA journal_mode");
+  ASSERT_TRUE(mode.step());
+  EXPECT_EQ(mode.text(0), "wal");
+  EXPECT_THROW(db.exec("INSERT INTO campaign_jobs VALUES (41, 42)"), DbError);
+}
+
+TEST(Migrations, FromEachEarlierVersionKeepingTheData) {
+  for (int from = 1; from < latest_schema_version(); ++from) {
+    const auto dir = scratch("from" + std::to_string(from));
+    {
+      Db db(dir / "a.db");
+      migrate(db, from);
+      ASSERT_EQ(schema_version(db), from);
+      db.exec(
+          "INSERT INTO campaigns (name, sweep) VALUES ('old', '{}'); INSERT INTO jobs (key, "
+          "params, istar, re, theta0, d2) VALUES ('k', '{}', 0.1, 100, 60, 2.82); INSERT INTO "
+          "campaign_jobs VALUES (1, 1);");
+    }
+    Store store(dir / "a.db");  // migrates the rest on open
+    EXPECT_EQ(schema_version(store.db()), latest_schema_version());
+    ASSERT_EQ(store.campaigns().size(), 1u);
+    EXPECT_EQ(store.campaigns()[0].name, "old");
+    ASSERT_TRUE(store.job(1));
+    EXPECT_EQ(store.job(1)->state, "queued");
+  }
+}
+
+TEST(Migrations, ADatabaseFromANewerSettlerIsRefused) {
+  const auto dir = scratch("newer");
+  {
+    Db db(dir / "a.db");
+    db.exec("PRAGMA user_version = 999");
+  }
+  try {
+    Store s(dir / "a.db");
+    FAIL();
+  } catch (const DbError& e) {
+    EXPECT_NE(std::string(e.what()).find("newer"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Sweep, EveryErrorNamesTheField) {
+  auto with = [](const char* k, json v) {
+    json d = tiny_sweep("x");
+    d[k] = v;
+    return d;
+  };
+  EXPECT_NE(error_of(json::array()).find("JSON object"), std::string::npos);
+  EXPECT_NE(error_of(with("settler_sweep", 2)).find("sweep.settler_sweep"), std::string::npos);
+  json no_name = tiny_sweep("x");
+  no_name.erase("name");
+  EXPECT_NE(error_of(no_name).find("sweep.name"), std::string::npos);
+  EXPECT_NE(error_of(with("colour", 1)).find("sweep.colour: unknown field"), std::string::npos);
+  EXPECT_NE(error_of(with("re", {30, 1e6})).find("sweep.re[1]"), std::string::npos);
+  EXPECT_NE(error_of(with("re", {30, 30})).find("twice"), std::string::npos);
+  EXPECT_NE(error_of(with("re", json::array())).find("empty"), std::string::npos);
+  EXPECT_NE(error_of(with("istar", {{"from", 0.01}, {"to", 0.1}})).find("count"),
+            std::string::npos);
+  EXPECT_NE(error_of(with("window", {{"start", "25:00"}, {"end", "06:00"}})).find("window.start"),
+            std::string::npos);
+  EXPECT_NE(error_of(with("threads", 0)).find("sweep.threads"), std::string::npos);
+  EXPECT_NE(error_of(with("fidelity", {{"precision", "half"}})).find("fidelity.precision"),
+            std::string::npos);
+  EXPECT_NE(error_of(with("points", {{0.03, 50}})).find("not both"), std::string::npos);
+  // A point the scene builder refuses: named, with the knob to turn.
+  const std::string e = error_of(with("re", {30, 3000}));
+  EXPECT_NE(e.find("1 of 2 points"), std::string::npos) << e;
+  EXPECT_NE(e.find("re 3000"), std::string::npos) << e;
+  EXPECT_NE(e.find("d_eq"), std::string::npos) << e;
+  // The size limit.
+  SweepLimits small;
+  small.max_jobs = 3;
+  json big = tiny_sweep("big", {{"from", 20}, {"to", 80}, {"count", 4}});
+  try {
+    sweep_from_json(big, small);
+    FAIL();
+  } catch (const std::invalid_argument& x) {
+    EXPECT_NE(std::string(x.what()).find("4 points, more than the limit of 3"), std::string::npos);
+  }
+}
+
+TEST(Sweep, RangesAndIdentity) {
+  json d = tiny_sweep("r", {{"from", 10}, {"to", 1000}, {"count", 3}, {"scale", "log"}});
+  d["fidelity"] = {{"deq", 16}};
+  const auto s = sweep_from_json(d);
+  ASSERT_EQ(s.re.size(), 3u);
+  EXPECT_DOUBLE_EQ(s.re[1], 100);
+  const auto jobs = s.jobs();
+  ASSERT_EQ(jobs.size(), 3u);
+  // The same point written differently is the same job; another fidelity is another job.
+  JobSpec a = jobs[0], b = a;
+  b.re = 10.000000000001;
+  EXPECT_EQ(a.params(), b.params());
+  EXPECT_EQ(a.key(), b.key());
+  b.fidelity.deq = 8;
+  EXPECT_NE(a.key(), b.key());
+  EXPECT_EQ(job_from_params(a.params()).params(), a.params());
+  EXPECT_EQ(a.key().size(), 16u);
+}
+
+TEST(Store, ASecondCampaignSharesThePointsItHasInCommon) {
+  const auto dir = scratch("dedupe");
+  Store store(dir / "s.db");
+  const auto a = store.submit(sweep_from_json(tiny_sweep("a", {30, 60})));
+  EXPECT_EQ(a.new_jobs, 2);
+  EXPECT_EQ(a.existing_jobs, 0);
+  json d = tiny_sweep("b", {60, 90});
+  d["priority"] = 5;
+  const auto b = store.submit(sweep_from_json(d));
+  EXPECT_EQ(b.new_jobs, 1);
+  EXPECT_EQ(b.existing_jobs, 1);
+  EXPECT_EQ(store.jobs().size(), 3u);
+  EXPECT_EQ(store.jobs("a").size(), 2u);
+  EXPECT_EQ(store.jobs("b").size(), 2u);
+  // The shared job takes the higher priority and is claimed first.
+  const auto first = store.claim(2, 0);
+  ASSERT_TRUE(first);
+  EXPECT_DOUBLE_EQ(first->re, 60);
+  // The same name twice is refused, and nothing of the second attempt is stored.
+  EXPECT_THROW(store.submit(sweep_from_json(tiny_sweep("a", {120}))), std::invalid_argument);
+  EXPECT_EQ(store.jobs().size(), 3u);
+  EXPECT_EQ(count(store.db(), "SELECT COUNT(*) FROM campaigns"), 2);
+}
+
+TEST(Store, AResultIsStoredExactlyOnce) {
+  const auto dir = scratch("once");
+  Store store(dir / "s.db");
+  store.submit(sweep_from_json(tiny_sweep("a", {30})));
+  const auto j = store.claim(1, 0);
+  ASSERT_TRUE(j);
+  EXPECT_EQ(j->attempts, 1);
+  EXPECT_FALSE(store.claim(1, 0));  // nothing else queued
+  const json result = {
+      {"status", "done"},
+      {"pattern", 4},
+      {"contact_regime", "single"},
+      {"re_measured", 31.5},
+      {"steps", 300},
+      {"seconds", 1.5},
+      {"classification", {{"confidence", {{"pattern", 0.8}, {"contact_regime", 1.0}}}}}};
+  store.finish(j->id, done_with(result));
+  store.finish(j->id, done_with(result));  // a second report changes nothing
+  EXPECT_EQ(store.job(j->id)->state, "done");
+  EXPECT_EQ(count(store.db(), "SELECT COUNT(*) FROM results"), 1);
+  EXPECT_EQ(count(store.db(), "SELECT COUNT(*) FROM events WHERE state = 'done'"), 1);
+  const auto r = store.results();
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(r[0]["pattern"], 4);
+  EXPECT_EQ(r[0]["contact_regime"], "single");
+  EXPECT_DOUBLE_EQ(r[0]["pattern_confidence"].get<double>(), 0.8);
+}
+
+TEST(Store, FailuresAreRetriedUpToTheCapInterruptionsAreNot) {
+  const auto dir = scratch("retry");
+  Store store(dir / "s.db");
+  json d = tiny_sweep("a", {30});
+  d["max_failures"] = 2;
+  store.submit(sweep_from_json(d));
+  Outcome killed;
+  killed.kind = "killed";
+  killed.signal = 9;
+  Outcome drained;
+  drained.kind = "interrupted";
+  drained.exit_code = 4;
+  auto j = store.claim(1, 0);
+  store.finish(j->id, drained);
+  EXPECT_EQ(store.job(j->id)->state, "queued");
+  EXPECT_EQ(store.job(j->id)->failures, 0);
+  j = store.claim(1, 0);
+  store.finish(j->id, killed);
+  EXPECT_EQ(store.job(j->id)->state, "queued");
+  EXPECT_EQ(store.job(j->id)->failures, 1);
+  j = store.claim(1, 0);
+  store.finish(j->id, killed);
+  EXPECT_EQ(store.job(j->id)->state, "failed");
+  EXPECT_EQ(store.job(j->id)->attempts, 3);
+  EXPECT_FALSE(store.claim(1, 0));
+  // retry puts it back with its failures forgotten; a done job cannot be retried.
+  EXPECT_TRUE(store.retry(j->id));
+  EXPECT_EQ(store.job(j->id)->state, "queued");
+  j = store.claim(1, 0);
+  store.finish(j->id, done_with({{"status", "done"}}));
+  EXPECT_FALSE(store.retry(j->id));
+  EXPECT_EQ(count(store.db(), "SELECT COUNT(*) FROM attempts"), 4);
+}
+
+TEST(Store, CancelAQueuedJobNowARunningOneWhenItsWorkerStops) {
+  const auto dir = scratch("cancel");
+  Store store(dir / "s.db");
+  store.submit(sweep_from_json(tiny_sweep("a", {30, 60})));
+  const auto running = store.claim(1, 0);
+  const auto queued = store.jobs("", "queued").at(0);
+  EXPECT_TRUE(store.request_cancel(queued.id));
+  EXPECT_EQ(store.job(queued.id)->state, "cancelled");
+  EXPECT_TRUE(store.request_cancel(running->id));
+  EXPECT_EQ(store.job(running->id)->state, "running");
+  EXPECT_TRUE(store.job(running->id)->cancel_requested);
+  Outcome drained;
+  drained.kind = "interrupted";
+  store.finish(running->id, drained);
+  EXPECT_EQ(store.job(running->id)->state, "cancelled");
+  EXPECT_FALSE(store.request_cancel(running->id));  // nothing left to cancel
+  EXPECT_THROW(store.cancel_campaign("nope"), std::invalid_argument);
+}
+
+TEST(Store, ANightlyWindowHoldsItsJobsOutsideIt) {
+  const auto dir = scratch("window");
+  Store store(dir / "s.db");
+  json d = tiny_sweep("night", {30});
+  d["window"] = {{"start", "22:00"}, {"end", "06:00"}};
+  store.submit(sweep_from_json(d));
+  EXPECT_FALSE(store.claim(1, 12 * 60));  // noon: outside
+  const auto j = store.claim(1, 23 * 60);
+  ASSERT_TRUE(j);
+  EXPECT_TRUE(store.out_of_window(3 * 60).empty());  // 03:00 is inside (across midnight)
+  EXPECT_EQ(store.out_of_window(7 * 60), std::vector<std::int64_t>{j->id});
+  DayWindow w{22 * 60, 6 * 60};
+  EXPECT_TRUE(w.contains(0));
+  EXPECT_FALSE(w.contains(6 * 60));
+}
+
+TEST(Store, ACorruptedDatabaseFileIsAClearError) {
+  const auto dir = scratch("corrupt");
+  {
+    std::ofstream f(dir / "settler.db");
+    f << std::string(8192, 'x');
+  }
+  try {
+    Store s(dir / "settler.db");
+    FAIL();
+  } catch (const DbError& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("settler.db"), std::string::npos) << w;
+    EXPECT_NE(w.find("not a database"), std::string::npos) << w;
+  }
+}
+
+TEST(Store, AReadOnlyStateDirectoryIsAClearError) {
+  const auto dir = scratch("readonly");
+  const fs::path ro = dir / "state";
+  fs::create_directories(ro);
+  bool mounted = false;
+  if (::geteuid() == 0) {
+    // root writes through permissions: a read-only file system is what stops it.
+    mounted = ::mount("none", ro.c_str(), "tmpfs", MS_RDONLY, "size=1m") == 0;
+    if (!mounted) GTEST_SKIP() << "root without mount(2): cannot make a read-only directory";
+  } else {
+    fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec);
+  }
+  try {
+    prepare_state_directory(ro);
+    ADD_FAILURE() << "a read-only state directory was accepted";
+  } catch (const std::runtime_error& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find(ro.string()), std::string::npos) << w;
+    EXPECT_TRUE(w.find("not writable") != std::string::npos ||
+                w.find("cannot create") != std::string::npos)
+        << w;
+  }
+  EXPECT_THROW(Store(ro / "settler.db"), DbError);
+  if (mounted) ::umount(ro.c_str());
+}
+
+TEST(Store, AFullDiskFailsTheSubmitWholeAndLeavesNoPartialRows) {
+  const auto dir = scratch("full");
+  {
+    Store store(dir / "s.db");  // created with room to spare
+  }
+  // In a child limited to a small file size: a large submit must fail as one transaction.
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);  // the write fails with EFBIG instead of killing the process
+    std::error_code ec;
+    const auto wal = fs::file_size(dir / "s.db-wal", ec);
+    const auto size = std::max<std::uintmax_t>(fs::file_size(dir / "s.db"), ec ? 0 : wal);
+    rlimit lim{rlim_t(size + 64 * 1024), rlim_t(size + 64 * 1024)};
+    ::setrlimit(RLIMIT_FSIZE, &lim);
+    int code = 1;
+    try {
+      Store store(dir / "s.db");
+      store.submit(sweep_from_json(tiny_sweep("big", {{"from", 20}, {"to", 80}, {"count", 2000}})));
+      std::fprintf(stderr, "child: the submit went through (limit %ju bytes)\n",
+                   std::uintmax_t(lim.rlim_cur));
+    } catch (const DbError& e) {
+      const std::string w = e.what();
+      code = (w.find("s.db") != std::string::npos &&
+              (w.find("full") != std::string::npos || w.find("disk") != std::string::npos ||
+               w.find("I/O") != std::string::npos))
+                 ? 0
+                 : 2;
+      std::fprintf(stderr, "child saw: %s\n", w.c_str());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "child saw another error: %s\n", e.what());
+      code = 3;
+    }
+    ::_exit(code);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "the full disk was not reported as a database error";
+  Store store(dir / "s.db");
+  EXPECT_EQ(count(store.db(), "SELECT COUNT(*) FROM campaigns"), 0);
+  EXPECT_EQ(count(store.db(), "SELECT COUNT(*) FROM jobs"), 0);
+  // And the store still works once there is room.
+  EXPECT_EQ(store.submit(sweep_from_json(tiny_sweep("small", {30}))).new_jobs, 1);
+}
+
+TEST(Refine, ProposesPointsBetweenNeighboursThatDisagree) {
+  json results = json::array();
+  auto add = [&](double i, double re, json pattern, const char* contact) {
+    results.push_back({{"istar", i},
+                       {"re", re},
+                       {"theta0", 60.0},
+                       {"d2", 2.82},
+                       {"status", "done"},
+                       {"pattern", pattern},
+                       {"contact_regime", contact}});
+  };
+  add(0.01, 100, 1, "enduring");
+  add(0.01, 400, 2, "multiple");
+  add(0.1, 100, 1, "enduring");
+  add(0.1, 400, 1, "enduring");
+  const auto p = propose_refinement(results);
+  // Only between (0.01, 100)-(0.01, 400) and (0.01, 400)-(0.1, 400).
+  ASSERT_EQ(p.size(), 2u);
+  std::set<std::pair<double, double>> got;
+  for (const auto& q : p) got.insert({q.istar, q.re});
+  EXPECT_TRUE(got.count({0.01, 200}));
+  EXPECT_TRUE(got.count({0.03162, 400}));
+  const json sweep = refinement_sweep(p, tiny_sweep("base"), "base-refine-1");
+  EXPECT_EQ(sweep["points"].size(), 2u);
+  EXPECT_EQ(sweep["fidelity"]["deq"], 4);
+  // Unclassified results take no part.
+  results[1]["pattern"] = "unclassified";
+  EXPECT_TRUE(propose_refinement(results).empty());
+}
+
+TEST(Sweep, TheSchemaDocumentsExactlyTheFieldsTheReaderTakesAndTheExamplesRead) {
+  std::ifstream in(SETTLER_SOURCE_DIR "/schema/sweep.schema.json");
+  ASSERT_TRUE(in);
+  const json schema = json::parse(in);
+  for (const auto& [key, _] : schema["properties"].items()) {
+    json d = tiny_sweep("s");
+    d[key] = d.contains(key) ? d[key] : json(nullptr);
+    EXPECT_EQ(error_of(d).find("unknown field"), std::string::npos) << key << ": " << error_of(d);
+  }
+  json d = tiny_sweep("s");
+  d["not_in_the_schema"] = 1;
+  EXPECT_NE(error_of(d).find("unknown field"), std::string::npos);
+  for (const char* f : {"default-campaign.json", "night-sweep.json"}) {
+    std::ifstream e(std::string(SETTLER_SOURCE_DIR "/examples/") + f);
+    ASSERT_TRUE(e) << f;
+    EXPECT_NO_THROW(sweep_from_json(json::parse(e))) << f;
+  }
+}
