@@ -130,6 +130,18 @@ void add_queue(CLI::App& app) {
       std::printf("%s\n", *as_json ? s.dump(2).c_str() : orch::status_table(s).c_str());
     });
   }
+  // diagram
+  {
+    auto* c = app.add_subcommand("diagram", "The phase diagram so far, as a text grid");
+    auto state = std::make_shared<std::string>(default_state());
+    auto campaign = std::make_shared<std::string>();
+    add_state_option(c, state);
+    c->add_option("--campaign", *campaign, "Only this campaign's jobs");
+    c->callback([=] {
+      auto store = open_store(*state, false);
+      std::fputs(orch::diagram_text(*store, *campaign).c_str(), stdout);
+    });
+  }
   // cancel
   {
     auto* c = app.add_subcommand("cancel", "Cancel a job (by id) or a whole campaign");

@@ -16,6 +16,7 @@
 
 #include <fmt/format.h>
 
+#include "report.hpp"
 #include "scene/scene.hpp"
 #include "scene/two_disk.hpp"
 
@@ -280,6 +281,12 @@ void Daemon::tick() {
     const auto j = store_->claim(free, minute);
     if (!j) break;
     start(*j);
+    busy_ = true;
+  }
+  if (busy_ && executor_->running() == 0) {
+    // Everything runnable has run: show the diagram as it stands.
+    busy_ = false;
+    log("queue idle: every runnable job has finished\n" + diagram_text(*store_));
   }
 }
 

@@ -61,6 +61,7 @@ class Daemon {
   std::unique_ptr<Store> store_;
   std::unique_ptr<Executor> executor_;
   std::map<std::int64_t, bool> resumed_;  // running job -> started from a checkpoint
+  bool busy_ = false;                     // jobs ran since the queue was last idle
 };
 
 // The job directory of a key under a state directory.

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <set>
 
 #include <fmt/format.h>
 
@@ -158,6 +159,57 @@ std::string results_csv(const json& results) {
         csv_field(r["contact_regime"].get<std::string>()), num(r["pattern_confidence"]),
         num(r["contact_confidence"]), num(r["steps"]), num(r["seconds"]));
   return out;
+}
+
+std::string diagram_text(Store& store, const std::string& campaign) {
+  // Labels of finished jobs by id.
+  std::map<std::int64_t, std::string> label;
+  for (const auto& r : store.results(campaign)) {
+    const std::string regime = r["contact_regime"].get<std::string>();
+    const char c = regime == "enduring"   ? 'E'
+                   : regime == "multiple" ? 'M'
+                   : regime == "single"   ? 'S'
+                   : regime == "none"     ? 'N'
+                                          : '?';
+    const std::string p = r["pattern"].is_number() ? r["pattern"].dump() : "?";
+    label[r["job"].get<std::int64_t>()] =
+        r["status"] == "diverged" ? "x" : fmt::format("{} {}", p, std::string(1, c));
+  }
+  std::map<std::pair<double, double>, std::map<std::pair<double, double>, std::string>> planes;
+  for (const auto& j : store.jobs(campaign)) {
+    std::string cell = j.state == "queued"      ? "."
+                       : j.state == "running"   ? "~"
+                       : j.state == "failed"    ? "!"
+                       : j.state == "cancelled" ? "-"
+                       : label.count(j.id)      ? label[j.id]
+                                                : "?";
+    planes[{j.theta0, j.d2}][{j.istar, j.re}] = cell;
+  }
+  std::string out;
+  for (const auto& [td, cells] : planes) {
+    std::set<double> is, rs;
+    for (const auto& [ir, _] : cells) is.insert(ir.first), rs.insert(ir.second);
+    out += fmt::format(
+        "theta0 = {} deg, d2 = {} d_eq   (pattern 1-10, contact E/M/S/N; . queued, "
+        "~ running, x diverged, ! failed)\n{:>10} |",
+        td.first, td.second, "I* \\ Re");
+    for (double r : rs) out += fmt::format(" {:>6.4g}", r);
+    out += '\n';
+    out.append(11, '-');
+    out += '+';
+    out.append(7 * rs.size(), '-');
+    out += '\n';
+    for (auto it = is.rbegin(); it != is.rend(); ++it) {
+      out += fmt::format("{:>10.4g} |", *it);
+      for (double r : rs) {
+        const auto c = cells.find({*it, r});
+        out += fmt::format(" {:>6}", c == cells.end() ? "" : c->second);
+      }
+      out += "\n";
+    }
+    out += "\n";
+  }
+  return out.empty() ? "no jobs\n" : out;
 }
 
 }  // namespace settler::orchestrator

@@ -19,6 +19,11 @@ std::string status_table(const nlohmann::json& status);
 
 std::string results_csv(const nlohmann::json& results);
 
+// The phase diagram as text, one grid per (theta0, d2): I* down, Re across, each cell the
+// pattern and contact regime of a finished job ("3/multiple" as "3 M"), or its state ("." queued,
+// "~" running, "x" diverged, "!" failed, "-" cancelled, "?" unclassified).
+std::string diagram_text(Store& store, const std::string& campaign = "");
+
 // The pid in STATE/daemon.lock if a daemon holds the lock now, else 0.
 long daemon_pid(const std::filesystem::path& state);
 

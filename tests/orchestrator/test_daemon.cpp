@@ -272,4 +272,12 @@ TEST(Daemon, CancelStopsARunningJobAndExportListsTheResults) {
   const std::string csv = file_text(dir / "r.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;  // header + two results
   EXPECT_NE(csv.find("contact_regime"), std::string::npos);
+  // The text diagram: the retried job is queued ('.'), the two finished ones carry a contact
+  // regime letter.
+  ASSERT_EQ(run_settler({"diagram", "--state", state.string()}, dir / "diagram.log"), 0);
+  const std::string grid = file_text(dir / "diagram.log");
+  EXPECT_NE(grid.find("I* \\ Re"), std::string::npos) << grid;
+  EXPECT_NE(grid.find("     ."), std::string::npos) << grid;
+  // The daemon printed it when its queue ran dry.
+  EXPECT_NE(file_text(dir / "serve.log").find("queue idle"), std::string::npos);
 }
