@@ -42,6 +42,7 @@ target_compile_definitions(hwy_static INTERFACE HWY_COMPILE_ONLY_STATIC=1)
 
 add_subdirectory(engine)
 add_subdirectory(orchestrator)
+add_subdirectory(web)
 add_subdirectory(validation)
 add_subdirectory(cli)
 

@@ -15,6 +15,7 @@
 #include "daemon.hpp"
 #include "refine.hpp"
 #include "report.hpp"
+#include "server.hpp"
 #include "store.hpp"
 #include "sweep.hpp"
 #include "verbs.hpp"
@@ -23,6 +24,7 @@ namespace settler::cli {
 
 namespace fs = std::filesystem;
 namespace orch = settler::orchestrator;
+namespace web = settler::web;
 using nlohmann::json;
 
 namespace {
@@ -79,6 +81,12 @@ void add_queue(CLI::App& app) {
         ->check(CLI::Range(0, 19))
         ->default_str("10");
     c->add_option("--submit", *sweep, "Submit this sweep first (skipped if already submitted)");
+    auto host = std::make_shared<std::string>("127.0.0.1");
+    auto port = std::make_shared<int>(8080);
+    c->add_option("--host", *host, "Address the HTTP API listens on")->default_str("127.0.0.1");
+    c->add_option("--port", *port, "HTTP port (0: any free one, printed at start)")
+        ->check(CLI::Range(0, 65535))
+        ->default_str("8080");
     c->callback([=] {
       orch::DaemonOptions o;
       o.state = *state;
@@ -96,8 +104,17 @@ void add_queue(CLI::App& app) {
                        r.new_jobs, r.existing_jobs);
         }
       }
+      web::WebOptions wo;
+      wo.state = *state;
+      wo.host = *host;
+      wo.port = *port;
+      web::WebServer http(wo);
+      http.start();
+      std::fprintf(stderr, "settler serve: http://%s:%d/  (writes need the token in %s)\n",
+                   host->c_str(), http.port(), (fs::path(*state) / "api-token").c_str());
       orch::Daemon::install_signal_handlers();
       const int rc = d.run();
+      http.stop();
       if (rc != 0) throw CLI::RuntimeError(rc);
     });
   }

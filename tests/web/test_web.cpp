@@ -1,0 +1,258 @@
+// The HTTP API over real HTTP on loopback, every endpoint with its 400, 401, 404 and 413 cases,
+// path-traversal attempts on artifacts, and proof that a refused request changes nothing.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "seed.hpp"
+#include "server.hpp"
+#include "store.hpp"
+// httplib last: its <resolv.h> breaks Eigen headers included after it.
+#include <httplib.h>
+
+using namespace settler;
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+struct Fixture : ::testing::Test {
+  fs::path state;
+  std::unique_ptr<web::WebServer> server;
+  std::unique_ptr<httplib::Client> client;
+  httplib::Headers auth;
+
+  void SetUp() override {
+    state = test::seeded_state(::testing::UnitTest::GetInstance()->current_test_info()->name());
+    web::WebOptions o;
+    o.state = state;
+    o.port = 0;
+    o.max_body_bytes = 64 * 1024;
+    o.max_sweep_jobs = 50;
+    server = std::make_unique<web::WebServer>(o);
+    server->start();
+    client = std::make_unique<httplib::Client>("127.0.0.1", server->port());
+    auth = {{"Authorization", "Bearer " + server->token()}};
+  }
+  void TearDown() override { server->stop(); }
+
+  int campaigns() {
+    orchestrator::Store s(state / "settler.db");
+    return int(s.campaigns().size());
+  }
+  static json body(const httplib::Result& r) { return json::parse(r->body); }
+};
+
+json small_sweep(const std::string& name) {
+  return {{"settler_sweep", 1},
+          {"name", name},
+          {"istar", {2.86e-2}},
+          {"re", {50}},
+          {"fidelity", {{"deq", 8}}}};
+}
+
+}  // namespace
+
+TEST_F(Fixture, TheTokenIsCreatedOnceWithMode0600) {
+  const auto p = state / "api-token";
+  ASSERT_TRUE(fs::exists(p));
+  EXPECT_EQ(fs::status(p).permissions() & fs::perms::all,
+            fs::perms::owner_read | fs::perms::owner_write);
+  EXPECT_EQ(web::ensure_token(state), server->token());  // kept across starts
+  EXPECT_GE(server->token().size(), 32u);
+}
+
+TEST_F(Fixture, ReadsAreOpenAndListCampaignsJobsResultsAndTheDiagram) {
+  auto r = client->Get("/api/v1/health");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  r = client->Get("/api/v1/openapi.json");
+  ASSERT_EQ(r->status, 200);
+  EXPECT_EQ(body(r)["openapi"], "3.0.3");
+  EXPECT_TRUE(body(r)["paths"].contains("/api/v1/diagram.svg"));
+  r = client->Get("/api/v1/campaigns");
+  ASSERT_EQ(r->status, 200);
+  EXPECT_EQ(body(r)["campaigns"][0]["campaign"], "seeded");
+  EXPECT_EQ(body(r)["campaigns"][0]["done"], 3);
+  r = client->Get("/api/v1/campaigns/seeded");
+  ASSERT_EQ(r->status, 200);
+  EXPECT_EQ(body(r)["jobs_list"].size(), 4u);
+  r = client->Get("/api/v1/jobs?state=done");
+  ASSERT_EQ(r->status, 200);
+  EXPECT_EQ(body(r).size(), 3u);
+  r = client->Get("/api/v1/jobs/1");
+  ASSERT_EQ(r->status, 200);
+  EXPECT_EQ(body(r)["result"]["pattern"], 1);
+  EXPECT_EQ(body(r)["attempts"].size(), 1u);
+  r = client->Get("/api/v1/jobs/1/observables");
+  ASSERT_EQ(r->status, 200);
+  EXPECT_EQ(body(r)["rows"], 50);
+  EXPECT_EQ(body(r)["data"]["D*"].size(), 50u);
+  r = client->Get("/api/v1/diagram");
+  ASSERT_EQ(r->status, 200);
+  const auto points = body(r)["points"];
+  ASSERT_EQ(points.size(), 4u);
+  EXPECT_EQ(points[0]["pattern"], 1);
+  EXPECT_DOUBLE_EQ(points[0]["re_measured"].get<double>(), 90);
+  EXPECT_EQ(points[3]["state"], "queued");
+  r = client->Get("/api/v1/diagram.svg?campaign=seeded");
+  ASSERT_EQ(r->status, 200);
+  EXPECT_EQ(r->get_header_value("Content-Type"), "image/svg+xml");
+  std::size_t anchors = 0;
+  for (std::size_t at = 0; (at = r->body.find("class=\"point\"", at)) != std::string::npos; ++at)
+    ++anchors;
+  EXPECT_EQ(anchors, 8u);  // every point in both panels
+  EXPECT_NE(r->body.find("(b) contact regimes"), std::string::npos);
+}
+
+TEST_F(Fixture, ArtifactsAreServedAndNothingOutsideTheJobDirectory) {
+  auto r = client->Get("/api/v1/jobs/1/artifacts");
+  ASSERT_EQ(r->status, 200);
+  bool has_csv = false;
+  for (const auto& f : body(r)) has_csv = has_csv || f["path"] == "observables.csv";
+  EXPECT_TRUE(has_csv);
+  r = client->Get("/api/v1/jobs/1/artifacts/observables.csv");
+  ASSERT_EQ(r->status, 200);
+  EXPECT_EQ(r->body.rfind("step,Y*", 0), 0u);
+  r = client->Get("/api/v1/jobs/1/artifacts/fields/fields.xmf");
+  ASSERT_EQ(r->status, 200);
+  // A link inside the job directory that points outside it.
+  orchestrator::Store s(state / "settler.db");
+  const fs::path dir = orchestrator::job_directory(state, s.job(1)->key);
+  fs::create_symlink(state / "settler.db", dir / "escape.db");
+  for (const char* bad :
+       {"/api/v1/jobs/1/artifacts/../../settler.db",
+        "/api/v1/jobs/1/artifacts/..%2f..%2fsettler.db",
+        "/api/v1/jobs/1/artifacts/%2e%2e/%2e%2e/settler.db", "/api/v1/jobs/1/artifacts//etc/passwd",
+        "/api/v1/jobs/1/artifacts/fields/../../../api-token", "/api/v1/jobs/1/artifacts/escape.db",
+        "/api/v1/jobs/1/artifacts/nope.txt", "/api/v1/jobs/1/artifacts/fields"}) {
+    r = client->Get(bad);
+    ASSERT_TRUE(r) << bad;
+    EXPECT_EQ(r->status, 404) << bad;
+    EXPECT_EQ(r->body.find("SQLite"), std::string::npos) << bad;
+    EXPECT_EQ(r->body.find(server->token()), std::string::npos) << bad;
+  }
+}
+
+TEST_F(Fixture, WritesNeedTheTokenAndARefusedOneChangesNothing) {
+  const int before = campaigns();
+  const std::string doc = small_sweep("new").dump();
+  auto r = client->Post("/api/v1/campaigns", doc, "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 401);
+  EXPECT_NE(body(r)["error"].get<std::string>().find("Bearer"), std::string::npos);
+  r = client->Post("/api/v1/campaigns", {{"Authorization", "Bearer wrong"}}, doc,
+                   "application/json");
+  EXPECT_EQ(r->status, 401);
+  EXPECT_EQ(client->Post("/api/v1/jobs/4/cancel")->status, 401);
+  EXPECT_EQ(client->Post("/api/v1/jobs/3/retry")->status, 401);
+  EXPECT_EQ(client->Post("/api/v1/campaigns/seeded/cancel")->status, 401);
+  EXPECT_EQ(campaigns(), before);
+  orchestrator::Store s(state / "settler.db");
+  EXPECT_EQ(s.job(4)->state, "queued");
+  // With the token.
+  r = client->Post("/api/v1/campaigns", auth, doc, "application/json");
+  ASSERT_EQ(r->status, 201) << r->body;
+  EXPECT_EQ(body(r)["new_jobs"], 1);
+  EXPECT_EQ(campaigns(), before + 1);
+  r = client->Post("/api/v1/campaigns", auth, doc, "application/json");
+  EXPECT_EQ(r->status, 409);  // the name is taken
+  r = client->Post("/api/v1/jobs/4/cancel", auth, "", "application/json");
+  ASSERT_EQ(r->status, 200);
+  EXPECT_EQ(body(r)["state"], "cancelled");
+  r = client->Post("/api/v1/jobs/4/cancel", auth, "", "application/json");
+  EXPECT_EQ(r->status, 409);
+  r = client->Post("/api/v1/jobs/4/retry", auth, "", "application/json");
+  ASSERT_EQ(r->status, 200);
+  EXPECT_EQ(body(r)["state"], "queued");
+  r = client->Post("/api/v1/campaigns/nope/cancel", auth, "", "application/json");
+  EXPECT_EQ(r->status, 404);
+}
+
+TEST_F(Fixture, BadRequestsGet4xxNamingTheField) {
+  const int before = campaigns();
+  auto r = client->Post("/api/v1/campaigns", auth, "{not json", "application/json");
+  EXPECT_EQ(r->status, 400);
+  json bad = small_sweep("bad");
+  bad["re"] = {50, 1e6};
+  r = client->Post("/api/v1/campaigns", auth, bad.dump(), "application/json");
+  ASSERT_EQ(r->status, 400);
+  EXPECT_EQ(body(r)["field"], "re[1]");
+  bad = small_sweep("bad");
+  bad["colour"] = "red";
+  r = client->Post("/api/v1/campaigns", auth, bad.dump(), "application/json");
+  EXPECT_EQ(r->status, 400);
+  EXPECT_EQ(body(r)["field"], "colour");
+  // 413: a body over the limit, and a sweep over the size limit.
+  r = client->Post("/api/v1/campaigns", auth, std::string(100 * 1024, ' '), "application/json");
+  EXPECT_EQ(r->status, 413);
+  bad = small_sweep("huge");
+  bad["re"] = {{"from", 20}, {"to", 80}, {"count", 60}};
+  r = client->Post("/api/v1/campaigns", auth, bad.dump(), "application/json");
+  EXPECT_EQ(r->status, 413);
+  EXPECT_NE(body(r)["error"].get<std::string>().find("limit of 50"), std::string::npos);
+  EXPECT_EQ(campaigns(), before);
+  // Reads with bad parameters, and things that are not there.
+  EXPECT_EQ(client->Get("/api/v1/jobs?state=sleeping")->status, 400);
+  EXPECT_EQ(client->Get("/api/v1/jobs/abc")->status, 400);
+  EXPECT_EQ(client->Get("/api/v1/jobs/999")->status, 404);
+  EXPECT_EQ(client->Get("/api/v1/jobs/999/artifacts")->status, 404);
+  EXPECT_EQ(client->Get("/api/v1/jobs/4/observables")->status, 404);
+  EXPECT_EQ(client->Get("/api/v1/campaigns/nope")->status, 404);
+  EXPECT_EQ(client->Get("/api/v1/events?after=x")->status, 400);
+  EXPECT_EQ(client->Get("/api/v1/events?seconds=99999")->status, 400);
+  r = client->Get("/api/v1/nothing-here");
+  EXPECT_EQ(r->status, 404);
+  EXPECT_TRUE(body(r).contains("error"));
+  EXPECT_EQ(client->Get("/jobs/999")->status, 404);
+}
+
+TEST_F(Fixture, TheEventStreamSendsJobStateChanges) {
+  auto r = client->Get("/api/v1/events?after=0&seconds=0");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200);
+  EXPECT_EQ(r->get_header_value("Content-Type"), "text/event-stream");
+  // 4 queued, 3 running, 3 done.
+  std::size_t events = 0;
+  for (std::size_t at = 0; (at = r->body.find("event: job", at)) != std::string::npos; ++at)
+    ++events;
+  EXPECT_EQ(events, 10u) << r->body;
+  EXPECT_NE(r->body.find("\"state\":\"done\""), std::string::npos);
+  // From a later id only the later events.
+  r = client->Get("/api/v1/events?after=9&seconds=0");
+  EXPECT_NE(r->body.find("id: 10"), std::string::npos);
+  EXPECT_EQ(r->body.find("id: 9\n"), std::string::npos);
+  // A new submit shows up on a stream that is open.
+  std::string streamed;
+  std::thread listener([&] {
+    httplib::Client c("127.0.0.1", server->port());
+    c.Get("/api/v1/events?after=10&seconds=3", [&](const char* d, std::size_t n) {
+      streamed.append(d, n);
+      return streamed.find("submitted by live") == std::string::npos;
+    });
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  client->Post("/api/v1/campaigns", auth, small_sweep("live").dump(), "application/json");
+  listener.join();
+  EXPECT_NE(streamed.find("submitted by live"), std::string::npos) << streamed;
+}
+
+TEST_F(Fixture, PagesForAPerson) {
+  auto r = client->Get("/");
+  ASSERT_EQ(r->status, 200);
+  EXPECT_NE(r->body.find("<svg"), std::string::npos);
+  EXPECT_NE(r->body.find("EventSource"), std::string::npos);
+  r = client->Get("/jobs/1");
+  ASSERT_EQ(r->status, 200);
+  std::size_t plots = 0;
+  for (std::size_t at = 0; (at = r->body.find("class=\"settler-plot\"", at)) != std::string::npos;
+       ++at)
+    ++plots;
+  EXPECT_EQ(plots, 5u);  // Z*, theta, phi, D*, F_L*
+  EXPECT_NE(r->body.find("fields/fields.xmf"), std::string::npos);
+  r = client->Get("/campaigns/seeded");
+  ASSERT_EQ(r->status, 200);
+  EXPECT_NE(r->body.find("75 % finished"), std::string::npos) << r->body;
+  EXPECT_EQ(client->Get("/campaigns/nope")->status, 404);
+}

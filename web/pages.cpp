@@ -1,0 +1,226 @@
+// HTML pages (see pages.hpp).
+#include "pages.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "svg.hpp"
+
+namespace settler::web {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr const char* kStyle = R"(<style>
+body{font-family:sans-serif;margin:1.2em;color:#222;max-width:1100px}
+a{color:#1f5fa8} table{border-collapse:collapse;font-size:13px}
+td,th{border-bottom:1px solid #ddd;padding:3px 8px;text-align:left}
+.bar{background:#eee;width:300px;height:12px;display:inline-block}
+.bar>span{background:#2ca02c;height:12px;display:block}
+.why{color:#555;font-size:13px} nav{margin-bottom:1em}
+</style>)";
+
+std::string head(const std::string& title) {
+  return fmt::format(
+      "<!doctype html><html><head><meta charset=\"utf-8\"><title>{}</title>{}</head><body>"
+      "<nav><a href=\"/\">phase diagram</a></nav>",
+      xml_escape(title), kStyle);
+}
+
+std::string number(const json& v, const char* fmtstr = "{:.4g}") {
+  return v.is_number() ? fmt::format(fmt::runtime(fmtstr), v.get<double>()) : std::string("-");
+}
+
+}  // namespace
+
+std::optional<json> observables_columns(const fs::path& csv) {
+  std::ifstream in(csv);
+  if (!in) return std::nullopt;
+  std::string line;
+  if (!std::getline(in, line)) return std::nullopt;
+  std::vector<std::string> names;
+  {
+    std::stringstream ss(line);
+    std::string n;
+    while (std::getline(ss, n, ',')) names.push_back(n);
+  }
+  std::vector<std::vector<double>> cols(names.size());
+  std::size_t rows = 0;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string v;
+    for (std::size_t k = 0; k < names.size() && std::getline(ss, v, ','); ++k) {
+      try {
+        cols[k].push_back(std::stod(v));
+      } catch (const std::exception&) {
+        cols[k].push_back(NAN);
+      }
+    }
+    ++rows;
+  }
+  json data = json::object();
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    json col = json::array();
+    for (double v : cols[k]) col.push_back(std::isfinite(v) ? json(v) : json(nullptr));
+    data[names[k]] = col;
+  }
+  return json{{"columns", names}, {"rows", rows}, {"data", data}};
+}
+
+std::string diagram_page(const std::string& svg,
+                         const std::vector<orchestrator::CampaignRow>& campaigns,
+                         const std::string& selected, long last_event) {
+  std::string options = "<option value=\"\">all campaigns</option>";
+  std::string list;
+  for (const auto& c : campaigns) {
+    options += fmt::format("<option value=\"{0}\"{1}>{0}</option>", xml_escape(c.name),
+                           c.name == selected ? " selected" : "");
+    list += fmt::format(
+        "<li><a href=\"/campaigns/{0}\">{0}</a>: {1} jobs, {2} done, {3} running, "
+        "{4} queued</li>",
+        xml_escape(c.name), c.jobs, c.done, c.running, c.queued);
+  }
+  return head("settler: phase diagram") +
+         fmt::format(R"(<h1>Two-disk sedimentation: phase diagram</h1>
+<p>Campaign <select id="campaign">{}</select> <span id="live" class="why">live</span></p>
+<div id="diagram">{}</div>
+<p class="why">Points sit at their measured Re (eq 5.2); click one to open its job.
+Patterns and contact regimes as in Table C1 and Figure 20 of Liu et al.</p>
+<h2>Campaigns</h2><ul>{}</ul>
+<script>
+const sel = document.getElementById('campaign');
+sel.onchange = () => {{ location.search = sel.value ? '?campaign=' + encodeURIComponent(sel.value) : ''; }};
+let pending = null;
+function redraw() {{
+  const q = sel.value ? '?campaign=' + encodeURIComponent(sel.value) : '';
+  fetch('/api/v1/diagram.svg' + q).then(r => r.text()).then(t => {{
+    document.getElementById('diagram').innerHTML = t;
+    document.getElementById('live').textContent = 'live, updated ' + new Date().toLocaleTimeString();
+  }});
+}}
+if (window.EventSource) {{
+  const es = new EventSource('/api/v1/events?after=' + {});
+  es.addEventListener('job', () => {{ clearTimeout(pending); pending = setTimeout(redraw, 300); }});
+}}
+</script></body></html>)",
+                     options, svg, list, last_event);
+}
+
+std::string job_page(const orchestrator::JobRow& j, const json& result, const fs::path& dir) {
+  std::string labels = "<p>Not finished yet.</p>";
+  std::string reasons;
+  json full;
+  if (std::ifstream in(dir / "result.json"); in) {
+    try {
+      full = json::parse(in);
+    } catch (const std::exception&) {
+    }
+  }
+  if (!result.is_null()) {
+    labels = fmt::format(
+        "<table><tr><th>pattern</th><td id=\"pattern\">{}</td></tr><tr><th>contact regime</th>"
+        "<td id=\"regime\">{}</td></tr><tr><th>measured Re</th><td>{}</td></tr><tr><th>status</th>"
+        "<td>{}</td></tr><tr><th>seconds</th><td>{}</td></tr></table>",
+        xml_escape(result["pattern"].dump()), xml_escape(result.value("contact_regime", "?")),
+        number(result["re_measured"], "{:.1f}"), xml_escape(result.value("status", "?")),
+        number(result["seconds"], "{:.0f}"));
+    if (full.contains("classification")) {
+      const auto& c = full["classification"];
+      reasons += "<ul class=\"why\">";
+      if (c.contains("reason") && !c["reason"].get<std::string>().empty())
+        reasons += "<li>" + xml_escape(c["reason"]) + "</li>";
+      if (c.contains("decisions"))
+        for (const auto& [k, d] : c["decisions"].items())
+          reasons += fmt::format("<li>{}: <b>{}</b> ({:.2f}): {}</li>", k,
+                                 xml_escape(d.value("value", "")), d.value("confidence", 0.0),
+                                 xml_escape(d.value("why", "")));
+      reasons += "</ul>";
+    }
+  }
+  // Plots of the observables against Y*.
+  std::string plots;
+  if (const auto obs = observables_columns(dir / "observables.csv")) {
+    const auto& d = (*obs)["data"];
+    auto col = [&](const std::string& n) {
+      std::vector<double> v;
+      if (d.contains(n))
+        for (const auto& x : d[n]) v.push_back(x.is_number() ? x.get<double>() : NAN);
+      return v;
+    };
+    const auto y = col("Y*");
+    auto plot = [&](const std::string& title, const std::vector<std::string>& names) {
+      std::vector<Series> series;
+      for (const auto& n : names)
+        if (d.contains(n)) series.push_back({n, y, col(n)});
+      if (series.empty()) return;
+      plots += fmt::format("<h3>{}</h3>", xml_escape(title)) + line_plot_svg(series, "Y*", title);
+    };
+    plot("Z*", {"Z*_trailing", "Z*_leading"});
+    plot("theta (deg)", {"theta_trailing", "theta_leading"});
+    plot("phi (deg)", {"phi_trailing", "phi_leading"});
+    plot("D*", {"D*"});
+    plot("F_L*", {"F_L*_trailing", "F_L*_leading"});
+  } else {
+    plots = "<p>No observables yet.</p>";
+  }
+  // Field snapshots and other files.
+  std::string files;
+  std::error_code ec;
+  if (fs::is_directory(dir, ec))
+    for (auto it = fs::recursive_directory_iterator(dir, ec);
+         it != fs::recursive_directory_iterator(); ++it)
+      if (it->is_regular_file(ec) && it->path().extension() != ".tmp") {
+        const std::string rel = fs::relative(it->path(), dir).string();
+        files += fmt::format("<li><a href=\"/api/v1/jobs/{}/artifacts/{}\">{}</a> ({} bytes)</li>",
+                             j.id, xml_escape(rel), xml_escape(rel), it->file_size(ec));
+      }
+  return head(fmt::format("settler: job {}", j.id)) +
+         fmt::format(
+             R"(<h1>Job {}</h1>
+<table><tr><th>I*</th><td>{:g}</td><th>Re (target)</th><td>{:g}</td><th>theta0</th><td>{:g}</td>
+<th>d2</th><td>{:g}</td></tr></table>
+<p>State <b id="state">{}</b>, attempt {}, failures {} {}</p>
+<h2>Labels</h2>{}{}
+<h2>Trajectories</h2><div id="plots">{}</div>
+<h2>Files</h2><ul>{}</ul></body></html>)",
+             j.id, j.istar, j.re, j.theta0, j.d2, xml_escape(j.state), j.attempts, j.failures,
+             j.message.empty() ? "" : "<span class=\"why\">" + xml_escape(j.message) + "</span>",
+             labels, reasons, plots, files);
+}
+
+std::string campaign_page(const json& c, const std::vector<orchestrator::JobRow>& jobs) {
+  std::string rows;
+  for (const auto& j : jobs)
+    rows += fmt::format(
+        "<tr><td><a href=\"/jobs/{0}\">{0}</a></td><td>{1:g}</td><td>{2:g}</td>"
+        "<td>{3:g}</td><td>{4:g}</td><td>{5}</td><td>{6}</td></tr>",
+        j.id, j.istar, j.re, j.theta0, j.d2, xml_escape(j.state), j.attempts);
+  const double progress = c["progress"].get<double>();
+  const std::string eta = c["eta_seconds"].is_number()
+                              ? fmt::format("{:.0f} s", c["eta_seconds"].get<double>())
+                              : "unknown";
+  const std::string name = c["campaign"];
+  return head("settler: campaign " + name) +
+         fmt::format(R"(<h1>Campaign {}</h1>
+<p><span class="bar"><span style="width:{:.0f}%"></span></span> {:.0f} % finished, ETA {}</p>
+<p>{} jobs: {} done, {} running, {} queued, {} diverged, {} failed, {} cancelled.
+<a href="/?campaign={}">Its phase diagram</a>.</p>
+<table><tr><th>job</th><th>I*</th><th>Re</th><th>theta0</th><th>d2</th><th>state</th><th>attempts</th></tr>{}</table>
+</body></html>)",
+                     xml_escape(name), 100 * progress, 100 * progress, eta, c["jobs"].get<int>(),
+                     c["done"].get<int>(), c["running"].get<int>(), c["queued"].get<int>(),
+                     c["diverged"].get<int>(), c["failed"].get<int>(), c["cancelled"].get<int>(),
+                     xml_escape(name), rows);
+}
+
+std::string not_found_page(const std::string& what) {
+  return head("settler: not found") + "<h1>Not found</h1><p>" + xml_escape(what) +
+         "</p></body></html>";
+}
+
+}  // namespace settler::web

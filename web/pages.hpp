@@ -1,0 +1,31 @@
+// The pages a person opens in a browser: the phase diagram (updating as jobs finish, each point
+// a link to its job), a job page (parameters, labels and why, plots of Z*, theta, phi, D* and
+// F_L* against Y*, field snapshots, the log) and a campaign page (progress and ETA). Plain HTML
+// with server-side SVG; the diagram page listens to the event stream to redraw.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "store.hpp"
+
+namespace settler::web {
+
+// last_event: the newest event id when the page is drawn; the page redraws on later ones.
+std::string diagram_page(const std::string& svg,
+                         const std::vector<orchestrator::CampaignRow>& campaigns,
+                         const std::string& selected, long last_event);
+std::string job_page(const orchestrator::JobRow& job, const nlohmann::json& result,
+                     const std::filesystem::path& dir);
+std::string campaign_page(const nlohmann::json& status,
+                          const std::vector<orchestrator::JobRow>& jobs);
+std::string not_found_page(const std::string& what);
+
+// observables.csv as {"columns": [...], "rows": n, "data": {column: [values]}}.
+std::optional<nlohmann::json> observables_columns(const std::filesystem::path& csv);
+
+}  // namespace settler::web

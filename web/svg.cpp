@@ -1,0 +1,260 @@
+// SVG drawings (see svg.hpp).
+#include "svg.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace settler::web {
+
+using nlohmann::json;
+
+std::string xml_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) switch (c) {
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      case '\'':
+        o += "&#39;";
+        break;
+      default:
+        o += c;
+    }
+  return o;
+}
+
+namespace {
+
+// Marker shapes and colours: patterns 1-10 (Figure 20a), regimes (Figure 20b).
+const char* kPatternColour[11] = {"#888",    "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+                                  "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+const char* kPatternShape[11] = {"circle", "circle", "square",  "diamond",  "triangle", "star",
+                                 "cross",  "square", "diamond", "triangle", "star"};
+
+std::string marker(const std::string& shape, double x, double y, double r, const std::string& fill,
+                   const std::string& stroke) {
+  const std::string style =
+      fmt::format("fill=\"{}\" stroke=\"{}\" stroke-width=\"1.2\"", fill, stroke);
+  if (shape == "square")
+    return fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" {}/>",
+                       x - r, y - r, 2 * r, 2 * r, style);
+  if (shape == "diamond")
+    return fmt::format(
+        "<polygon points=\"{:.1f},{:.1f} {:.1f},{:.1f} {:.1f},{:.1f} {:.1f},{:.1f}\" {}/>", x,
+        y - 1.3 * r, x + 1.3 * r, y, x, y + 1.3 * r, x - 1.3 * r, y, style);
+  if (shape == "triangle")
+    return fmt::format("<polygon points=\"{:.1f},{:.1f} {:.1f},{:.1f} {:.1f},{:.1f}\" {}/>", x,
+                       y - 1.3 * r, x + 1.2 * r, y + 0.9 * r, x - 1.2 * r, y + 0.9 * r, style);
+  if (shape == "star") {
+    std::string pts;
+    for (int k = 0; k < 10; ++k) {
+      const double a = -M_PI / 2 + k * M_PI / 5, rr = k % 2 ? 0.5 * r : 1.4 * r;
+      pts += fmt::format("{:.1f},{:.1f} ", x + rr * std::cos(a), y + rr * std::sin(a));
+    }
+    return fmt::format("<polygon points=\"{}\" {}/>", pts, style);
+  }
+  if (shape == "cross")
+    return fmt::format(
+        "<path d=\"M{:.1f},{:.1f} L{:.1f},{:.1f} M{:.1f},{:.1f} L{:.1f},{:.1f}\" stroke=\"{}\" "
+        "stroke-width=\"2.5\" fill=\"none\"/>",
+        x - r, y - r, x + r, y + r, x - r, y + r, x + r, y - r, fill == "none" ? stroke : fill);
+  return fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"{:.1f}\" {}/>", x, y, r, style);
+}
+
+struct LogAxes {
+  double x0, x1, y0, y1;  // data range (log10)
+  double left, top, width, height;
+  double px(double v) const { return left + (std::log10(v) - x0) / (x1 - x0) * width; }
+  double py(double v) const { return top + height - (std::log10(v) - y0) / (y1 - y0) * height; }
+};
+
+std::string log_frame(const LogAxes& a, const std::string& title) {
+  std::string s = fmt::format(
+      "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"white\" stroke=\"#333\"/>", a.left,
+      a.top, a.width, a.height);
+  for (int e = int(std::floor(a.x0)); e <= int(std::ceil(a.x1)); ++e)
+    for (int m = 1; m < 10; ++m) {
+      const double v = m * std::pow(10.0, e), lv = std::log10(v);
+      if (lv < a.x0 - 1e-9 || lv > a.x1 + 1e-9) continue;
+      const double x = a.px(v);
+      s += fmt::format("<line x1=\"{0:.1f}\" x2=\"{0:.1f}\" y1=\"{1}\" y2=\"{2}\" stroke=\"{3}\"/>",
+                       x, a.top + a.height, a.top + a.height - (m == 1 ? 7 : 4),
+                       m == 1 ? "#333" : "#777");
+      if (m == 1)
+        s += fmt::format(
+            "<text x=\"{:.1f}\" y=\"{}\" font-size=\"11\" text-anchor=\"middle\">{}</text>", x,
+            a.top + a.height + 15, fmt::format("{:g}", v));
+    }
+  for (int e = int(std::floor(a.y0)); e <= int(std::ceil(a.y1)); ++e)
+    for (int m = 1; m < 10; ++m) {
+      const double v = m * std::pow(10.0, e), lv = std::log10(v);
+      if (lv < a.y0 - 1e-9 || lv > a.y1 + 1e-9) continue;
+      const double y = a.py(v);
+      s += fmt::format("<line x1=\"{}\" x2=\"{}\" y1=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\"/>",
+                       a.left, a.left + (m == 1 ? 7 : 4), y, y, m == 1 ? "#333" : "#777");
+      if (m == 1)
+        s += fmt::format(
+            "<text x=\"{}\" y=\"{:.1f}\" font-size=\"11\" text-anchor=\"end\">{}</text>",
+            a.left - 5, y + 4, fmt::format("{:g}", v));
+    }
+  s += fmt::format("<text x=\"{:.1f}\" y=\"{}\" font-size=\"12\" text-anchor=\"middle\">Re</text>",
+                   a.left + a.width / 2, a.top + a.height + 32);
+  s += fmt::format("<text x=\"{}\" y=\"{:.1f}\" font-size=\"12\" text-anchor=\"middle\">I*</text>",
+                   a.left - 48, a.top + a.height / 2);
+  s += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"13\" font-weight=\"bold\">{}</text>",
+                   a.left, a.top - 8, xml_escape(title));
+  return s;
+}
+
+}  // namespace
+
+std::string diagram_svg(const json& points, const std::string& title) {
+  const int W = 1000, H = 500;
+  LogAxes a{1, std::log10(3000.0), std::log10(2e-3), std::log10(0.5), 70, 50, 360, 320};
+  LogAxes b = a;
+  b.left = 570;
+  std::string s = fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" "
+      "width=\"{}\" height=\"{}\" viewBox=\"0 0 {} {}\" font-family=\"sans-serif\" "
+      "class=\"settler-diagram\"><text x=\"10\" y=\"20\" font-size=\"14\">{}</text>",
+      W, H, W, H, xml_escape(title));
+  s += log_frame(a, "(a) falling patterns");
+  s += log_frame(b, "(b) contact regimes");
+  const char* regimes[] = {"enduring", "multiple", "single", "none"};
+  const char* regime_colour[] = {"#d62728", "#ff7f0e", "#2ca02c", "#1f77b4"};
+  const char* regime_shape[] = {"circle", "square", "triangle", "diamond"};
+  int drawn = 0;
+  for (const auto& p : points) {
+    const bool finished = p.value("state", "") == "done";
+    const double re = finished && p["re_measured"].is_number() ? p["re_measured"].get<double>()
+                                                               : p["re"].get<double>();
+    const double istar = p["istar"];
+    if (!(re > 0) || !(istar > 0)) continue;
+    const int pattern = p["pattern"].is_number_integer() ? p["pattern"].get<int>() : 0;
+    const std::string regime = p.value("contact_regime", "unclassified");
+    const long job = p["job"];
+    const std::string tip =
+        xml_escape(fmt::format("job {}: I* {:g}, Re {:g} (target {:g}), {}, pattern {}, contact {}",
+                               job, istar, re, p["re"].get<double>(), p.value("state", "?"),
+                               pattern ? std::to_string(pattern) : "unclassified", regime));
+    for (int panel = 0; panel < 2; ++panel) {
+      const LogAxes& ax = panel == 0 ? a : b;
+      const double x = std::clamp(ax.px(re), ax.left, ax.left + ax.width);
+      const double y = std::clamp(ax.py(istar), ax.top, ax.top + ax.height);
+      std::string shape = "circle", colour = "#999";
+      if (panel == 0 && pattern) shape = kPatternShape[pattern], colour = kPatternColour[pattern];
+      for (int k = 0; k < 4 && panel == 1; ++k)
+        if (regime == regimes[k]) shape = regime_shape[k], colour = regime_colour[k];
+      const bool labelled = panel == 0 ? pattern > 0 : regime != "unclassified";
+      s += fmt::format(
+          "<a href=\"/jobs/{0}\" xlink:href=\"/jobs/{0}\" class=\"point\" data-job=\"{0}\" "
+          "data-panel=\"{1}\"><title>{2}</title>",
+          job, panel, tip);
+      s += marker(shape, x, y, 6, finished && labelled ? colour : "none",
+                  finished ? (labelled ? "#222" : "#999") : "#bbb");
+      if (panel == 0 && pattern)
+        s += fmt::format(
+            "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"8\" text-anchor=\"middle\" "
+            "pointer-events=\"none\">{}</text>",
+            x, y + 3, pattern);
+      s += "</a>";
+    }
+    ++drawn;
+  }
+  // Legends.
+  double ly = 432;
+  for (int p = 1; p <= 10; ++p) {
+    const double x = 75 + (p - 1) % 5 * 75, y = ly + (p - 1) / 5 * 18;
+    s += marker(kPatternShape[p], x, y, 5, kPatternColour[p], "#222");
+    s += fmt::format("<text x=\"{:.0f}\" y=\"{:.0f}\" font-size=\"11\">pattern {}</text>", x + 9,
+                     y + 4, p);
+  }
+  for (int k = 0; k < 4; ++k) {
+    const double x = 575 + k * 95;
+    s += marker(regime_shape[k], x, ly, 5, regime_colour[k], "#222");
+    s += fmt::format("<text x=\"{:.0f}\" y=\"{:.0f}\" font-size=\"11\">{}</text>", x + 9, ly + 4,
+                     regimes[k]);
+  }
+  s += fmt::format(
+      "<text x=\"575\" y=\"{:.0f}\" font-size=\"10\" fill=\"#666\">hollow: queued, running or "
+      "unclassified (at the target Re); {} point(s)</text>",
+      ly + 22, drawn);
+  s += "</svg>";
+  return s;
+}
+
+std::string line_plot_svg(const std::vector<Series>& series, const std::string& x_label,
+                          const std::string& y_label, int width, int height) {
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (const auto& s : series)
+    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+      x0 = std::min(x0, s.x[i]), x1 = std::max(x1, s.x[i]);
+      y0 = std::min(y0, s.y[i]), y1 = std::max(y1, s.y[i]);
+    }
+  if (x0 > x1) x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+  if (y1 - y0 < 1e-12) y0 -= 0.5, y1 += 0.5;
+  if (x1 - x0 < 1e-12) x1 = x0 + 1;
+  const double pad = 0.05 * (y1 - y0);
+  y0 -= pad, y1 += pad;
+  const double L = 60, T = 12, Wp = width - L - 15, Hp = height - T - 40;
+  auto px = [&](double x) { return L + (x - x0) / (x1 - x0) * Wp; };
+  auto py = [&](double y) { return T + Hp - (y - y0) / (y1 - y0) * Hp; };
+  std::string s = fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" viewBox=\"0 0 {} {}\" "
+      "font-family=\"sans-serif\" class=\"settler-plot\"><rect x=\"{}\" y=\"{}\" width=\"{}\" "
+      "height=\"{}\" fill=\"white\" stroke=\"#333\"/>",
+      width, height, width, height, L, T, Wp, Hp);
+  auto nice_step = [](double span) {
+    const double raw = span / 5, mag = std::pow(10.0, std::floor(std::log10(raw)));
+    for (double m : {1.0, 2.0, 5.0, 10.0})
+      if (m * mag >= raw) return m * mag;
+    return 10 * mag;
+  };
+  for (double step = nice_step(x1 - x0), v = std::ceil(x0 / step) * step; v <= x1; v += step)
+    s += fmt::format(
+        "<line x1=\"{0:.1f}\" x2=\"{0:.1f}\" y1=\"{1}\" y2=\"{2}\" stroke=\"#ddd\"/><text "
+        "x=\"{0:.1f}\" y=\"{3}\" font-size=\"10\" text-anchor=\"middle\">{4:g}</text>",
+        px(v), T, T + Hp, T + Hp + 13, std::abs(v) < 1e-12 ? 0.0 : v);
+  for (double step = nice_step(y1 - y0), v = std::ceil(y0 / step) * step; v <= y1; v += step)
+    s += fmt::format(
+        "<line x1=\"{0}\" x2=\"{1}\" y1=\"{2:.1f}\" y2=\"{2:.1f}\" stroke=\"#ddd\"/><text "
+        "x=\"{3}\" y=\"{4:.1f}\" font-size=\"10\" text-anchor=\"end\">{5:g}</text>",
+        L, L + Wp, py(v), L - 4, py(v) + 3, std::abs(v) < 1e-12 ? 0.0 : v);
+  const char* colours[] = {"#d62728", "#1f77b4", "#2ca02c", "#000", "#9467bd", "#ff7f0e"};
+  int k = 0;
+  for (const auto& se : series) {
+    std::string d;
+    for (std::size_t i = 0; i < se.x.size() && i < se.y.size(); ++i)
+      if (std::isfinite(se.x[i]) && std::isfinite(se.y[i]))
+        d += fmt::format("{}{:.1f},{:.1f}", d.empty() ? "M" : " L", px(se.x[i]), py(se.y[i]));
+    const char* c = colours[k % 6];
+    s += fmt::format(
+        "<path d=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.2\" "
+        "class=\"series\"/>",
+        d, c);
+    s += fmt::format("<text x=\"{:.0f}\" y=\"{}\" font-size=\"11\" fill=\"{}\">{}</text>",
+                     L + 8 + 130 * k, T + 14, c, xml_escape(se.label));
+    ++k;
+  }
+  s += fmt::format("<text x=\"{:.0f}\" y=\"{}\" font-size=\"11\" text-anchor=\"middle\">{}</text>",
+                   L + Wp / 2, height - 6, xml_escape(x_label));
+  s += fmt::format(
+      "<text x=\"14\" y=\"{0:.0f}\" font-size=\"11\" text-anchor=\"middle\" transform=\"rotate(-90 "
+      "14 {0:.0f})\">{1}</text></svg>",
+      T + Hp / 2, xml_escape(y_label));
+  return s;
+}
+
+}  // namespace settler::web
