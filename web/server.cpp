@@ -172,6 +172,9 @@ WebServer::WebServer(WebOptions o) : o_(std::move(o)), http_(std::make_unique<ht
   http_->new_task_queue = [threads] { return new httplib::ThreadPool(std::size_t(threads)); };
   http_->set_payload_max_length(o_.max_body_bytes);
   http_->set_keep_alive_max_count(1000);
+  // Headers and body go out in separate writes: without TCP_NODELAY, Nagle's algorithm holds
+  // the body until the client's delayed ACK, 40 ms a request (measured: 44 ms, 225 req/s).
+  http_->set_tcp_nodelay(true);
   routes();
 }
 
