@@ -246,7 +246,8 @@ Sweep sweep_from_json(const json& doc, const SweepLimits& limits) {
   const std::size_t n = (s.points.empty() ? s.istar.size() * s.re.size() : s.points.size()) *
                         s.theta0.size() * s.d2.size();
   if (n > limits.max_jobs)
-    bad("", fmt::format("the grid has {} points, more than the limit of {}", n, limits.max_jobs));
+    throw SweepTooLarge(fmt::format("sweep: the grid has {} points, more than the limit of {}", n,
+                                    limits.max_jobs));
   // Every point's scene must pass the builder and its validity limits before anything is
   // queued: a sweep is refused whole, naming the first points and the knob to turn.
   std::vector<std::string> refused;

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,11 @@ struct Sweep {
   nlohmann::json document;  // as submitted
 
   std::vector<JobSpec> jobs() const;  // the grid (or the points), I* slowest, d2 fastest
+};
+
+// A sweep over the size limit (the HTTP layer answers 413 for it).
+class SweepTooLarge : public std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
 };
 
 struct SweepLimits {

@@ -108,7 +108,8 @@ TEST(Daemon, KillNineOfTheDaemonMidCampaignThenARestartRunsEveryJobExactlyOnce) 
   const auto sweep = write_sweep(dir, "six", {20, 30, 40, 50, 60, 70}, 2000, 400);
   ASSERT_EQ(run_settler({"submit", sweep.string(), "--state", state.string()}, dir / "cli.log"), 0)
       << file_text(dir / "cli.log");
-  pid_t daemon = spawn({"serve", "--state", state.string(), "--cores", "2"}, dir / "serve.log");
+  pid_t daemon =
+      spawn({"serve", "--state", state.string(), "--cores", "2", "--port", "0"}, dir / "serve.log");
   {
     Store store(state / "settler.db");
     // In the middle: one job done, others running with a checkpoint.
@@ -124,7 +125,8 @@ TEST(Daemon, KillNineOfTheDaemonMidCampaignThenARestartRunsEveryJobExactlyOnce) 
   ::kill(daemon, SIGKILL);
   exit_code(daemon);
   // Its workers drain on their own (SIGTERM from the dying parent): none keeps running.
-  daemon = spawn({"serve", "--state", state.string(), "--cores", "2"}, dir / "serve.log");
+  daemon =
+      spawn({"serve", "--state", state.string(), "--cores", "2", "--port", "0"}, dir / "serve.log");
   Store store(state / "settler.db");
   ASSERT_TRUE(wait_for(
       [&] { return count(store, "SELECT COUNT(*) FROM jobs WHERE state = 'done'") == 6; }, 240s))
@@ -149,7 +151,7 @@ TEST(Daemon, KillNineOfAWorkerResumesItsJobFromTheCheckpoint) {
   const auto sweep = write_sweep(dir, "one", {40}, 3000, 300);
   ASSERT_EQ(run_settler({"submit", sweep.string(), "--state", state.string()}, dir / "cli.log"), 0);
   const pid_t daemon =
-      spawn({"serve", "--state", state.string(), "--cores", "1"}, dir / "serve.log");
+      spawn({"serve", "--state", state.string(), "--cores", "1", "--port", "0"}, dir / "serve.log");
   Store store(state / "settler.db");
   std::int64_t worker = 0;
   ASSERT_TRUE(wait_for(
@@ -182,7 +184,7 @@ TEST(Daemon, SigtermDrainsTheWorkersAndRequeuesTheirJobs) {
   const auto sweep = write_sweep(dir, "long", {40}, 100000, 500);
   ASSERT_EQ(run_settler({"submit", sweep.string(), "--state", state.string()}, dir / "cli.log"), 0);
   const pid_t daemon =
-      spawn({"serve", "--state", state.string(), "--cores", "1"}, dir / "serve.log");
+      spawn({"serve", "--state", state.string(), "--cores", "1", "--port", "0"}, dir / "serve.log");
   Store store(state / "settler.db");
   ASSERT_TRUE(wait_for(
       [&] {
@@ -191,7 +193,8 @@ TEST(Daemon, SigtermDrainsTheWorkersAndRequeuesTheirJobs) {
       },
       60s));
   // A second daemon on the same state directory is refused while the first runs.
-  EXPECT_EQ(run_settler({"serve", "--state", state.string()}, dir / "second.log"), 2);
+  EXPECT_EQ(run_settler({"serve", "--state", state.string(), "--port", "0"}, dir / "second.log"),
+            2);
   EXPECT_NE(file_text(dir / "second.log").find("another settler serve"), std::string::npos);
   // status shows the running job with its progress.
   ASSERT_EQ(run_settler({"status", "--state", state.string()}, dir / "status.log"), 0);
@@ -248,7 +251,7 @@ TEST(Daemon, CancelStopsARunningJobAndExportListsTheResults) {
   ASSERT_EQ(run_settler({"submit", slow.string(), "--state", state.string()}, dir / "cli.log"), 0);
   ASSERT_EQ(run_settler({"submit", sweep.string(), "--state", state.string()}, dir / "cli.log"), 0);
   const pid_t daemon =
-      spawn({"serve", "--state", state.string(), "--cores", "2"}, dir / "serve.log");
+      spawn({"serve", "--state", state.string(), "--cores", "2", "--port", "0"}, dir / "serve.log");
   Store store(state / "settler.db");
   ASSERT_TRUE(wait_for([&] { return store.job(1)->pid.has_value(); }, 60s));
   ASSERT_EQ(run_settler({"cancel", "1", "--state", state.string()}, dir / "cli.log"), 0);
