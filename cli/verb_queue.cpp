@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "daemon.hpp"
+#include "estimate.hpp"
 #include "refine.hpp"
 #include "report.hpp"
 #include "server.hpp"
@@ -128,10 +129,14 @@ void add_queue(CLI::App& app) {
     c->callback([=] {
       const auto s = orch::sweep_from_json(read_document(*file));
       auto store = open_store(*state, true);
+      const auto e = orch::estimate(s, *store, int(std::thread::hardware_concurrency()));
       const auto r = store->submit(s);
       std::printf("campaign '%s' (id %lld): %d new job(s), %d already queued or run%s\n",
                   s.name.c_str(), (long long)r.campaign_id, r.new_jobs, r.existing_jobs,
                   orch::daemon_pid(*state) > 0 ? "" : "; no daemon is running (settler serve)");
+      std::printf("estimate: %.3g cell updates at %.0f MLUPS per thread (%s), %d at once: %.1f h\n",
+                  e.cell_updates, e.mlups_per_thread, e.speed_source.c_str(), e.concurrent_jobs,
+                  e.seconds / 3600);
     });
   }
   // status

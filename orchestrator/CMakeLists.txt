@@ -16,6 +16,7 @@ add_custom_command(
 
 add_library(settler_orchestrator
   daemon.cpp
+  estimate.cpp
   executor.cpp
   migrations.cpp
   queue_bench.cpp

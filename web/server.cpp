@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "daemon.hpp"
+#include "estimate.hpp"
 #include "openapi.hpp"
 #include "pages.hpp"
 #include "report.hpp"
@@ -255,12 +256,15 @@ void WebServer::routes() {
     limits.max_jobs = max_jobs;
     try {
       const auto sweep = orch::sweep_from_json(doc, limits);
-      const auto r = store_for(state).submit(sweep);
+      auto& store = store_for(state);
+      const auto e = orch::estimate(sweep, store, int(std::thread::hardware_concurrency()));
+      const auto r = store.submit(sweep);
       send_json(res,
                 {{"campaign", sweep.name},
                  {"id", r.campaign_id},
                  {"new_jobs", r.new_jobs},
-                 {"existing_jobs", r.existing_jobs}},
+                 {"existing_jobs", r.existing_jobs},
+                 {"estimate", e.to_json()}},
                 201);
     } catch (const orch::SweepTooLarge& e) {
       send_error(res, 413, e.what());

@@ -14,6 +14,7 @@
 #include <fstream>
 
 #include "daemon.hpp"
+#include "estimate.hpp"
 #include "migrations.hpp"
 #include "refine.hpp"
 #include "store.hpp"
@@ -434,4 +435,28 @@ TEST(Sweep, TheSchemaDocumentsExactlyTheFieldsTheReaderTakesAndTheExamplesRead) 
     ASSERT_TRUE(e) << f;
     EXPECT_NO_THROW(sweep_from_json(json::parse(e))) << f;
   }
+}
+
+TEST(Estimate, CellUpdatesOverTheMeasuredSpeed) {
+  const auto dir = scratch("estimate");
+  Store store(dir / "s.db");
+  const auto sweep = sweep_from_json(tiny_sweep("a", {30, 60}));
+  // No finished runs: the fallback speed; two jobs of 300 steps on the d_eq 4 box at once.
+  auto e = estimate(sweep, store, 2);
+  EXPECT_EQ(e.jobs, 2u);
+  const double cells = 38.0 * 150 * 38;  // the paper's box at d_eq 4
+  EXPECT_DOUBLE_EQ(e.cell_updates, 2 * cells * 300);
+  EXPECT_DOUBLE_EQ(e.mlups_per_thread, kFallbackMlupsPerThread);
+  EXPECT_EQ(e.concurrent_jobs, 2);
+  EXPECT_NEAR(e.seconds, cells * 300 / (kFallbackMlupsPerThread * 1e6), 1e-9);
+  // After runs finish, their speed: two results at 100 and 300 MLUPS on one thread each.
+  store.submit(sweep);
+  for (double mlups : {100.0, 300.0}) {
+    const auto j = store.claim(2, 0);
+    store.finish(j->id, done_with({{"status", "done"}, {"mlups", mlups}}));
+  }
+  e = estimate(sweep_from_json(tiny_sweep("b", {90})), store, 1);
+  EXPECT_DOUBLE_EQ(e.mlups_per_thread, 200);
+  EXPECT_NE(e.speed_source.find("2 finished"), std::string::npos);
+  EXPECT_NEAR(e.seconds, cells * 300 / 200e6, 1e-9);
 }

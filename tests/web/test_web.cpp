@@ -155,6 +155,9 @@ TEST_F(Fixture, WritesNeedTheTokenAndARefusedOneChangesNothing) {
   r = client->Post("/api/v1/campaigns", auth, doc, "application/json");
   ASSERT_EQ(r->status, 201) << r->body;
   EXPECT_EQ(body(r)["new_jobs"], 1);
+  EXPECT_EQ(body(r)["estimate"]["jobs"], 1);  // the seeded runs give the machine's speed
+  EXPECT_NE(body(r)["estimate"]["speed_source"].get<std::string>().find("3 finished"),
+            std::string::npos);
   EXPECT_EQ(campaigns(), before + 1);
   r = client->Post("/api/v1/campaigns", auth, doc, "application/json");
   EXPECT_EQ(r->status, 409);  // the name is taken

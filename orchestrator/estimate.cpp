@@ -1,0 +1,53 @@
+// Sweep cost estimate (see estimate.hpp).
+#include "estimate.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "scene/two_disk.hpp"
+
+namespace settler::orchestrator {
+
+using nlohmann::json;
+
+json SweepEstimate::to_json() const {
+  return {{"jobs", jobs},
+          {"cell_updates", cell_updates},
+          {"mlups_per_thread", mlups_per_thread},
+          {"speed_source", speed_source},
+          {"concurrent_jobs", concurrent_jobs},
+          {"seconds", seconds}};
+}
+
+SweepEstimate estimate(const Sweep& sweep, Store& store, int cores) {
+  SweepEstimate e;
+  for (const auto& j : sweep.jobs()) {
+    const auto s = scene::two_disk_scene(j.scene_parameters(sweep.checkpoint_every));
+    e.cell_updates += double(s.shape.cells()) * double(s.steps);
+    ++e.jobs;
+  }
+  // This machine's speed from the runs it finished: result.json's MLUPS over the job's threads.
+  double sum = 0;
+  int n = 0;
+  Statement q(store.db(),
+              "SELECT json_extract(r.result, '$.mlups'), j.threads FROM results r JOIN jobs j ON "
+              "j.id = r.job_id WHERE r.status = 'done' AND json_extract(r.result, '$.mlups') > 0");
+  while (q.step()) sum += q.real(0) / double(std::max<std::int64_t>(1, q.integer(1))), ++n;
+  if (n > 0) {
+    e.mlups_per_thread = sum / n;
+    e.speed_source = fmt::format("{} finished run(s) in this store", n);
+  } else {
+    e.mlups_per_thread = kFallbackMlupsPerThread;
+    e.speed_source =
+        "no finished runs yet: the default campaign's speed here (docs/PERFORMANCE.md)";
+  }
+  e.concurrent_jobs = std::max(1, cores / std::max(1, sweep.threads));
+  const double per_job_rate = e.mlups_per_thread * 1e6 * sweep.threads;  // cell updates / s
+  e.seconds = e.cell_updates / per_job_rate /
+              double(std::min<std::size_t>(e.jobs, std::size_t(e.concurrent_jobs)));
+  return e;
+}
+
+}  // namespace settler::orchestrator

@@ -1,0 +1,32 @@
+// What a sweep will cost before it runs: its cell updates (every point's scene: cells x steps)
+// over this machine's measured speed. The speed is the mean MLUPS per thread of the runs this
+// store has finished (so it tracks the machine, the resolution mix and the coupling's share);
+// with none yet, the figure measured for the main job's runs here (docs/PERFORMANCE.md).
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "store.hpp"
+#include "sweep.hpp"
+
+namespace settler::orchestrator {
+
+// MLUPS per thread of one coupled two-disk job here, one job per core, both cores busy
+// (settler serve on examples/default-campaign.json, d_eq 6: 186-190 per job).
+inline constexpr double kFallbackMlupsPerThread = 188;
+
+struct SweepEstimate {
+  std::size_t jobs = 0;
+  double cell_updates = 0;
+  double mlups_per_thread = 0;
+  std::string speed_source;  // "N finished runs in this store" or the fallback
+  int concurrent_jobs = 1;   // cores / threads per job
+  double seconds = 0;        // wall time with that many jobs at once
+  nlohmann::json to_json() const;
+};
+
+SweepEstimate estimate(const Sweep& sweep, Store& store, int cores);
+
+}  // namespace settler::orchestrator
