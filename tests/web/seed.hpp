@@ -47,6 +47,7 @@ inline std::filesystem::path seeded_state(const std::string& name) {
         {"status", "done"},
         {"steps", 2500},
         {"seconds", 12.5},
+        {"mlups", 150.0},
         {"re_measured", 90.0 + 80 * k},
         {"pattern", labels[k]["pattern"]},
         {"contact_regime", labels[k]["contact_regime"]},
