@@ -82,6 +82,20 @@ void add_queue(CLI::App& app) {
         ->check(CLI::Range(0, 19))
         ->default_str("10");
     c->add_option("--submit", *sweep, "Submit this sweep first (skipped if already submitted)");
+    auto executor = std::make_shared<std::string>("local");
+    auto slurm = std::make_shared<orch::SlurmOptions>();
+    c->add_option("--executor", *executor, "Where jobs run: local cores or a Slurm cluster")
+        ->check(CLI::IsMember({"local", "slurm"}))
+        ->default_str("local");
+    c->add_option("--slurm-partition", slurm->partition, "slurm: partition");
+    c->add_option("--slurm-account", slurm->account, "slurm: account");
+    c->add_option("--slurm-time", slurm->time_limit_minutes, "slurm: time limit, minutes")
+        ->check(CLI::NonNegativeNumber);
+    c->add_option("--slurm-option", slurm->extra,
+                  "slurm: extra sbatch option (allow-list: --mem= --qos= --constraint= --gres= "
+                  "--reservation= --nice= --exclusive)");
+    c->add_option("--slurm-completion-log", slurm->completion_log,
+                  "slurm: the controller's jobcomp/filetxt file (for jobs aged out)");
     auto host = std::make_shared<std::string>("127.0.0.1");
     auto port = std::make_shared<int>(8080);
     c->add_option("--host", *host, "Address the HTTP API listens on")->default_str("127.0.0.1");
@@ -94,6 +108,8 @@ void add_queue(CLI::App& app) {
       o.cores = *cores;
       o.nice = *nice;
       o.settler_binary = self_binary();
+      o.executor = *executor;
+      o.slurm = *slurm;
       orch::Daemon d(o);
       if (!sweep->empty()) {
         const auto s = orch::sweep_from_json(read_document(*sweep));

@@ -22,6 +22,7 @@ add_library(settler_orchestrator
   queue_bench.cpp
   refine.cpp
   report.cpp
+  slurm_executor.cpp
   sqlite.cpp
   store.cpp
   sweep.cpp

@@ -128,7 +128,12 @@ Daemon::Daemon(DaemonOptions o) : o_(std::move(o)) {
     // The lock holds either way; the pid is only for the message above.
   }
   store_ = std::make_unique<Store>(o_.state / "settler.db");
-  executor_ = std::make_unique<LocalExecutor>(o_.nice);
+  if (o_.executor == "local")
+    executor_ = std::make_unique<LocalExecutor>(o_.nice);
+  else if (o_.executor == "slurm")
+    executor_ = std::make_unique<SlurmExecutor>(o_.slurm);
+  else
+    throw std::invalid_argument("executor: '" + o_.executor + "' (local or slurm)");
 }
 
 Daemon::~Daemon() {
@@ -160,6 +165,13 @@ void Daemon::recover() {
   // any still going, then ingest what finished and requeue the rest.
   for (const auto& j : store_->jobs("", "running")) {
     const fs::path dir = job_directory(o_.state, j.key);
+    if (executor_->adopts() && j.pid) {
+      // A cluster job outlives the daemon: follow it again instead of submitting it twice.
+      executor_->adopt(j.id, *j.pid, j.threads);
+      resumed_[j.id] = false;
+      log(fmt::format("job {}: re-attached to worker {}", j.id, *j.pid));
+      continue;
+    }
     if (j.pid && process_alive(*j.pid) && is_worker_of(*j.pid, dir)) {
       log(fmt::format("job {}: waiting for worker {} of the last daemon to drain", j.id, *j.pid));
       ::kill(pid_t(*j.pid), SIGTERM);

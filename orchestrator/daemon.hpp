@@ -20,6 +20,7 @@
 #include <string>
 
 #include "executor.hpp"
+#include "slurm_executor.hpp"
 #include "store.hpp"
 
 namespace settler::orchestrator {
@@ -32,6 +33,8 @@ struct DaemonOptions {
   int nice = 10;
   bool log = true;                     // a line on stderr per state change
   std::function<int()> minute_of_day;  // local time; replaceable for tests
+  std::string executor = "local";      // local | slurm
+  SlurmOptions slurm;                  // for the slurm executor
 };
 
 // Ensures the state directory exists and is writable; throws std::runtime_error saying what

@@ -35,6 +35,10 @@ class Executor {
   virtual void drain(std::int64_t job) = 0;         // ask to checkpoint and stop (SIGTERM)
   virtual std::size_t running() const = 0;
   virtual int busy_cores() const = 0;
+  // Whether workers outlive the daemon (a cluster's jobs do; local children drain with it), and
+  // taking one back after a restart: the job's stored worker id is the handle.
+  virtual bool adopts() const { return false; }
+  virtual void adopt(std::int64_t /*job*/, std::int64_t /*handle*/, int /*threads*/) {}
 };
 
 // Child processes, each in its own process group at a lower CPU priority (nice) than the

@@ -7,6 +7,7 @@ packages=(
   libhwy-dev libfmt-dev libcli11-dev nlohmann-json3-dev libeigen3-dev
   libhdf5-dev hdf5-tools libsqlite3-dev libcpp-httplib-dev libgtest-dev
   chromium nodejs wrk
+  slurmctld slurmd slurm-client munge
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -64,3 +64,11 @@ target_link_libraries(test_browser PRIVATE settler_web settler_orchestrator)
 target_compile_definitions(test_browser PRIVATE
   SETTLER_E2E_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/web/e2e/diagram_click.mjs"
   SETTLER_ARTIFACTS_DIR="${CMAKE_BINARY_DIR}/test-artifacts")
+# The Slurm tests share one cluster per process, so they run as one ctest test.
+add_executable(test_slurm orchestrator/test_slurm.cpp)
+target_link_libraries(test_slurm PRIVATE settler_orchestrator settler_engine GTest::gtest_main)
+add_test(NAME test_slurm COMMAND test_slurm)
+set_tests_properties(test_slurm PROPERTIES TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1")
+target_compile_definitions(test_slurm PRIVATE SETTLER_BINARY="$<TARGET_FILE:settler>"
+  SETTLER_SLURM_CLUSTER="${CMAKE_CURRENT_SOURCE_DIR}/orchestrator/slurm_cluster.sh")
+add_dependencies(test_slurm settler)

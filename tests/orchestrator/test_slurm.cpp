@@ -1,0 +1,225 @@
+// The Slurm executor against a real one-node Slurm cluster (munge, slurmctld, slurmd on
+// loopback, started here by tests/orchestrator/slurm_cluster.sh and stopped afterwards): a
+// small sweep completes through Slurm with trajectories identical to the local executor's;
+// cancel ends a running job as cancelled; a daemon restart mid-campaign re-attaches and
+// submits nothing twice; a hostile state path (quotes, $(), a newline) reaches no shell.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "daemon.hpp"
+#include "io/trajectory.hpp"
+#include "slurm_executor.hpp"
+#include "store.hpp"
+
+using namespace settler::orchestrator;
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+namespace {
+
+struct Cluster {
+  fs::path dir;
+  bool up = false;
+  Cluster() {
+    dir = fs::temp_directory_path() / "settler-test-slurm" / "cluster";
+    const auto c = run_program({"bash", SETTLER_SLURM_CLUSTER, "start", dir.string()});
+    up = c.code == 0;
+    if (up) ::setenv("SLURM_CONF", (dir / "slurm.conf").c_str(), 1);
+    log = c.out;
+  }
+  ~Cluster() { run_program({"bash", SETTLER_SLURM_CLUSTER, "stop", dir.string()}); }
+  std::string log;
+};
+
+Cluster& cluster() {
+  static Cluster c;
+  return c;
+}
+
+json sweep(const std::string& name, json re, int steps) {
+  return {{"settler_sweep", 1},
+          {"name", name},
+          {"istar", {2.86e-2}},
+          {"re", re},
+          {"fidelity", {{"deq", 4}}},
+          {"run", {{"steps", steps}, {"checkpoint_every", 200}, {"trajectory_every", 20}}}};
+}
+
+bool wait_for(const std::function<bool()>& ok, std::chrono::seconds limit) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < end) {
+    if (ok()) return true;
+    std::this_thread::sleep_for(100ms);
+  }
+  return ok();
+}
+
+DaemonOptions options(const fs::path& state, const std::string& executor) {
+  DaemonOptions o;
+  o.state = state;
+  o.settler_binary = SETTLER_BINARY;
+  o.cores = 2;
+  o.log = false;
+  o.executor = executor;
+  o.slurm.completion_log = (cluster().dir / "log" / "jobcomp.txt").string();
+  return o;
+}
+
+// Runs a daemon in a thread until `done` holds, then stops it.
+void serve_until(DaemonOptions o, const std::function<bool(Store&)>& done,
+                 const std::function<void(Daemon&)>& first = nullptr) {
+  Daemon d(o);
+  if (first) first(d);
+  std::thread loop([&] { d.run(); });
+  Store s(o.state / "settler.db");
+  const bool ok = wait_for([&] { return done(s); }, 240s);
+  Daemon::request_stop();
+  loop.join();
+  ASSERT_TRUE(ok) << "the campaign did not finish";
+}
+
+int count(Store& s, const std::string& sql) {
+  Statement st(s.db(), sql.c_str());
+  return st.step() ? int(st.integer(0)) : -1;
+}
+
+}  // namespace
+
+TEST(SlurmExecutor, ScriptsQuoteEveryArgumentAndOptionsAreAllowListed) {
+  EXPECT_EQ(shell_quote("a'b"), "'a'\\''b'");
+  EXPECT_NO_THROW(validate_sbatch_option("--mem=4G"));
+  EXPECT_NO_THROW(validate_sbatch_option("--exclusive"));
+  for (const char* bad : {"--wrap=rm -rf /", "--mem=4G;ls", "--output=/etc/passwd", "--qos=$(x)"})
+    EXPECT_THROW(validate_sbatch_option(bad), std::invalid_argument) << bad;
+  SlurmOptions o;
+  o.partition = "debug; rm";
+  EXPECT_THROW(validate(o), std::invalid_argument);
+  SlurmExecutor e({});
+  Launch l;
+  l.job = 7;
+  l.dir = "/tmp/it's $(here)\nnow";
+  l.argv = {"/bin/settler", "run", "x y", "--resume"};
+  const std::string s = e.batch_script(l);
+  EXPECT_NE(s.find("'/tmp/it'\\''s $(here)\nnow'"), std::string::npos) << s;
+  EXPECT_NE(s.find("exec '/bin/settler' 'run' 'x y' \"${resume[@]}\""), std::string::npos) << s;
+}
+
+TEST(SlurmExecutor, ASweepThroughSlurmMatchesTheLocalExecutorBitForBit) {
+  ASSERT_TRUE(cluster().up) << cluster().log;
+  const fs::path root = fs::temp_directory_path() / "settler-test-slurm" / "same";
+  fs::remove_all(root);
+  for (const char* kind : {"local", "slurm"}) {
+    auto o = options(root / kind, kind);
+    serve_until(
+        o, [](Store& s) { return s.jobs("", "done").size() == 2; },
+        [](Daemon& d) {
+          d.store().submit(sweep_from_json(sweep("pair", {30, 60}, 400)));
+        });
+  }
+  Store local(root / "local" / "settler.db"), slurm(root / "slurm" / "settler.db");
+  for (std::int64_t id : {1, 2}) {
+    const auto a = settler::io::Trajectory::read(job_directory(root / "local", local.job(id)->key) /
+                                                 "trajectory.h5");
+    const auto b = settler::io::Trajectory::read(job_directory(root / "slurm", slurm.job(id)->key) /
+                                                 "trajectory.h5");
+    ASSERT_EQ(a.bodies()[0].size(), b.bodies()[0].size());
+    for (std::size_t k = 0; k < 2; ++k)
+      for (std::size_t i = 0; i < a.bodies()[k].size(); ++i) {
+        EXPECT_EQ(a.bodies()[k][i].pose.position, b.bodies()[k][i].pose.position);
+        EXPECT_EQ(a.bodies()[k][i].hydro.force, b.bodies()[k][i].hydro.force);
+      }
+  }
+  // The job really went through Slurm: its batch script and a Slurm job id.
+  EXPECT_TRUE(fs::exists(job_directory(root / "slurm", slurm.job(1)->key) / "job.sbatch"));
+}
+
+TEST(SlurmExecutor, CancelEndsARunningJobAsCancelled) {
+  ASSERT_TRUE(cluster().up) << cluster().log;
+  const fs::path state = fs::temp_directory_path() / "settler-test-slurm" / "cancel";
+  fs::remove_all(state);
+  auto o = options(state, "slurm");
+  Daemon d(o);
+  d.store().submit(sweep_from_json(sweep("long", {40}, 200000)));
+  std::thread loop([&] { d.run(); });
+  Store s(state / "settler.db");
+  ASSERT_TRUE(wait_for(
+      [&] {
+        const auto j = s.job(1);
+        return j->pid && fs::exists(job_directory(state, j->key) / "progress.json");
+      },
+      120s));
+  s.request_cancel(1);
+  const bool ok = wait_for([&] { return s.job(1)->state == "cancelled"; }, 120s);
+  Daemon::request_stop();
+  loop.join();
+  ASSERT_TRUE(ok) << s.job(1)->state;
+  EXPECT_TRUE(fs::exists(job_directory(state, s.job(1)->key) / "checkpoint.h5"));  // drained
+}
+
+TEST(SlurmExecutor, ADaemonKilledMidCampaignIsReattachedAndSubmitsNothingTwice) {
+  ASSERT_TRUE(cluster().up) << cluster().log;
+  // A hostile state path: quotes, $() and a newline; no shell may interpret it.
+  const fs::path base = fs::temp_directory_path() / "settler-test-slurm";
+  const fs::path state = base / "it's $(touch pwned)\nx";
+  fs::remove_all(base / "pwned");
+  fs::remove_all(state);
+  prepare_state_directory(state);
+  {
+    Store s(state / "settler.db");
+    s.submit(sweep_from_json(sweep("restart", {30, 50}, 3000)));
+  }
+  const std::vector<std::string> serve{"serve",
+                                       "--state",
+                                       state.string(),
+                                       "--cores",
+                                       "2",
+                                       "--port",
+                                       "0",
+                                       "--executor",
+                                       "slurm",
+                                       "--slurm-completion-log",
+                                       (cluster().dir / "log" / "jobcomp.txt").string()};
+  auto spawn = [&] {
+    std::vector<std::string> args{SETTLER_BINARY};
+    args.insert(args.end(), serve.begin(), serve.end());
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      const int fd = ::open((base / "serve.log").c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+      ::dup2(fd, 1), ::dup2(fd, 2);
+      ::execv(argv[0], argv.data());
+      ::_exit(127);
+    }
+    return pid;
+  };
+  pid_t daemon = spawn();
+  Store s(state / "settler.db");
+  ASSERT_TRUE(wait_for([&] { return s.job(1)->pid && s.job(2)->pid; }, 60s));
+  ::kill(daemon, SIGKILL);  // no drain: the Slurm jobs keep running without it
+  ::waitpid(daemon, nullptr, 0);
+  daemon = spawn();
+  const bool ok = wait_for([&] { return s.jobs("", "done").size() == 2; }, 240s);
+  ::kill(daemon, SIGTERM);
+  ::waitpid(daemon, nullptr, 0);
+  ASSERT_TRUE(ok) << "not finished";
+  // Re-attached, not resubmitted: one attempt (one sbatch) per job, one result, one 'done'.
+  EXPECT_EQ(count(s, "SELECT COUNT(*) FROM attempts"), 2);
+  EXPECT_EQ(count(s, "SELECT COUNT(*) FROM results"), 2);
+  EXPECT_EQ(count(s, "SELECT COUNT(*) FROM events WHERE state = 'done'"), 2);
+  EXPECT_FALSE(fs::exists(base / "pwned"));
+  EXPECT_FALSE(fs::exists(state / "pwned"));
+  for (std::int64_t id : {1, 2})
+    EXPECT_TRUE(fs::exists(job_directory(state, s.job(id)->key) / "result.json"));
+}
