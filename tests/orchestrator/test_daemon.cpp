@@ -18,6 +18,7 @@
 
 #include "daemon.hpp"
 #include "store.hpp"
+#include "wait_for.hpp"
 
 using namespace settler::orchestrator;
 namespace fs = std::filesystem;
@@ -75,14 +76,7 @@ int run_settler(const std::vector<std::string>& args, const fs::path& log) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-bool wait_for(const std::function<bool()>& ok, std::chrono::seconds limit) {
-  const auto end = std::chrono::steady_clock::now() + limit;
-  while (std::chrono::steady_clock::now() < end) {
-    if (ok()) return true;
-    std::this_thread::sleep_for(100ms);
-  }
-  return ok();
-}
+using settler::test::wait_for;
 
 int count(Store& s, const std::string& sql) {
   Statement st(s.db(), sql.c_str());

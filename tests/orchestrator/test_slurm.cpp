@@ -19,6 +19,7 @@
 #include "io/trajectory.hpp"
 #include "slurm_executor.hpp"
 #include "store.hpp"
+#include "wait_for.hpp"
 
 using namespace settler::orchestrator;
 namespace fs = std::filesystem;
@@ -55,14 +56,7 @@ json sweep(const std::string& name, json re, int steps) {
           {"run", {{"steps", steps}, {"checkpoint_every", 200}, {"trajectory_every", 20}}}};
 }
 
-bool wait_for(const std::function<bool()>& ok, std::chrono::seconds limit) {
-  const auto end = std::chrono::steady_clock::now() + limit;
-  while (std::chrono::steady_clock::now() < end) {
-    if (ok()) return true;
-    std::this_thread::sleep_for(100ms);
-  }
-  return ok();
-}
+using settler::test::wait_for;
 
 DaemonOptions options(const fs::path& state, const std::string& executor) {
   DaemonOptions o;
