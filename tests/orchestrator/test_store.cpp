@@ -317,6 +317,8 @@ TEST(Store, ACorruptedDatabaseFileIsAClearError) {
 }
 
 TEST(Store, AReadOnlyStateDirectoryIsAClearError) {
+  // A mount left behind by an earlier run that stopped half-way would make the scratch fail.
+  ::umount((fs::temp_directory_path() / "settler-test-store" / "readonly" / "state").c_str());
   const auto dir = scratch("readonly");
   const fs::path ro = dir / "state";
   fs::create_directories(ro);
