@@ -75,15 +75,11 @@ json status(Store& store, const fs::path& state, int cores) {
     remaining_fraction[j.id] = left;
     running.push_back(r);
   }
-  // Seconds a job takes here: the mean over finished results (per campaign where it has some).
-  const json results = store.results();
-  double all_seconds = 0;
-  int all_n = 0;
-  for (const auto& r : results)
-    if (r["seconds"].is_number()) all_seconds += r["seconds"].get<double>(), ++all_n;
+  // Seconds a job takes here: the mean over all stored results.
+  const auto [mean_seconds, all_n] = store.mean_seconds();
   json campaigns = json::array();
   for (const auto& c : store.campaigns()) {
-    double per_job = all_n ? all_seconds / all_n : NAN, threads = 1;
+    double per_job = all_n ? mean_seconds : NAN, threads = 1;
     double work = 0;  // jobs' worth of work left
     for (const auto& j : store.jobs(c.name)) {
       threads = j.threads;

@@ -355,13 +355,30 @@ std::vector<std::int64_t> Store::out_of_window(int minute) {
 }
 
 json Store::results(const std::string& campaign) {
+  return result_rows(campaign, 0);
+}
+
+std::optional<json> Store::result(std::int64_t job) {
+  json rows = result_rows("", job);
+  if (rows.empty()) return std::nullopt;
+  return rows[0];
+}
+
+std::pair<double, int> Store::mean_seconds() {
+  Statement s(db_, "SELECT IFNULL(AVG(seconds), 0), COUNT(seconds) FROM results");
+  s.step();
+  return {s.real(0), int(s.integer(1))};
+}
+
+json Store::result_rows(const std::string& campaign, std::int64_t job) {
   Statement s(db_,
               "SELECT j.id, j.key, j.params, j.istar, j.re, j.theta0, j.d2, r.status, "
               "r.re_measured, r.pattern, r.contact_regime, r.pattern_confidence, "
               "r.contact_confidence, r.steps, r.seconds FROM results r JOIN jobs j ON j.id = "
               "r.job_id WHERE (?1 = '' OR j.id IN (SELECT cj.job_id FROM campaign_jobs cj JOIN "
-              "campaigns c ON c.id = cj.campaign_id WHERE c.name = ?1)) ORDER BY j.id");
-  s.bind(1, campaign);
+              "campaigns c ON c.id = cj.campaign_id WHERE c.name = ?1)) AND (?2 = 0 OR j.id = ?2) "
+              "ORDER BY j.id");
+  s.bind(1, campaign).bind(2, job);
   json out = json::array();
   auto opt = [&](int i) { return s.is_null(i) ? json(nullptr) : json(s.real(i)); };
   while (s.step())

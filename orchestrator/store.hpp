@@ -80,11 +80,15 @@ class Store {
 
   // Results with their parameters and labels (for export, refine and the diagram).
   nlohmann::json results(const std::string& campaign = "");
+  std::optional<nlohmann::json> result(std::int64_t job);  // one row of results(), if stored
+  // Mean wall seconds of the stored results and how many there are (for ETAs).
+  std::pair<double, int> mean_seconds();
 
   Db& db() { return db_; }
 
  private:
   void event(std::int64_t job, const std::string& state, const std::string& detail);
+  nlohmann::json result_rows(const std::string& campaign, std::int64_t job);  // job 0: all
   Db db_;
 };
 

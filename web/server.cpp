@@ -323,8 +323,7 @@ void WebServer::routes() {
     const auto j = store.job(*id);
     if (!j) return send_error(res, 404, fmt::format("no job {}", *id));
     json out = job_json(*j);
-    for (const auto& r : store.results())
-      if (r["job"] == *id) out["result"] = r;
+    if (const auto r = store.result(*id)) out["result"] = *r;
     orch::Statement a(
         store.db(),
         "SELECT number, IFNULL(pid, 0), resumed, started_at, IFNULL(finished_at, ''), "
@@ -489,9 +488,7 @@ void WebServer::routes() {
       return res.set_content(not_found_page("no job " + std::string(req.matches[1])),
                              "text/html; charset=utf-8");
     }
-    json result;
-    for (const auto& r : store.results())
-      if (r["job"] == *id) result = r;
+    const json result = store.result(*id).value_or(json());
     res.set_content(job_page(*j, result, orch::job_directory(state, j->key)),
                     "text/html; charset=utf-8");
   });

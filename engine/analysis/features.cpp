@@ -165,29 +165,11 @@ ContactFeatures contact_features(const Observables& o, const std::vector<io::Con
 }  // namespace
 
 std::vector<io::ContactEpisode> sampled_episodes(const io::Trajectory& t) {
-  std::vector<io::ContactEpisode> out;
   std::int64_t interval = 1;
   if (!t.bodies().empty() && t.bodies()[0].size() > 1)
     interval = t.bodies()[0][1].step - t.bodies()[0][0].step;
-  for (const auto& r : t.interactions()) {
-    const double force = (r.record.lubrication + r.record.contact).norm();
-    if (!(force > 0) && !r.record.touching) continue;
-    io::ContactEpisode* open = nullptr;
-    for (auto it = out.rbegin(); it != out.rend(); ++it)
-      if (it->a == r.record.a && it->b == r.record.b) {
-        if (it->last >= r.step - interval) open = &*it;
-        break;
-      }
-    if (!open) {
-      out.push_back(
-          {r.record.a, r.record.b, r.step, r.step, r.record.gap, force, r.record.touching});
-      continue;
-    }
-    open->last = r.step;
-    open->min_gap = std::min(open->min_gap, r.record.gap);
-    open->peak_force = std::max(open->peak_force, force);
-    open->solid = open->solid || r.record.touching;
-  }
+  std::vector<io::ContactEpisode> out;
+  for (const auto& r : t.interactions()) io::add_to_episodes(out, r.record, r.step, interval);
   return out;
 }
 

@@ -50,26 +50,29 @@ void Trajectory::record(std::int64_t step, double time, const std::vector<body::
     for (const auto& rec : contacts->records()) interactions_.push_back({step, rec});
 }
 
+void add_to_episodes(std::vector<ContactEpisode>& episodes, const contact::InteractionRecord& rec,
+                     std::int64_t step, std::int64_t join_within) {
+  const double force = (rec.lubrication + rec.contact).norm();
+  if (!(force > 0) && !rec.touching) return;
+  ContactEpisode* open = nullptr;
+  for (auto it = episodes.rbegin(); it != episodes.rend(); ++it)
+    if (it->a == rec.a && it->b == rec.b) {
+      if (it->last >= step - join_within) open = &*it;
+      break;
+    }
+  if (!open) {
+    episodes.push_back({rec.a, rec.b, step, step, rec.gap, force, rec.touching});
+    return;
+  }
+  open->last = step;
+  open->min_gap = std::min(open->min_gap, rec.gap);
+  open->peak_force = std::max(open->peak_force, force);
+  open->solid = open->solid || rec.touching;
+}
+
 void Trajectory::log_contacts(std::int64_t step, const contact::ContactModel* contacts) {
   if (!contacts) return;
-  for (const auto& rec : contacts->records()) {
-    const double force = (rec.lubrication + rec.contact).norm();
-    if (!(force > 0) && !rec.touching) continue;  // in reach of the broad phase only
-    ContactEpisode* open = nullptr;
-    for (auto it = episodes_.rbegin(); it != episodes_.rend(); ++it)
-      if (it->a == rec.a && it->b == rec.b) {
-        if (it->last == step - 1) open = &*it;
-        break;
-      }
-    if (!open) {
-      episodes_.push_back({rec.a, rec.b, step, step, rec.gap, force, rec.touching});
-      continue;
-    }
-    open->last = step;
-    open->min_gap = std::min(open->min_gap, rec.gap);
-    open->peak_force = std::max(open->peak_force, force);
-    open->solid = open->solid || rec.touching;
-  }
+  for (const auto& rec : contacts->records()) add_to_episodes(episodes_, rec, step, 1);
 }
 
 void Trajectory::truncate_after(std::int64_t step) {

@@ -42,6 +42,12 @@ struct ContactEpisode {
   bool solid = false;                // the solids overlapped at some step
 };
 
+// Adds what one interaction did at `step` to the episode log: extends its pair's latest
+// episode if that ended at most `join_within` steps before, else opens a new one. Records of
+// pairs only within the broad phase's reach (no force, not touching) are not contacts.
+void add_to_episodes(std::vector<ContactEpisode>& episodes, const contact::InteractionRecord& rec,
+                     std::int64_t step, std::int64_t join_within);
+
 struct InteractionRow {
   std::int64_t step = 0;
   contact::InteractionRecord record;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "analysis/features.hpp"
 #include "io/hdf5_util.hpp"
 #include "io/trajectory.hpp"
 
@@ -161,4 +162,16 @@ TEST(Trajectory, ContactEpisodesAreLoggedKeptAndTruncated) {
   const auto old = io::Trajectory::read(dir / "t.h5");
   EXPECT_FALSE(old.episodes_logged());
   EXPECT_TRUE(old.episodes().empty());
+}
+
+TEST(Trajectory, EpisodesRebuiltFromOutputRowsMatchTheLogWhenEveryStepIsARow) {
+  // Rows every step: the episodes rebuilt from the interaction rows (for old files) are the log.
+  const auto t = collide_and_record(30);
+  const auto sampled = analysis::sampled_episodes(t);
+  ASSERT_EQ(sampled.size(), t.episodes().size());
+  for (std::size_t i = 0; i < sampled.size(); ++i) {
+    EXPECT_EQ(sampled[i].first, t.episodes()[i].first);
+    EXPECT_EQ(sampled[i].last, t.episodes()[i].last);
+    EXPECT_EQ(sampled[i].min_gap, t.episodes()[i].min_gap);
+  }
 }
