@@ -370,6 +370,35 @@ std::pair<double, int> Store::mean_seconds() {
   return {s.real(0), int(s.integer(1))};
 }
 
+std::vector<AttemptRow> Store::attempts(std::int64_t job) {
+  Statement a(db_,
+              "SELECT number, IFNULL(pid, 0), resumed, started_at, IFNULL(finished_at, ''), "
+              "IFNULL(exit_code, -1), IFNULL(signal, 0), IFNULL(outcome, '') FROM attempts "
+              "WHERE job_id = ?1 ORDER BY number");
+  a.bind(1, job);
+  std::vector<AttemptRow> out;
+  while (a.step())
+    out.push_back({int(a.integer(0)), a.integer(1), a.integer(2) != 0, a.text(3), a.text(4),
+                   a.text(7), int(a.integer(5)), int(a.integer(6))});
+  return out;
+}
+
+std::vector<EventRow> Store::events_after(std::int64_t id, int limit) {
+  Statement q(db_,
+              "SELECT id, job_id, at, state, detail FROM events WHERE id > ?1 ORDER BY id "
+              "LIMIT ?2");
+  q.bind(1, id).bind(2, limit);
+  std::vector<EventRow> out;
+  while (q.step()) out.push_back({q.integer(0), q.integer(1), q.text(2), q.text(3), q.text(4)});
+  return out;
+}
+
+std::int64_t Store::last_event_id() {
+  Statement q(db_, "SELECT IFNULL(MAX(id), 0) FROM events");
+  q.step();
+  return q.integer(0);
+}
+
 json Store::result_rows(const std::string& campaign, std::int64_t job) {
   Statement s(db_,
               "SELECT j.id, j.key, j.params, j.istar, j.re, j.theta0, j.d2, r.status, "

@@ -38,6 +38,19 @@ struct CampaignRow {
   int jobs = 0, queued = 0, running = 0, done = 0, diverged = 0, failed = 0, cancelled = 0;
 };
 
+struct AttemptRow {
+  int number = 0;
+  std::int64_t pid = 0;
+  bool resumed = false;
+  std::string started_at, finished_at, outcome;
+  int exit_code = -1, signal = 0;
+};
+
+struct EventRow {
+  std::int64_t id = 0, job = 0;
+  std::string at, state, detail;
+};
+
 struct SubmitResult {
   std::int64_t campaign_id = 0;
   int new_jobs = 0, existing_jobs = 0;  // existing: already queued, running or finished
@@ -83,6 +96,11 @@ class Store {
   std::optional<nlohmann::json> result(std::int64_t job);  // one row of results(), if stored
   // Mean wall seconds of the stored results and how many there are (for ETAs).
   std::pair<double, int> mean_seconds();
+
+  // A job's attempts, oldest first, and the event log from an id on (for the API's stream).
+  std::vector<AttemptRow> attempts(std::int64_t job);
+  std::vector<EventRow> events_after(std::int64_t id, int limit);
+  std::int64_t last_event_id();
 
   Db& db() { return db_; }
 

@@ -1,7 +1,7 @@
-# web/: the HTTP API and pages (cpp-httplib). A thin face over the orchestrator's store.
-# Debian's cpp-httplib 0.11 ships the header and a shared library, no CMake package.
-find_path(HTTPLIB_INCLUDE_DIR httplib.h REQUIRED)
-find_library(HTTPLIB_LIBRARY cpp-httplib REQUIRED)
+# web/: the HTTP API and pages over GNU libmicrohttpd (an event loop: slow or streaming clients
+# hold no thread). A thin face over the orchestrator's store.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MICROHTTPD REQUIRED IMPORTED_TARGET libmicrohttpd)
 
 set(SETTLER_OPENAPI_CPP ${CMAKE_CURRENT_BINARY_DIR}/openapi_data.cpp)
 add_custom_command(
@@ -12,7 +12,6 @@ add_custom_command(
   COMMENT "Embedding docs/openapi.json"
   VERBATIM)
 
-add_library(settler_web pages.cpp server.cpp svg.cpp ${SETTLER_OPENAPI_CPP})
+add_library(settler_web http.cpp pages.cpp server.cpp svg.cpp ${SETTLER_OPENAPI_CPP})
 target_include_directories(settler_web PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_include_directories(settler_web PRIVATE ${HTTPLIB_INCLUDE_DIR})
-target_link_libraries(settler_web PUBLIC settler_orchestrator PRIVATE ${HTTPLIB_LIBRARY})
+target_link_libraries(settler_web PUBLIC settler_orchestrator PRIVATE PkgConfig::MICROHTTPD)

@@ -1,4 +1,4 @@
-// The HTTP face of the service (cpp-httplib): a JSON API over the orchestrator's store and
+// The HTTP face of the service (over web/http.hpp): a JSON API over the orchestrator's store and
 // pages for a person, bound to 127.0.0.1 by default. Reading is open; every request that writes
 // needs the bearer token created at first start in STATE/api-token (mode 0600). Request bodies
 // and sweeps are size-limited; bad requests get a 4xx whose message names the field, and a
@@ -9,11 +9,8 @@
 #include <filesystem>
 #include <memory>
 #include <string>
-#include <thread>
 
-namespace httplib {
-class Server;
-}
+#include "http.hpp"
 
 namespace settler::web {
 
@@ -23,7 +20,7 @@ struct WebOptions {
   int port = 8080;  // 0: any free port (see WebServer::port)
   std::size_t max_body_bytes = 1 << 20;
   std::size_t max_sweep_jobs = 10000;
-  int threads = 16;  // request threads (event streams hold one each)
+  HttpLimits limits;  // connections, streams, timeouts (max_body_bytes above wins)
 };
 
 // The token in STATE/api-token, created (random, mode 0600) if missing.
@@ -46,8 +43,7 @@ class WebServer {
   WebOptions o_;
   std::string token_;
   int port_ = 0;
-  std::unique_ptr<httplib::Server> http_;
-  std::thread thread_;
+  std::unique_ptr<HttpServer> http_;
 };
 
 }  // namespace settler::web

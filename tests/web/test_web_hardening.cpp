@@ -1,0 +1,292 @@
+// The daemon's HTTP face under attack (issue 20): requests that crashed it, framing it used to
+// accept, clients that held every worker, and links that exposed the state directory. Each test
+// failed on the cpp-httplib server this replaced; all of them run against the real server on
+// loopback, the malformed requests written byte by byte.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <thread>
+#include <vector>
+
+#include "raw_client.hpp"
+#include "seed.hpp"
+#include "server.hpp"
+#include "store.hpp"
+
+using namespace settler;
+namespace fs = std::filesystem;
+using nlohmann::json;
+using test::RawConnection;
+using test::status_of;
+
+namespace {
+
+struct Hardening : ::testing::Test {
+  fs::path state;
+  std::unique_ptr<web::WebServer> server;
+  int port = 0;
+
+  void start(web::HttpLimits limits = {}) {
+    state = test::seeded_state(::testing::UnitTest::GetInstance()->current_test_info()->name());
+    web::WebOptions o;
+    o.state = state;
+    o.port = 0;
+    o.max_body_bytes = 64 * 1024;
+    o.max_sweep_jobs = 50;
+    o.limits = limits;
+    server = std::make_unique<web::WebServer>(o);
+    server->start();
+    port = server->port();
+  }
+  void SetUp() override { start(); }
+  void TearDown() override {
+    if (server) server->stop();
+  }
+
+  std::string get(const std::string& target) {
+    return "GET " + target + " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n";
+  }
+  std::string post(const std::string& target, const std::string& body,
+                   const std::string& extra = "Content-Type: application/json\r\n",
+                   bool with_token = true) {
+    return "POST " + target + " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n" + extra +
+           (with_token ? "Authorization: Bearer " + server->token() + "\r\n" : "") +
+           "Content-Length: " + std::to_string(body.size()) + "\r\n\r\n" + body;
+  }
+  static json body_of(const std::string& response) {
+    const auto at = response.find("\r\n\r\n");
+    return json::parse(response.substr(at + 4));
+  }
+
+  // p95 of `n` health requests, each on a new connection, in ms (a failed one counts 10 s).
+  double health_p95_ms(int n = 20) {
+    std::vector<double> ms;
+    for (int i = 0; i < n; ++i) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const int s = status_of(port, get("/api/v1/health"));
+      const double dt =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      ms.push_back(s == 200 ? dt : 10000.0);
+    }
+    std::sort(ms.begin(), ms.end());
+    return ms[std::size_t(0.95 * (n - 1) + 0.5)];
+  }
+
+  int campaigns() {
+    orchestrator::Store s(state / "settler.db");
+    return int(s.campaigns().size());
+  }
+};
+
+json small_sweep(const std::string& name) {
+  return {{"settler_sweep", 1},
+          {"name", name},
+          {"istar", {2.86e-2}},
+          {"re", {50}},
+          {"fidelity", {{"deq", 8}}}};
+}
+
+}  // namespace
+
+TEST_F(Hardening, InvalidUtf8PathsGet400AndTheServerLives) {
+  // Each of these aborted the daemon: the 404 body was built from the decoded path.
+  for (const char* target : {"/%ff", "/api/v1/%ff", "/x%c3%28", "/api/v1/jobs/1/artifacts/%c0%ae",
+                             "/api/v1/campaigns/%ff", "/api/v1/diagram?campaign=%ff"}) {
+    std::string response;
+    EXPECT_EQ(status_of(port, get(target), &response), 400) << target;
+    EXPECT_NE(response.find("UTF-8"), std::string::npos) << response;
+  }
+  EXPECT_EQ(status_of(port, get("/api/v1/health")), 200);
+}
+
+TEST_F(Hardening, RequestFramingIsStrict) {
+  const std::string b = small_sweep("framing").dump();
+  const std::string t = "Authorization: Bearer " + server->token() + "\r\n";
+  const std::string head = "POST /api/v1/campaigns HTTP/1.1\r\nHost: x\r\nConnection: close\r\n" +
+                           t + "Content-Type: application/json\r\n";
+  auto n = std::to_string(b.size());
+  // Two different Content-Lengths; Content-Length with Transfer-Encoding; a signed length.
+  EXPECT_EQ(status_of(port, head + "Content-Length: " + n + "\r\nContent-Length: 3\r\n\r\n" + b),
+            400);
+  EXPECT_EQ(
+      status_of(port, head + "Content-Length: " + n + "\r\nTransfer-Encoding: chunked\r\n\r\n" + b),
+      400);
+  EXPECT_EQ(status_of(port, head + "Content-Length: +" + n + "\r\n\r\n" + b), 400);
+  // A write whose body is not JSON by its type.
+  EXPECT_EQ(status_of(port, post("/api/v1/campaigns", b, "Content-Type: text/plain\r\n")), 415);
+  EXPECT_EQ(status_of(port, post("/api/v1/campaigns", b, "")), 415);
+  // Duplicate keys: the last would have won.
+  std::string response;
+  EXPECT_EQ(status_of(port,
+                      post("/api/v1/campaigns",
+                           R"({"settler_sweep": 1, "name": "dup", "istar": [0.0286],
+                               "re": [50], "re": [500], "fidelity": {"deq": 8}})"),
+                      &response),
+            400);
+  EXPECT_EQ(body_of(response)["field"], "re") << response;
+  EXPECT_EQ(campaigns(), 1);
+  // The token exactly: a trailing space or tab, or another character, is another token. (A NUL
+  // is not tested: libmicrohttpd 0.9.75 ends a header value at a NUL, see docs/WEB.md.)
+  for (const std::string& tail : {std::string(" "), std::string("\t"), std::string("x")}) {
+    const std::string req =
+        "POST /api/v1/jobs/4/cancel HTTP/1.1\r\nHost: x\r\nConnection: "
+        "close\r\nAuthorization: Bearer " +
+        server->token() + tail + "\r\nContent-Length: 0\r\n\r\n";
+    const int s = status_of(port, req);
+    EXPECT_TRUE(s == 401 || s == 400) << s;
+  }
+  orchestrator::Store store(state / "settler.db");
+  EXPECT_EQ(store.job(4)->state, "queued");
+}
+
+TEST_F(Hardening, WrongMethodsGet405WithAllow) {
+  std::string response;
+  for (const char* m : {"PUT", "DELETE", "PATCH"}) {
+    const std::string req =
+        std::string(m) + " /api/v1/campaigns HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n";
+    EXPECT_EQ(status_of(port, req, &response), 405) << m;
+    EXPECT_NE(response.find("Allow: GET, HEAD, POST"), std::string::npos) << response;
+  }
+  EXPECT_EQ(status_of(port, get("/api/v1/jobs/4/cancel"), &response), 405);
+  EXPECT_NE(response.find("Allow: POST"), std::string::npos) << response;
+  EXPECT_EQ(status_of(port, "DELETE /nowhere HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n"),
+            404);
+}
+
+TEST_F(Hardening, BadNumbersAndNamesGet400NamingTheField) {
+  struct Case {
+    std::string body, field;
+  };
+  const std::vector<Case> cases = {
+      {R"({"settler_sweep": 1, "name": "a", "istar": [0.0286], "re": [50], "theta0": [1e-310]})",
+       "theta0[0]"},
+      {R"({"settler_sweep": 1, "name": "b", "istar": [0.0286],
+           "re": {"from": 20, "to": 80, "count": 3, "scale": 5}})",
+       "re.scale"},
+      {R"({"settler_sweep": 1, "name": "c", "istar": [0.0286], "re": [50], "theta0": 1e999})",
+       "theta0"},
+      {R"({"settler_sweep": 1, "name": "d", "istar": [0.0286], "re": [50], "run": {"steps": 1.5}})",
+       "run.steps"},
+      {"{\"settler_sweep\": 1, \"name\": \"bad\xff\xfe\", \"istar\": [0.0286], \"re\": [50]}", ""},
+  };
+  for (const auto& c : cases) {
+    std::string response;
+    EXPECT_EQ(status_of(port, post("/api/v1/campaigns", c.body), &response), 400) << c.body;
+    const json j = body_of(response);
+    if (!c.field.empty()) {
+      EXPECT_EQ(j.value("field", ""), c.field) << response;
+    }
+    EXPECT_EQ(j["error"].get<std::string>().find("internal"), std::string::npos) << response;
+  }
+  EXPECT_EQ(campaigns(), 1);
+}
+
+TEST_F(Hardening, LinksInAJobDirectoryAreNeitherListedNorServed) {
+  orchestrator::Store s(state / "settler.db");
+  const fs::path dir = orchestrator::job_directory(state, s.job(1)->key);
+  fs::create_symlink("../../api-token", dir / "token-link");
+  fs::create_symlink(state / "settler.db", dir / "db-link");
+  fs::create_symlink("/etc/passwd", dir / "passwd");
+  fs::create_directory_symlink(state, dir / "state-dir");
+  fs::create_hard_link(state / "api-token", dir / "token-hard");
+  std::string response;
+  ASSERT_EQ(status_of(port, get("/api/v1/jobs/1/artifacts"), &response), 200);
+  for (const char* name :
+       {"token-link", "db-link", "passwd", "state-dir", "token-hard", "api-token"})
+    EXPECT_EQ(response.find(name), std::string::npos) << name << " listed: " << response;
+  EXPECT_NE(response.find("observables.csv"), std::string::npos);
+  for (const char* name : {"token-link", "db-link", "passwd", "token-hard", "state-dir/api-token",
+                           "state-dir/settler.db"}) {
+    EXPECT_EQ(status_of(port, get(std::string("/api/v1/jobs/1/artifacts/") + name), &response), 404)
+        << name;
+    EXPECT_EQ(response.find(server->token()), std::string::npos) << name;
+  }
+}
+
+TEST_F(Hardening, HeldEventStreamsLeaveTheApiAnswering) {
+  for (int streams : {16, 32}) {
+    std::vector<RawConnection> held;
+    for (int i = 0; i < streams; ++i) {
+      held.emplace_back(port, "127.0.0." + std::to_string(2 + i % 8));
+      held.back().send(get("/api/v1/events?after=0&seconds=60"));
+    }
+    for (auto& h : held) EXPECT_NE(h.read(3000, "event: job").find("200 OK"), std::string::npos);
+    const double p95 = health_p95_ms();
+    EXPECT_LT(p95, 100.0) << streams << " streams";
+    std::printf("  %d held event streams: health p95 %.1f ms\n", streams, p95);
+  }
+}
+
+TEST_F(Hardening, SlowHeaderClientsLeaveTheApiAnswering) {
+  // 32 clients from 8 addresses, each sending its head a few bytes at a time.
+  std::vector<RawConnection> slow;
+  for (int i = 0; i < 32; ++i) {
+    slow.emplace_back(port, "127.0.0." + std::to_string(2 + i % 8));
+    slow.back().send("GET /api/v1/health HTTP/1.1\r\nHo");
+  }
+  std::vector<double> p95s;
+  for (int round = 0; round < 3; ++round) {
+    for (auto& s : slow) s.send("s");
+    p95s.push_back(health_p95_ms());
+  }
+  for (double p : p95s) EXPECT_LT(p, 100.0);
+  std::printf("  32 slow-header clients: health p95 %.1f %.1f %.1f ms\n", p95s[0], p95s[1],
+              p95s[2]);
+}
+
+TEST_F(Hardening, AStalledHeadIsClosedAtTheDeadline) {
+  server->stop();
+  web::HttpLimits l;
+  l.header_timeout_ms = 600;
+  start(l);
+  RawConnection c(port);
+  c.send("GET /api/v1/health HTTP/1.1\r\n");
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_TRUE(c.closed_by_peer(3000));
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_GT(s, 0.4);
+  EXPECT_LT(s, 1.5);
+  EXPECT_EQ(status_of(port, get("/api/v1/health")), 200);
+}
+
+TEST_F(Hardening, CapsOnStreamsAndConnectionsAnswerOrCloseAtOnce) {
+  server->stop();
+  web::HttpLimits l;
+  l.max_streams = 4;
+  l.max_connections_per_client = 6;
+  l.max_connections = 40;
+  start(l);
+  // Streams past the cap: 503 with Retry-After, at once.
+  std::vector<RawConnection> streams;
+  for (int i = 0; i < 4; ++i) {
+    streams.emplace_back(port, "127.0.0.2");
+    streams.back().send(get("/api/v1/events?seconds=60"));
+    EXPECT_NE(streams.back().read(2000, "keep-alive").find("200 OK"), std::string::npos);
+  }
+  RawConnection fifth(port, "127.0.0.3");
+  fifth.send(get("/api/v1/events?seconds=60"));
+  EXPECT_EQ(fifth.status(), 503);
+  EXPECT_NE(fifth.last().find("Retry-After"), std::string::npos);
+  // 127.0.0.2 has 4 connections; two more reach its cap; the next one is closed unanswered,
+  // while other addresses are served.
+  RawConnection a(port, "127.0.0.2"), b(port, "127.0.0.2");
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  RawConnection over(port, "127.0.0.2");
+  over.send(get("/api/v1/health"));
+  EXPECT_EQ(over.status(2000), 0);
+  EXPECT_LT(health_p95_ms(), 100.0);
+  // The total cap: 4 streams + 2 + 34 = 40 connections from many addresses, then one more is
+  // closed; the API answers again as soon as some go.
+  std::vector<RawConnection> many;
+  for (int i = 0; many.size() < 34; ++i)
+    many.emplace_back(port, "127.0.1." + std::to_string(1 + i % 10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  RawConnection extra(port, "127.0.2.1");
+  extra.send(get("/api/v1/health"));
+  EXPECT_EQ(extra.status(2000), 0);
+  many.clear();
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_EQ(status_of(port, get("/api/v1/health")), 200);
+}

@@ -1,0 +1,566 @@
+// The HTTP layer over libmicrohttpd (see http.hpp). What it refuses before any handler runs:
+//   400  invalid UTF-8 (or a NUL) in the path, the query or a header; two Content-Length
+//        headers; a Content-Length that is not plain digits; Content-Length together with
+//        Transfer-Encoding; a Transfer-Encoding other than chunked
+//   413  a body over the limit (by its Content-Length, or as it arrives)
+//   415  a request body that is not JSON
+//   405  a method the path has no route for (with Allow), 404 a path no route matches
+// and what it guards against: a request head must arrive within header_timeout_ms of the
+// connection (or of the previous response), else the socket is shut down by the pump thread.
+#include "http.hpp"
+
+#include <arpa/inet.h>
+#include <microhttpd.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstring>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <regex>
+#include <set>
+#include <thread>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+namespace settler::web {
+
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  for (auto& c : out) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+std::string find(const Fields& f, std::string_view name) {
+  for (const auto& [k, v] : f)
+    if (k == name) return v;
+  return "";
+}
+
+bool has(const Fields& f, std::string_view name) {
+  return std::any_of(f.begin(), f.end(), [&](const auto& kv) { return kv.first == name; });
+}
+
+}  // namespace
+
+bool HttpRequest::has_header(std::string_view name) const {
+  return has(headers, lower(name));
+}
+std::string HttpRequest::header(std::string_view name) const {
+  return find(headers, lower(name));
+}
+bool HttpRequest::has_param(std::string_view name) const {
+  return has(query, name);
+}
+std::string HttpRequest::param(std::string_view name) const {
+  return find(query, name);
+}
+
+bool valid_utf8(std::string_view s) {
+  std::size_t i = 0;
+  const std::size_t n = s.size();
+  while (i < n) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    int more;
+    std::uint32_t cp;
+    if (c >= 0xC2 && c <= 0xDF)
+      more = 1, cp = c & 0x1F;
+    else if (c >= 0xE0 && c <= 0xEF)
+      more = 2, cp = c & 0x0F;
+    else if (c >= 0xF0 && c <= 0xF4)
+      more = 3, cp = c & 0x07;
+    else
+      return false;  // continuation byte first, overlong C0/C1, or past F4
+    for (int k = 1; k <= more; ++k) {
+      if (i + k >= n) return false;
+      const auto d = static_cast<unsigned char>(s[i + k]);
+      if ((d & 0xC0) != 0x80) return false;
+      cp = (cp << 6) | (d & 0x3F);
+    }
+    if ((more == 2 && cp < 0x800) || (more == 3 && cp < 0x10000)) return false;  // overlong
+    if (cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
+    i += std::size_t(more) + 1;
+  }
+  return true;
+}
+
+bool equal_in_constant_time(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  unsigned char diff = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return diff == 0;
+}
+
+std::string error_body(const std::string& message, const std::string& field) {
+  nlohmann::json j = {{"error", message}};
+  if (!field.empty()) j["field"] = field;
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+struct Route {
+  std::string method;
+  std::regex pattern;
+  HttpHandler handler;
+};
+
+// One event stream: the MHD reader takes `pending`; the pump fills it from `source`.
+struct Stream {
+  std::mutex m;
+  std::string pending;
+  bool ended = false, suspended = false, closed = false;
+  MHD_Connection* connection = nullptr;
+  StreamSource source;
+};
+
+// One connection, for the request-head deadline.
+struct Connection {
+  int fd = -1;
+  Clock::time_point since;
+  bool in_request = false, shut = false;
+};
+
+// One request while its body arrives.
+struct Pending {
+  HttpRequest request;
+  const Route* route = nullptr;
+  std::optional<HttpError> refused;  // answered at the last call, body discarded
+  std::string allow;                 // for a 405: the methods the path has
+};
+
+}  // namespace
+
+struct HttpServer::Impl {
+  HttpLimits limits;
+  std::vector<Route> routes;
+  HttpHandler not_found;
+  MHD_Daemon* daemon = nullptr;
+  int port = 0;
+
+  mutable std::mutex m;  // guards streams and connections
+  std::vector<std::shared_ptr<Stream>> streams;
+  std::map<void*, Connection> connections;  // key: the socket context's address
+
+  std::atomic<bool> stopping{false};
+  std::thread pump;
+  std::condition_variable wake;
+
+  void run_pump();
+  void check(const HttpRequest& r, const Route* route) const;
+  MHD_Result answer(MHD_Connection* c, const HttpRequest& r, HttpResponse res);
+};
+
+namespace {
+
+MHD_Result send(MHD_Connection* c, int status, const std::string& body, const std::string& type,
+                const Fields& headers = {}) {
+  MHD_Response* r = MHD_create_response_from_buffer(body.size(), const_cast<char*>(body.data()),
+                                                    MHD_RESPMEM_MUST_COPY);
+  if (!r) return MHD_NO;
+  MHD_add_response_header(r, "Content-Type", type.c_str());
+  for (const auto& [k, v] : headers) MHD_add_response_header(r, k.c_str(), v.c_str());
+  const MHD_Result ok = MHD_queue_response(c, unsigned(status), r);
+  MHD_destroy_response(r);
+  return ok;
+}
+
+MHD_Result send_error(MHD_Connection* c, const HttpError& e) {
+  Fields h;
+  if (e.status == 401) h.push_back({"WWW-Authenticate", "Bearer"});
+  if (e.status == 503) h.push_back({"Retry-After", "5"});
+  return send(c, e.status, error_body(e.what(), e.field), "application/json", h);
+}
+
+MHD_Result collect(void* cls, MHD_ValueKind, const char* key, size_t key_size, const char* value,
+                   size_t value_size) {
+  auto* f = static_cast<Fields*>(cls);
+  f->emplace_back(std::string(key, key_size), value ? std::string(value, value_size) : "");
+  return MHD_YES;
+}
+
+ssize_t read_stream(void* cls, uint64_t, char* buf, size_t max) {
+  auto& s = **static_cast<std::shared_ptr<Stream>*>(cls);
+  std::lock_guard lock(s.m);
+  if (!s.pending.empty()) {
+    const std::size_t n = std::min(max, s.pending.size());
+    std::memcpy(buf, s.pending.data(), n);
+    s.pending.erase(0, n);
+    return ssize_t(n);
+  }
+  if (s.ended) return MHD_CONTENT_READER_END_OF_STREAM;
+  // Nothing to send: park the connection until the pump has more (resumed under the same lock,
+  // so the wake-up cannot be lost).
+  s.suspended = true;
+  MHD_suspend_connection(s.connection);
+  return 0;
+}
+
+void free_stream(void* cls) {
+  auto* p = static_cast<std::shared_ptr<Stream>*>(cls);
+  {
+    std::lock_guard lock((*p)->m);
+    (*p)->closed = true;
+    (*p)->connection = nullptr;
+  }
+  delete p;
+}
+
+void* socket_context_of(MHD_Connection* c) {
+  const MHD_ConnectionInfo* i = MHD_get_connection_info(c, MHD_CONNECTION_INFO_SOCKET_CONTEXT);
+  return i ? i->socket_context : nullptr;
+}
+
+std::string client_of(MHD_Connection* c) {
+  const MHD_ConnectionInfo* i = MHD_get_connection_info(c, MHD_CONNECTION_INFO_CLIENT_ADDRESS);
+  if (!i || !i->client_addr) return "";
+  char text[INET6_ADDRSTRLEN] = {};
+  const sockaddr* a = i->client_addr;
+  if (a->sa_family == AF_INET)
+    inet_ntop(AF_INET, &reinterpret_cast<const sockaddr_in*>(a)->sin_addr, text, sizeof text);
+  else if (a->sa_family == AF_INET6)
+    inet_ntop(AF_INET6, &reinterpret_cast<const sockaddr_in6*>(a)->sin6_addr, text, sizeof text);
+  return text;
+}
+
+void on_connection(void* cls, MHD_Connection* c, void** socket_context,
+                   MHD_ConnectionNotificationCode code) {
+  auto& impl = *static_cast<HttpServer::Impl*>(cls);
+  std::lock_guard lock(impl.m);
+  if (code == MHD_CONNECTION_NOTIFY_STARTED) {
+    *socket_context = socket_context;  // a unique, stable address for this connection
+    const MHD_ConnectionInfo* i = MHD_get_connection_info(c, MHD_CONNECTION_INFO_CONNECTION_FD);
+    impl.connections[socket_context] = {i ? i->connect_fd : -1, Clock::now(), false, false};
+  } else {
+    impl.connections.erase(*socket_context);
+  }
+}
+
+void on_completed(void* cls, MHD_Connection* c, void** con_cls, MHD_RequestTerminationCode) {
+  auto& impl = *static_cast<HttpServer::Impl*>(cls);
+  delete static_cast<Pending*>(*con_cls);
+  *con_cls = nullptr;
+  std::lock_guard lock(impl.m);
+  if (const auto it = impl.connections.find(socket_context_of(c)); it != impl.connections.end())
+    it->second.in_request = false, it->second.since = Clock::now();
+}
+
+bool all_digits(const std::string& s) {
+  return !s.empty() && s.size() <= 18 &&
+         std::all_of(s.begin(), s.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
+}
+
+MHD_Result on_request(void* cls, MHD_Connection* c, const char* url, const char* method,
+                      const char*, const char* upload_data, size_t* upload_data_size,
+                      void** con_cls) {
+  auto& impl = *static_cast<HttpServer::Impl*>(cls);
+  auto* p = static_cast<Pending*>(*con_cls);
+  if (!p) {
+    // The head is here: the deadline no longer applies to this request.
+    {
+      std::lock_guard lock(impl.m);
+      if (const auto it = impl.connections.find(socket_context_of(c)); it != impl.connections.end())
+        it->second.in_request = true;
+    }
+    p = new Pending;
+    *con_cls = p;
+    HttpRequest& r = p->request;
+    r.method = method;
+    r.path = url;
+    r.client = client_of(c);
+    MHD_get_connection_values_n(c, MHD_GET_ARGUMENT_KIND, collect, &r.query);
+    MHD_get_connection_values_n(c, MHD_HEADER_KIND, collect, &r.headers);
+    for (auto& [k, v] : r.headers) k = lower(k);
+    try {
+      const std::string& m = r.method == "HEAD" ? std::string("GET") : r.method;
+      std::set<std::string> methods;
+      for (const auto& route : impl.routes) {
+        if (!valid_utf8(r.path)) break;
+        if (!std::regex_match(r.path, route.pattern)) continue;
+        if (route.method == m) {
+          p->route = &route;
+          break;
+        }
+        methods.insert(route.method);
+        if (route.method == "GET") methods.insert("HEAD");
+      }
+      std::string allow;
+      for (const auto& x : methods) allow += (allow.empty() ? "" : ", ") + x;
+      impl.check(r, p->route);
+      if (!p->route && !allow.empty()) {
+        p->refused = HttpError(405, fmt::format("{} is not allowed here: {}", r.method, allow));
+        p->allow = allow;
+      }
+    } catch (const HttpError& e) {
+      p->refused = e;
+    }
+    return MHD_YES;
+  }
+  if (*upload_data_size > 0) {
+    if (!p->refused) {
+      if (p->request.body.size() + *upload_data_size > impl.limits.max_body_bytes)
+        p->refused = HttpError(413, "the request body is larger than the server accepts");
+      else
+        p->request.body.append(upload_data, *upload_data_size);
+    }
+    *upload_data_size = 0;
+    return MHD_YES;
+  }
+  if (p->refused) {
+    if (p->refused->status == 405)
+      return send(c, 405, error_body(p->refused->what()), "application/json",
+                  {{"Allow", p->allow}});
+    return send_error(c, *p->refused);
+  }
+  HttpResponse res;
+  try {
+    if (!p->route) {
+      if (!impl.not_found) throw HttpError(404, "no such resource: " + p->request.path);
+      res.status = 404;
+      impl.not_found(p->request, res);
+    } else {
+      std::smatch m;
+      std::regex_match(p->request.path, m, p->route->pattern);
+      for (const auto& g : m) p->request.matches.push_back(g.str());
+      p->route->handler(p->request, res);
+    }
+  } catch (const HttpError& e) {
+    return send_error(c, e);
+  } catch (const std::exception& e) {
+    return send_error(c, HttpError(500, std::string("internal error: ") + e.what()));
+  } catch (...) {
+    return send_error(c, HttpError(500, "internal error"));
+  }
+  return impl.answer(c, p->request, std::move(res));
+}
+
+}  // namespace
+
+void HttpServer::Impl::check(const HttpRequest& r, const Route* route) const {
+  if (!valid_utf8(r.path)) throw HttpError(400, "the path is not valid UTF-8");
+  for (const auto& [k, v] : r.query)
+    if (!valid_utf8(k) || !valid_utf8(v) || k.find('\0') != std::string::npos ||
+        v.find('\0') != std::string::npos)
+      throw HttpError(400, "the query is not valid UTF-8");
+  int lengths = 0;
+  std::string length;
+  for (const auto& [k, v] : r.headers) {
+    if (!valid_utf8(v) || v.find('\0') != std::string::npos || !valid_utf8(k))
+      throw HttpError(400, "header " + k + ": not valid UTF-8 text");
+    if (k == "content-length") ++lengths, length = v;
+  }
+  if (lengths > 1) throw HttpError(400, "more than one Content-Length header");
+  const bool chunked = r.has_header("transfer-encoding");
+  if (chunked && lengths) throw HttpError(400, "Content-Length together with Transfer-Encoding");
+  if (chunked && lower(r.header("transfer-encoding")) != "chunked")
+    throw HttpError(400, "Transfer-Encoding: only chunked is accepted");
+  if (lengths && !all_digits(length))
+    throw HttpError(400, "Content-Length: '" + length + "' is not a number of bytes");
+  const std::uint64_t bytes = lengths ? std::stoull(length) : 0;
+  if (bytes > limits.max_body_bytes)
+    throw HttpError(413, "the request body is larger than the server accepts");
+  if (route && (bytes > 0 || chunked)) {
+    const std::string type = lower(r.header("content-type"));
+    const std::string base = type.substr(0, type.find(';'));
+    if (base != "application/json")
+      throw HttpError(415, "the body must be JSON: send Content-Type: application/json");
+  }
+}
+
+MHD_Result HttpServer::Impl::answer(MHD_Connection* c, const HttpRequest& r, HttpResponse res) {
+  if (!res.stream) return send(c, res.status, res.body, res.content_type, res.headers);
+  auto s = std::make_shared<Stream>();
+  {
+    std::lock_guard lock(m);
+    std::erase_if(streams, [](const auto& x) {
+      std::lock_guard l(x->m);
+      return x->closed;
+    });
+    if (streams.size() >= limits.max_streams || stopping)
+      return send_error(c, HttpError(503, fmt::format("{} event streams are open, the most this "
+                                                      "server keeps: try again later",
+                                                      streams.size())));
+    s->connection = c;
+    s->source = std::move(res.stream);
+    streams.push_back(s);
+  }
+  (void)r;
+  MHD_Response* resp = MHD_create_response_from_callback(
+      MHD_SIZE_UNKNOWN, 16 * 1024, read_stream, new std::shared_ptr<Stream>(s), free_stream);
+  if (!resp) return MHD_NO;
+  MHD_add_response_header(resp, "Content-Type", res.content_type.c_str());
+  for (const auto& [k, v] : res.headers) MHD_add_response_header(resp, k.c_str(), v.c_str());
+  const MHD_Result ok = MHD_queue_response(c, unsigned(res.status), resp);
+  MHD_destroy_response(resp);
+  wake.notify_all();
+  return ok;
+}
+
+// Every 100 ms: feed the streams whose turn it is (every 500 ms each), and shut the sockets of
+// connections whose request head is overdue.
+void HttpServer::Impl::run_pump() {
+  auto next_feed = Clock::now();
+  std::mutex wait_m;
+  while (!stopping) {
+    {
+      std::unique_lock l(wait_m);
+      wake.wait_for(l, std::chrono::milliseconds(100));
+    }
+    const auto now = Clock::now();
+    {
+      std::lock_guard lock(m);
+      const auto deadline = std::chrono::milliseconds(limits.header_timeout_ms);
+      for (auto& [key, conn] : connections)
+        if (!conn.in_request && !conn.shut && conn.fd >= 0 && now - conn.since > deadline) {
+          ::shutdown(conn.fd, SHUT_RDWR);  // MHD sees the end of the stream and closes it
+          conn.shut = true;
+        }
+    }
+    if (now < next_feed) continue;
+    next_feed = now + std::chrono::milliseconds(500);
+    std::vector<std::shared_ptr<Stream>> live;
+    {
+      std::lock_guard lock(m);
+      live = streams;
+    }
+    for (auto& s : live) {
+      {
+        std::lock_guard l(s->m);
+        if (s->closed || s->ended) continue;
+      }
+      StreamChunk chunk;
+      try {
+        chunk = s->source();
+      } catch (const std::exception& e) {
+        chunk = {fmt::format("event: error\ndata: {}\n\n", error_body(e.what())), false};
+      }
+      std::lock_guard l(s->m);
+      s->pending += chunk.text;
+      if (!chunk.more) s->ended = true;
+      if (s->suspended && (!s->pending.empty() || s->ended) && s->connection) {
+        s->suspended = false;
+        MHD_resume_connection(s->connection);
+      }
+    }
+  }
+}
+
+HttpServer::HttpServer(HttpLimits limits) : impl_(std::make_unique<Impl>()) {
+  impl_->limits = limits;
+}
+
+HttpServer::~HttpServer() {
+  stop();
+}
+
+void HttpServer::route(const std::string& method, const std::string& pattern, HttpHandler handler) {
+  impl_->routes.push_back({method, std::regex(pattern), std::move(handler)});
+}
+
+void HttpServer::set_not_found(HttpHandler handler) {
+  impl_->not_found = std::move(handler);
+}
+
+void HttpServer::start(const std::string& host, int port) {
+  sockaddr_storage addr{};
+  unsigned flags = MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_EPOLL | MHD_ALLOW_SUSPEND_RESUME;
+  auto* v4 = reinterpret_cast<sockaddr_in*>(&addr);
+  auto* v6 = reinterpret_cast<sockaddr_in6*>(&addr);
+  if (inet_pton(AF_INET, host.c_str(), &v4->sin_addr) == 1) {
+    v4->sin_family = AF_INET;
+    v4->sin_port = htons(uint16_t(port));
+  } else if (inet_pton(AF_INET6, host.c_str(), &v6->sin6_addr) == 1) {
+    v6->sin6_family = AF_INET6;
+    v6->sin6_port = htons(uint16_t(port));
+    flags |= MHD_USE_IPv6;
+  } else {
+    throw std::runtime_error(fmt::format("cannot listen on {}:{} (not an IP address)", host, port));
+  }
+  const Impl& l = *impl_;
+  impl_->daemon = MHD_start_daemon(
+      flags, uint16_t(port), nullptr, nullptr, &on_request, impl_.get(), MHD_OPTION_SOCK_ADDR,
+      reinterpret_cast<sockaddr*>(&addr), MHD_OPTION_THREAD_POOL_SIZE,
+      unsigned(std::max(1u, l.limits.loop_threads)), MHD_OPTION_CONNECTION_LIMIT,
+      l.limits.max_connections, MHD_OPTION_PER_IP_CONNECTION_LIMIT,
+      l.limits.max_connections_per_client, MHD_OPTION_CONNECTION_TIMEOUT, l.limits.idle_timeout_s,
+      MHD_OPTION_CONNECTION_MEMORY_LIMIT, std::size_t(128 * 1024), MHD_OPTION_NOTIFY_COMPLETED,
+      &on_completed, impl_.get(), MHD_OPTION_NOTIFY_CONNECTION, &on_connection, impl_.get(),
+      MHD_OPTION_STRICT_FOR_CLIENT, 1, MHD_OPTION_END);
+  if (!impl_->daemon)
+    throw std::runtime_error(
+        fmt::format("cannot listen on {}:{} (in use? another --port)", host, port));
+  const MHD_DaemonInfo* info = MHD_get_daemon_info(impl_->daemon, MHD_DAEMON_INFO_BIND_PORT);
+  impl_->port = info ? info->port : port;
+  impl_->stopping = false;
+  impl_->pump = std::thread([this] { impl_->run_pump(); });
+}
+
+void HttpServer::stop() {
+  if (!impl_ || !impl_->daemon) return;
+  impl_->stopping = true;
+  impl_->wake.notify_all();
+  if (impl_->pump.joinable()) impl_->pump.join();
+  // No connection may stay suspended when the daemon stops: end every stream, wake it, and give
+  // the loops a moment to send the last chunk.
+  {
+    std::lock_guard lock(impl_->m);
+    for (auto& s : impl_->streams) {
+      std::lock_guard l(s->m);
+      s->ended = true;
+      if (s->suspended && s->connection) {
+        s->suspended = false;
+        MHD_resume_connection(s->connection);
+      }
+    }
+  }
+  for (int i = 0; i < 100; ++i) {
+    bool open = false;
+    {
+      std::lock_guard lock(impl_->m);
+      for (auto& s : impl_->streams) {
+        std::lock_guard l(s->m);
+        open = open || (!s->closed && s->suspended);
+      }
+    }
+    if (!open) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  MHD_stop_daemon(impl_->daemon);
+  impl_->daemon = nullptr;
+  std::lock_guard lock(impl_->m);
+  impl_->streams.clear();
+  impl_->connections.clear();
+}
+
+int HttpServer::port() const {
+  return impl_->port;
+}
+
+HttpServer::Counts HttpServer::counts() const {
+  std::lock_guard lock(impl_->m);
+  Counts c;
+  c.connections = unsigned(impl_->connections.size());
+  for (const auto& s : impl_->streams) {
+    std::lock_guard l(s->m);
+    c.streams += s->closed ? 0 : 1;
+  }
+  return c;
+}
+
+}  // namespace settler::web

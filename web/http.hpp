@@ -1,0 +1,110 @@
+// A small HTTP/1.1 server for the service's API and pages, over GNU libmicrohttpd (chosen over
+// cpp-httplib, whose thread-per-connection model let 16 slow or streaming clients hold every
+// worker). One epoll loop per loop thread reads every request head, so an idle or slow client
+// holds a socket and a few KiB, never a thread; connections are capped in total and per client
+// address; a request head must arrive within a deadline. Event streams are parked (suspended)
+// between writes and fed by one pump thread. Requests are parsed strictly (see http.cpp), and any
+// exception in a handler becomes a JSON error: nothing a client sends ends the process.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace settler::web {
+
+struct HttpLimits {
+  std::size_t max_body_bytes = 1 << 20;
+  unsigned max_connections = 256;            // in total; past it a new connection is closed
+  unsigned max_connections_per_client = 32;  // per remote address, the same way
+  unsigned max_streams = 64;                 // event streams open at once; 503 past it
+  unsigned loop_threads = 4;                 // event loops; handlers run on them
+  unsigned idle_timeout_s = 60;              // no byte either way for this long: closed
+  unsigned header_timeout_ms = 10000;        // a request head (or the next one) within this
+};
+
+using Fields = std::vector<std::pair<std::string, std::string>>;
+
+struct HttpRequest {
+  std::string method, path;          // path percent-decoded, without the query
+  Fields query, headers;             // decoded; header names lower-case
+  std::string body, client;          // client: the remote address
+  std::vector<std::string> matches;  // the route pattern's groups, [0] the whole path
+
+  bool has_header(std::string_view name) const;
+  std::string header(std::string_view name) const;  // "" if absent
+  bool has_param(std::string_view name) const;
+  std::string param(std::string_view name) const;  // "" if absent
+};
+
+// What a stream's source gives the pump on each call: text to send (may be empty) and whether
+// the stream goes on after it.
+struct StreamChunk {
+  std::string text;
+  bool more = true;
+};
+using StreamSource = std::function<StreamChunk()>;
+
+struct HttpResponse {
+  int status = 200;
+  std::string content_type = "application/json";
+  std::string body;
+  Fields headers;
+  StreamSource stream;  // set: a chunked stream fed by the pump, `body` unused
+};
+
+// Thrown by a handler (or by the request checks) to answer with a status; the body is
+// {"error": message, "field": field} (the field only when one is named).
+struct HttpError : std::runtime_error {
+  HttpError(int status, std::string message, std::string field = "")
+      : std::runtime_error(std::move(message)), status(status), field(std::move(field)) {}
+  int status;
+  std::string field;
+};
+
+using HttpHandler = std::function<void(const HttpRequest&, HttpResponse&)>;
+
+// {"error": message, "field": field}: never throws, whatever bytes the message holds.
+std::string error_body(const std::string& message, const std::string& field = "");
+
+class HttpServer {
+ public:
+  explicit HttpServer(HttpLimits limits);
+  ~HttpServer();
+  HttpServer(const HttpServer&) = delete;
+  HttpServer& operator=(const HttpServer&) = delete;
+
+  // A handler for METHOD (GET also answers HEAD) on paths matching `pattern` whole (ECMAScript
+  // regex). Routes are tried in the order added. A path that matches a route of another method
+  // gets 405 with Allow; one that matches none gets the not-found handler or a JSON 404.
+  void route(const std::string& method, const std::string& pattern, HttpHandler handler);
+  void set_not_found(HttpHandler handler);
+
+  // Listens on host:port (port 0: any free one) and serves from background threads; throws
+  // std::runtime_error naming host:port if it cannot.
+  void start(const std::string& host, int port);
+  void stop();
+  int port() const;
+
+  struct Counts {
+    unsigned connections = 0, streams = 0;
+  };
+  Counts counts() const;
+
+  struct Impl;  // public for the C callbacks in http.cpp
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+// True when `s` is well-formed UTF-8 (no overlong forms, surrogates or code points past U+10FFFF).
+bool valid_utf8(std::string_view s);
+
+// a == b in time that depends only on their lengths (for secrets).
+bool equal_in_constant_time(std::string_view a, std::string_view b);
+
+}  // namespace settler::web
