@@ -14,6 +14,7 @@
 
 #include "daemon.hpp"
 #include "estimate.hpp"
+#include "input.hpp"
 #include "refine.hpp"
 #include "report.hpp"
 #include "server.hpp"
@@ -52,13 +53,7 @@ std::unique_ptr<orch::Store> open_store(const std::string& state, bool create) {
 }
 
 json read_document(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot read");
-  try {
-    return json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw std::invalid_argument(path + ": not valid JSON: " + e.what());
-  }
+  return read_json_document(path);
 }
 
 fs::path self_binary() {

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <memory>
 
+#include "input.hpp"
 #include "run/run.hpp"
 #include "scene/two_disk.hpp"
 #include "verbs.hpp"
@@ -25,7 +26,7 @@ void add_run(CLI::App& app) {
       ->check(CLI::ExistingFile);
   run->add_option("--out", *out, "Results directory")->required();
   run->add_option("--steps", o->steps, "Steps (default: the scene's run.steps)")
-      ->check(CLI::PositiveNumber);
+      ->check(whole_number_in(1, 1000000000000));
   run->add_option("--threads", *threads, "OpenMP threads (default: all cores)")
       ->check(CLI::NonNegativeNumber);
   run->add_flag("--quiet", *quiet, "No progress line");
@@ -41,13 +42,7 @@ void add_run(CLI::App& app) {
                 "Run a scene the validation refuses (tau at 1/2, disks thinner than a link, ...)");
   run->add_flag("--resume", o->resume, "Continue from --out's checkpoint (the same scene)");
   run->callback([scene_path, o, out, threads, quiet, progress_file, force] {
-    std::ifstream in(*scene_path);
-    nlohmann::json doc;
-    try {
-      doc = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::parse_error& e) {
-      throw std::invalid_argument(*scene_path + ": not valid JSON: " + e.what());
-    }
+    const nlohmann::json doc = read_json_document(*scene_path);
     const auto s = scene::scene_from_json(doc);
     // The limits of scene validation, before anything runs: errors stop it (unless --force),
     // naming the knob to turn.

@@ -23,6 +23,8 @@ add_library(settler_engine
   demo/cavity.cpp
   io/field_output.cpp
   io/hdf5_util.cpp
+  io/sealed_file.cpp
+  io/strict_json.cpp
   io/trajectory.cpp
   lattice/boundary.cpp
   lattice/collision.cpp
@@ -36,7 +38,10 @@ add_library(settler_engine
 )
 target_include_directories(settler_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(settler_engine PRIVATE ${HDF5_INCLUDE_DIRS})
+# XXH3 (Debian's libxxhash) seals checkpoints: a whole-file hash at memory speed.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 target_link_libraries(settler_engine
   PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json Eigen3::Eigen
-  PRIVATE hwy_static ${HDF5_C_LIBRARIES})
+  PRIVATE hwy_static ${HDF5_C_LIBRARIES} PkgConfig::XXHASH)
 target_compile_definitions(settler_engine PRIVATE SETTLER_PREFETCH_LINES=${SETTLER_PREFETCH_LINES})

@@ -20,9 +20,11 @@ namespace {
                                             : fmt::format("sweep.{}: {}", field, what));
 }
 
-// Ten significant digits: 0.1 + 0.2 and 0.3 are the same point.
+// Ten significant digits: 0.1 + 0.2 and 0.3 are the same point, and so are -0 and 0.
 double normalised(double v) {
-  return std::stod(fmt::format("{:.10g}", v));
+  if (v == 0) return 0.0;
+  const std::string text = fmt::format("{:.10g}", v);
+  return std::strtod(text.c_str(), nullptr);
 }
 
 double number(const json& v, const std::string& field, double lo, double hi) {
@@ -30,7 +32,22 @@ double number(const json& v, const std::string& field, double lo, double hi) {
   const double x = v.get<double>();
   if (!std::isfinite(x) || x < lo || x > hi)
     bad(field, fmt::format("{} is out of range [{}, {}]", v.dump(), lo, hi));
+  if (std::fpclassify(x) == FP_SUBNORMAL)
+    bad(field, fmt::format("{} is below the smallest normal double (write 0)", v.dump()));
   return x;
+}
+
+// A whole number in [lo, hi]: 2 and 2.0 are, 1.5 is refused (never truncated).
+std::int64_t integer(const json& v, const std::string& field, std::int64_t lo, std::int64_t hi) {
+  if (!v.is_number()) bad(field, "must be an integer");
+  const double x = v.get<double>();
+  if (!v.is_number_integer() && (!std::isfinite(x) || x != std::floor(x)))
+    bad(field, fmt::format("must be an integer, not {}", v.dump()));
+  if (x < double(lo) || x > double(hi))
+    bad(field, fmt::format("{} is out of range [{}, {}]", v.dump(), lo, hi));
+  return v.is_number_unsigned()  ? std::int64_t(v.get<std::uint64_t>())
+         : v.is_number_integer() ? v.get<std::int64_t>()
+                                 : std::int64_t(x);
 }
 
 // A list of numbers, or {"from", "to", "count", "scale": "linear" | "log"}.
@@ -56,10 +73,9 @@ std::vector<double> axis(const json& doc, const std::string& field, double lo, d
       bad(field, "a range needs from, to and count");
     const double a = number(v["from"], field + ".from", lo, hi);
     const double b = number(v["to"], field + ".to", lo, hi);
-    if (!v["count"].is_number_integer() || v["count"].get<long>() < 1 ||
-        v["count"].get<long>() > 10000)
-      bad(field + ".count", "must be an integer in [1, 10000]");
-    const long n = v["count"].get<long>();
+    const long n = long(integer(v["count"], field + ".count", 1, 10000));
+    if (v.contains("scale") && !v["scale"].is_string())
+      bad(field + ".scale", "must be linear or log");
     const std::string scale = v.value("scale", "linear");
     if (scale != "linear" && scale != "log") bad(field + ".scale", "must be linear or log");
     if (scale == "log" && !(a > 0 && b > 0)) bad(field, "a log range needs from, to > 0");
@@ -236,18 +252,18 @@ Sweep sweep_from_json(const json& doc, const SweepLimits& limits) {
     const json& r = doc["run"];
     if (!r.is_object()) bad("run", "must be an object");
     only(r, "run", {"steps", "checkpoint_every", "trajectory_every"});
-    if (r.contains("steps"))
-      s.fidelity.steps = std::int64_t(number(r["steps"], "run.steps", 1, 1e9));
+    if (r.contains("steps")) s.fidelity.steps = integer(r["steps"], "run.steps", 1, 1000000000);
     if (r.contains("checkpoint_every"))
-      s.checkpoint_every = int(number(r["checkpoint_every"], "run.checkpoint_every", 1, 1e8));
+      s.checkpoint_every =
+          int(integer(r["checkpoint_every"], "run.checkpoint_every", 1, 100000000));
     if (r.contains("trajectory_every"))
       s.fidelity.trajectory_every =
-          int(number(r["trajectory_every"], "run.trajectory_every", 1, 1e6));
+          int(integer(r["trajectory_every"], "run.trajectory_every", 1, 1000000));
   }
-  if (doc.contains("threads")) s.threads = int(number(doc["threads"], "threads", 1, 256));
-  if (doc.contains("priority")) s.priority = int(number(doc["priority"], "priority", -100, 100));
+  if (doc.contains("threads")) s.threads = int(integer(doc["threads"], "threads", 1, 256));
+  if (doc.contains("priority")) s.priority = int(integer(doc["priority"], "priority", -100, 100));
   if (doc.contains("max_failures"))
-    s.max_failures = int(number(doc["max_failures"], "max_failures", 1, 20));
+    s.max_failures = int(integer(doc["max_failures"], "max_failures", 1, 20));
   if (doc.contains("window")) {
     const json& w = doc["window"];
     if (!w.is_object() || !w.contains("start") || !w.contains("end"))

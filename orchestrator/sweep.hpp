@@ -57,7 +57,7 @@ class SweepTooLarge : public std::invalid_argument {
 };
 
 struct SweepLimits {
-  std::size_t max_jobs = 100000;
+  std::size_t max_jobs = 10000;  // the same over HTTP and on the CLI
 };
 
 // Throws std::invalid_argument("sweep.<field>: ...") for anything out of place, including

@@ -5,7 +5,8 @@ set -euo pipefail
 packages=(
   cmake ninja-build g++ pkg-config
   libhwy-dev libfmt-dev libcli11-dev nlohmann-json3-dev libeigen3-dev
-  libhdf5-dev hdf5-tools libsqlite3-dev libcpp-httplib-dev libgtest-dev
+  libhdf5-dev hdf5-tools libsqlite3-dev libmicrohttpd-dev libxxhash-dev libcpp-httplib-dev libgtest-dev
+  clang-14 libfuzzer-14-dev curl
   chromium nodejs wrk
   slurmctld slurmd slurm-client munge
 )
