@@ -1,6 +1,8 @@
 // HDF5 helpers (see hdf5_util.hpp).
 #include "io/hdf5_util.hpp"
 
+#include <algorithm>
+
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -16,13 +18,22 @@ void check(herr_t status, const fs::path& path, const char* what) {
 
 void write_dataset(hid_t file, const fs::path& path, const std::string& name,
                    const std::vector<hsize_t>& dims, const void* data, hid_t file_type,
-                   hid_t mem_type) {
+                   hid_t mem_type, bool checksummed) {
   Handle space{H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose};
   Handle plist{H5Pcreate(H5P_LINK_CREATE), H5Pclose};
   H5Pset_create_intermediate_group(plist.id, 1);
-  Handle set{
-      H5Dcreate2(file, name.c_str(), file_type, space.id, plist.id, H5P_DEFAULT, H5P_DEFAULT),
-      H5Dclose};
+  Handle create{H5Pcreate(H5P_DATASET_CREATE), H5Pclose};
+  hsize_t elements = 1;
+  for (hsize_t d : dims) elements *= d;
+  if (checksummed && elements > 0) {
+    std::vector<hsize_t> chunk(dims);
+    for (std::size_t i = 0; i + 1 < chunk.size(); ++i) chunk[i] = 1;
+    chunk.back() = std::min<hsize_t>(dims.back(), hsize_t(1) << 20);
+    H5Pset_chunk(create.id, int(chunk.size()), chunk.data());
+    H5Pset_fletcher32(create.id);
+  }
+  Handle set{H5Dcreate2(file, name.c_str(), file_type, space.id, plist.id, create.id, H5P_DEFAULT),
+             H5Dclose};
   if (set.id < 0)
     throw std::runtime_error(fmt::format("HDF5: cannot create {} in {}", name, path.string()));
   check(H5Dwrite(set.id, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), path,

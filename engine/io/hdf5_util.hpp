@@ -42,9 +42,10 @@ class Quiet {
 void check(herr_t status, const std::filesystem::path& path, const char* what);
 
 // A dataset of the given dimensions from a flat array (creating intermediate groups).
+// checksummed: stored in chunks with HDF5's Fletcher-32 filter, which H5Dread verifies.
 void write_dataset(hid_t file, const std::filesystem::path& path, const std::string& name,
                    const std::vector<hsize_t>& dims, const void* data, hid_t file_type,
-                   hid_t mem_type);
+                   hid_t mem_type, bool checksummed = false);
 void write_attribute(hid_t obj, const char* name, double value);
 void write_string_attribute(hid_t obj, const char* name, const std::string& value);
 

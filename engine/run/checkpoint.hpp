@@ -3,22 +3,34 @@
 // body's pose and velocities, and the memory of each effect (the force averaging's last force,
 // the impulse reservoir, the coupler's last geometry, the contact normals) plus the lattice
 // time, so that a run resumed from it continues bit for bit. Written to a temporary name and
-// renamed: a crash leaves the previous checkpoint intact.
+// renamed: a crash leaves the previous checkpoint intact. Every dataset carries HDF5's Fletcher-32
+// checksum and the whole file a seal (io/sealed_file.hpp) that is verified before HDF5 opens it.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
+#include <stdexcept>
 
 #include "scene/simulation.hpp"
 
 namespace settler::run {
+
+// A checkpoint that is not what was written: damaged, truncated, or without a seal.
+struct CheckpointDamaged : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Nothing if the checkpoint at `path` verifies; otherwise why not.
+std::optional<std::string> checkpoint_problem(const std::filesystem::path& path);
 
 template <class T>
 void write_checkpoint(const std::filesystem::path& path, scene::Simulation<T>& sim,
                       std::int64_t step);
 
 // Restores into a simulation built from the same scene; returns the step it was taken at.
-// Throws std::runtime_error naming the file and what does not match.
+// Throws CheckpointDamaged if the file fails verification (before HDF5 reads any of it), and
+// std::runtime_error naming the file and what does not match otherwise.
 template <class T>
 std::int64_t read_checkpoint(const std::filesystem::path& path, scene::Simulation<T>& sim);
 

@@ -72,9 +72,28 @@ template <class T>
 RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
   const auto checkpoint_path = o.out / "checkpoint.h5";
   const auto trajectory_path = o.out / "trajectory.h5";
-  if (o.resume) {
+  // A checkpoint that fails verification is never resumed: it is set aside and the run starts
+  // again from step 0, which result.json records ("checkpoint_rejected").
+  bool resume = o.resume;
+  json checkpoint_rejected;
+  if (resume) {
     if (!fs::exists(checkpoint_path))
       throw std::runtime_error(fmt::format("--resume: no checkpoint in {}", o.out.string()));
+    if (const auto why = checkpoint_problem(checkpoint_path)) {
+      const auto stamp = std::chrono::duration_cast<std::chrono::seconds>(
+                             std::chrono::system_clock::now().time_since_epoch())
+                             .count();
+      const fs::path aside = o.out / fmt::format("checkpoint.rejected-{}.h5", stamp);
+      fs::rename(checkpoint_path, aside);
+      checkpoint_rejected = {{"reason", *why}, {"set_aside_as", aside.filename().string()}};
+      std::fprintf(stderr,
+                   "settler run: %s fails verification (%s): set aside as %s; the run starts "
+                   "again from step 0\n",
+                   checkpoint_path.c_str(), why->c_str(), aside.filename().c_str());
+      resume = false;
+    }
+  }
+  if (resume) {
     if (read_json(o.out / "scene.json") != scene::to_json(s))
       throw std::runtime_error(fmt::format(
           "--resume: the scene differs from the one {} was started with", o.out.string()));
@@ -87,7 +106,7 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
   for (const auto& b : s.bodies) names.push_back(b.name);
   io::Trajectory trajectory(names);
   std::int64_t first = 1;
-  if (o.resume) {
+  if (resume) {
     first = read_checkpoint(checkpoint_path, sim) + 1;
     if (fs::exists(trajectory_path)) {
       trajectory = io::Trajectory::read(trajectory_path);
@@ -223,6 +242,7 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
       {"seconds", secs},
       {"mlups", secs > 0 ? double(done - first + 1) * double(s.shape.cells()) / secs * 1e-6 : 0.0},
       {"resumed_from", first > 1 ? json(first - 1) : json(nullptr)},
+      {"checkpoint_rejected", checkpoint_rejected},
       {"effects", effects},
       {"precision", sizeof(T) == 4 ? "float" : "double"},
       {"mass_drift", (sim.fluid().total_mass() - mass0) / double(s.shape.cells())},

@@ -4,8 +4,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 #include "io/trajectory.hpp"
+#include "run/checkpoint.hpp"
 #include "run/run.hpp"
 #include "scene/two_disk.hpp"
 
@@ -144,6 +146,58 @@ TEST(Run, ResumedFromACheckpointItContinuesBitForBit) {
     EXPECT_EQ(a.episodes()[i].first, b.episodes()[i].first);
     EXPECT_EQ(a.episodes()[i].last, b.episodes()[i].last);
     EXPECT_EQ(a.episodes()[i].min_gap, b.episodes()[i].min_gap);
+  }
+}
+
+// Issue 20: 64 KiB of random bytes written into the middle of checkpoint.h5 were resumed, the run
+// hit NaN and the job was stored as diverged. Now the damaged file never reaches HDF5: it is set
+// aside, the run starts again from step 0, and its result equals an undisturbed run's.
+TEST(Run, ADamagedCheckpointIsSetAsideAndTheRunStartsAgain) {
+  auto s = small_pair();
+  s.steps = 40;
+  s.checkpoint_every = 15;
+  s.output.trajectory_every = 1;
+  run::RunOptions o;
+  o.progress = false;
+  o.out = scratch("undisturbed");
+  ASSERT_EQ(run::run_scene(s, o).status, "done");
+  for (const std::string damage : {"middle", "truncated", "seal"}) {
+    o.out = scratch(("damaged-" + damage).c_str());
+    o.steps = 25;
+    o.resume = false;
+    ASSERT_EQ(run::run_scene(s, o).status, "done");
+    const fs::path cp = o.out / "checkpoint.h5";
+    const auto size = fs::file_size(cp);
+    ASSERT_GT(size, 3u * 65536u);
+    if (damage == "truncated") {
+      fs::resize_file(cp, size - 1000);
+    } else {
+      std::fstream f(cp, std::ios::binary | std::ios::in | std::ios::out);
+      std::mt19937 rng(7);
+      std::string junk(damage == "seal" ? 16 : 65536, '\0');
+      for (auto& c : junk) c = char(rng());
+      f.seekp(damage == "seal" ? 0 : std::streamoff(size / 2));
+      f.write(junk.data(), std::streamsize(junk.size()));
+    }
+    o.steps = 0;
+    o.resume = true;
+    const auto r = run::run_scene(s, o);
+    ASSERT_EQ(r.status, "done") << r.message;
+    const auto j = read_json(o.out / "result.json");
+    EXPECT_TRUE(j["resumed_from"].is_null()) << damage;
+    ASSERT_TRUE(j["checkpoint_rejected"].is_object()) << damage;
+    EXPECT_TRUE(fs::exists(o.out / j["checkpoint_rejected"]["set_aside_as"].get<std::string>()));
+    const auto a = io::Trajectory::read(o.out.parent_path() / "undisturbed" / "trajectory.h5");
+    const auto b = io::Trajectory::read(o.out / "trajectory.h5");
+    for (std::size_t k = 0; k < 2; ++k) {
+      ASSERT_EQ(b.bodies()[k].size(), 40u) << damage;
+      for (std::size_t i = 0; i < 40; ++i) {
+        EXPECT_EQ(a.bodies()[k][i].pose.position, b.bodies()[k][i].pose.position) << damage;
+        EXPECT_EQ(a.bodies()[k][i].hydro.force, b.bodies()[k][i].hydro.force) << damage;
+      }
+    }
+    // The checkpoint the restarted run wrote verifies and resumes.
+    EXPECT_FALSE(run::checkpoint_problem(o.out / "checkpoint.h5").has_value());
   }
 }
 
