@@ -128,6 +128,11 @@ void add_queue(CLI::App& app) {
       wo.state = *state;
       wo.host = *host;
       wo.port = *port;
+      wo.daemon_health = [&d] {
+        const auto h = d.health();
+        return json{
+            {"storage_problem", h.storage_problem}, {"since", h.since}, {"claiming", h.claiming}};
+      };
       web::WebServer http(wo);
       http.start();
       std::fprintf(stderr, "settler serve: http://%s:%d/  (writes need the token in %s)\n",

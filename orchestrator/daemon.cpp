@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/file.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -29,6 +30,26 @@ namespace {
 
 volatile std::sig_atomic_t stop_flag = 0;
 
+constexpr std::size_t kLockFileBytes = 4096;
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+// What an error message says when the disk, not the job, is at fault.
+bool mentions_storage_error(const std::string& m) {
+  for (const char* s :
+       {"No space left", "disk is full", "Read-only file system", "Input/output error",
+        "disk I/O error", "readonly database", "attempt to write a readonly"})
+    if (m.find(s) != std::string::npos) return true;
+  return false;
+}
+
 void on_signal(int) {
   stop_flag = 1;
 }
@@ -51,9 +72,11 @@ std::optional<json> read_json(const fs::path& p) {
 }
 
 // The last lines of a worker's log: what a failed job's message shows.
-std::string log_tail(const fs::path& log, std::size_t max_chars = 600) {
+// The end of a job's log from byte `from` on (the start of this attempt's lines).
+std::string log_tail(const fs::path& log, std::uintmax_t from = 0, std::size_t max_chars = 600) {
   std::ifstream in(log, std::ios::binary);
   if (!in) return "";
+  in.seekg(std::streamoff(from));
   std::string all((std::istreambuf_iterator<char>(in)), {});
   // Progress lines use carriage returns; keep what is after the last one on each line.
   std::string clean;
@@ -123,10 +146,10 @@ Daemon::Daemon(DaemonOptions o) : o_(std::move(o)) {
         fmt::format("{}: another settler serve (pid {}) is using this state directory",
                     o_.state.string(), pid.empty() ? "?" : pid));
   }
-  const std::string pid = std::to_string(::getpid()) + "\n";
-  if (::ftruncate(lock_fd_, 0) != 0 || ::write(lock_fd_, pid.data(), pid.size()) < 0) {
+  if (::ftruncate(lock_fd_, 0) != 0 || ::posix_fallocate(lock_fd_, 0, kLockFileBytes) != 0) {
     // The lock holds either way; the pid is only for the message above.
   }
+  write_lock_file();
   store_ = std::make_unique<Store>(o_.state / "settler.db");
   if (o_.executor == "local")
     executor_ = std::make_unique<LocalExecutor>(o_.nice);
@@ -223,6 +246,9 @@ void Daemon::start(const JobRow& j) {
                                   "--progress-file",
                                   (dir / "progress.json").string()};
     if (resume) argv.push_back("--resume");
+    std::error_code ec;
+    const auto log_size = fs::file_size(dir / "log.txt", ec);
+    log_start_[j.id] = ec ? 0 : log_size;
     const auto pid = executor_->start({j.id, dir, argv, j.threads});
     resumed_[j.id] = resume;
     store_->set_worker(j.id, pid, resume);
@@ -238,6 +264,10 @@ void Daemon::start(const JobRow& j) {
     Outcome o;
     o.kind = "failed";
     o.message = std::string("could not start: ") + e.what();
+    if (storage_low() || mentions_storage_error(o.message)) {
+      o.kind = "interrupted";
+      set_storage_problem(o.message);
+    }
     store_->finish(j.id, o);
     log(fmt::format("job {}: {}", j.id, o.message));
   }
@@ -267,18 +297,28 @@ void Daemon::ingest(const Exit& e) {
     o.message = "drained: checkpointed and stopped";
   } else {
     o.kind = "failed";
-    o.message = fmt::format("exit {}: {}", e.exit_code, log_tail(dir / "log.txt"));
+    o.message =
+        fmt::format("exit {}: {}", e.exit_code, log_tail(dir / "log.txt", log_start_[e.job]));
     // A resume that failed may have met a damaged checkpoint: the retry starts afresh.
     if (resumed_[e.job] && fs::exists(dir / "checkpoint.h5"))
       fs::rename(dir / "checkpoint.h5", dir / "checkpoint.h5.refused");
+  }
+  const bool low_at_exit = exit_storage_low_.count(e.job) && exit_storage_low_[e.job];
+  if (o.kind == "failed" && (low_at_exit || storage_low() || mentions_storage_error(o.message))) {
+    // Not the job's fault: back to the queue without a failure, to resume when space returns.
+    o.kind = "interrupted";
+    o.message = "storage: " + o.message + "; queued again, no failure counted";
+    set_storage_problem(o.message);
   }
   if (e.restarts > 0)
     o.message += fmt::format(
         "{}requeued by the scheduler {} time(s) (node failure); resumed from "
         "its checkpoint",
         o.message.empty() ? "" : "; ", e.restarts);
+  store_->finish(e.job, o);  // may throw (a full disk): the caller keeps e to record it later
   resumed_.erase(e.job);
-  store_->finish(e.job, o);
+  log_start_.erase(e.job);
+  exit_storage_low_.erase(e.job);
   const auto after = store_->job(e.job);
   std::string labels;
   if (o.result)
@@ -288,8 +328,84 @@ void Daemon::ingest(const Exit& e) {
                   o.kind == "failed" ? " (" + o.message.substr(0, 200) + ")" : ""));
 }
 
+// One pass of the loop behind a boundary: a full disk, a read-only file system or an I/O error
+// anywhere in it (SQLite's "database or disk is full", a job directory that cannot be made)
+// stops the claiming of new jobs, is reported, and is retried every storage_retry_seconds; the
+// daemon itself keeps running and takes up its work again when writes succeed.
 void Daemon::tick() {
-  for (const auto& e : executor_->reap()) ingest(e);
+  const auto now = std::chrono::steady_clock::now();
+  if (!health().storage_problem.empty() && now < next_retry_) return;
+  try {
+    tick_once();
+    if (!health().storage_problem.empty() && !storage_low()) {
+      log("storage: writes succeed again; claiming jobs");
+      {
+        std::lock_guard l(health_m_);
+        health_ = {};
+      }
+      write_lock_file();
+    }
+  } catch (const std::exception& e) {
+    set_storage_problem(e.what());
+  }
+  if (!health().storage_problem.empty())
+    next_retry_ = now + std::chrono::milliseconds(long(o_.storage_retry_seconds * 1000));
+}
+
+void Daemon::set_storage_problem(const std::string& problem) {
+  {
+    std::lock_guard l(health_m_);
+    if (health_.storage_problem.empty()) {
+      health_.since = utc_now();
+      std::fprintf(stderr, "storage: %s; not claiming new jobs, retrying every %g s\n",
+                   problem.c_str(), o_.storage_retry_seconds);
+    }
+    health_.storage_problem = problem;
+    health_.claiming = false;
+  }
+  write_lock_file();
+}
+
+bool Daemon::storage_low() const {
+  struct statvfs v {};
+  if (::statvfs(o_.state.c_str(), &v) != 0) return false;
+  return std::uint64_t(v.f_bavail) * v.f_frsize < o_.min_free_bytes;
+}
+
+DaemonHealth Daemon::health() const {
+  std::lock_guard l(health_m_);
+  return health_;
+}
+
+// daemon.lock: the pid, then the storage problem if there is one. The file was given its blocks
+// at start (posix_fallocate), so these writes need no new space on a full disk.
+void Daemon::write_lock_file() {
+  std::string text = std::to_string(::getpid()) + "\n";
+  {
+    std::lock_guard l(health_m_);
+    if (!health_.storage_problem.empty())
+      text += "storage: " + health_.storage_problem.substr(0, 3000) + "\n";
+  }
+  text.resize(kLockFileBytes, '\n');
+  if (::pwrite(lock_fd_, text.data(), text.size(), 0) < 0) {
+    // Best effort: the HTTP health endpoint reports the same from memory.
+  }
+}
+
+void Daemon::tick_once() {
+  // Exits the store could not take before go first, in order.
+  while (!unrecorded_.empty()) {
+    ingest(unrecorded_.front());
+    unrecorded_.erase(unrecorded_.begin());
+  }
+  for (const auto& e : executor_->reap()) {
+    exit_storage_low_[e.job] = storage_low();  // judged when it exited, not when recorded
+    unrecorded_.push_back(e);
+  }
+  while (!unrecorded_.empty()) {
+    ingest(unrecorded_.front());
+    unrecorded_.erase(unrecorded_.begin());
+  }
   if (const std::string t = executor_->trouble(); t != trouble_) {
     log(t.empty() ? "executor: answering again" : "executor: " + t);
     trouble_ = t;
@@ -302,7 +418,8 @@ void Daemon::tick() {
     log(fmt::format("job {}: outside its campaign's window; draining", id));
     executor_->drain(id);
   }
-  while (!stop_flag && executor_->trouble().empty()) {
+  while (!stop_flag && executor_->trouble().empty() && health().storage_problem.empty() &&
+         !storage_low()) {
     const int free = o_.cores - executor_->busy_cores();
     if (free <= 0) break;
     if (o_.max_jobs > 0 && int(executor_->running()) >= o_.max_jobs) break;
@@ -339,7 +456,13 @@ int Daemon::run() {
   log(fmt::format("settler serve: stopping; draining {} worker(s)", executor_->running()));
   for (const auto& j : store_->jobs("", "running")) executor_->drain(j.id);
   while (executor_->running() > 0) {
-    for (const auto& e : executor_->reap()) ingest(e);
+    for (const auto& e : executor_->reap()) {
+      try {
+        ingest(e);
+      } catch (const std::exception& x) {  // the next start's recovery records it
+        log(fmt::format("job {}: not recorded ({}); the next settler serve will", e.job, x.what()));
+      }
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   log("settler serve: stopped");

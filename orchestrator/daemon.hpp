@@ -17,8 +17,11 @@
 
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <vector>
 
 #include "executor.hpp"
 #include "slurm_executor.hpp"
@@ -37,6 +40,17 @@ struct DaemonOptions {
   std::function<int()> minute_of_day;  // local time; replaceable for tests
   std::string executor = "local";      // local | slurm
   SlurmOptions slurm;                  // for the slurm executor
+  // Below this much free space in the state directory no new job is claimed (a job needs room
+  // for its checkpoint), and a worker that fails is taken to have failed for want of space.
+  std::uint64_t min_free_bytes = 64ull << 20;
+  double storage_retry_seconds = 5;  // how often a daemon in storage trouble tries again
+};
+
+// What a running daemon reports about itself (GET /api/v1/health, settler status).
+struct DaemonHealth {
+  std::string storage_problem;  // "" when the state directory takes writes
+  std::string since;            // when the problem was first seen (UTC)
+  bool claiming = true;         // new jobs are being started
 };
 
 // Ensures the state directory exists and is writable; throws std::runtime_error saying what
@@ -53,10 +67,15 @@ class Daemon {
   static void install_signal_handlers();
 
   Store& store() { return *store_; }
+  DaemonHealth health() const;  // thread-safe
 
  private:
   void recover();
   void tick();
+  void tick_once();
+  void set_storage_problem(const std::string& problem);
+  bool storage_low() const;
+  void write_lock_file();
   void start(const JobRow& j);
   void ingest(const Exit& e);
   void log(const std::string& line) const;
@@ -68,6 +87,12 @@ class Daemon {
   std::map<std::int64_t, bool> resumed_;  // running job -> started from a checkpoint
   bool busy_ = false;                     // jobs ran since the queue was last idle
   std::string trouble_;                   // the executor's last reported trouble
+  std::vector<Exit> unrecorded_;          // reaped, not yet stored (the store refused a write)
+  std::map<std::int64_t, std::uintmax_t> log_start_;  // job -> its log's size at the start
+  std::map<std::int64_t, bool> exit_storage_low_;     // job -> space was short when it exited
+  mutable std::mutex health_m_;
+  DaemonHealth health_;
+  std::chrono::steady_clock::time_point next_retry_{};
 };
 
 // The job directory of a key under a state directory.

@@ -104,15 +104,28 @@ json status(Store& store, const fs::path& state, int cores) {
                                                                   : json(nullptr)}});
   }
   const long pid = daemon_pid(state);
+  const std::string storage = pid > 0 ? reported_storage_problem(state) : "";
   return {{"campaigns", campaigns},
           {"running", running},
-          {"daemon", pid > 0 ? json(pid) : json(nullptr)}};
+          {"daemon", pid > 0 ? json(pid) : json(nullptr)},
+          {"storage_problem", storage.empty() ? json(nullptr) : json(storage)}};
+}
+
+std::string reported_storage_problem(const fs::path& state) {
+  std::ifstream in(state / "daemon.lock");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("storage: ", 0) == 0) return line.substr(9);
+  return "";
 }
 
 std::string status_table(const json& s) {
   std::string out = s["daemon"].is_null()
                         ? "daemon: not running (start it with settler serve)\n"
                         : fmt::format("daemon: pid {}\n", s["daemon"].get<long>());
+  if (s.value("storage_problem", json()).is_string())
+    out += fmt::format("storage: {}\n  no new job is claimed until writes succeed again\n",
+                       s["storage_problem"].get<std::string>());
   out += fmt::format("\n{:<24} {:>6} {:>6} {:>7} {:>6} {:>8} {:>6} {:>9} {:>6} {:>8}\n", "campaign",
                      "jobs", "done", "running", "queued", "diverged", "failed", "cancelled", "prog",
                      "ETA");

@@ -26,5 +26,7 @@ std::string diagram_text(Store& store, const std::string& campaign = "");
 
 // The pid in STATE/daemon.lock if a daemon holds the lock now, else 0.
 long daemon_pid(const std::filesystem::path& state);
+// The storage problem a running daemon wrote into STATE/daemon.lock ("" if none).
+std::string reported_storage_problem(const std::filesystem::path& state);
 
 }  // namespace settler::orchestrator

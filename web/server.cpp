@@ -88,7 +88,8 @@ struct Context {
   fs::path state;
   std::string token;
   std::size_t max_sweep_jobs = 10000;
-  std::function<json()> health;  // the server's own counts
+  std::function<json()> health;         // the server's own counts
+  std::function<json()> daemon_health;  // the daemon's report, when it runs in this process
 };
 
 // Writes need the token; checked first, so a refused request touches nothing. The header must
@@ -211,6 +212,13 @@ void add_service_routes(HttpServer& s, const Context& ctx) {
   s.route("GET", "/api/v1/health", [ctx](const HttpRequest&, HttpResponse& res) {
     json h = {{"ok", true}, {"daemon", orch::daemon_pid(ctx.state)}};
     if (ctx.health) h["http"] = ctx.health();
+    // A full disk or a read-only state directory: the service answers, but claims no job.
+    const json d = ctx.daemon_health ? ctx.daemon_health() : json::object();
+    const std::string problem = d.value("storage_problem", "");
+    h["storage"] = problem.empty() ? json(nullptr)
+                                   : json{{"problem", problem}, {"since", d.value("since", "")}};
+    h["claiming_jobs"] = d.value("claiming", true);
+    if (!problem.empty()) h["ok"] = false;
     reply(res, h);
   });
 }
@@ -475,7 +483,7 @@ void WebServer::stop() {
 }
 
 void WebServer::routes() {
-  Context ctx{o_.state, token_, o_.max_sweep_jobs, {}};
+  Context ctx{o_.state, token_, o_.max_sweep_jobs, {}, o_.daemon_health};
   HttpServer* http = http_.get();
   ctx.health = [http] {
     const auto c = http->counts();

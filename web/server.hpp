@@ -7,8 +7,11 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "http.hpp"
 
@@ -21,6 +24,8 @@ struct WebOptions {
   std::size_t max_body_bytes = 1 << 20;
   std::size_t max_sweep_jobs = 10000;
   HttpLimits limits;  // connections, streams, timeouts (max_body_bytes above wins)
+  // The daemon's own report for GET /api/v1/health: {"storage_problem", "since", "claiming"}.
+  std::function<nlohmann::json()> daemon_health;
 };
 
 // The token in STATE/api-token, created (random, mode 0600) if missing.

@@ -323,3 +323,73 @@ TEST(Daemon, ADivergingJobIsRecordedAsDivergedAndTheDaemonGoesOn) {
   EXPECT_EQ(text.find("NaN"), std::string::npos);
   EXPECT_EQ(count(store, "SELECT COUNT(*) FROM jobs WHERE failures > 0"), 0);
 }
+
+// Issue 20: the daemon exited when the disk filled during a job ("database or disk is full"
+// while recording the worker's failure). The state directory here is a small tmpfs filled up
+// mid-job: the daemon stays up, reports the problem (settler status, GET /api/v1/health),
+// claims nothing, and when space returns resumes the job from its checkpoint, with no failure
+// counted.
+TEST(Daemon, AFullDiskDuringAJobLeavesTheDaemonUpAndItRecoversWhenSpaceReturns) {
+  const auto dir = scratch("disk-full");
+  const auto state = dir / "state";
+  fs::create_directories(state);
+  if (std::system(("mount -t tmpfs -o size=120m tmpfs '" + state.string() + "'").c_str()) != 0)
+    GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
+  struct Unmount {
+    fs::path p;
+    ~Unmount() {
+      if (std::system(("umount -l '" + p.string() + "'").c_str()) != 0) {
+      }
+    }
+  } unmount{state};
+  const auto sweep = write_sweep(dir, "full", {40}, 20000, 2000);
+  ASSERT_EQ(run_settler({"submit", sweep.string(), "--state", state.string()}, dir / "cli.log"), 0)
+      << file_text(dir / "cli.log");
+  const pid_t daemon =
+      spawn({"serve", "--state", state.string(), "--cores", "1", "--port", "0"}, dir / "serve.log");
+  Store store(state / "settler.db");
+  ASSERT_TRUE(wait_for(
+      [&] {
+        const auto j = store.job(1);
+        return j && j->state == "running" && fs::exists(state / "jobs" / j->key / "checkpoint.h5");
+      },
+      120s))
+      << file_text(dir / "serve.log");
+  // Fill the disk (dd stops at ENOSPC).
+  const fs::path filler = state / "filler";
+  if (std::system(
+          ("dd if=/dev/zero of='" + filler.string() + "' bs=1M count=400 2>/dev/null").c_str()) !=
+      0) {
+  }
+  ASSERT_TRUE(wait_for(
+      [&] {
+        run_settler({"status", "--state", state.string()}, dir / "status.log");
+        return file_text(dir / "status.log").find("storage: ") != std::string::npos;
+      },
+      90s))
+      << file_text(dir / "serve.log");
+  EXPECT_EQ(::kill(daemon, 0), 0) << "the daemon exited";
+  // The HTTP health check says so too.
+  const std::string log = file_text(dir / "serve.log");
+  const auto at = log.find("http://127.0.0.1:");
+  ASSERT_NE(at, std::string::npos) << log;
+  const int port = std::stoi(log.substr(at + 17));
+  const std::string health_cmd = "curl -s http://127.0.0.1:" + std::to_string(port) +
+                                 "/api/v1/health > '" + (dir / "health.json").string() + "'";
+  ASSERT_EQ(std::system(health_cmd.c_str()), 0);
+  const json health = json::parse(file_text(dir / "health.json"));
+  EXPECT_EQ(health["ok"], false) << health.dump();
+  EXPECT_TRUE(health["storage"].is_object()) << health.dump();
+  EXPECT_EQ(health["claiming_jobs"], false);
+  // Space returns: the job resumes and finishes, no failure counted.
+  fs::remove(filler);
+  ASSERT_TRUE(wait_for([&] { return store.job(1)->state == "done"; }, 240s))
+      << file_text(dir / "serve.log");
+  EXPECT_EQ(store.job(1)->failures, 0);
+  EXPECT_NE(file_text(dir / "serve.log").find("writes succeed again"), std::string::npos);
+  ::kill(daemon, SIGTERM);
+  EXPECT_EQ(exit_code(daemon), 0);
+  const json result = json::parse(file_text(state / "jobs" / store.job(1)->key / "result.json"));
+  EXPECT_EQ(result["steps"], 20000);
+  EXPECT_TRUE(result["resumed_from"].is_number()) << result.dump();
+}
