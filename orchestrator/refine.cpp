@@ -39,7 +39,10 @@ std::vector<Proposal> propose_refinement(const json& results) {
   }
   std::vector<Proposal> out;
   std::set<std::tuple<double, double, double, double>> proposed;
-  for (const auto& [td, points] : planes) {
+  for (const auto& plane : planes) {
+    // (named, not structured bindings: clang 14, used by the fuzz build, cannot capture those)
+    const auto& td = plane.first;
+    const auto& points = plane.second;
     std::set<double> istars, res;
     for (const auto& [ir, _] : points) istars.insert(ir.first), res.insert(ir.second);
     const std::vector<double> I(istars.begin(), istars.end()), R(res.begin(), res.end());

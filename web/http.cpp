@@ -400,6 +400,15 @@ MHD_Result HttpServer::Impl::answer(MHD_Connection* c, const HttpRequest& r, Htt
     s->source = std::move(res.stream);
     streams.push_back(s);
   }
+  // The first chunk at once (later ones come from the pump).
+  try {
+    StreamChunk first = s->source();
+    s->pending = std::move(first.text);
+    s->ended = !first.more;
+  } catch (const std::exception& e) {
+    s->pending = fmt::format("event: error\ndata: {}\n\n", error_body(e.what()));
+    s->ended = true;
+  }
   (void)r;
   MHD_Response* resp = MHD_create_response_from_callback(
       MHD_SIZE_UNKNOWN, 16 * 1024, read_stream, new std::shared_ptr<Stream>(s), free_stream);
@@ -479,7 +488,10 @@ void HttpServer::set_not_found(HttpHandler handler) {
 
 void HttpServer::start(const std::string& host, int port) {
   sockaddr_storage addr{};
-  unsigned flags = MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_EPOLL | MHD_ALLOW_SUSPEND_RESUME;
+  // poll(), not epoll: libmicrohttpd 0.9.75's edge-triggered epoll mode missed a client's
+  // half-close after a response and kept such connections until the idle timeout (found by
+  // fuzz_http); the connection caps keep poll's sets small.
+  unsigned flags = MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_POLL | MHD_ALLOW_SUSPEND_RESUME;
   auto* v4 = reinterpret_cast<sockaddr_in*>(&addr);
   auto* v6 = reinterpret_cast<sockaddr_in6*>(&addr);
   if (inet_pton(AF_INET, host.c_str(), &v4->sin_addr) == 1) {

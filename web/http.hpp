@@ -1,6 +1,6 @@
 // A small HTTP/1.1 server for the service's API and pages, over GNU libmicrohttpd (chosen over
 // cpp-httplib, whose thread-per-connection model let 16 slow or streaming clients hold every
-// worker). One epoll loop per loop thread reads every request head, so an idle or slow client
+// worker). One poll loop per loop thread reads every request head, so an idle or slow client
 // holds a socket and a few KiB, never a thread; connections are capped in total and per client
 // address; a request head must arrive within a deadline. Event streams are parked (suspended)
 // between writes and fed by one pump thread. Requests are parsed strictly (see http.cpp), and any

@@ -6,6 +6,7 @@
 
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
@@ -24,13 +25,14 @@ std::pair<XXH64_hash_t, std::uint64_t> hash_after_block(std::ifstream& in) {
   XXH3_state_t* st = XXH3_createState();
   XXH3_64bits_reset(st);
   in.seekg(std::streamoff(kSealBlockBytes));
-  std::vector<char> buf(1 << 20);
+  const std::size_t chunk = 256 * 1024;
+  std::unique_ptr<char[]> buf(new char[chunk]);  // not zeroed: it is overwritten by each read
   std::uint64_t total = kSealBlockBytes;
   while (in) {
-    in.read(buf.data(), std::streamsize(buf.size()));
+    in.read(buf.get(), std::streamsize(chunk));
     const auto n = std::size_t(in.gcount());
     if (n == 0) break;
-    XXH3_64bits_update(st, buf.data(), n);
+    XXH3_64bits_update(st, buf.get(), n);
     total += n;
   }
   const XXH64_hash_t h = XXH3_64bits_digest(st);
@@ -65,6 +67,10 @@ std::optional<std::string> verify_sealed_file(const fs::path& path) {
           3 ||
       std::strcmp(magic, kMagic) != 0)
     return "no seal (not written by this version of settler, or its first block is damaged)";
+  // Every byte of the block is part of the seal: the padding must be as written too.
+  std::string expected = fmt::format("{}\nbytes {}\nxxh3-64 {:016x}\n", kMagic, bytes, hash);
+  expected.resize(kSealBlockBytes, '\0');
+  if (expected != header) return "its seal block is damaged";
   const auto [actual, total] = hash_after_block(in);
   if (total != bytes)
     return fmt::format("truncated or extended: {} bytes, sealed with {}", total, bytes);

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# The fuzzing part of the test suite: builds the libFuzzer harnesses of tests/fuzz/ with clang-14,
+# AddressSanitizer and UBSan in build-fuzz/, runs each for SECONDS (default 45) on a copy of its
+# seed corpus (tests/fuzz/corpus/NAME), prints the executions each reached, and fails on the
+# first crash, leak, hang or sanitizer finding (the input is left as build-fuzz/crash-NAME-*).
+#   bash scripts/fuzz.sh [SECONDS] [HARNESS...]     harnesses: scene sweep http checkpoint
+# SETTLER_FUZZ_CORPUS=DIR keeps each harness's grown corpus in DIR/NAME (bench/fuzz.sh does).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-45}
+shift || true
+harnesses=("$@")
+[ ${#harnesses[@]} -gt 0 ] || harnesses=(scene sweep http checkpoint)
+CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DSETTLER_FUZZ=ON -DSETTLER_BUILD_TESTS=OFF > build-fuzz.log 2>&1 || { cat build-fuzz.log; exit 1; }
+cmake --build build-fuzz -j2 --target fuzz_scene fuzz_sweep fuzz_http fuzz_checkpoint \
+  >> build-fuzz.log 2>&1 || { tail -50 build-fuzz.log; exit 1; }
+for h in "${harnesses[@]}"; do
+  if [ -n "${SETTLER_FUZZ_CORPUS:-}" ]; then
+    work="$SETTLER_FUZZ_CORPUS/$h"
+    mkdir -p "$work"
+  else
+    work=$(mktemp -d)
+  fi
+  cp -rn "tests/fuzz/corpus/$h/." "$work/"
+  log="build-fuzz/fuzz_$h.log"
+  if ! "build-fuzz/tests/fuzz/fuzz_$h" -max_total_time="$seconds" -max_len=65536 -timeout=20 \
+       -rss_limit_mb=4096 -print_final_stats=1 -artifact_prefix="build-fuzz/crash-$h-" "$work" \
+       > "$log" 2>&1; then
+    tail -80 "$log"
+    echo "fuzz_$h: FAILED (input kept as build-fuzz/crash-$h-*)"
+    exit 1
+  fi
+  runs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | awk '{print $2}')
+  corpus=$(ls "$work" | wc -l)
+  echo "fuzz_$h: ${runs:-?} executions in $seconds s, corpus $corpus inputs, no finding"
+  [ -n "${SETTLER_FUZZ_CORPUS:-}" ] || rm -rf "$work"
+done

@@ -1,0 +1,112 @@
+// libFuzzer harness: the fuzz input is sent as raw bytes to the real HTTP server (web/, on
+// libmicrohttpd, over loopback TCP) in front of a real state directory; the server must stay
+// alive and keep answering: after every input a health request on a new connection must get
+// its 200 within 5 s. A crash anywhere in the server's threads ends this process, which is what
+// libFuzzer reports. (An input may open an event stream, which legitimately stays open: the
+// harness reads its answer for at most 200 ms and allows two streams at once.)
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "server.hpp"
+
+namespace {
+
+std::unique_ptr<settler::web::WebServer> server;
+int port = 0;
+
+}  // namespace
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  namespace fs = std::filesystem;
+  const fs::path state =
+      fs::temp_directory_path() / ("settler-fuzz-http-" + std::to_string(getpid()));
+  fs::remove_all(state);
+  settler::web::WebOptions o;
+  o.state = state;
+  o.port = 0;
+  o.max_body_bytes = 64 * 1024;
+  o.max_sweep_jobs = 4;
+  o.limits.header_timeout_ms = 300;
+  o.limits.idle_timeout_s = 2;
+  o.limits.max_streams = 2;
+  o.limits.max_connections = 2000;
+  o.limits.max_connections_per_client = 2000;
+  server = std::make_unique<settler::web::WebServer>(o);
+  server->start();
+  port = server->port();
+  static fs::path to_remove = state;
+  std::atexit([] {
+    server->stop();
+    server.reset();
+    fs::remove_all(to_remove);
+  });
+  return 0;
+}
+
+namespace {
+
+int connect_to_server() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(std::uint16_t(port));
+  inet_pton(AF_INET, "127.0.0.1", &to.sin_addr);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&to), sizeof to) != 0) {
+    std::fprintf(stderr, "the server does not accept connections any more\n");
+    std::abort();
+  }
+  return fd;
+}
+
+void send_all(int fd, const void* data, std::size_t size) {
+  std::size_t sent = 0;
+  while (sent < size) {
+    const ssize_t n = ::send(fd, static_cast<const char*>(data) + sent, size - sent, MSG_NOSIGNAL);
+    if (n <= 0) break;
+    sent += std::size_t(n);
+  }
+}
+
+// What arrives until the server closes or `ms` pass without a byte.
+std::string read_for(int fd, int ms) {
+  std::string out;
+  char buf[65536];
+  for (;;) {
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, ms) <= 0) break;
+    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+    if (n <= 0) break;
+    out.append(buf, std::size_t(n));
+  }
+  return out;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const int fd = connect_to_server();
+  send_all(fd, data, size);
+  ::shutdown(fd, SHUT_WR);
+  read_for(fd, 200);
+  ::close(fd);
+  const int h = connect_to_server();
+  const std::string req = "GET /api/v1/health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n";
+  send_all(h, req.data(), req.size());
+  const std::string answer = read_for(h, 5000);
+  ::close(h);
+  if (answer.rfind("HTTP/1.1 200", 0) != 0) {
+    std::fprintf(stderr, "the health check got no 200 after this input: '%s'\n", answer.c_str());
+    std::abort();
+  }
+  return 0;
+}
