@@ -153,7 +153,7 @@ void add_queue(CLI::App& app) {
     c->callback([=] {
       const auto s = orch::sweep_from_json(read_document(*file));
       auto store = open_store(*state, true);
-      const auto e = orch::estimate(s, *store, int(std::thread::hardware_concurrency()));
+      const auto e = orch::estimate(s, *store, orch::service_cores(*state));
       const auto r = store->submit(s);
       std::printf("campaign '%s' (id %lld): %d new job(s), %d already queued or run%s\n",
                   s.name.c_str(), (long long)r.campaign_id, r.new_jobs, r.existing_jobs,
@@ -172,7 +172,7 @@ void add_queue(CLI::App& app) {
     c->add_flag("--json", *as_json, "JSON instead of a table");
     c->callback([=] {
       auto store = open_store(*state, false);
-      const auto s = orch::status(*store, *state, int(std::thread::hardware_concurrency()));
+      const auto s = orch::status(*store, *state, orch::service_cores(*state));
       std::printf("%s\n", *as_json ? s.dump(2).c_str() : orch::status_table(s).c_str());
     });
   }

@@ -48,8 +48,9 @@ void add_run(CLI::App& app) {
     // naming the knob to turn.
     bool refused = false;
     for (const auto& f : scene::check_validity(s)) {
-      std::fprintf(stderr, "settler run: %s: %s\n",
-                   f.error ? (*force ? "error (forced)" : "error") : "warning", f.message.c_str());
+      std::fprintf(stderr, "settler run: %s: %s%s%s\n",
+                   f.error ? (*force ? "error (forced)" : "error") : "warning", f.field.c_str(),
+                   f.field.empty() ? "" : ": ", f.message.c_str());
       refused = refused || (f.error && !*force);
     }
     if (refused) throw CLI::RuntimeError(2);

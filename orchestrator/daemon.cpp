@@ -380,7 +380,7 @@ DaemonHealth Daemon::health() const {
 // daemon.lock: the pid, then the storage problem if there is one. The file was given its blocks
 // at start (posix_fallocate), so these writes need no new space on a full disk.
 void Daemon::write_lock_file() {
-  std::string text = std::to_string(::getpid()) + "\n";
+  std::string text = std::to_string(::getpid()) + "\ncores: " + std::to_string(o_.cores) + "\n";
   {
     std::lock_guard l(health_m_);
     if (!health_.storage_problem.empty())

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -109,6 +110,16 @@ json status(Store& store, const fs::path& state, int cores) {
           {"running", running},
           {"daemon", pid > 0 ? json(pid) : json(nullptr)},
           {"storage_problem", storage.empty() ? json(nullptr) : json(storage)}};
+}
+
+int service_cores(const fs::path& state) {
+  if (daemon_pid(state) > 0) {
+    std::ifstream in(state / "daemon.lock");
+    std::string line;
+    while (std::getline(in, line))
+      if (line.rfind("cores: ", 0) == 0) return std::max(1, std::atoi(line.c_str() + 7));
+  }
+  return int(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 std::string reported_storage_problem(const fs::path& state) {

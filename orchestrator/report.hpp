@@ -26,6 +26,9 @@ std::string diagram_text(Store& store, const std::string& campaign = "");
 
 // The pid in STATE/daemon.lock if a daemon holds the lock now, else 0.
 long daemon_pid(const std::filesystem::path& state);
+// The cores the running daemon uses (its --cores, from STATE/daemon.lock), or this machine's
+// when none runs: what estimates and ETAs divide by.
+int service_cores(const std::filesystem::path& state);
 // The storage problem a running daemon wrote into STATE/daemon.lock ("" if none).
 std::string reported_storage_problem(const std::filesystem::path& state);
 

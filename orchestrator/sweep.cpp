@@ -280,12 +280,16 @@ Sweep sweep_from_json(const json& doc, const SweepLimits& limits) {
   // queued: a sweep is refused whole, naming the first points and the knob to turn.
   std::vector<std::string> refused;
   std::size_t count = 0;
+  std::string knob;  // the JSON path of the first refusal's knob
   for (const auto& j : s.jobs()) {
     std::string why;
     try {
       const auto sc = scene::two_disk_scene(j.scene_parameters(s.checkpoint_every));
       for (const auto& f : scene::check_validity(sc))
-        if (f.error) why += (why.empty() ? "" : "; ") + f.message;
+        if (f.error) {
+          why += (why.empty() ? "" : "; ") + (f.field.empty() ? "" : f.field + ": ") + f.message;
+          if (knob.empty()) knob = f.field;
+        }
     } catch (const std::exception& e) {
       why = e.what();
     }
@@ -299,7 +303,7 @@ Sweep sweep_from_json(const json& doc, const SweepLimits& limits) {
   if (count > 0) {
     std::string list;
     for (const auto& r : refused) list += "\n  " + r;
-    bad("", fmt::format("{} of {} points cannot run as set:{}", count, n, list));
+    bad(knob, fmt::format("{} of {} points cannot run as set:{}", count, n, list));
   }
   return s;
 }

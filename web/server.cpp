@@ -237,7 +237,7 @@ void add_campaign_routes(HttpServer& s, const Context& ctx) {
     try {
       const auto sweep = orch::sweep_from_json(doc, limits);
       auto& store = store_for(ctx.state);
-      const auto e = orch::estimate(sweep, store, int(std::thread::hardware_concurrency()));
+      const auto e = orch::estimate(sweep, store, orch::service_cores(ctx.state));
       const auto r = store.submit(sweep);
       reply(res,
             {{"campaign", sweep.name},
@@ -254,13 +254,12 @@ void add_campaign_routes(HttpServer& s, const Context& ctx) {
     }
   });
   s.route("GET", "/api/v1/campaigns", [ctx](const HttpRequest&, HttpResponse& res) {
-    reply(res,
-          orch::status(store_for(ctx.state), ctx.state, int(std::thread::hardware_concurrency())));
+    reply(res, orch::status(store_for(ctx.state), ctx.state, orch::service_cores(ctx.state)));
   });
   s.route("GET", "/api/v1/campaigns/([^/]+)", [ctx](const HttpRequest& req, HttpResponse& res) {
     auto& store = store_for(ctx.state);
     const std::string name = req.matches[1];
-    const auto st = orch::status(store, ctx.state, int(std::thread::hardware_concurrency()));
+    const auto st = orch::status(store, ctx.state, orch::service_cores(ctx.state));
     for (const auto& c : st["campaigns"])
       if (c["campaign"] == name) {
         json jobs = json::array();
@@ -450,7 +449,7 @@ void add_page_routes(HttpServer& s, const Context& ctx) {
   s.route("GET", "/campaigns/([^/]+)", [ctx](const HttpRequest& req, HttpResponse& res) {
     auto& store = store_for(ctx.state);
     const std::string name = req.matches[1];
-    const auto st = orch::status(store, ctx.state, int(std::thread::hardware_concurrency()));
+    const auto st = orch::status(store, ctx.state, orch::service_cores(ctx.state));
     for (const auto& c : st["campaigns"])
       if (c["campaign"] == name) return reply_html(res, campaign_page(c, store.jobs(name)));
     reply_html(res, not_found_page("no campaign " + name), 404);

@@ -90,6 +90,18 @@ Scene two_disk_scene(const TwoDiskParameters& p) {
 
 std::vector<Finding> check_validity(const Scene& s, double memory) {
   std::vector<Finding> out;
+  const bool built = s.parameters.value("builder", "") == "two-disk";
+  std::size_t fastest = 0, thinnest_body = 0;
+  for (std::size_t i = 0; i < s.bodies.size(); ++i) {
+    if (s.bodies[i].initial.velocity.norm() > s.bodies[fastest].initial.velocity.norm())
+      fastest = i;
+    if (s.bodies[i].shape == "cylinder" && (s.bodies[thinnest_body].shape != "cylinder" ||
+                                            s.bodies[i].length < s.bodies[thinnest_body].length))
+      thinnest_body = i;
+  }
+  const auto body_field = [](std::size_t i, const char* key) {
+    return fmt::format("bodies[{}].{}", i, key);
+  };
   const double tau = lattice::tau_from_viscosity(s.viscosity);
   double u = 0, thinnest = 1e300, largest = 0;
   for (const auto& b : s.bodies) {
@@ -99,42 +111,54 @@ std::vector<Finding> check_validity(const Scene& s, double memory) {
   }
   if (s.parameters.contains("u_ref")) u = std::max(u, s.parameters["u_ref"].get<double>());
   if (tau < 0.5 + 1e-3)
-    out.push_back({true, fmt::format("tau = {:.5f} is at the stability edge 1/2: raise d_eq or "
-                                     "u_ref (nu = u_ref d_eq / Re), or lower Re",
-                                     tau)});
+    out.push_back({true,
+                   fmt::format("tau = {:.5f} is at the stability edge 1/2: raise d_eq or "
+                               "u_ref (nu = u_ref d_eq / Re), or lower Re",
+                               tau),
+                   built ? "fidelity.deq" : "fluid.viscosity"});
   else if (tau < 0.505)
-    out.push_back({false, fmt::format("tau = {:.4f} is close to 1/2; light thin disks were "
-                                      "unstable at 0.502 (docs/VALIDATION.md): consider a larger "
-                                      "d_eq or u_ref",
-                                      tau)});
+    out.push_back({false,
+                   fmt::format("tau = {:.4f} is close to 1/2; light thin disks were "
+                               "unstable at 0.502 (docs/VALIDATION.md): consider a larger "
+                               "d_eq or u_ref",
+                               tau),
+                   built ? "fidelity.deq" : "fluid.viscosity"});
   const double mach = u * std::sqrt(3.0);
   if (mach > 0.3)
-    out.push_back({true, fmt::format("Mach number {:.2f} (u = {:.3f}) is compressible: lower u_ref "
-                                     "below 0.17",
-                                     mach, u)});
+    out.push_back({true,
+                   fmt::format("Mach number {:.2f} (u = {:.3f}) is compressible: lower u_ref "
+                               "below 0.17",
+                               mach, u),
+                   built ? "fidelity.u_ref" : body_field(fastest, "velocity")});
   else if (mach > 0.17)
-    out.push_back({false, fmt::format("Mach number {:.2f}: compressibility errors grow as Ma^2; "
-                                      "u_ref below 0.1 keeps them under 1 %",
-                                      mach)});
+    out.push_back({false,
+                   fmt::format("Mach number {:.2f}: compressibility errors grow as Ma^2; "
+                               "u_ref below 0.1 keeps them under 1 %",
+                               mach),
+                   built ? "fidelity.u_ref" : body_field(fastest, "velocity")});
   if (u > 0 && u / s.viscosity > 40)
-    out.push_back({false, fmt::format("grid Reynolds number u/nu = {:.0f} (Re / d_eq) is above "
-                                      "the paper's own 31 (Re 1000 at d_eq 31.88): raise d_eq",
-                                      u / s.viscosity)});
+    out.push_back({false,
+                   fmt::format("grid Reynolds number u/nu = {:.0f} (Re / d_eq) is above "
+                               "the paper's own 31 (Re 1000 at d_eq 31.88): raise d_eq",
+                               u / s.viscosity),
+                   built ? "fidelity.deq" : "fluid.viscosity"});
   if (thinnest < std::sqrt(2.0))
-    out.push_back(
-        {true, fmt::format("a disk is {:.2f} cells thick: diagonal links pass through it "
-                           "below sqrt 2 = 1.41; raise d_eq to at least {:.1f}",
-                           thinnest,
-                           s.parameters.contains("deq")
-                               ? s.parameters["deq"].get<double>() * std::sqrt(2.0) / thinnest
-                               : 0.0)});
+    out.push_back({true,
+                   fmt::format("a disk is {:.2f} cells thick: diagonal links pass through it "
+                               "below sqrt 2 = 1.41; raise d_eq to at least {:.1f}",
+                               thinnest,
+                               s.parameters.contains("deq")
+                                   ? s.parameters["deq"].get<double>() * std::sqrt(2.0) / thinnest
+                                   : 0.0),
+                   built ? "fidelity.deq" : body_field(thinnest_body, "shape.length")});
   const double bytes =
       double(s.shape.cells()) * (s.fidelity.precision == lattice::Precision::single ? 100 : 180);
   if (memory > 0 && bytes > 0.8 * memory)
-    out.push_back(
-        {true, fmt::format("the lattice needs about {:.1f} GB of {:.1f} GB: lower d_eq or "
-                           "use float",
-                           bytes / 1e9, memory / 1e9)});
+    out.push_back({true,
+                   fmt::format("the lattice needs about {:.1f} GB of {:.1f} GB: lower d_eq or "
+                               "use float",
+                               bytes / 1e9, memory / 1e9),
+                   built ? "fidelity.deq" : "domain.cells"});
   // An exactly coaxial release (theta0 = 0: faces on lattice planes, one disk in the other's
   // wake) diverged at d_eq 8, 10 and 12 once the trailing disk drafted onto the leading one
   // (docs/ACCURACY.md): resolution only delays it; a small tilt does not.
@@ -144,7 +168,8 @@ std::vector<Finding> check_validity(const Scene& s, double memory) {
                    "theta0 = 0: an exactly coaxial release diverged at d_eq 8 to 12 when "
                    "the trailing disk drafted onto the leading one (a higher d_eq only "
                    "delays it, docs/ACCURACY.md); release at theta0 = 1 deg or more to "
-                   "break the symmetry"});
+                   "break the symmetry",
+                   "theta0"});
   // Bodies that overlap at release would start inside the contact model's stiffest layer.
   auto shape_of = [](const BodySpec& b) -> std::shared_ptr<const body::Shape> {
     if (b.shape == "sphere") return std::make_shared<body::Sphere>(b.diameter);
@@ -155,20 +180,26 @@ std::vector<Finding> check_validity(const Scene& s, double memory) {
       const auto g = contact::between(*shape_of(s.bodies[i]), s.bodies[i].initial,
                                       *shape_of(s.bodies[j]), s.bodies[j].initial);
       if (g.gap < 0)
-        out.push_back({true, fmt::format("bodies {} and {} overlap at release by {:.2f} cells: "
-                                         "raise d2 (or change theta0)",
-                                         s.bodies[i].name, s.bodies[j].name, -g.gap)});
+        out.push_back({true,
+                       fmt::format("bodies {} and {} overlap at release by {:.2f} cells: "
+                                   "raise d2 (or change theta0)",
+                                   s.bodies[i].name, s.bodies[j].name, -g.gap),
+                       built ? "d2" : body_field(j, "position")});
       else if (g.gap < 1)
-        out.push_back({false, fmt::format("bodies {} and {} start {:.2f} cells apart: in contact "
-                                          "from the first step",
-                                          s.bodies[i].name, s.bodies[j].name, g.gap)});
+        out.push_back({false,
+                       fmt::format("bodies {} and {} start {:.2f} cells apart: in contact "
+                                   "from the first step",
+                                   s.bodies[i].name, s.bodies[j].name, g.gap),
+                       built ? "d2" : body_field(j, "position")});
     }
   for (int axis = 0; axis < 3; ++axis) {
     const int n = axis == 0 ? s.shape.nx : (axis == 1 ? s.shape.ny : s.shape.nz);
     if (largest > 0 && n < largest + 2)
-      out.push_back({true, fmt::format("the domain is {} cells along {}, the largest body {:.1f}: "
-                                       "enlarge the domain",
-                                       n, "xyz"[axis], largest)});
+      out.push_back({true,
+                     fmt::format("the domain is {} cells along {}, the largest body {:.1f}: "
+                                 "enlarge the domain",
+                                 n, "xyz"[axis], largest),
+                     built ? "fidelity.deq" : "domain.cells"});
   }
   return out;
 }

@@ -41,6 +41,10 @@ double gravity_for_reynolds(double re_dc, double u, double dc, double deq, doubl
 struct Finding {
   bool error;
   std::string message;  // says which knob to turn
+  // The knob's JSON path: the sweep/builder key for a two-disk scene ("fidelity.deq",
+  // "fidelity.u_ref", "d2"), the scene document's key otherwise ("fluid.viscosity",
+  // "bodies[1].shape.length", "domain.cells").
+  std::string field = "";
 };
 std::vector<Finding> check_validity(const Scene& s, double memory_bytes_available = 0);
 

@@ -75,6 +75,9 @@ TEST(Cli, BadInputIsRefusedByName) {
       {"bench lattice --size 0", "--size"},
       {"bench lattice --repeat 0", "--repeat"},
       {"frobnicate", "frobnicate"},
+      // Issue 20: saturated to INT64_MAX before; now refused naming the option.
+      {"run /dev/null --out /tmp/x --steps 99999999999999999999", "--steps"},
+      {"run /dev/null --out /tmp/x --steps 1.5", "--steps"},
   };
   for (const auto& c : cases) {
     const auto r = settler(c.args);

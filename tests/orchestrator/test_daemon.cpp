@@ -393,3 +393,22 @@ TEST(Daemon, AFullDiskDuringAJobLeavesTheDaemonUpAndItRecoversWhenSpaceReturns) 
   EXPECT_EQ(result["steps"], 20000);
   EXPECT_TRUE(result["resumed_from"].is_number()) << result.dump();
 }
+
+// Issue 20: with the daemon on one core the submit estimate said "2 at once" (it divided by
+// this machine's cores); it now divides by the running daemon's --cores.
+TEST(Daemon, TheEstimateUsesTheRunningDaemonsCores) {
+  const auto dir = scratch("estimate-cores");
+  const auto state = dir / "state";
+  const pid_t daemon =
+      spawn({"serve", "--state", state.string(), "--cores", "1", "--port", "0"}, dir / "serve.log");
+  ASSERT_TRUE(wait_for(
+      [&] { return file_text(dir / "serve.log").find("cores") != std::string::npos; }, 30s));
+  const auto sweep = write_sweep(dir, "two", {20, 30}, 100, 50,
+                                 {{"window", {{"start", "00:00"}, {"end", "00:01"}}}});
+  ASSERT_EQ(run_settler({"submit", sweep.string(), "--state", state.string()}, dir / "cli.log"), 0)
+      << file_text(dir / "cli.log");
+  EXPECT_NE(file_text(dir / "cli.log").find(", 1 at once"), std::string::npos)
+      << file_text(dir / "cli.log");
+  ::kill(daemon, SIGTERM);
+  EXPECT_EQ(exit_code(daemon), 0);
+}

@@ -178,6 +178,34 @@ TEST(Sweep, RangesAndIdentity) {
   EXPECT_NE(a.key(), b.key());
   EXPECT_EQ(job_from_params(a.params()).params(), a.params());
   EXPECT_EQ(a.key().size(), 16u);
+  // Issue 20: theta0 -0.0 and 0 made two jobs with different keys.
+  b = a;
+  a.theta0 = 0.0;
+  b.theta0 = -0.0;
+  EXPECT_EQ(a.key(), b.key());
+  json z = tiny_sweep("z", {50});
+  z["theta0"] = {0.0, -0.0};
+  EXPECT_THROW(sweep_from_json(z), std::invalid_argument);  // the same point twice
+}
+
+// Issue 20: run.steps 1.5 ran as 1 step although the schema says integer.
+TEST(Sweep, IntegersAreIntegersNeverTruncated) {
+  for (const char* field : {"steps", "checkpoint_every", "trajectory_every"}) {
+    json d = tiny_sweep("i", {50});
+    d["run"] = {{field, 1.5}};
+    try {
+      sweep_from_json(d);
+      ADD_FAILURE() << field << " 1.5 was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("sweep.run.") + field), std::string::npos)
+          << e.what();
+    }
+    d["run"] = {{field, 200.0}};  // an integral value written as a float is that integer
+    EXPECT_NO_THROW(sweep_from_json(d)) << field;
+  }
+  json d = tiny_sweep("i", {50});
+  d["threads"] = 2.5;
+  EXPECT_THROW(sweep_from_json(d), std::invalid_argument);
 }
 
 TEST(Store, ASecondCampaignSharesThePointsItHasInCommon) {

@@ -53,6 +53,30 @@ TEST(TwoDisk, SectionThreeGeometryAndTheFluidForRe) {
   EXPECT_EQ(scene::to_json(scene::scene_from_json(scene::to_json(s))), scene::to_json(s));
 }
 
+// Issue 20: the Mach, thickness and size findings named the quantity but not the JSON path.
+TEST(TwoDisk, ValidityFindingsNameTheirJsonPath) {
+  auto field_of = [](const std::vector<scene::Finding>& f, const std::string& text) {
+    for (const auto& x : f)
+      if (x.message.find(text) != std::string::npos) return x.field;
+    return std::string("(no such finding)");
+  };
+  scene::TwoDiskParameters p;
+  p.re = 1000;
+  p.deq = 6;
+  auto s = scene::two_disk_scene(p);
+  EXPECT_EQ(field_of(scene::check_validity(s), "cells thick"), "fidelity.deq");
+  EXPECT_EQ(field_of(scene::check_validity(s), "stability edge"), "fidelity.deq");
+  // The same scene as a hand-written document: the document's own keys.
+  s.parameters = nlohmann::json::object();
+  s.bodies[1].initial.velocity = body::Vec3(0, -0.3, 0);
+  const auto f = scene::check_validity(s);
+  EXPECT_EQ(field_of(f, "cells thick"), "bodies[0].shape.length");
+  EXPECT_EQ(field_of(f, "Mach number"), "bodies[1].velocity");
+  EXPECT_EQ(field_of(f, "stability edge"), "fluid.viscosity");
+  s.shape.nx = 10;
+  EXPECT_EQ(field_of(scene::check_validity(s), "enlarge the domain"), "domain.cells");
+}
+
 TEST(TwoDisk, ValidityLimitsNameTheKnob) {
   auto has = [](const std::vector<scene::Finding>& f, bool error, const std::string& text) {
     for (const auto& x : f)

@@ -170,6 +170,9 @@ TEST_F(Hardening, BadNumbersAndNamesGet400NamingTheField) {
       {R"({"settler_sweep": 1, "name": "d", "istar": [0.0286], "re": [50], "run": {"steps": 1.5}})",
        "run.steps"},
       {"{\"settler_sweep\": 1, \"name\": \"bad\xff\xfe\", \"istar\": [0.0286], \"re\": [50]}", ""},
+      // A disk 1.13 cells thick at every point: the knob is the sweep's fidelity.deq.
+      {R"({"settler_sweep": 1, "name": "f", "istar": [0.00597], "re": [50], "fidelity": {"deq": 6}})",
+       "fidelity.deq"},
   };
   for (const auto& c : cases) {
     std::string response;
