@@ -256,8 +256,9 @@ void on_completed(void* cls, MHD_Connection* c, void** con_cls, MHD_RequestTermi
   auto& impl = *static_cast<HttpServer::Impl*>(cls);
   delete static_cast<Pending*>(*con_cls);
   *con_cls = nullptr;
+  void* key = socket_context_of(c);
   std::lock_guard lock(impl.m);
-  if (const auto it = impl.connections.find(socket_context_of(c)); it != impl.connections.end())
+  if (const auto it = impl.connections.find(key); it != impl.connections.end())
     it->second.in_request = false, it->second.since = Clock::now();
 }
 
@@ -386,20 +387,26 @@ void HttpServer::Impl::check(const HttpRequest& r, const Route* route) const {
 MHD_Result HttpServer::Impl::answer(MHD_Connection* c, const HttpRequest& r, HttpResponse res) {
   if (!res.stream) return send(c, res.status, res.body, res.content_type, res.headers);
   auto s = std::make_shared<Stream>();
+  std::size_t open = 0;
   {
     std::lock_guard lock(m);
     std::erase_if(streams, [](const auto& x) {
       std::lock_guard l(x->m);
       return x->closed;
     });
-    if (streams.size() >= limits.max_streams || stopping)
-      return send_error(c, HttpError(503, fmt::format("{} event streams are open, the most this "
-                                                      "server keeps: try again later",
-                                                      streams.size())));
-    s->connection = c;
-    s->source = std::move(res.stream);
-    streams.push_back(s);
+    open = streams.size();
+    if (open < limits.max_streams && !stopping) {
+      s->connection = c;
+      s->source = std::move(res.stream);
+      streams.push_back(s);
+    }
   }
+  // (Answered outside the lock: libmicrohttpd may hold its own while it calls on_connection,
+  // which takes ours.)
+  if (!s->connection)
+    return send_error(c, HttpError(503, fmt::format("{} event streams are open, the most this "
+                                                    "server keeps: try again later",
+                                                    open)));
   // The first chunk at once (later ones come from the pump).
   try {
     StreamChunk first = s->source();
@@ -459,13 +466,20 @@ void HttpServer::Impl::run_pump() {
       } catch (const std::exception& e) {
         chunk = {fmt::format("event: error\ndata: {}\n\n", error_body(e.what())), false};
       }
-      std::lock_guard l(s->m);
-      s->pending += chunk.text;
-      if (!chunk.more) s->ended = true;
-      if (s->suspended && (!s->pending.empty() || s->ended) && s->connection) {
-        s->suspended = false;
-        MHD_resume_connection(s->connection);
+      MHD_Connection* wake = nullptr;
+      {
+        std::lock_guard l(s->m);
+        s->pending += chunk.text;
+        if (!chunk.more) s->ended = true;
+        if (s->suspended && (!s->pending.empty() || s->ended) && s->connection) {
+          s->suspended = false;  // from here on only this thread may resume it
+          wake = s->connection;
+        }
       }
+      // Outside the stream's lock: libmicrohttpd takes its own in here and may hold it while it
+      // calls free_stream, which takes ours. A suspended connection cannot be closed, so it
+      // is still there.
+      if (wake) MHD_resume_connection(wake);
     }
   }
 }
@@ -530,6 +544,7 @@ void HttpServer::stop() {
   if (impl_->pump.joinable()) impl_->pump.join();
   // No connection may stay suspended when the daemon stops: end every stream, wake it, and give
   // the loops a moment to send the last chunk.
+  std::vector<MHD_Connection*> wake;
   {
     std::lock_guard lock(impl_->m);
     for (auto& s : impl_->streams) {
@@ -537,10 +552,11 @@ void HttpServer::stop() {
       s->ended = true;
       if (s->suspended && s->connection) {
         s->suspended = false;
-        MHD_resume_connection(s->connection);
+        wake.push_back(s->connection);
       }
     }
   }
+  for (auto* c : wake) MHD_resume_connection(c);
   for (int i = 0; i < 100; ++i) {
     bool open = false;
     {

@@ -78,7 +78,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::fprintf(stderr, "a changed checkpoint passed verification\n");
     std::abort();
   }
-  settler::scene::Simulation<float> sim(tiny());
-  if (settler::run::read_checkpoint(path, sim) != 3) std::abort();
+  // The unchanged file restores (once: building a simulation costs milliseconds, and the same
+  // file gives no new coverage).
+  static bool restored = false;
+  if (!restored) {
+    settler::scene::Simulation<float> sim(tiny());
+    if (settler::run::read_checkpoint(path, sim) != 3) std::abort();
+    restored = true;
+  }
   return 0;
 }

@@ -36,7 +36,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   o.port = 0;
   o.max_body_bytes = 64 * 1024;
   o.max_sweep_jobs = 4;
-  o.limits.header_timeout_ms = 300;
+  o.limits.header_timeout_ms = 2000;  // inputs are half-closed, so only a loaded machine waits
   o.limits.idle_timeout_s = 2;
   o.limits.max_streams = 2;
   o.limits.max_connections = 2000;
