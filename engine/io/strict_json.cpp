@@ -37,6 +37,15 @@ std::string path_of(const std::vector<Frame>& stack, const std::string& last = "
   return p;
 }
 
+// A member or element has been read: an error from here on is not inside it.
+void member_done(std::vector<Frame>& stack) {
+  if (stack.empty()) return;
+  if (stack.back().array)
+    ++stack.back().index;
+  else
+    stack.back().key.clear();
+}
+
 }  // namespace
 
 json parse_strict_json(std::string_view text) {
@@ -62,10 +71,10 @@ json parse_strict_json(std::string_view text) {
       case json::parse_event_t::object_end:
       case json::parse_event_t::array_end:
         stack.pop_back();
-        if (!stack.empty() && stack.back().array) ++stack.back().index;
+        member_done(stack);
         break;
       case json::parse_event_t::value:
-        if (!stack.empty() && stack.back().array) ++stack.back().index;
+        member_done(stack);
         break;
     }
     return true;
@@ -75,10 +84,15 @@ json parse_strict_json(std::string_view text) {
   } catch (const JsonDocumentError&) {
     throw;
   } catch (const json::out_of_range& e) {  // 406: a number past double's range, e.g. 1e999
+    const std::string at = path_of(stack);
     throw JsonDocumentError(
-        "not valid JSON: a number is out of range (" + std::string(e.what()) + ")", path_of(stack));
+        (at.empty() ? "" : at + ": ") + "a number past the range of a double (" + e.what() + ")",
+        at);
   } catch (const json::exception& e) {
-    throw JsonDocumentError(std::string("not valid JSON: ") + e.what(), "");
+    // Where the parser stopped: the member or element it was reading ("name" for a name with
+    // invalid UTF-8 bytes).
+    const std::string at = path_of(stack);
+    throw JsonDocumentError((at.empty() ? "" : at + ": ") + "not valid JSON: " + e.what(), at);
   }
 }
 

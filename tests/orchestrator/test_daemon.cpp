@@ -412,3 +412,35 @@ TEST(Daemon, TheEstimateUsesTheRunningDaemonsCores) {
   ::kill(daemon, SIGTERM);
   EXPECT_EQ(exit_code(daemon), 0);
 }
+
+// Issue 20: a failed job's message mixed in the previous attempt's last log line (the tail of
+// the whole log.txt, which every attempt appends to). A job whose scene cannot be read fails
+// twice; its message holds the error once.
+TEST(Daemon, AFailedJobsMessageIsItsLastAttemptsOwn) {
+  const auto dir = scratch("failed-message");
+  const auto state = dir / "state";
+  const auto sweep = write_sweep(dir, "broken", {40}, 100, 50, {{"max_failures", 2}});
+  ASSERT_EQ(run_settler({"submit", sweep.string(), "--state", state.string()}, dir / "cli.log"), 0);
+  std::string key;
+  {
+    Store store(state / "settler.db");
+    key = store.job(1)->key;
+  }
+  fs::create_directories(state / "jobs" / key);
+  std::ofstream(state / "jobs" / key / "scene.json") << "{\"settler_scene\": 1, oops";
+  const pid_t daemon =
+      spawn({"serve", "--state", state.string(), "--cores", "1", "--port", "0"}, dir / "serve.log");
+  Store store(state / "settler.db");
+  ASSERT_TRUE(wait_for([&] { return store.job(1)->state == "failed"; }, 60s))
+      << file_text(dir / "serve.log");
+  ::kill(daemon, SIGTERM);
+  exit_code(daemon);
+  const auto j = *store.job(1);
+  EXPECT_EQ(j.attempts, 2);
+  std::size_t n = 0;
+  for (std::size_t at = 0; (at = j.message.find("not valid JSON", at)) != std::string::npos; ++at)
+    ++n;
+  EXPECT_EQ(n, 1u) << j.message;
+  const std::string log = file_text(state / "jobs" / key / "log.txt");
+  EXPECT_GE(std::count(log.begin(), log.end(), '\n'), 2);  // both attempts wrote there
+}

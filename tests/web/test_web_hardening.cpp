@@ -169,7 +169,8 @@ TEST_F(Hardening, BadNumbersAndNamesGet400NamingTheField) {
        "theta0"},
       {R"({"settler_sweep": 1, "name": "d", "istar": [0.0286], "re": [50], "run": {"steps": 1.5}})",
        "run.steps"},
-      {"{\"settler_sweep\": 1, \"name\": \"bad\xff\xfe\", \"istar\": [0.0286], \"re\": [50]}", ""},
+      {"{\"settler_sweep\": 1, \"name\": \"bad\xff\xfe\", \"istar\": [0.0286], \"re\": [50]}",
+       "name"},
       // A disk 1.13 cells thick at every point: the knob is the sweep's fidelity.deq.
       {R"({"settler_sweep": 1, "name": "f", "istar": [0.00597], "re": [50], "fidelity": {"deq": 6}})",
        "fidelity.deq"},
