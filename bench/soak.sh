@@ -62,7 +62,10 @@ for ((i = 1; i <= kills; i++)); do
     # Damage the checkpoint of a job that has one, with the daemon down so it is resumed.
     kill -KILL $daemon; wait $daemon 2>/dev/null || true
     sleep 2  # its workers drain (SIGTERM from the dying parent)
-    cp=$(find "$state/jobs" -name checkpoint.h5 | head -1)
+    cp=""
+    for key in $(sqlite3 "$state/settler.db" "SELECT key FROM jobs WHERE state != 'done'"); do
+      if [ -f "$state/jobs/$key/checkpoint.h5" ]; then cp="$state/jobs/$key/checkpoint.h5"; break; fi
+    done
     if [ -n "$cp" ]; then
       size=$(stat -c %s "$cp")
       head -c 65536 /dev/urandom | dd of="$cp" bs=1 seek=$((size / 2)) conv=notrunc status=none
@@ -101,10 +104,16 @@ results=$(q "SELECT COUNT(*) FROM results")
 lost=$((8 - done_jobs))
 duplicated=$((done_events - done_jobs + results - done_jobs))
 differing=0
+labels="SELECT j.key, r.status, r.steps, r.pattern, r.contact_regime, r.re_measured FROM results r JOIN jobs j ON j.id = r.job_id WHERE j.key = '%s'"
 for key in $(q "SELECT key FROM jobs"); do
-  if ! h5diff -q "$ref/jobs/$key/trajectory.h5" "$state/jobs/$key/trajectory.h5" > /dev/null 2>&1; then
+  # shellcheck disable=SC2059
+  a=$(sqlite3 "$ref/settler.db" "$(printf "$labels" "$key")")
+  # shellcheck disable=SC2059
+  b=$(q "$(printf "$labels" "$key")")
+  if ! h5diff -q "$ref/jobs/$key/trajectory.h5" "$state/jobs/$key/trajectory.h5" > /dev/null 2>&1 ||
+     [ "$a" != "$b" ]; then
     differing=$((differing + 1))
-    echo "job $key: trajectory differs from the undisturbed run's"
+    echo "job $key differs from the undisturbed run: '$a' vs '$b'"
   fi
 done
 rejected=$(cat "$state"/jobs/*/log.txt | grep -c "fails verification" || true)

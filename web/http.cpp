@@ -387,7 +387,18 @@ void HttpServer::Impl::check(const HttpRequest& r, const Route* route) const {
 MHD_Result HttpServer::Impl::answer(MHD_Connection* c, const HttpRequest& r, HttpResponse res) {
   if (!res.stream) return send(c, res.status, res.body, res.content_type, res.headers);
   auto s = std::make_shared<Stream>();
+  // The first chunk at once, before the pump can see the stream (later ones come from it).
+  s->source = std::move(res.stream);
+  try {
+    StreamChunk first = s->source();
+    s->pending = std::move(first.text);
+    s->ended = !first.more;
+  } catch (const std::exception& e) {
+    s->pending = fmt::format("event: error\ndata: {}\n\n", error_body(e.what()));
+    s->ended = true;
+  }
   std::size_t open = 0;
+  bool admitted = false;
   {
     std::lock_guard lock(m);
     std::erase_if(streams, [](const auto& x) {
@@ -397,25 +408,16 @@ MHD_Result HttpServer::Impl::answer(MHD_Connection* c, const HttpRequest& r, Htt
     open = streams.size();
     if (open < limits.max_streams && !stopping) {
       s->connection = c;
-      s->source = std::move(res.stream);
       streams.push_back(s);
+      admitted = true;
     }
   }
   // (Answered outside the lock: libmicrohttpd may hold its own while it calls on_connection,
   // which takes ours.)
-  if (!s->connection)
+  if (!admitted)
     return send_error(c, HttpError(503, fmt::format("{} event streams are open, the most this "
                                                     "server keeps: try again later",
                                                     open)));
-  // The first chunk at once (later ones come from the pump).
-  try {
-    StreamChunk first = s->source();
-    s->pending = std::move(first.text);
-    s->ended = !first.more;
-  } catch (const std::exception& e) {
-    s->pending = fmt::format("event: error\ndata: {}\n\n", error_body(e.what()));
-    s->ended = true;
-  }
   (void)r;
   MHD_Response* resp = MHD_create_response_from_callback(
       MHD_SIZE_UNKNOWN, 16 * 1024, read_stream, new std::shared_ptr<Stream>(s), free_stream);

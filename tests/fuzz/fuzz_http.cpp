@@ -55,8 +55,13 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 
 namespace {
 
+// Closed with a reset, not a FIN: two connections an input at ~500 inputs/s would otherwise
+// leave tens of thousands of client sockets in TIME_WAIT and run out of ephemeral ports (which
+// looked like a server that stopped answering).
 int connect_to_server() {
   const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  const linger reset{1, 0};
+  ::setsockopt(fd, SOL_SOCKET, SO_LINGER, &reset, sizeof reset);
   sockaddr_in to{};
   to.sin_family = AF_INET;
   to.sin_port = htons(std::uint16_t(port));
@@ -105,7 +110,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string answer = read_for(h, 5000);
   ::close(h);
   if (answer.rfind("HTTP/1.1 200", 0) != 0) {
-    std::fprintf(stderr, "the health check got no 200 after this input: '%s'\n", answer.c_str());
+    // Say whether it is lasting (ten more tries) before reporting.
+    int later = 0;
+    for (int i = 0; i < 10; ++i) {
+      const int k = connect_to_server();
+      send_all(k, req.data(), req.size());
+      later += read_for(k, 5000).rfind("HTTP/1.1 200", 0) == 0;
+      ::close(k);
+    }
+    std::fprintf(stderr,
+                 "the health check got no 200 after this input: '%s' (%d of 10 later tries did)\n",
+                 answer.c_str(), later);
     std::abort();
   }
   return 0;
