@@ -33,6 +33,15 @@ scene::Scene small_pair() {
   return s;
 }
 
+// 40 steps with a checkpoint every 15 and every step in the trajectory: for the resume tests.
+scene::Scene checkpointed_pair() {
+  auto s = small_pair();
+  s.steps = 40;
+  s.checkpoint_every = 15;
+  s.output.trajectory_every = 1;
+  return s;
+}
+
 nlohmann::json read_json(const fs::path& p) {
   std::ifstream in(p);
   return nlohmann::json::parse(in);
@@ -109,10 +118,7 @@ TEST(Run, AnUnwritableDirectoryIsAClearError) {
 }
 
 TEST(Run, ResumedFromACheckpointItContinuesBitForBit) {
-  auto s = small_pair();
-  s.steps = 40;
-  s.checkpoint_every = 15;
-  s.output.trajectory_every = 1;
+  const auto s = checkpointed_pair();
   run::RunOptions o;
   o.progress = false;
   o.out = scratch("straight");
@@ -153,10 +159,7 @@ TEST(Run, ResumedFromACheckpointItContinuesBitForBit) {
 // hit NaN and the job was stored as diverged. Now the damaged file never reaches HDF5: it is set
 // aside, the run starts again from step 0, and its result equals an undisturbed run's.
 TEST(Run, ADamagedCheckpointIsSetAsideAndTheRunStartsAgain) {
-  auto s = small_pair();
-  s.steps = 40;
-  s.checkpoint_every = 15;
-  s.output.trajectory_every = 1;
+  const auto s = checkpointed_pair();
   run::RunOptions o;
   o.progress = false;
   o.out = scratch("undisturbed");

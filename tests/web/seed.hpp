@@ -66,4 +66,13 @@ inline std::filesystem::path seeded_state(const std::string& name) {
   return state;
 }
 
+// A one-point sweep named `name` (d_eq 8), for submits in the web tests.
+inline nlohmann::json small_sweep(const std::string& name) {
+  return {{"settler_sweep", 1},
+          {"name", name},
+          {"istar", {2.86e-2}},
+          {"re", {50}},
+          {"fidelity", {{"deq", 8}}}};
+}
+
 }  // namespace settler::test

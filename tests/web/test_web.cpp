@@ -14,6 +14,7 @@
 using namespace settler;
 namespace fs = std::filesystem;
 using nlohmann::json;
+using test::small_sweep;
 
 namespace {
 
@@ -43,14 +44,6 @@ struct Fixture : ::testing::Test {
   }
   static json body(const httplib::Result& r) { return json::parse(r->body); }
 };
-
-json small_sweep(const std::string& name) {
-  return {{"settler_sweep", 1},
-          {"name", name},
-          {"istar", {2.86e-2}},
-          {"re", {50}},
-          {"fidelity", {{"deq", 8}}}};
-}
 
 }  // namespace
 

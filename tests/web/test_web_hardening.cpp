@@ -19,6 +19,7 @@ using namespace settler;
 namespace fs = std::filesystem;
 using nlohmann::json;
 using test::RawConnection;
+using test::small_sweep;
 using test::status_of;
 
 namespace {
@@ -79,14 +80,6 @@ struct Hardening : ::testing::Test {
     return int(s.campaigns().size());
   }
 };
-
-json small_sweep(const std::string& name) {
-  return {{"settler_sweep", 1},
-          {"name", name},
-          {"istar", {2.86e-2}},
-          {"re", {50}},
-          {"fidelity", {{"deq", 8}}}};
-}
 
 }  // namespace
 
