@@ -246,7 +246,10 @@ void on_connection(void* cls, MHD_Connection* c, void** socket_context,
   if (code == MHD_CONNECTION_NOTIFY_STARTED) {
     *socket_context = socket_context;  // a unique, stable address for this connection
     const MHD_ConnectionInfo* i = MHD_get_connection_info(c, MHD_CONNECTION_INFO_CONNECTION_FD);
-    impl.connections[socket_context] = {i ? i->connect_fd : -1, Clock::now(), false, false};
+    try {  // (no exception may cross into libmicrohttpd: untracked, it only has no deadline)
+      impl.connections[socket_context] = {i ? i->connect_fd : -1, Clock::now(), false, false};
+    } catch (...) {
+    }
   } else {
     impl.connections.erase(*socket_context);
   }
@@ -267,9 +270,8 @@ bool all_digits(const std::string& s) {
          std::all_of(s.begin(), s.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
 }
 
-MHD_Result on_request(void* cls, MHD_Connection* c, const char* url, const char* method,
-                      const char*, const char* upload_data, size_t* upload_data_size,
-                      void** con_cls) {
+MHD_Result handle_request(void* cls, MHD_Connection* c, const char* url, const char* method,
+                          const char* upload_data, size_t* upload_data_size, void** con_cls) {
   auto& impl = *static_cast<HttpServer::Impl*>(cls);
   auto* p = static_cast<Pending*>(*con_cls);
   if (!p) {
@@ -349,6 +351,18 @@ MHD_Result on_request(void* cls, MHD_Connection* c, const char* url, const char*
     return send_error(c, HttpError(500, "internal error"));
   }
   return impl.answer(c, p->request, std::move(res));
+}
+
+// No exception may cross into libmicrohttpd's C code: one that escapes the handling above (an
+// allocation failing) closes this connection and nothing else.
+MHD_Result on_request(void* cls, MHD_Connection* c, const char* url, const char* method,
+                      const char*, const char* upload_data, size_t* upload_data_size,
+                      void** con_cls) {
+  try {
+    return handle_request(cls, c, url, method, upload_data, upload_data_size, con_cls);
+  } catch (...) {
+    return MHD_NO;
+  }
 }
 
 }  // namespace
