@@ -48,7 +48,8 @@ echo "reference: 8 jobs done in $SECONDS s"
 state=$work/soak
 mkdir -p "$state"
 mount -t tmpfs -o size=400m tmpfs "$state"
-trap 'umount -l "$state" 2>/dev/null || true' EXIT
+# On the way out the disturbed state is copied next to the reference (for a look), then unmounted.
+trap 'cp -a "$state" "$work/soak-state" 2>/dev/null; umount -l "$state" 2>/dev/null || true' EXIT
 "$settler" submit "$work/sweep.json" --state "$state" > /dev/null
 daemon_kills=0 worker_kills=0 corrupted=0 disk_full=0
 start_daemon() {

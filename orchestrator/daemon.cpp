@@ -307,8 +307,8 @@ void Daemon::ingest(const Exit& e) {
   if (o.kind == "failed" && (low_at_exit || storage_low() || mentions_storage_error(o.message))) {
     // Not the job's fault: back to the queue without a failure, to resume when space returns.
     o.kind = "interrupted";
-    o.message = "storage: " + o.message + "; queued again, no failure counted";
     set_storage_problem(o.message);
+    o.message = "storage: " + o.message + "; queued again, no failure counted";
   }
   if (e.restarts > 0)
     o.message += fmt::format(

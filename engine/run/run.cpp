@@ -150,14 +150,16 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
             k);
         break;
       }
-      if (s.checkpoint_every > 0 && k % s.checkpoint_every == 0 && k < steps) {
-        trajectory.write(trajectory_path);  // first: a resume truncates it to the checkpoint
-        write_checkpoint(checkpoint_path, sim, k);
-      }
-      if (k % s.output.trajectory_every == 0) {
+      // This step's row first, then the trajectory file, then the checkpoint: a resume from
+      // step k truncates the file after k, so the file written with the checkpoint must already
+      // hold row k (a worker killed before the next write would otherwise lose it for good).
+      if (k % s.output.trajectory_every == 0)
         trajectory.record(k, double(k), sim.bodies(), sim.loop().world().hydro, sim.contacts());
-        if (k % (50 * std::int64_t(s.output.trajectory_every)) == 0)
-          trajectory.write(trajectory_path);
+      if (s.checkpoint_every > 0 && k % s.checkpoint_every == 0 && k < steps) {
+        trajectory.write(trajectory_path);
+        write_checkpoint(checkpoint_path, sim, k);
+      } else if (k % (50 * std::int64_t(s.output.trajectory_every)) == 0) {
+        trajectory.write(trajectory_path);
       }
       if (fields && k % s.output.fields_every == 0) {
         lattice::MacroFields m;

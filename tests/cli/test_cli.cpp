@@ -13,6 +13,8 @@
 #include <filesystem>
 #include <string>
 
+#include "io/trajectory.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -22,7 +24,7 @@ struct Run {
   std::string output;
 };
 
-Run settler(const std::string& args) {
+Run run_cli(const std::string& args) {
   const std::string cmd = std::string(SETTLER_BINARY) + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
@@ -39,21 +41,21 @@ bool contains(const std::string& s, const std::string& needle) {
 }  // namespace
 
 TEST(Cli, HelpListsTheVerbs) {
-  const auto r = settler("--help");
+  const auto r = run_cli("--help");
   EXPECT_EQ(r.code, 0);
   EXPECT_TRUE(contains(r.output, "demo")) << r.output;
   EXPECT_TRUE(contains(r.output, "bench")) << r.output;
-  const auto b = settler("bench lattice --help");
+  const auto b = run_cli("bench lattice --help");
   EXPECT_EQ(b.code, 0);
   for (const char* opt : {"--size", "--collision", "--precision", "--threads", "--json"})
     EXPECT_TRUE(contains(b.output, opt)) << opt;
-  EXPECT_NE(settler("").code, 0);  // a verb is required
+  EXPECT_NE(run_cli("").code, 0);  // a verb is required
 }
 
 TEST(Cli, DemoWritesFieldsAndAnIndex) {
   const fs::path out = fs::temp_directory_path() / "settler_cli_demo";
   fs::remove_all(out);
-  const auto r = settler("demo --size 12 --steps 60 --snapshots 2 --out " + out.string());
+  const auto r = run_cli("demo --size 12 --steps 60 --snapshots 2 --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "step")) << r.output;  // progress was shown
   EXPECT_TRUE(fs::exists(out / "fields.xmf"));
@@ -80,52 +82,52 @@ TEST(Cli, BadInputIsRefusedByName) {
       {"run /dev/null --out /tmp/x --steps 1.5", "--steps"},
   };
   for (const auto& c : cases) {
-    const auto r = settler(c.args);
+    const auto r = run_cli(c.args);
     EXPECT_NE(r.code, 0) << c.args;
     EXPECT_TRUE(contains(r.output, c.needle)) << c.args << " -> " << r.output;
   }
 }
 
 TEST(Cli, CoupledBenchReportsTheRatioAndTheEffects) {
-  const auto r = settler("bench coupled --deq 6 --repeat 1 --steps 2 --json");
+  const auto r = run_cli("bench coupled --deq 6 --repeat 1 --steps 2 --json");
   ASSERT_EQ(r.code, 0) << r.output;
   for (const char* key : {"\"fluid_step_ms\"", "\"coupled_step_ms\"", "\"ratio\"",
                           "\"bounce_back\"", "\"collide_stream\"", "\"walls\""})
     EXPECT_TRUE(contains(r.output, key)) << key;
-  const auto bad = settler("bench coupled --deq 2");
+  const auto bad = run_cli("bench coupled --deq 2");
   EXPECT_NE(bad.code, 0);
   EXPECT_TRUE(contains(bad.output, "--deq")) << bad.output;
 }
 
 TEST(Cli, ContactBenchTimesTheNarrowPhaseAndAContactStep) {
-  const auto r = settler("bench contacts --calls 10 --steps 10 --json");
+  const auto r = run_cli("bench contacts --calls 10 --steps 10 --json");
   ASSERT_EQ(r.code, 0) << r.output;
   for (const char* key : {"\"full_search_us\"", "\"tracked_search_us\"", "\"contact_step_us\""})
     EXPECT_TRUE(contains(r.output, key)) << key;
   EXPECT_TRUE(contains(r.output, "\"substeps\":5")) << r.output;  // the pair was touching
-  EXPECT_NE(settler("bench contacts --calls x").code, 0);
+  EXPECT_NE(run_cli("bench contacts --calls x").code, 0);
 }
 
 TEST(Cli, SceneTwoDiskPrintsAReadableSceneOrNamesTheKnob) {
-  const auto r = settler("scene two-disk --istar 5.97e-3 --re 100 --theta0 60 --d2 2.82");
+  const auto r = run_cli("scene two-disk --istar 5.97e-3 --re 100 --theta0 60 --d2 2.82");
   ASSERT_EQ(r.code, 0) << r.output;
   for (const char* key : {"\"settler_scene\"", "\"trailing\"", "\"leading\"", "\"istar\""})
     EXPECT_TRUE(contains(r.output, key)) << key;
   const auto bad =
-      settler("scene two-disk --istar 5.97e-3 --re 1000 --theta0 60 --d2 2.82 --deq 6");
+      run_cli("scene two-disk --istar 5.97e-3 --re 1000 --theta0 60 --d2 2.82 --deq 6");
   EXPECT_EQ(bad.code, 2);
   EXPECT_TRUE(contains(bad.output, "raise d_eq")) << bad.output;
-  EXPECT_NE(settler("scene two-disk --istar 5.97e-3 --re 100 --theta0 60").code, 0);  // no --d2
+  EXPECT_NE(run_cli("scene two-disk --istar 5.97e-3 --re 100 --theta0 60").code, 0);  // no --d2
   // A fidelity preset (DESIGN.md's --preset P); --deq beside it wins.
   const auto survey =
-      settler("scene two-disk --istar 2.86e-2 --re 30 --theta0 60 --d2 2.82 --preset survey");
+      run_cli("scene two-disk --istar 2.86e-2 --re 30 --theta0 60 --d2 2.82 --preset survey");
   ASSERT_EQ(survey.code, 0) << survey.output;
   EXPECT_TRUE(contains(survey.output, "\"deq\": 6.0")) << survey.output.substr(0, 2000);
-  const auto mixed = settler(
+  const auto mixed = run_cli(
       "scene two-disk --istar 2.86e-2 --re 30 --theta0 60 --d2 2.82 --preset survey --deq 7");
   EXPECT_TRUE(contains(mixed.output, "\"deq\": 7.0")) << mixed.output.substr(0, 2000);
   const auto unknown =
-      settler("scene two-disk --istar 2.86e-2 --re 30 --theta0 60 --d2 2.82 --preset x");
+      run_cli("scene two-disk --istar 2.86e-2 --re 30 --theta0 60 --d2 2.82 --preset x");
   EXPECT_NE(unknown.code, 0);
   EXPECT_TRUE(contains(unknown.output, "survey,standard,fine,paper")) << unknown.output;
 }
@@ -134,24 +136,24 @@ TEST(Cli, RunTakesASceneFromTheBuilderToItsResults) {
   const fs::path dir = fs::temp_directory_path() / "settler-test-cli-run";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  const auto made = settler(
+  const auto made = run_cli(
       "scene two-disk --istar 5.97e-3 --re 100 --theta0 60 --d2 2.82 "
       "--steps 20 --trajectory-every 5 > " +
       (dir / "scene.json").string());
   ASSERT_EQ(made.code, 0) << made.output;
-  const auto r = settler("run " + (dir / "scene.json").string() + " --out " +
+  const auto r = run_cli("run " + (dir / "scene.json").string() + " --out " +
                          (dir / "out").string() + " --quiet --threads 1");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "done after 20 steps")) << r.output;
   EXPECT_TRUE(fs::exists(dir / "out" / "result.json"));
   EXPECT_TRUE(fs::exists(dir / "out" / "trajectory.h5"));
   // `classify` re-analyses the directory: JSON with the labels (too short here) and features.
-  const auto c = settler("classify " + (dir / "out").string());
+  const auto c = run_cli("classify " + (dir / "out").string());
   ASSERT_EQ(c.code, 0) << c.output;
   EXPECT_TRUE(contains(c.output, "\"pattern\": \"unclassified\"")) << c.output;
   EXPECT_TRUE(contains(c.output, "too short")) << c.output;
   EXPECT_TRUE(contains(c.output, "\"features\"")) << c.output;
-  const auto nodir = settler("classify " + (dir / "no-such-run").string());
+  const auto nodir = run_cli("classify " + (dir / "no-such-run").string());
   EXPECT_EQ(nodir.code, 2);
   EXPECT_TRUE(contains(nodir.output, "no-such-run")) << nodir.output;
   {
@@ -160,10 +162,10 @@ TEST(Cli, RunTakesASceneFromTheBuilderToItsResults) {
     std::fclose(f);
   }
   const auto bad =
-      settler("run " + (dir / "bad.json").string() + " --out " + (dir / "o2").string());
+      run_cli("run " + (dir / "bad.json").string() + " --out " + (dir / "o2").string());
   EXPECT_EQ(bad.code, 2);
   EXPECT_TRUE(contains(bad.output, "scene.domain")) << bad.output;
-  const auto missing = settler("run " + (dir / "none.json").string() + " --out x");
+  const auto missing = run_cli("run " + (dir / "none.json").string() + " --out x");
   EXPECT_NE(missing.code, 0);
 }
 
@@ -172,7 +174,7 @@ TEST(Cli, RunRefusesASceneTheValidationRefusesUnlessForced) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const auto made =
-      settler("scene two-disk --istar 2.86e-2 --re 30 --theta0 60 --d2 2.82 --deq 4 --steps 5 > " +
+      run_cli("scene two-disk --istar 2.86e-2 --re 30 --theta0 60 --d2 2.82 --deq 4 --steps 5 > " +
               (dir / "scene.json").string());
   ASSERT_EQ(made.code, 0) << made.output;
   // Hand-edited to tau = 0.5003: the builder would have refused it.
@@ -180,12 +182,12 @@ TEST(Cli, RunRefusesASceneTheValidationRefusesUnlessForced) {
       ("sed -i 's/\"viscosity\": [0-9.e-]*/\"viscosity\": 1e-4/' " + (dir / "scene.json").string())
           .c_str());
   ASSERT_EQ(edit, 0);
-  const auto r = settler("run " + (dir / "scene.json").string() + " --out " +
+  const auto r = run_cli("run " + (dir / "scene.json").string() + " --out " +
                          (dir / "out").string() + " --quiet --threads 1");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "tau")) << r.output;
   EXPECT_FALSE(fs::exists(dir / "out" / "result.json"));
-  const auto forced = settler("run " + (dir / "scene.json").string() + " --out " +
+  const auto forced = run_cli("run " + (dir / "scene.json").string() + " --out " +
                               (dir / "out").string() + " --quiet --threads 1 --force");
   EXPECT_TRUE(contains(forced.output, "error (forced)")) << forced.output;
   EXPECT_TRUE(forced.code == 0 || forced.code == 3) << forced.output;  // done or diverged
@@ -195,7 +197,7 @@ TEST(Cli, SigtermCheckpointsAndStopsThenResumeFinishes) {
   const fs::path dir = fs::temp_directory_path() / "settler-test-cli-sigterm";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  ASSERT_EQ(settler("scene two-disk --istar 5.97e-3 --re 100 --theta0 60 --d2 2.82 --steps 100000 "
+  ASSERT_EQ(run_cli("scene two-disk --istar 5.97e-3 --re 100 --theta0 60 --d2 2.82 --steps 100000 "
                     "--trajectory-every 10 > " +
                     (dir / "scene.json").string())
                 .code,
@@ -229,7 +231,7 @@ TEST(Cli, SigtermCheckpointsAndStopsThenResumeFinishes) {
   ASSERT_NE(at, std::string::npos) << text;
   const long stopped = std::stol(text.substr(at + 9));
   EXPECT_GT(stopped, 0);
-  const auto r = settler("run " + scene + " --out " + out + " --resume --quiet --threads 1 " +
+  const auto r = run_cli("run " + scene + " --out " + out + " --resume --quiet --threads 1 " +
                          "--steps " + std::to_string(stopped + 3));
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "done after " + std::to_string(stopped + 3) + " steps"))
@@ -237,9 +239,51 @@ TEST(Cli, SigtermCheckpointsAndStopsThenResumeFinishes) {
 }
 
 TEST(Cli, BenchPrintsJsonWithTheCeiling) {
-  const auto r = settler("bench lattice --size 16 --repeat 1 --seconds 0.05 --json");
+  const auto r = run_cli("bench lattice --size 16 --repeat 1 --seconds 0.05 --json");
   ASSERT_EQ(r.code, 0) << r.output;
   for (const char* key : {"\"mlups\"", "\"bandwidth_gbs\"", "\"fraction_of_ceiling\"",
                           "\"bytes_per_cell_update\"", "\"memory_bytes_per_cell\""})
     EXPECT_TRUE(contains(r.output, key)) << key;
+}
+
+// Found by bench/soak.sh (4 of 8 jobs differed from an undisturbed run): at a checkpoint step
+// the trajectory was written before that step's row was recorded, so a worker killed after the
+// checkpoint and before the trajectory's next write resumed without that row. Killed with
+// SIGKILL right after its checkpoint at step 60 (the next write would be at step 100), the
+// resumed run's trajectory must equal a straight run's, row for row.
+TEST(Cli, AWorkerKilledAfterACheckpointResumesToTheSameTrajectory) {
+  const fs::path dir = fs::temp_directory_path() / "settler-test-cli-kill-after-checkpoint";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string scene = (dir / "scene.json").string();
+  ASSERT_EQ(run_cli("scene two-disk --istar 5.97e-3 --re 100 --theta0 60 --d2 2.82 --steps 200 "
+                    "--trajectory-every 1 --checkpoint-every 60 > " +
+                    scene)
+                .code,
+            0);
+  const std::string straight = (dir / "straight").string(), killed = (dir / "killed").string();
+  ASSERT_EQ(run_cli("run " + scene + " --out " + straight + " --quiet --threads 1").code, 0);
+  const char* argv[] = {SETTLER_BINARY, "run",       scene.c_str(), "--out", killed.c_str(),
+                        "--quiet",      "--threads", "1",           nullptr};
+  pid_t pid;
+  ASSERT_EQ(posix_spawn(&pid, SETTLER_BINARY, nullptr, nullptr, const_cast<char**>(argv), environ),
+            0);
+  for (int i = 0; i < 30000 && !fs::exists(dir / "killed" / "checkpoint.h5"); ++i) usleep(1000);
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  ASSERT_FALSE(fs::exists(dir / "killed" / "result.json"));  // killed before its end
+  const auto r = run_cli("run " + scene + " --out " + killed + " --resume --quiet --threads 1");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto a = settler::io::Trajectory::read(dir / "straight" / "trajectory.h5");
+  const auto b = settler::io::Trajectory::read(dir / "killed" / "trajectory.h5");
+  for (std::size_t k = 0; k < 2; ++k) {
+    ASSERT_EQ(a.bodies()[k].size(), 200u);
+    ASSERT_EQ(b.bodies()[k].size(), 200u) << "body " << k;
+    for (std::size_t i = 0; i < 200; ++i) {
+      ASSERT_EQ(a.bodies()[k][i].step, b.bodies()[k][i].step);
+      EXPECT_EQ(a.bodies()[k][i].pose.position, b.bodies()[k][i].pose.position) << i;
+    }
+  }
 }
