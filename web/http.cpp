@@ -135,7 +135,16 @@ struct Connection {
   int fd = -1;
   Clock::time_point since;
   bool in_request = false, shut = false;
+  sockaddr_storage peer{};  // to be sure `fd` is still this connection's before shutting it
 };
+
+// The peer of `fd` as the kernel has it now.
+sockaddr_storage peer_of(int fd) {
+  sockaddr_storage a{};
+  socklen_t n = sizeof a;
+  if (::getpeername(fd, reinterpret_cast<sockaddr*>(&a), &n) != 0) a = {};
+  return a;
+}
 
 // One request while its body arrives.
 struct Pending {
@@ -247,7 +256,9 @@ void on_connection(void* cls, MHD_Connection* c, void** socket_context,
     *socket_context = socket_context;  // a unique, stable address for this connection
     const MHD_ConnectionInfo* i = MHD_get_connection_info(c, MHD_CONNECTION_INFO_CONNECTION_FD);
     try {  // (no exception may cross into libmicrohttpd: untracked, it only has no deadline)
-      impl.connections[socket_context] = {i ? i->connect_fd : -1, Clock::now(), false, false};
+      const int fd = i ? i->connect_fd : -1;
+      impl.connections[socket_context] = {fd, Clock::now(), false, false,
+                                          fd >= 0 ? peer_of(fd) : sockaddr_storage{}};
     } catch (...) {
     }
   } else {
@@ -460,7 +471,11 @@ void HttpServer::Impl::run_pump() {
       const auto deadline = std::chrono::milliseconds(limits.header_timeout_ms);
       for (auto& [key, conn] : connections)
         if (!conn.in_request && !conn.shut && conn.fd >= 0 && now - conn.since > deadline) {
-          ::shutdown(conn.fd, SHUT_RDWR);  // MHD sees the end of the stream and closes it
+          // MHD sees the end of the stream and closes it. Only if the descriptor still leads to
+          // this connection's peer: never another connection's that reused the number.
+          const sockaddr_storage now_peer = peer_of(conn.fd);
+          if (std::memcmp(&now_peer, &conn.peer, sizeof now_peer) == 0)
+            ::shutdown(conn.fd, SHUT_RDWR);
           conn.shut = true;
         }
     }
