@@ -56,7 +56,11 @@ class RigidBody {
   const Shape& shape() const { return *shape_; }
   Motion motion() const { return motion_; }
   const Pose& pose() const { return pose_; }
-  void set_pose(const Pose& p);
+  void set_pose(const Pose& p);  // normalises the orientation (for poses a user gives)
+  // Exactly this pose, bit for bit (from a checkpoint, or put back after a temporary move):
+  // normalising an orientation that is already unit length can move it by an ulp, and a resumed
+  // run would then part from the uninterrupted one.
+  void restore_pose(const Pose& p) { pose_ = p; }
   void set_trajectory(Trajectory t);  // required for Motion::prescribed
 
   double density() const { return density_; }

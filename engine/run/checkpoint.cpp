@@ -122,7 +122,7 @@ std::int64_t read_checkpoint(const fs::path& path, scene::Simulation<T>& sim) {
   std::vector<double> poses(13 * sim.bodies().size());
   read_exact(file.id, path, "/bodies/poses", H5T_NATIVE_DOUBLE, poses.data(), poses.size());
   for (std::size_t b = 0; b < sim.bodies().size(); ++b)
-    sim.bodies()[b].set_pose(body::pose_from_row(&poses[13 * b]));
+    sim.bodies()[b].restore_pose(body::pose_from_row(&poses[13 * b]));
   std::vector<std::string> keys;
   h5::Handle group{H5Gopen2(file.id, "/state", H5P_DEFAULT), H5Gclose};
   if (group.id < 0) throw std::runtime_error(fmt::format("{}: no /state", path.string()));

@@ -136,10 +136,10 @@ class BounceBack final : public Effect<T> {
         std::vector<body::Pose> now;
         for (std::size_t b = 0; b < w.bodies.size(); ++b) {
           now.push_back(w.bodies[b].pose());
-          w.bodies[b].set_pose(resume_poses_[b]);
+          w.bodies[b].restore_pose(resume_poses_[b]);
         }
         coupler_.update_geometry(w.bodies);
-        for (std::size_t b = 0; b < w.bodies.size(); ++b) w.bodies[b].set_pose(now[b]);
+        for (std::size_t b = 0; b < w.bodies.size(); ++b) w.bodies[b].restore_pose(now[b]);
         resume_poses_.clear();
       }
       // Fixed bodies need their geometry once: no refilling, no link rebuild after that.

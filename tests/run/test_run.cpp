@@ -204,6 +204,47 @@ TEST(Run, ADamagedCheckpointIsSetAsideAndTheRunStartsAgain) {
   }
 }
 
+// Found by bench/soak.sh: resumed from step 1024 of this run (not from 1020 to 1023 or 1025),
+// the bodies' rotation parted from the uninterrupted run by an ulp, then more. Restoring a pose
+// normalised its orientation again, which moves a unit quaternion by an ulp at some steps; a
+// checkpoint's pose (and the coupler's temporary move at a resume) is now put back exactly.
+TEST(Run, AResumeIsBitExactWhereRenormalisingTheOrientationWouldMoveIt) {
+  scene::TwoDiskParameters p;
+  p.istar = 2.86e-2;
+  p.re = 20;
+  p.deq = 4;
+  p.steps = 1100;
+  p.trajectory_every = 1;
+  p.checkpoint_every = 1024;
+  const auto s = scene::two_disk_scene(p);
+  run::RunOptions o;
+  o.progress = false;
+  o.out = scratch("orientation-straight");
+  ASSERT_EQ(run::run_scene(s, o).status, "done");
+  o.out = scratch("orientation-resumed");
+  o.steps = 1025;
+  ASSERT_EQ(run::run_scene(s, o).status, "done");
+  o.steps = 0;
+  o.resume = true;
+  ASSERT_EQ(run::run_scene(s, o).status, "done");
+  EXPECT_EQ(read_json(o.out / "result.json")["resumed_from"], 1024);
+  const auto a =
+      io::Trajectory::read(o.out.parent_path() / "orientation-straight" / "trajectory.h5");
+  const auto b = io::Trajectory::read(o.out / "trajectory.h5");
+  for (std::size_t k = 0; k < 2; ++k) {
+    ASSERT_EQ(a.bodies()[k].size(), 1100u);
+    ASSERT_EQ(b.bodies()[k].size(), 1100u);
+    for (std::size_t i = 1020; i < 1100; ++i) {
+      const auto &x = a.bodies()[k][i], &y = b.bodies()[k][i];
+      ASSERT_EQ(x.pose.orientation.coeffs(), y.pose.orientation.coeffs())
+          << "body " << k << " step " << x.step;
+      ASSERT_EQ(x.pose.angular_velocity, y.pose.angular_velocity)
+          << "body " << k << " step " << x.step;
+      ASSERT_EQ(x.pose.position, y.pose.position) << "body " << k << " step " << x.step;
+    }
+  }
+}
+
 TEST(Run, AResumedRunsFieldIndexListsTheWholeSeries) {
   auto s = small_pair();
   s.steps = 30;
