@@ -1,9 +1,8 @@
 #!/usr/bin/env bash
-# Reproduces an open finding of bench/soak.sh: resuming is bit-exact from most steps but not
-# from all. For each step D given (default: 256 512 1020 1023 1024 1025 1037), a run checkpoints
-# at D, stops at D+1, resumes to the end, and its trajectory is compared with a straight run's
-# (h5diff, bit for bit). Found here: D = 1024 differs (round-off level, growing), the others
-# are identical.   bash bench/resume-chain.sh [D...]
+# Is a resume bit-exact from every step? For each step D given (default: 256 512 1020 1023 1024
+# 1025 1037), a run checkpoints at D, stops at D+1, resumes to the end, and its trajectory is
+# compared with a straight run's (h5diff, bit for bit). Before restore_pose (docs/ROBUSTNESS.md)
+# D = 1024, 1026 and 1100 differed here; all are IDENTICAL since.   bash bench/resume-chain.sh [D...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 settler=$PWD/build/cli/settler

@@ -10,9 +10,11 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -59,18 +61,24 @@ namespace {
 // leave tens of thousands of client sockets in TIME_WAIT and run out of ephemeral ports (which
 // looked like a server that stopped answering).
 int connect_to_server() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  const linger reset{1, 0};
-  ::setsockopt(fd, SOL_SOCKET, SO_LINGER, &reset, sizeof reset);
-  sockaddr_in to{};
-  to.sin_family = AF_INET;
-  to.sin_port = htons(std::uint16_t(port));
-  inet_pton(AF_INET, "127.0.0.1", &to.sin_addr);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&to), sizeof to) != 0) {
-    std::fprintf(stderr, "the server does not accept connections any more\n");
-    std::abort();
+  // A refused or failed connect is retried for 5 s (a loaded machine, a full accept queue):
+  // only a server that accepts nothing for that long is reported.
+  int err = 0;
+  for (int attempt = 0; attempt < 500; ++attempt) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    const linger reset{1, 0};
+    ::setsockopt(fd, SOL_SOCKET, SO_LINGER, &reset, sizeof reset);
+    sockaddr_in to{};
+    to.sin_family = AF_INET;
+    to.sin_port = htons(std::uint16_t(port));
+    inet_pton(AF_INET, "127.0.0.1", &to.sin_addr);
+    if (::connect(fd, reinterpret_cast<sockaddr*>(&to), sizeof to) == 0) return fd;
+    err = errno;
+    ::close(fd);
+    ::usleep(10000);
   }
-  return fd;
+  std::fprintf(stderr, "the server accepts no connection for 5 s: %s\n", std::strerror(err));
+  std::abort();
 }
 
 void send_all(int fd, const void* data, std::size_t size) {
