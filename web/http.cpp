@@ -173,7 +173,7 @@ struct HttpServer::Impl {
 
   void run_pump();
   void check(const HttpRequest& r, const Route* route) const;
-  MHD_Result answer(MHD_Connection* c, const HttpRequest& r, HttpResponse res);
+  MHD_Result answer(MHD_Connection* c, HttpResponse res);
 };
 
 namespace {
@@ -361,7 +361,7 @@ MHD_Result handle_request(void* cls, MHD_Connection* c, const char* url, const c
   } catch (...) {
     return send_error(c, HttpError(500, "internal error"));
   }
-  return impl.answer(c, p->request, std::move(res));
+  return impl.answer(c, std::move(res));
 }
 
 // No exception may cross into libmicrohttpd's C code: one that escapes the handling above (an
@@ -409,7 +409,7 @@ void HttpServer::Impl::check(const HttpRequest& r, const Route* route) const {
   }
 }
 
-MHD_Result HttpServer::Impl::answer(MHD_Connection* c, const HttpRequest& r, HttpResponse res) {
+MHD_Result HttpServer::Impl::answer(MHD_Connection* c, HttpResponse res) {
   if (!res.stream) return send(c, res.status, res.body, res.content_type, res.headers);
   auto s = std::make_shared<Stream>();
   // The first chunk at once, before the pump can see the stream (later ones come from it).
@@ -443,7 +443,6 @@ MHD_Result HttpServer::Impl::answer(MHD_Connection* c, const HttpRequest& r, Htt
     return send_error(c, HttpError(503, fmt::format("{} event streams are open, the most this "
                                                     "server keeps: try again later",
                                                     open)));
-  (void)r;
   MHD_Response* resp = MHD_create_response_from_callback(
       MHD_SIZE_UNKNOWN, 16 * 1024, read_stream, new std::shared_ptr<Stream>(s), free_stream);
   if (!resp) return MHD_NO;
