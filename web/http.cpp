@@ -6,12 +6,14 @@
 //   415  a request body that is not JSON
 //   405  a method the path has no route for (with Allow), 404 a path no route matches
 // and what it guards against: a request head must arrive within header_timeout_ms of the
-// connection (or of the previous response), else the socket is shut down by the pump thread.
+// connection (or of the previous response), else the socket is shut down by the pump thread
+// (unless the head's bytes are there, unread by a loop thread that is busy).
 #include "http.hpp"
 
 #include <arpa/inet.h>
 #include <microhttpd.h>
 #include <netinet/in.h>
+#include <sys/ioctl.h>
 #include <sys/socket.h>
 
 #include <algorithm>
@@ -470,6 +472,10 @@ void HttpServer::Impl::run_pump() {
       const auto deadline = std::chrono::milliseconds(limits.header_timeout_ms);
       for (auto& [key, conn] : connections)
         if (!conn.in_request && !conn.shut && conn.fd >= 0 && now - conn.since > deadline) {
+          // Bytes waiting unread in the socket mean the server is behind, not the client: its
+          // loop thread is busy in a handler. Such a connection is looked at again once read.
+          int unread = 0;
+          if (::ioctl(conn.fd, FIONREAD, &unread) == 0 && unread > 0) continue;
           // MHD sees the end of the stream and closes it. Only if the descriptor still leads to
           // this connection's peer: never another connection's that reused the number.
           const sockaddr_storage now_peer = peer_of(conn.fd);

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -112,11 +113,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   ::shutdown(fd, SHUT_WR);
   read_for(fd, 200);
   ::close(fd);
+  const auto t0 = std::chrono::steady_clock::now();
   const int h = connect_to_server();
   const std::string req = "GET /api/v1/health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n";
   send_all(h, req.data(), req.size());
   const std::string answer = read_for(h, 5000);
   ::close(h);
+  const double waited_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (answer.rfind("HTTP/1.1 200", 0) != 0) {
     // Say whether it is lasting (ten more tries) before reporting.
     int later = 0;
@@ -127,8 +131,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       ::close(k);
     }
     std::fprintf(stderr,
-                 "the health check got no 200 after this input: '%s' (%d of 10 later tries did)\n",
-                 answer.c_str(), later);
+                 "the health check got no 200 after this input: '%s' after %.0f ms (%d of 10 "
+                 "later tries did)\n",
+                 answer.c_str(), waited_ms, later);
     std::abort();
   }
   return 0;

@@ -287,3 +287,34 @@ TEST_F(Hardening, CapsOnStreamsAndConnectionsAnswerOrCloseAtOnce) {
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   EXPECT_EQ(status_of(port, get("/api/v1/health")), 200);
 }
+
+TEST(HttpDeadline, AClientWhoseHeadArrivedInTimeIsServedWhenTheServerIsBehind) {
+  // One loop thread, busy in a slow handler for longer than the head deadline: a second client
+  // sends its whole head at once meanwhile. Its bytes wait in the socket, unread by a server
+  // that is behind, so the deadline must not close it (it did: found by fuzz_http on a loaded
+  // machine, where a health check was shut unanswered).
+  web::HttpLimits l;
+  l.loop_threads = 1;
+  l.header_timeout_ms = 300;
+  web::HttpServer http(l);
+  http.route("GET", "/slow", [](const web::HttpRequest&, web::HttpResponse& res) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+    res.body = "{}";
+  });
+  http.route("GET", "/fast",
+             [](const web::HttpRequest&, web::HttpResponse& res) { res.body = "{}"; });
+  http.start("127.0.0.1", 0);
+  RawConnection fast(http.port());  // accepted while the loop is idle: its deadline runs
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  RawConnection slow(http.port());
+  slow.send("GET /slow HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  fast.send("GET /fast HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+  EXPECT_EQ(slow.status(5000), 200);
+  EXPECT_EQ(fast.status(5000), 200);
+  // A client that stalls mid-head is still closed at the deadline once the server has caught up.
+  RawConnection stalled(http.port());
+  stalled.send("GET /fast HTTP/1.1\r\n");
+  EXPECT_TRUE(stalled.closed_by_peer(3000));
+  http.stop();
+}
