@@ -60,11 +60,9 @@ void add_run(CLI::App& app) {
     o->progress_file = *progress_file;
     run::install_stop_handlers();  // SIGTERM / Ctrl-C: checkpoint, then stop (exit 4)
     const auto r = run::run_scene(s, *o);
-    std::printf("%s after %lld steps%s%s; results in %s/result.json\n", r.status.c_str(),
+    std::printf("%s after %lld steps%s%s; results in %s/result.json\n", name_of(r.status).c_str(),
                 (long long)r.steps, r.message.empty() ? "" : ": ", r.message.c_str(), out->c_str());
-    if (r.status == "diverged") throw CLI::RuntimeError(3);
-    if (r.status == "interrupted") throw CLI::RuntimeError(4);
-    if (r.status != "done") throw CLI::RuntimeError(2);
+    if (r.status != run::RunStatus::done) throw CLI::RuntimeError(run::exit_code(r.status));
   });
 }
 

@@ -140,7 +140,7 @@ HardCaseOutcome run_hard_case(const HardCase& c, double deq, std::int64_t steps,
   const auto r = run::run_scene(s, ro);
   o.result = r.json;
   o.seconds = r.json.value("seconds", 0.0);
-  o.outcome = r.status == "done" ? "bounded" : r.status;
+  o.outcome = r.status == run::RunStatus::done ? "bounded" : name_of(r.status);
   o.message = r.message;
   o.stored_non_finite = has_non_finite(out / "result.json");
   // observables.csv: a column may legitimately read "nan" only where nothing is defined;

@@ -62,9 +62,10 @@ json classify_trajectory(const scene::Scene& s, const io::Trajectory& t) {
   return j;
 }
 
-void withhold_unless_done(json& c, const std::string& status) {
+void withhold_unless_done(json& c, std::optional<RunStatus> s) {
+  const std::string status = s ? name_of(*s) : "unknown";
   c["run_status"] = status;
-  if (status == "done") return;
+  if (s == RunStatus::done) return;
   c["pattern"] = "unclassified";
   c["pattern_name"] = "unclassified";
   c["contact_regime"] = "unclassified";
@@ -89,12 +90,11 @@ json classify_directory(const std::filesystem::path& dir) {
   if (!std::filesystem::exists(trajectory_path))
     throw std::runtime_error(trajectory_path.string() + ": missing (the run wrote no trajectory)");
   json c = classify_trajectory(s, io::Trajectory::read(trajectory_path));
-  std::string status = "unknown";
+  std::optional<RunStatus> status;  // unknown: no result (yet), or one that cannot be read
   if (std::ifstream r(dir / "result.json"); r) {
     try {
-      status = json::parse(r).value("status", "unknown");
+      status = enum_names(RunStatus{}).find(json::parse(r).value("status", ""));
     } catch (const json::parse_error&) {
-      status = "unknown";
     }
   }
   // A run still going (no result yet) or of unknown state is described, not labelled.

@@ -7,10 +7,12 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
 #include "io/trajectory.hpp"
+#include "run/run_status.hpp"
 #include "scene/scene.hpp"
 
 namespace settler::run {
@@ -24,7 +26,7 @@ nlohmann::json classify_trajectory(const scene::Scene& s, const io::Trajectory& 
 // A run that did not finish ("diverged", "failed", "interrupted") gets no label: its pattern
 // and contact regime become "unclassified" with the status as the reason; the decisions and
 // features stay, so one can see where it stood.
-void withhold_unless_done(nlohmann::json& classification, const std::string& run_status);
+void withhold_unless_done(nlohmann::json& classification, std::optional<RunStatus> run_status);
 
 // Throws std::runtime_error naming the file when DIR lacks a readable scene or trajectory.
 // The run's status is read from DIR/result.json where there is one.

@@ -94,7 +94,7 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
     }
   }
   if (resume) {
-    if (read_json(o.out / "scene.json") != scene::to_json(s))
+    if (!scene::same_scene(read_json(o.out / "scene.json"), scene::to_json(s)))
       throw std::runtime_error(fmt::format(
           "--resume: the scene differs from the one {} was started with", o.out.string()));
   } else {
@@ -128,7 +128,7 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   auto last_print = t0, last_file = t0;
   RunResult r;
-  r.status = "done";
+  r.status = RunStatus::done;
   std::int64_t done = first - 1;
   try {
     for (std::int64_t k = first; k <= steps; ++k) {
@@ -143,7 +143,7 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
           trajectory.record(k, double(k), sim.bodies(), sim.loop().world().hydro, sim.contacts());
         trajectory.write(trajectory_path);
         write_checkpoint(checkpoint_path, sim, k);
-        r.status = "interrupted";
+        r.status = RunStatus::interrupted;
         r.message = fmt::format(
             "stopped by a signal at step {}; checkpoint written, continue "
             "with --resume",
@@ -191,28 +191,28 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
     }
   } catch (const Diverged& e) {
     // Instability is detected, recorded and reported; the files written so far stay valid.
-    r.status = "diverged";
+    r.status = RunStatus::diverged;
     r.message = fmt::format("step {}: {}", e.step, e.what());
     r.diverged = {{"step", e.step},
                   {"part", e.part},
                   {"quantity", e.quantity},
                   {"value", std::isfinite(e.value) ? json(e.value) : json()}};
   } catch (const scene::BodyTooFast& e) {
-    r.status = "diverged";
+    r.status = RunStatus::diverged;
     r.message = fmt::format("step {}: integrate_bodies: {}", done + 1, e.what());
     r.diverged = {{"step", done + 1},
                   {"part", "integrate_bodies"},
                   {"quantity", "surface speed"},
                   {"value", json()}};
   } catch (const contact::ContactTooStiff& e) {
-    r.status = "diverged";
+    r.status = RunStatus::diverged;
     r.message = fmt::format("step {}: contacts: {}", done + 1, e.what());
     r.diverged = {{"step", done + 1},
                   {"part", "contacts"},
                   {"quantity", "contact stiffness"},
                   {"value", json()}};
   } catch (const std::exception& e) {
-    r.status = "failed";
+    r.status = RunStatus::failed;
     r.message = fmt::format("step {}: {}", done + 1, e.what());
   }
   if (o.progress) std::fputc('\n', stderr);
@@ -234,7 +234,7 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
     if (trajectory.bodies()[0].size() >= 4) re = obs.re_measured;
   }
   r.json = {
-      {"status", r.status},
+      {"status", name_of(r.status)},
       {"message", r.message},
       {"scene", s.name},
       {"parameters", s.parameters},

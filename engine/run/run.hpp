@@ -22,6 +22,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "run/run_status.hpp"
 #include "scene/scene.hpp"
 
 namespace settler::run {
@@ -43,7 +44,7 @@ struct RunOptions {
 };
 
 struct RunResult {
-  std::string status;  // done | diverged | failed | interrupted
+  RunStatus status = RunStatus::failed;
   std::string message;
   std::int64_t steps = 0;
   nlohmann::json json;      // what result.json holds

@@ -136,13 +136,13 @@ TEST(HardCases, ADivergingRunStopsWithinTwentyStepsOfTheOnsetAndStoresNothingNon
   every.health_every = 1;
   fs::remove_all(every.out);
   const auto onset = run::run_scene(s, every);
-  ASSERT_EQ(onset.status, "diverged") << "stable after all: pick a harder case";
+  ASSERT_EQ(onset.status, run::RunStatus::diverged) << "stable after all: pick a harder case";
   run::RunOptions o = every;
   o.out = scratch("diverged");
   o.health_every = 20;  // the default
   fs::remove_all(o.out);
   const auto r = run::run_scene(s, o);
-  ASSERT_EQ(r.status, "diverged");
+  ASSERT_EQ(r.status, run::RunStatus::diverged);
   const auto at = r.json["diverged_at"];
   EXPECT_GE(at["step"].get<std::int64_t>(), onset.json["diverged_at"]["step"].get<std::int64_t>());
   EXPECT_LE(at["step"].get<std::int64_t>(),

@@ -55,7 +55,7 @@ TEST(Run, SmallSceneRunsToItsResults) {
   o.out = dir;
   o.progress = false;
   const auto r = run::run_scene(small_pair(), o);
-  ASSERT_EQ(r.status, "done") << r.message;
+  ASSERT_EQ(r.status, run::RunStatus::done) << r.message;
   const auto j = read_json(dir / "result.json");
   EXPECT_EQ(j["status"], "done");
   EXPECT_EQ(j["steps"], 60);
@@ -95,7 +95,7 @@ TEST(Run, UnstableSceneIsStoppedAndRecordedAsDiverged) {
   o.out = dir;
   o.progress = false;
   const auto r = run::run_scene(s, o);
-  EXPECT_EQ(r.status, "diverged");
+  EXPECT_EQ(r.status, run::RunStatus::diverged);
   EXPECT_NE(r.message.find("integrate_bodies"), std::string::npos) << r.message;
   EXPECT_LT(r.steps, 2000);
   const auto j = read_json(dir / "result.json");
@@ -122,16 +122,16 @@ TEST(Run, ResumedFromACheckpointItContinuesBitForBit) {
   run::RunOptions o;
   o.progress = false;
   o.out = scratch("straight");
-  ASSERT_EQ(run::run_scene(s, o).status, "done");
+  ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
   // The interrupted run: stopped after 25 steps (its last checkpoint at 15), then resumed.
   o.out = scratch("interrupted");
   o.steps = 25;
-  ASSERT_EQ(run::run_scene(s, o).status, "done");
+  ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
   ASSERT_TRUE(fs::exists(o.out / "checkpoint.h5"));
   o.steps = 0;
   o.resume = true;
   const auto r = run::run_scene(s, o);
-  ASSERT_EQ(r.status, "done") << r.message;
+  ASSERT_EQ(r.status, run::RunStatus::done) << r.message;
   EXPECT_EQ(read_json(o.out / "result.json")["resumed_from"], 15);
   const auto a = io::Trajectory::read(o.out.parent_path() / "straight" / "trajectory.h5");
   const auto b = io::Trajectory::read(o.out / "trajectory.h5");
@@ -163,12 +163,12 @@ TEST(Run, ADamagedCheckpointIsSetAsideAndTheRunStartsAgain) {
   run::RunOptions o;
   o.progress = false;
   o.out = scratch("undisturbed");
-  ASSERT_EQ(run::run_scene(s, o).status, "done");
+  ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
   for (const std::string damage : {"middle", "truncated", "seal"}) {
     o.out = scratch(("damaged-" + damage).c_str());
     o.steps = 25;
     o.resume = false;
-    ASSERT_EQ(run::run_scene(s, o).status, "done");
+    ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
     const fs::path cp = o.out / "checkpoint.h5";
     const auto size = fs::file_size(cp);
     ASSERT_GT(size, 3u * 65536u);
@@ -185,7 +185,7 @@ TEST(Run, ADamagedCheckpointIsSetAsideAndTheRunStartsAgain) {
     o.steps = 0;
     o.resume = true;
     const auto r = run::run_scene(s, o);
-    ASSERT_EQ(r.status, "done") << r.message;
+    ASSERT_EQ(r.status, run::RunStatus::done) << r.message;
     const auto j = read_json(o.out / "result.json");
     EXPECT_TRUE(j["resumed_from"].is_null()) << damage;
     ASSERT_TRUE(j["checkpoint_rejected"].is_object()) << damage;
@@ -220,13 +220,13 @@ TEST(Run, AResumeIsBitExactWhereRenormalisingTheOrientationWouldMoveIt) {
   run::RunOptions o;
   o.progress = false;
   o.out = scratch("orientation-straight");
-  ASSERT_EQ(run::run_scene(s, o).status, "done");
+  ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
   o.out = scratch("orientation-resumed");
   o.steps = 1025;
-  ASSERT_EQ(run::run_scene(s, o).status, "done");
+  ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
   o.steps = 0;
   o.resume = true;
-  ASSERT_EQ(run::run_scene(s, o).status, "done");
+  ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
   EXPECT_EQ(read_json(o.out / "result.json")["resumed_from"], 1024);
   const auto a =
       io::Trajectory::read(o.out.parent_path() / "orientation-straight" / "trajectory.h5");
@@ -254,10 +254,10 @@ TEST(Run, AResumedRunsFieldIndexListsTheWholeSeries) {
   o.progress = false;
   o.out = scratch("fields");
   o.steps = 17;  // stopped after 17 steps: snapshots 5, 10, 15, the checkpoint at 10
-  ASSERT_EQ(run::run_scene(s, o).status, "done");
+  ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
   o.steps = 0;
   o.resume = true;
-  ASSERT_EQ(run::run_scene(s, o).status, "done");
+  ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
   std::ifstream in(o.out / "fields" / "fields.xmf");
   const std::string xmf((std::istreambuf_iterator<char>(in)), {});
   // One collection (one slice): every step listed once, the snapshot at 15 recomputed, not
@@ -276,7 +276,7 @@ TEST(Run, ResumeRefusesAnotherSceneOrNoCheckpoint) {
   run::RunOptions o;
   o.progress = false;
   o.out = scratch("refuse");
-  ASSERT_EQ(run::run_scene(s, o).status, "done");
+  ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
   o.resume = true;
   auto other = s;
   other.viscosity *= 1.1;
