@@ -168,6 +168,7 @@ struct HttpServer::Impl {
   mutable std::mutex m;  // guards streams and connections
   std::vector<std::shared_ptr<Stream>> streams;
   std::map<void*, Connection> connections;  // key: the socket context's address
+  std::uint64_t closed_for_slow_heads = 0;
 
   std::atomic<bool> stopping{false};
   std::thread pump;
@@ -480,7 +481,7 @@ void HttpServer::Impl::run_pump() {
           // this connection's peer: never another connection's that reused the number.
           const sockaddr_storage now_peer = peer_of(conn.fd);
           if (std::memcmp(&now_peer, &conn.peer, sizeof now_peer) == 0)
-            ::shutdown(conn.fd, SHUT_RDWR);
+            ::shutdown(conn.fd, SHUT_RDWR), ++closed_for_slow_heads;
           conn.shut = true;
         }
     }
@@ -620,6 +621,7 @@ HttpServer::Counts HttpServer::counts() const {
   std::lock_guard lock(impl_->m);
   Counts c;
   c.connections = unsigned(impl_->connections.size());
+  c.closed_for_slow_heads = impl_->closed_for_slow_heads;
   for (const auto& s : impl_->streams) {
     std::lock_guard l(s->m);
     c.streams += s->closed ? 0 : 1;

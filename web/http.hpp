@@ -7,6 +7,7 @@
 // exception in a handler becomes a JSON error: nothing a client sends ends the process.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <stdexcept>
@@ -92,6 +93,7 @@ class HttpServer {
 
   struct Counts {
     unsigned connections = 0, streams = 0;
+    std::uint64_t closed_for_slow_heads = 0;  // since start: heads past the deadline
   };
   Counts counts() const;
 

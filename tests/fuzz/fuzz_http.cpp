@@ -91,15 +91,24 @@ void send_all(int fd, const void* data, std::size_t size) {
   }
 }
 
+// How the last read_for ended: "closed" (the server's FIN), an errno name, or "timeout".
+std::string last_end;
+
 // What arrives until the server closes or `ms` pass without a byte.
 std::string read_for(int fd, int ms) {
   std::string out;
   char buf[65536];
   for (;;) {
     pollfd p{fd, POLLIN, 0};
-    if (::poll(&p, 1, ms) <= 0) break;
+    if (::poll(&p, 1, ms) <= 0) {
+      last_end = "timeout";
+      break;
+    }
     const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
-    if (n <= 0) break;
+    if (n <= 0) {
+      last_end = n == 0 ? "closed" : std::strerror(errno);
+      break;
+    }
     out.append(buf, std::size_t(n));
   }
   return out;
@@ -122,18 +131,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const double waited_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (answer.rfind("HTTP/1.1 200", 0) != 0) {
-    // Say whether it is lasting (ten more tries) before reporting.
+    // Say how it ended and whether it is lasting (ten more tries) before reporting.
+    const std::string how = last_end;
     int later = 0;
+    std::string health;
     for (int i = 0; i < 10; ++i) {
       const int k = connect_to_server();
       send_all(k, req.data(), req.size());
-      later += read_for(k, 5000).rfind("HTTP/1.1 200", 0) == 0;
+      health = read_for(k, 5000);
+      later += health.rfind("HTTP/1.1 200", 0) == 0;
       ::close(k);
     }
     std::fprintf(stderr,
-                 "the health check got no 200 after this input: '%s' after %.0f ms (%d of 10 "
-                 "later tries did)\n",
-                 answer.c_str(), waited_ms, later);
+                 "the health check got no 200 after this input: '%s' (%s after %.0f ms; %d of 10 "
+                 "later tries did; the last: %s)\n",
+                 answer.c_str(), how.c_str(), waited_ms, later, health.c_str());
     std::abort();
   }
   return 0;
