@@ -34,8 +34,8 @@ void add_bench(CLI::App& app) {
   lat->add_option("--seconds", o->seconds, "Duration of each timed round")->capture_default_str();
   lat->add_flag("--json", *json, "Print the report as JSON");
   lat->callback([o, collision, precision, json] {
-    o->collision = lattice::collision_from_string(*collision);
-    o->precision = lattice::precision_from_string(*precision);
+    o->collision = enum_from_name<lattice::CollisionKind>(*collision, "--collision");
+    o->precision = enum_from_name<lattice::Precision>(*precision, "--precision");
     const auto report = perf::run_lattice_bench(*o);
     std::fputs((*json ? report.to_json() + "\n" : report.to_text()).c_str(), stdout);
   });
@@ -56,7 +56,7 @@ void add_bench(CLI::App& app) {
   cpl->add_option("--steps", c->steps, "Steps per round")->capture_default_str();
   cpl->add_flag("--json", *cjson, "Print the report as JSON");
   cpl->callback([c, cprec, cjson] {
-    c->precision = lattice::precision_from_string(*cprec);
+    c->precision = enum_from_name<lattice::Precision>(*cprec, "--precision");
     const auto report = perf::run_coupled_bench(*c);
     std::fputs((*cjson ? report.to_json() + "\n" : report.to_text()).c_str(), stdout);
   });

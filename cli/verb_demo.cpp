@@ -31,8 +31,8 @@ void add_demo(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--out", *out, "Output directory")->capture_default_str();
   cmd->callback([o, collision, precision, out] {
-    o->collision = lattice::collision_from_string(*collision);
-    o->precision = lattice::precision_from_string(*precision);
+    o->collision = enum_from_name<lattice::CollisionKind>(*collision, "--collision");
+    o->precision = enum_from_name<lattice::Precision>(*precision, "--precision");
     o->out = *out;
     const bool tty = isatty(fileno(stderr));
     std::fprintf(stderr, "lid-driven cavity %d^3, Re %g, %s/%s -> %s\n", o->size, o->reynolds,

@@ -1,5 +1,6 @@
 // `settler scene two-disk`: the paper's set-up as a scene document on stdout, after the
 // validity limits (warnings and errors on stderr; an error means no scene and exit code 2).
+// `settler scene presets`: the fidelity presets; `settler scene schema`: the JSON Schemas.
 #include <unistd.h>
 
 #include <cstdio>
@@ -7,7 +8,9 @@
 
 #include "estimate.hpp"
 #include "scene/presets.hpp"
+#include "scene/scene.hpp"
 #include "scene/two_disk.hpp"
+#include "sweep.hpp"
 #include "verbs.hpp"
 
 namespace settler::cli {
@@ -62,12 +65,12 @@ void add_scene(CLI::App& app) {
       const auto& q = scene::fidelity_preset(*preset);
       if (two->count("--deq") == 0) p->deq = q.deq;  // DESIGN.md's CLI contract: --preset P
       if (two->count("--u-ref") == 0) p->u_ref = q.u_ref;
-      if (two->count("--precision") == 0) *precision = q.precision;
-      if (two->count("--collision") == 0) *collision = q.collision;
-      p->fidelity.interpolation = coupling::interpolation_from_string(q.interpolation);
+      if (two->count("--precision") == 0) *precision = name_of(q.precision);
+      if (two->count("--collision") == 0) *collision = name_of(q.collision);
+      p->fidelity.interpolation = q.interpolation;
     }
-    p->fidelity.precision = lattice::precision_from_string(*precision);
-    p->fidelity.collision = lattice::collision_from_string(*collision);
+    p->fidelity.precision = enum_from_name<lattice::Precision>(*precision, "--precision");
+    p->fidelity.collision = enum_from_name<lattice::CollisionKind>(*collision, "--collision");
     const auto s = scene::two_disk_scene(*p);
     bool stop = false;
     for (const auto& f : scene::check_validity(s, physical_memory())) {
@@ -98,6 +101,18 @@ void add_scene(CLI::App& app) {
                   (long long)s.shape.cells(), (long long)s.steps, updates / (*mlups * 1e6),
                   q.purpose.c_str());
     }
+  });
+
+  // The JSON Schemas, from the readers' own tables (schema/*.schema.json are these; a test
+  // keeps them equal, scripts/write-schemas.sh rewrites them).
+  auto* schema = scene->add_subcommand("schema", "The JSON Schema of scene or sweep documents");
+  auto which = std::make_shared<std::string>("scene");
+  schema->add_option("document", *which, "scene or sweep")
+      ->check(CLI::IsMember({"scene", "sweep"}))
+      ->capture_default_str();
+  schema->callback([which] {
+    const auto j = *which == "scene" ? scene::scene_schema() : orchestrator::sweep_schema();
+    std::puts(j.dump(2).c_str());
   });
 }
 

@@ -17,6 +17,7 @@ add_library(settler_engine
   analysis/features.cpp
   analysis/observables.cpp
   analysis/signal.cpp
+  common/param_table.cpp
   body/drag_correlation.cpp
   body/rigid_body.cpp
   body/shape.cpp

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "common/field_error.hpp"
 #include "migrations.hpp"
 
 namespace settler::orchestrator {
@@ -68,8 +69,8 @@ SubmitResult Store::submit(const Sweep& sweep) {
     Statement taken(db_, "SELECT 1 FROM campaigns WHERE name = ?1");
     taken.bind(1, sweep.name);
     if (taken.step())
-      throw std::invalid_argument(
-          fmt::format("sweep.name: a campaign named '{}' exists already", sweep.name));
+      throw FieldError("name", fmt::format("a campaign named '{}' exists already", sweep.name),
+                       ErrorKind::conflict, "sweep");
   }
   Statement add(db_,
                 "INSERT INTO campaigns (name, sweep, priority, window_start, window_end) "
@@ -246,7 +247,8 @@ int Store::cancel_campaign(const std::string& name) {
   Transaction t(db_);
   Statement c(db_, "UPDATE campaigns SET state = 'cancelled' WHERE name = ?1");
   c.bind(1, name).run();
-  if (db_.changes() == 0) throw std::invalid_argument("no campaign named '" + name + "'");
+  if (db_.changes() == 0)
+    throw FieldError("", "no campaign named '" + name + "'", ErrorKind::not_found);
   // Jobs another active campaign still wants are left alone.
   Statement shared(db_,
                    "SELECT 1 FROM campaign_jobs cj JOIN campaigns c ON c.id = cj.campaign_id "

@@ -7,6 +7,9 @@
 
 #include <fmt/format.h>
 
+#include "common/field_error.hpp"
+#include "common/param_table.hpp"
+#include "scene/lattice_keys.hpp"
 #include "scene/presets.hpp"
 
 namespace settler::orchestrator {
@@ -16,8 +19,7 @@ using nlohmann::json;
 namespace {
 
 [[noreturn]] void bad(const std::string& field, const std::string& what) {
-  throw std::invalid_argument(field.empty() ? "sweep: " + what
-                                            : fmt::format("sweep.{}: {}", field, what));
+  throw FieldError(field, what, ErrorKind::invalid, "sweep");
 }
 
 // Ten significant digits: 0.1 + 0.2 and 0.3 are the same point, and so are -0 and 0.
@@ -28,26 +30,11 @@ double normalised(double v) {
 }
 
 double number(const json& v, const std::string& field, double lo, double hi) {
-  if (!v.is_number()) bad(field, "must be a number");
-  const double x = v.get<double>();
-  if (!std::isfinite(x) || x < lo || x > hi)
-    bad(field, fmt::format("{} is out of range [{}, {}]", v.dump(), lo, hi));
-  if (std::fpclassify(x) == FP_SUBNORMAL)
-    bad(field, fmt::format("{} is below the smallest normal double (write 0)", v.dump()));
-  return x;
+  return params::read_number(v, "sweep." + field, params::Range::between(lo, hi));
 }
 
-// A whole number in [lo, hi]: 2 and 2.0 are, 1.5 is refused (never truncated).
 std::int64_t integer(const json& v, const std::string& field, std::int64_t lo, std::int64_t hi) {
-  if (!v.is_number()) bad(field, "must be an integer");
-  const double x = v.get<double>();
-  if (!v.is_number_integer() && (!std::isfinite(x) || x != std::floor(x)))
-    bad(field, fmt::format("must be an integer, not {}", v.dump()));
-  if (x < double(lo) || x > double(hi))
-    bad(field, fmt::format("{} is out of range [{}, {}]", v.dump(), lo, hi));
-  return v.is_number_unsigned()  ? std::int64_t(v.get<std::uint64_t>())
-         : v.is_number_integer() ? v.get<std::int64_t>()
-                                 : std::int64_t(x);
+  return params::read_integer(v, "sweep." + field, lo, hi);
 }
 
 // A list of numbers, or {"from", "to", "count", "scale": "linear" | "log"}.
@@ -105,14 +92,157 @@ int minute_of(const json& v, const std::string& field) {
   return h * 60 + m;
 }
 
-void only(const json& obj, const std::string& where, std::initializer_list<const char*> keys) {
-  for (const auto& [k, _] : obj.items()) {
-    bool ok = false;
-    std::string list;
-    for (const char* a : keys)
-      ok = ok || k == a, list += (list.empty() ? "" : ", ") + std::string(a);
-    if (!ok) bad(where.empty() ? k : where + "." + k, "unknown field (allowed: " + list + ")");
-  }
+// --- the tables of the sweep document's keys ---------------------------------------------
+
+json axis_schema(const std::string& description) {
+  return {{"$ref", "#/$defs/axis"}, {"description", description}};
+}
+
+// A key the owner reads itself (the axes): declared for the schema and the allowed keys.
+template <class T>
+params::Param<T> read_by_owner(const char* key, json schema) {
+  return {key, false, nullptr, nullptr, [schema](const T&) { return schema; }};
+}
+
+const params::Section<Fidelity>& fidelity_table() {
+  static const params::Section<Fidelity> t = [] {
+    params::Section<Fidelity> f;
+    f.custom(params::Param<Fidelity>{
+        "preset", false,
+        [](const json& v, const std::string& path, Fidelity& fid, const params::Units&) {
+          std::vector<std::string> names;
+          for (const auto& q : scene::fidelity_presets()) names.push_back(q.name);
+          const auto& p = scene::fidelity_preset(params::read_text(v, path, names));
+          fid.deq = p.deq, fid.u_ref = p.u_ref;
+          fid.precision = p.precision, fid.collision = p.collision;
+        },
+        nullptr,
+        [](const Fidelity&) {
+          json names = json::array();
+          for (const auto& q : scene::fidelity_presets()) names.push_back(q.name);
+          return json{{"enum", names},
+                      {"description",
+                       "A fidelity preset (docs/ACCURACY.md): d_eq 6, 8, 12, 31.88, all MRT, "
+                       "float, quadratic; keys given beside it win."}};
+        }});
+    f.number("deq", &Fidelity::deq, params::Range::between(4, 64), "Cells per equivalent diameter.")
+        .number("u_ref", &Fidelity::u_ref, params::Range::between(1e-3, 0.15),
+                "Lattice velocity budget (expected fall speed).");
+    scene::declare_lattice_keys(f, &Fidelity::collision, &Fidelity::precision);
+    return f;
+  }();
+  return t;
+}
+
+const params::Section<Sweep>& sweep_table() {
+  static const params::Section<Sweep> run = [] {
+    params::Section<Sweep> r;
+    r.integer(
+         "steps", [](auto& s) -> auto& { return s.fidelity.steps; }, 1, 1000000000,
+         "Default: three domain heights of fall at u_ref.")
+        .integer("checkpoint_every", &Sweep::checkpoint_every, 1, 100000000, "")
+        .integer(
+            "trajectory_every", [](auto& s) -> auto& { return s.fidelity.trajectory_every; }, 1,
+            1000000, "");
+    return r;
+  }();
+  static const params::Section<Sweep> t = [] {
+    params::Section<Sweep> s(
+        "A campaign: the (I*, Re, theta0, d2) points to run, at one fidelity. Each point becomes "
+        "a job whose identity is its normalised parameters (a point already queued or run is "
+        "shared, not run again). Every point's scene is built and checked before anything is "
+        "queued; a sweep with a point that cannot run is refused whole, naming the point and "
+        "the knob to turn. Unknown fields are errors (docs/ORCHESTRATOR.md).");
+    s.custom(params::Param<Sweep>{
+                 "settler_sweep", true,
+                 [](const json& v, const std::string&, Sweep&, const params::Units&) {
+                   if (v != 1)
+                     bad("settler_sweep", "must be 1 (the version of the sweep document)");
+                 },
+                 nullptr,
+                 [](const Sweep&) {
+                   return json{{"const", 1}};
+                 }})
+        .custom(params::Param<Sweep>{
+            "name", true,
+            [](const json& v, const std::string&, Sweep& sw, const params::Units&) {
+              if (!v.is_string()) bad("name", "is required (a string)");
+              sw.name = v.get<std::string>();
+              if (sw.name.empty() || sw.name.size() > 100)
+                bad("name", "must have 1 to 100 characters");
+              for (unsigned char c : sw.name)
+                if (c < 0x20 || c == 0x7f) bad("name", "must not hold control characters");
+            },
+            nullptr,
+            [](const Sweep&) {
+              return json{{"type", "string"},
+                          {"minLength", 1},
+                          {"maxLength", 100},
+                          {"description", "Unique among campaigns; no control characters."}};
+            }})
+        .custom(read_by_owner<Sweep>(
+            "istar", axis_schema("Dimensionless moment of inertia I* (eq 1.1), in [1e-4, 1]. "
+                                 "Required unless points is given.")))
+        .custom(read_by_owner<Sweep>(
+            "re", axis_schema("Target Reynolds number on d_eq, in [1, 5000]. Required unless "
+                              "points is given.")))
+        .custom(read_by_owner<Sweep>(
+            "points",
+            {{"type", "array"},
+             {"items",
+              {{"type", "array"},
+               {"items", {{"type", "number"}}},
+               {"minItems", 2},
+               {"maxItems", 2}}},
+             {"minItems", 1},
+             {"description",
+              "Explicit [istar, re] pairs instead of the istar x re grid (what settler refine "
+              "proposes)."}}))
+        .custom(read_by_owner<Sweep>("theta0",
+                                     [] {
+                                       json a =
+                                           axis_schema("Initial pitch in degrees, in [0, 90].");
+                                       a["default"] = 60;
+                                       return a;
+                                     }()))
+        .custom(read_by_owner<Sweep>(
+            "d2",
+            [] {
+              json a = axis_schema("Initial distance of the centres in d_eq, in [0.5, 20].");
+              a["default"] = 2.82;
+              return a;
+            }()))
+        .object("fidelity", &Sweep::fidelity, fidelity_table())
+        .group("run", run)
+        .integer("threads", &Sweep::threads, 1, 256,
+                 "OpenMP threads per job; the daemon runs as many jobs as fit in its cores.")
+        .integer("priority", &Sweep::priority, -100, 100, "Higher runs first.")
+        .integer("max_failures", &Sweep::max_failures, 1, 20,
+                 "Failed attempts (not divergence) before a job is marked failed.")
+        .custom(params::Param<Sweep>{
+            "window", false,
+            [](const json& w, const std::string&, Sweep& sw, const params::Units&) {
+              if (!w.is_object() || !w.contains("start") || !w.contains("end"))
+                bad("window", "must be {\"start\": \"HH:MM\", \"end\": \"HH:MM\"} (local time)");
+              params::only_keys(w, "sweep.window", {"start", "end"});
+              sw.window = DayWindow{minute_of(w["start"], "window.start"),
+                                    minute_of(w["end"], "window.end")};
+            },
+            nullptr,
+            [](const Sweep&) {
+              const json hhmm = {{"type", "string"}, {"pattern", "^[0-2][0-9]:[0-5][0-9]$"}};
+              return json{{"type", "object"},
+                          {"additionalProperties", false},
+                          {"required", {"start", "end"}},
+                          {"description",
+                           "Local times HH:MM between which the campaign's jobs run; end before "
+                           "start spans midnight. Outside it running jobs are checkpointed and "
+                           "paused."},
+                          {"properties", {{"start", hhmm}, {"end", hhmm}}}};
+            }});
+    return s;
+  }();
+  return t;
 }
 
 }  // namespace
@@ -123,12 +253,16 @@ bool DayWindow::contains(int m) const {
 }
 
 std::string JobSpec::params() const {
-  const json j = {
-      {"istar", normalised(istar)},      {"re", normalised(re)},
-      {"theta0", normalised(theta0)},    {"d2", normalised(d2)},
-      {"deq", normalised(fidelity.deq)}, {"u_ref", normalised(fidelity.u_ref)},
-      {"precision", fidelity.precision}, {"collision", fidelity.collision},
-      {"steps", fidelity.steps},         {"trajectory_every", fidelity.trajectory_every}};
+  const json j = {{"istar", normalised(istar)},
+                  {"re", normalised(re)},
+                  {"theta0", normalised(theta0)},
+                  {"d2", normalised(d2)},
+                  {"deq", normalised(fidelity.deq)},
+                  {"u_ref", normalised(fidelity.u_ref)},
+                  {"precision", name_of(fidelity.precision)},
+                  {"collision", name_of(fidelity.collision)},
+                  {"steps", fidelity.steps},
+                  {"trajectory_every", fidelity.trajectory_every}};
   return j.dump();  // object keys sorted: canonical
 }
 
@@ -149,9 +283,8 @@ scene::TwoDiskParameters JobSpec::scene_parameters(int checkpoint_every) const {
   p.steps = fidelity.steps;
   p.trajectory_every = fidelity.trajectory_every;
   p.checkpoint_every = checkpoint_every;
-  p.fidelity.precision =
-      fidelity.precision == "double" ? lattice::Precision::double_ : lattice::Precision::single;
-  p.fidelity.collision = lattice::collision_from_string(fidelity.collision);
+  p.fidelity.precision = fidelity.precision;
+  p.fidelity.collision = fidelity.collision;
   return p;
 }
 
@@ -164,8 +297,10 @@ JobSpec job_from_params(const std::string& params) {
   s.d2 = j.at("d2");
   s.fidelity.deq = j.at("deq");
   s.fidelity.u_ref = j.at("u_ref");
-  s.fidelity.precision = j.at("precision");
-  s.fidelity.collision = j.at("collision");
+  s.fidelity.precision =
+      enum_from_name<lattice::Precision>(j.at("precision").get<std::string>(), "precision");
+  s.fidelity.collision =
+      enum_from_name<lattice::CollisionKind>(j.at("collision").get<std::string>(), "collision");
   s.fidelity.steps = j.at("steps");
   s.fidelity.trajectory_every = j.at("trajectory_every");
   return s;
@@ -189,18 +324,12 @@ std::vector<JobSpec> Sweep::jobs() const {
 
 Sweep sweep_from_json(const json& doc, const SweepLimits& limits) {
   if (!doc.is_object()) bad("", "a sweep is a JSON object");
-  only(doc, "",
-       {"settler_sweep", "name", "istar", "re", "theta0", "d2", "points", "fidelity", "run",
-        "threads", "priority", "max_failures", "window"});
-  if (!doc.contains("settler_sweep") || doc["settler_sweep"] != 1)
+  if (!doc.contains("settler_sweep"))
     bad("settler_sweep", "must be 1 (the version of the sweep document)");
   Sweep s;
   s.document = doc;
-  if (!doc.contains("name") || !doc["name"].is_string()) bad("name", "is required (a string)");
-  s.name = doc["name"].get<std::string>();
-  if (s.name.empty() || s.name.size() > 100) bad("name", "must have 1 to 100 characters");
-  for (unsigned char c : s.name)
-    if (c < 0x20 || c == 0x7f) bad("name", "must not hold control characters");
+  sweep_table().read(doc, "sweep", s);
+  // The axes: read here, as they depend on each other (points or the istar x re grid).
   if (doc.contains("points")) {
     if (doc.contains("istar") || doc.contains("re"))
       bad("points", "give either points or the istar and re axes, not both");
@@ -221,61 +350,11 @@ Sweep sweep_from_json(const json& doc, const SweepLimits& limits) {
   }
   s.theta0 = axis(doc, "theta0", 0.0, 90.0, 60.0);
   s.d2 = axis(doc, "d2", 0.5, 20.0, 2.82);
-  if (doc.contains("fidelity")) {
-    const json& f = doc["fidelity"];
-    if (!f.is_object()) bad("fidelity", "must be an object");
-    only(f, "fidelity", {"preset", "deq", "u_ref", "precision", "collision"});
-    if (f.contains("preset")) {
-      if (!f["preset"].is_string()) bad("fidelity.preset", "must be a string");
-      try {
-        const auto& p = scene::fidelity_preset(f["preset"].get<std::string>());
-        s.fidelity.deq = p.deq, s.fidelity.u_ref = p.u_ref;
-        s.fidelity.precision = p.precision, s.fidelity.collision = p.collision;
-      } catch (const std::invalid_argument& e) {
-        bad("fidelity.preset", e.what());
-      }
-    }
-    if (f.contains("deq")) s.fidelity.deq = number(f["deq"], "fidelity.deq", 4, 64);
-    if (f.contains("u_ref")) s.fidelity.u_ref = number(f["u_ref"], "fidelity.u_ref", 1e-3, 0.15);
-    if (f.contains("precision")) {
-      if (f["precision"] != "float" && f["precision"] != "double")
-        bad("fidelity.precision", "must be float or double");
-      s.fidelity.precision = f["precision"];
-    }
-    if (f.contains("collision")) {
-      if (f["collision"] != "bgk" && f["collision"] != "trt" && f["collision"] != "mrt")
-        bad("fidelity.collision", "must be bgk, trt or mrt");
-      s.fidelity.collision = f["collision"];
-    }
-  }
-  if (doc.contains("run")) {
-    const json& r = doc["run"];
-    if (!r.is_object()) bad("run", "must be an object");
-    only(r, "run", {"steps", "checkpoint_every", "trajectory_every"});
-    if (r.contains("steps")) s.fidelity.steps = integer(r["steps"], "run.steps", 1, 1000000000);
-    if (r.contains("checkpoint_every"))
-      s.checkpoint_every =
-          int(integer(r["checkpoint_every"], "run.checkpoint_every", 1, 100000000));
-    if (r.contains("trajectory_every"))
-      s.fidelity.trajectory_every =
-          int(integer(r["trajectory_every"], "run.trajectory_every", 1, 1000000));
-  }
-  if (doc.contains("threads")) s.threads = int(integer(doc["threads"], "threads", 1, 256));
-  if (doc.contains("priority")) s.priority = int(integer(doc["priority"], "priority", -100, 100));
-  if (doc.contains("max_failures"))
-    s.max_failures = int(integer(doc["max_failures"], "max_failures", 1, 20));
-  if (doc.contains("window")) {
-    const json& w = doc["window"];
-    if (!w.is_object() || !w.contains("start") || !w.contains("end"))
-      bad("window", "must be {\"start\": \"HH:MM\", \"end\": \"HH:MM\"} (local time)");
-    only(w, "window", {"start", "end"});
-    s.window = DayWindow{minute_of(w["start"], "window.start"), minute_of(w["end"], "window.end")};
-  }
   const std::size_t n = (s.points.empty() ? s.istar.size() * s.re.size() : s.points.size()) *
                         s.theta0.size() * s.d2.size();
   if (n > limits.max_jobs)
-    throw SweepTooLarge(fmt::format("sweep: the grid has {} points, more than the limit of {}", n,
-                                    limits.max_jobs));
+    throw SweepTooLarge(
+        fmt::format("the grid has {} points, more than the limit of {}", n, limits.max_jobs));
   // Every point's scene must pass the builder and its validity limits before anything is
   // queued: a sweep is refused whole, naming the first points and the knob to turn.
   std::vector<std::string> refused;
@@ -306,6 +385,28 @@ Sweep sweep_from_json(const json& doc, const SweepLimits& limits) {
     bad(knob, fmt::format("{} of {} points cannot run as set:{}", count, n, list));
   }
   return s;
+}
+
+json sweep_schema() {
+  const json axis = {{"description", "A number, a list of distinct numbers, or a range."},
+                     {"oneOf",
+                      {{{"type", "number"}},
+                       {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 1}},
+                       {{"type", "object"},
+                        {"additionalProperties", false},
+                        {"required", {"from", "to", "count"}},
+                        {"properties",
+                         {{"from", {{"type", "number"}}},
+                          {"to", {{"type", "number"}}},
+                          {"count", {{"type", "integer"}, {"minimum", 1}, {"maximum", 10000}}},
+                          {"scale", {{"enum", {"linear", "log"}}, {"default", "linear"}}}}}}}}};
+  json out = {{"$schema", "https://json-schema.org/draft/2020-12/schema"},
+              {"$id", "https://settler.invalid/schema/sweep.schema.json"},
+              {"title", "settler sweep document, version 1"},
+              {"$defs", {{"axis", axis}}}};
+  const json table = sweep_table().schema(Sweep{});
+  for (const auto& [k, v] : table.items()) out[k] = v;
+  return out;
 }
 
 }  // namespace settler::orchestrator

@@ -13,13 +13,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/field_error.hpp"
 #include "scene/two_disk.hpp"
 
 namespace settler::orchestrator {
 
 struct Fidelity {
   double deq = 8, u_ref = 0.04;
-  std::string precision = "float", collision = "mrt";
+  lattice::Precision precision = lattice::Precision::single;
+  lattice::CollisionKind collision = lattice::CollisionKind::mrt;
   std::int64_t steps = 0;  // 0: the builder's (three domain heights at u_ref)
   int trajectory_every = 50;
 };
@@ -52,8 +54,10 @@ struct Sweep {
 };
 
 // A sweep over the size limit (the HTTP layer answers 413 for it).
-class SweepTooLarge : public std::invalid_argument {
-  using std::invalid_argument::invalid_argument;
+class SweepTooLarge : public FieldError {
+ public:
+  explicit SweepTooLarge(const std::string& what)
+      : FieldError("", what, ErrorKind::too_large, "sweep") {}
 };
 
 struct SweepLimits {
@@ -63,6 +67,8 @@ struct SweepLimits {
 // Throws std::invalid_argument("sweep.<field>: ...") for anything out of place, including
 // points whose scene the builder would refuse (the first few are named).
 Sweep sweep_from_json(const nlohmann::json& doc, const SweepLimits& limits = {});
+// The JSON Schema of sweep documents, from the reader's tables (schema/sweep.schema.json is this).
+nlohmann::json sweep_schema();
 
 // Parameters from their canonical JSON (as stored in the jobs table).
 JobSpec job_from_params(const std::string& params);

@@ -14,7 +14,7 @@ using lattice::FluidConfig;
 using lattice::FluidLattice;
 
 std::string CaseOptions::label() const {
-  return fmt::format("{}/{}", lattice::to_string(kind), lattice::to_string(precision));
+  return fmt::format("{}/{}", name_of(kind), name_of(precision));
 }
 
 namespace {

@@ -50,7 +50,7 @@ int run(Options o) {
       g = choice.g;
     }
     lattice::FluidConfig cfg = validation::paper_domain(deq, nu);
-    cfg.collision.kind = lattice::collision_from_string(collision);
+    cfg.collision.kind = enum_from_name<lattice::CollisionKind>(collision, "collision");
     if (steps <= 0) steps = int(std::lround(2 * cfg.shape.ny / (re > 0 ? u : 0.04)));
     const double weight = (rho - 1) * volume * g;
     if (tank_bottom) cfg.body_force = {0, weight / (double(cfg.shape.cells()) - volume), 0};
@@ -60,11 +60,11 @@ int run(Options o) {
     const body::Pose p = validation::paper_release(cfg, 6.27 * deq, theta0);
     bodies.emplace_back(std::make_shared<body::Cylinder>(dc, lc), rho, p);
     scene::StepLoop<T> loop(fluid, bodies);
-    loop.add(scene::make_bounce_back<T>(fluid, coupling::interpolation_from_string(interpolation),
-                                        conventional ? coupling::MomentumExchange::conventional
-                                                     : coupling::MomentumExchange::galilean,
-                                        relaxation, "bounce_back",
-                                        scene::cover_impulses_from_string(cover)));
+    loop.add(scene::make_bounce_back<T>(
+        fluid, enum_from_name<coupling::Interpolation>(interpolation, "interpolation"),
+        conventional ? coupling::MomentumExchange::conventional
+                     : coupling::MomentumExchange::galilean,
+        relaxation, "bounce_back", enum_from_name<scene::CoverImpulses>(cover, "cover_impulses")));
     loop.add(scene::make_walls<T>());
     loop.add(scene::make_collide_stream<T>());
     loop.add(scene::make_gravity_buoyancy<T>(Vec3(0, -g, 0), 1.0));

@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
     scene::StepLoop<float> loop(fluid, bodies);
     loop.add(scene::make_bounce_back<float>(
         fluid, coupling::Interpolation::quadratic, coupling::MomentumExchange::galilean, relaxation,
-        "bounce_back", scene::cover_impulses_from_string(cover)));
+        "bounce_back", enum_from_name<scene::CoverImpulses>(cover, "cover_impulses")));
     loop.add(scene::make_walls<float>());
     loop.add(scene::make_collide_stream<float>());
     loop.add(scene::make_gravity_buoyancy<float>(Vec3(0, -fluid_choice.g, 0), 1.0));

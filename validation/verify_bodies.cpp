@@ -45,13 +45,12 @@ int main(int argc, char** argv) {
                          "{\"case\": \"sphere array\", \"option\": \"%s/%s\", \"n\": %d, "
                          "\"error\": %.6e, \"seconds\": %.4f}\n",
                          kind == lattice::CollisionKind::trt ? "trt" : "mrt",
-                         coupling::to_string(interp).c_str(), n, runs.back().mean_error,
-                         runs.back().seconds);
+                         name_of(interp).c_str(), n, runs.back().mean_error, runs.back().seconds);
             std::fclose(f);
           }
         for (const auto& r : runs.back().runs) balance = std::max(balance, std::abs(r.balance - 1));
       }
-      fmt::print("| {} | ", coupling::to_string(interp));
+      fmt::print("| {} | ", name_of(interp));
       for (const auto& r : runs) fmt::print("{:.2e} (max {:.1e}) | ", r.mean_error, r.max_error);
       fmt::print("{:.2f} | {:.1f} |\n", averaged_drag_order(runs), seconds);
       std::fflush(stdout);

@@ -86,8 +86,7 @@ int main(int argc, char** argv) {
       CaseOptions o;
       o.kind = lattice::CollisionKind::trt;
       o.precision = p;
-      fmt::print("| {} | {} | {:.2e} |\n", lattice::to_string(p), n,
-                 poiseuille_body_force(n, o).l2);
+      fmt::print("| {} | {} | {:.2e} |\n", name_of(p), n, poiseuille_body_force(n, o).l2);
     }
 
   fmt::print(

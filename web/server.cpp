@@ -18,6 +18,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "common/field_error.hpp"
 #include "daemon.hpp"
 #include "estimate.hpp"
 #include "http.hpp"
@@ -197,13 +198,23 @@ std::optional<fs::path> inside(const fs::path& dir, const std::string& rel) {
   return at;
 }
 
-// The {"error", "field"} of a sweep refusal: its message starts with "sweep.FIELD: ".
-HttpError sweep_error(int status, const std::string& message) {
-  const auto colon = message.find(':');
-  std::string field;
-  if (message.rfind("sweep.", 0) == 0 && colon != std::string::npos)
-    field = message.substr(6, colon - 6);
-  return HttpError(status, message, field);
+// The HTTP status of a refusal, from its kind (never from its words).
+int status_of(ErrorKind k) {
+  switch (k) {
+    case ErrorKind::invalid:
+      return 400;
+    case ErrorKind::conflict:
+      return 409;
+    case ErrorKind::not_found:
+      return 404;
+    case ErrorKind::too_large:
+      return 413;
+  }
+  return 400;
+}
+
+HttpError http_error(const FieldError& e) {
+  return HttpError(status_of(e.kind()), e.what(), e.field());
 }
 
 void add_service_routes(HttpServer& s, const Context& ctx) {
@@ -246,11 +257,10 @@ void add_campaign_routes(HttpServer& s, const Context& ctx) {
              {"existing_jobs", r.existing_jobs},
              {"estimate", e.to_json()}},
             201);
-    } catch (const orch::SweepTooLarge& e) {
-      throw sweep_error(413, e.what());
+    } catch (const FieldError& e) {
+      throw http_error(e);
     } catch (const std::invalid_argument& e) {
-      const std::string m = e.what();
-      throw sweep_error(m.find("exists already") != std::string::npos ? 409 : 400, m);
+      throw HttpError(400, e.what());
     }
   });
   s.route("GET", "/api/v1/campaigns", [ctx](const HttpRequest&, HttpResponse& res) {
@@ -275,8 +285,8 @@ void add_campaign_routes(HttpServer& s, const Context& ctx) {
             require_token(ctx, req);
             try {
               reply(res, {{"cancelled", store_for(ctx.state).cancel_campaign(req.matches[1])}});
-            } catch (const std::invalid_argument& e) {
-              throw HttpError(404, e.what());
+            } catch (const FieldError& e) {
+              throw http_error(e);
             }
           });
 }
@@ -486,7 +496,9 @@ void WebServer::routes() {
   HttpServer* http = http_.get();
   ctx.health = [http] {
     const auto c = http->counts();
-    return json{{"connections", c.connections}, {"streams", c.streams}};
+    return json{{"connections", c.connections},
+                {"streams", c.streams},
+                {"closed_for_slow_heads", c.closed_for_slow_heads}};
   };
   add_service_routes(*http_, ctx);
   add_campaign_routes(*http_, ctx);

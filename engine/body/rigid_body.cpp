@@ -8,26 +8,6 @@
 
 namespace settler::body {
 
-std::string to_string(Motion m) {
-  switch (m) {
-    case Motion::free:
-      return "free";
-    case Motion::fixed:
-      return "fixed";
-    case Motion::prescribed:
-      return "prescribed";
-  }
-  return "?";
-}
-
-Motion motion_from_string(const std::string& name) {
-  if (name == "free") return Motion::free;
-  if (name == "fixed") return Motion::fixed;
-  if (name == "prescribed") return Motion::prescribed;
-  throw std::invalid_argument(
-      fmt::format("body.motion: unknown value '{}' (allowed: free, fixed, prescribed)", name));
-}
-
 RigidBody::RigidBody(std::shared_ptr<const Shape> shape, double density, Pose initial,
                      Motion motion)
     : shape_(std::move(shape)), density_(density), motion_(motion), pose_(initial) {

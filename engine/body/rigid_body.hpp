@@ -18,14 +18,18 @@
 #include <string>
 
 #include "body/shape.hpp"
+#include "common/enum_names.hpp"
 
 namespace settler::body {
 
 using Quat = Eigen::Quaterniond;
 
 enum class Motion { free, fixed, prescribed };
-std::string to_string(Motion m);
-Motion motion_from_string(const std::string& name);  // throws on unknown names
+inline const EnumNames<Motion>& enum_names(Motion) {
+  static const EnumNames<Motion> t{
+      {Motion::free, "free"}, {Motion::fixed, "fixed"}, {Motion::prescribed, "prescribed"}};
+  return t;
+}
 
 struct Pose {
   Vec3 position = Vec3::Zero();

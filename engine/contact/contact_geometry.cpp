@@ -263,22 +263,6 @@ Vec3 patch_centre(const Patch& pa, const Patch& pb, const Vec3& n, const Vec3& m
 
 }  // namespace
 
-const char* to_string(Feature f) {
-  switch (f) {
-    case Feature::face:
-      return "face";
-    case Feature::side:
-      return "side";
-    case Feature::rim:
-      return "rim";
-    case Feature::sphere:
-      return "sphere";
-    case Feature::wall:
-      return "wall";
-  }
-  return "?";
-}
-
 Vec3 support_point(const Shape& s, const Pose& p, const Vec3& d) {
   return p.position + p.orientation * s.support(p.orientation.conjugate() * d);
 }

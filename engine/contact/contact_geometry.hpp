@@ -33,7 +33,14 @@ struct Wall {
 };
 
 enum class Feature { face, side, rim, sphere, wall };
-const char* to_string(Feature f);
+inline const EnumNames<Feature>& enum_names(Feature) {
+  static const EnumNames<Feature> t{{Feature::face, "face"},
+                                    {Feature::side, "side"},
+                                    {Feature::rim, "rim"},
+                                    {Feature::sphere, "sphere"},
+                                    {Feature::wall, "wall"}};
+  return t;
+}
 
 struct ContactGeometry {
   double gap = 0;        // signed: > 0 apart, < 0 overlapping by that depth

@@ -13,26 +13,6 @@ namespace settler::coupling {
 
 namespace d3q19 = lattice::d3q19;
 
-std::string to_string(Interpolation i) {
-  switch (i) {
-    case Interpolation::simple:
-      return "simple";
-    case Interpolation::linear:
-      return "linear";
-    case Interpolation::quadratic:
-      return "quadratic";
-  }
-  return "?";
-}
-
-Interpolation interpolation_from_string(const std::string& name) {
-  if (name == "simple") return Interpolation::simple;
-  if (name == "linear") return Interpolation::linear;
-  if (name == "quadratic") return Interpolation::quadratic;
-  throw std::invalid_argument(fmt::format(
-      "fidelity.interpolation: unknown value '{}' (allowed: simple, linear, quadratic)", name));
-}
-
 namespace {
 
 Vec3 e_of(int q) {

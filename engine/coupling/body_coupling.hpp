@@ -27,14 +27,32 @@ namespace settler::coupling {
 using body::Vec3;
 
 enum class Interpolation { simple, linear, quadratic };
-std::string to_string(Interpolation i);
-Interpolation interpolation_from_string(const std::string& name);
+inline const EnumNames<Interpolation>& enum_names(Interpolation) {
+  static const EnumNames<Interpolation> t{{Interpolation::simple, "simple"},
+                                          {Interpolation::linear, "linear"},
+                                          {Interpolation::quadratic, "quadratic"}};
+  return t;
+}
 
 // galilean: the paper's eq 2.12 (Wen et al. 2014), the force does not depend on the frame.
 // conventional: Ladd's f*_qbar e_qbar - f_q e_q, exactly the momentum the fluid loses, so that
 // fluid + bodies conserve momentum to round-off (the Galilean term (f_q - f*_qbar) u_w has no
 // counterpart in the fluid, because interpolated bounce-back does not conserve mass at a link).
 enum class MomentumExchange { galilean, conventional };
+inline const EnumNames<MomentumExchange>& enum_names(MomentumExchange) {
+  static const EnumNames<MomentumExchange> t{{MomentumExchange::galilean, "galilean"},
+                                             {MomentumExchange::conventional, "conventional"}};
+  return t;
+}
+
+// Whether bounce-back hands the momentum of covered and uncovered cells to the body
+// (scene::make_bounce_back); automatic: on for the conventional exchange only.
+enum class CoverImpulses { automatic, on, off };
+inline const EnumNames<CoverImpulses>& enum_names(CoverImpulses) {
+  static const EnumNames<CoverImpulses> t{
+      {CoverImpulses::automatic, "auto"}, {CoverImpulses::on, "on"}, {CoverImpulses::off, "off"}};
+  return t;
+}
 
 using body::Wrench;
 

@@ -10,32 +10,6 @@
 
 namespace settler::lattice {
 
-std::string to_string(FaceKind k) {
-  switch (k) {
-    case FaceKind::periodic:
-      return "periodic";
-    case FaceKind::wall:
-      return "wall";
-    case FaceKind::velocity_inlet:
-      return "velocity_inlet";
-    case FaceKind::pressure_outlet:
-      return "pressure_outlet";
-    case FaceKind::outflow:
-      return "outflow";
-  }
-  return "?";
-}
-
-FaceKind face_kind_from_string(const std::string& name) {
-  for (auto k : {FaceKind::periodic, FaceKind::wall, FaceKind::velocity_inlet,
-                 FaceKind::pressure_outlet, FaceKind::outflow})
-    if (to_string(k) == name) return k;
-  throw std::invalid_argument(
-      fmt::format("boundary kind '{}' is unknown (allowed: periodic, wall, velocity_inlet, "
-                  "pressure_outlet, outflow)",
-                  name));
-}
-
 const char* face_name(int face) {
   static const char* names[] = {"x_lo", "x_hi", "y_lo", "y_hi", "z_lo", "z_hi"};
   return names[face];

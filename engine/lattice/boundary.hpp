@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "common/enum_names.hpp"
 #include "lattice/layout.hpp"
 
 namespace settler::lattice {
@@ -22,8 +23,14 @@ namespace settler::lattice {
 enum class FaceKind { periodic, wall, velocity_inlet, pressure_outlet, outflow };
 enum Face : int { x_lo = 0, x_hi, y_lo, y_hi, z_lo, z_hi };
 
-std::string to_string(FaceKind k);
-FaceKind face_kind_from_string(const std::string& name);  // throws on unknown names
+inline const EnumNames<FaceKind>& enum_names(FaceKind) {
+  static const EnumNames<FaceKind> t{{FaceKind::periodic, "periodic"},
+                                     {FaceKind::wall, "wall"},
+                                     {FaceKind::velocity_inlet, "velocity_inlet"},
+                                     {FaceKind::pressure_outlet, "pressure_outlet"},
+                                     {FaceKind::outflow, "outflow"}};
+  return t;
+}
 const char* face_name(int face);
 
 using Vec3 = std::array<double, 3>;

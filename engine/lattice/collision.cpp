@@ -8,26 +8,6 @@
 
 namespace settler::lattice {
 
-std::string to_string(CollisionKind k) {
-  switch (k) {
-    case CollisionKind::bgk:
-      return "bgk";
-    case CollisionKind::trt:
-      return "trt";
-    case CollisionKind::mrt:
-      return "mrt";
-  }
-  return "?";
-}
-
-CollisionKind collision_from_string(const std::string& name) {
-  if (name == "bgk") return CollisionKind::bgk;
-  if (name == "trt") return CollisionKind::trt;
-  if (name == "mrt") return CollisionKind::mrt;
-  throw std::invalid_argument(
-      fmt::format("collision: unknown operator '{}' (allowed: bgk, trt, mrt)", name));
-}
-
 namespace {
 void check_rate(const char* field, double s) {
   if (!std::isfinite(s) || s <= 0.0 || s >= 2.0)

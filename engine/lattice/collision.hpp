@@ -8,12 +8,16 @@
 
 #include <string>
 
+#include "common/enum_names.hpp"
 namespace settler::lattice {
 
 enum class CollisionKind { bgk, trt, mrt };
 
-std::string to_string(CollisionKind k);
-CollisionKind collision_from_string(const std::string& name);  // throws on unknown names
+inline const EnumNames<CollisionKind>& enum_names(CollisionKind) {
+  static const EnumNames<CollisionKind> t{
+      {CollisionKind::bgk, "bgk"}, {CollisionKind::trt, "trt"}, {CollisionKind::mrt, "mrt"}};
+  return t;
+}
 
 // Relaxation rates of the non-hydrodynamic moments of d'Humieres et al. (2002), table 1 of the
 // D3Q19 model: energy e, energy square epsilon, heat flux q, the fourth-order pi moments and

@@ -13,17 +13,6 @@
 
 namespace settler::lattice {
 
-std::string to_string(Precision p) {
-  return p == Precision::single ? "float" : "double";
-}
-
-Precision precision_from_string(const std::string& name) {
-  if (name == "float" || name == "single") return Precision::single;
-  if (name == "double") return Precision::double_;
-  throw std::invalid_argument(
-      fmt::format("precision: unknown value '{}' (allowed: float, double)", name));
-}
-
 void validate(const FluidConfig& c) {
   const auto& s = c.shape;
   if (s.nx <= 0 || s.ny <= 0 || s.nz <= 0)

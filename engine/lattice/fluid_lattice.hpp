@@ -29,8 +29,10 @@
 namespace settler::lattice {
 
 enum class Precision { single, double_ };
-std::string to_string(Precision p);
-Precision precision_from_string(const std::string& name);  // "float"/"single", "double"
+inline const EnumNames<Precision>& enum_names(Precision) {
+  static const EnumNames<Precision> t{{Precision::single, "float"}, {Precision::double_, "double"}};
+  return t;
+}
 
 struct FluidConfig {
   GridShape shape;

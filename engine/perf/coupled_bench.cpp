@@ -103,7 +103,7 @@ CoupledBenchReport run_coupled_bench(const CoupledBenchOptions& o) {
 std::string CoupledBenchReport::to_json() const {
   nlohmann::json j;
   j["deq"] = options.deq;
-  j["precision"] = lattice::to_string(options.precision);
+  j["precision"] = name_of(options.precision);
   j["threads"] = threads;
   j["cells"] = {shape.nx, shape.ny, shape.nz};
   j["fluid_step_ms"] = fluid_step_ms;
@@ -119,8 +119,8 @@ std::string CoupledBenchReport::to_text() const {
       "  fluid-only step   {:8.2f} ms\n  coupled step      {:8.2f} ms\n  ratio             "
       "{:8.3f}\n"
       "  seconds per effect over the coupled rounds:\n",
-      options.deq, shape.nx, shape.ny, shape.nz, lattice::to_string(options.precision), threads,
-      fluid_step_ms, coupled_step_ms, ratio);
+      options.deq, shape.nx, shape.ny, shape.nz, name_of(options.precision), threads, fluid_step_ms,
+      coupled_step_ms, ratio);
   for (const auto& e : effects) s += fmt::format("    {:<18} {:8.3f}\n", e.name, e.seconds);
   return s;
 }

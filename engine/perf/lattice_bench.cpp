@@ -111,8 +111,8 @@ LatticeBenchReport run_lattice_bench(const LatticeBenchOptions& o) {
 std::string LatticeBenchReport::to_json() const {
   nlohmann::json j;
   j["size"] = options.size;
-  j["collision"] = lattice::to_string(options.collision);
-  j["precision"] = lattice::to_string(options.precision);
+  j["collision"] = name_of(options.collision);
+  j["precision"] = name_of(options.precision);
   j["threads"] = threads;
   j["simd"] = {{"target", simd_target}, {"lanes", simd_lanes}};
   j["cells"] = cells;
@@ -136,10 +136,10 @@ std::string LatticeBenchReport::to_text() const {
       "  fraction        {:8.3f} of the ceiling\n"
       "  memory          {:8.1f} B per cell held\n"
       "  (medians of {} alternating rounds)\n",
-      options.size, lattice::to_string(options.collision), lattice::to_string(options.precision),
-      threads, simd_target, simd_lanes, sweep_mlups, step_mlups, inplace19_gbs,
-      bytes_per_cell_update, sweep_mlups * bytes_per_cell_update * 1e-3, fraction_of_inplace,
-      memory_bytes_per_cell, sweep_samples.size());
+      options.size, name_of(options.collision), name_of(options.precision), threads, simd_target,
+      simd_lanes, sweep_mlups, step_mlups, inplace19_gbs, bytes_per_cell_update,
+      sweep_mlups * bytes_per_cell_update * 1e-3, fraction_of_inplace, memory_bytes_per_cell,
+      sweep_samples.size());
 }
 
 }  // namespace settler::perf

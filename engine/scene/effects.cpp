@@ -317,14 +317,6 @@ std::unique_ptr<Effect<T>> make_integrate_bodies(bool average, double max_surfac
   return std::make_unique<IntegrateBodies<T>>(average, max_surface_speed, std::move(contacts));
 }
 
-CoverImpulses cover_impulses_from_string(const std::string& name) {
-  if (name == "auto") return CoverImpulses::automatic;
-  if (name == "on") return CoverImpulses::on;
-  if (name == "off") return CoverImpulses::off;
-  throw std::invalid_argument(
-      fmt::format("fidelity.cover_impulses: '{}' (allowed: auto, on, off)", name));
-}
-
 std::vector<contact::Wall> domain_walls(const lattice::FluidConfig& cfg) {
   std::vector<contact::Wall> walls;
   const double extent[3] = {double(cfg.shape.nx), double(cfg.shape.ny), double(cfg.shape.nz)};

@@ -34,8 +34,7 @@ std::unique_ptr<Effect<T>> make_walls(const std::string& name = "walls");
 // account for the moving surface, and adding the lumps as well counts the swept fluid twice.
 // Measured on a settling AR 0.1 disk, target Re_dc 250, d_eq 8 (docs/VALIDATION.md): Galilean with
 // the lumps C_D 1.74, Galilean without 1.33, conventional with 1.36, Clift 1.17.
-enum class CoverImpulses { automatic, on, off };
-CoverImpulses cover_impulses_from_string(const std::string& name);  // auto | on | off
+using coupling::CoverImpulses;  // declared beside the exchange it depends on
 template <class T>
 std::unique_ptr<Effect<T>> make_bounce_back(lattice::FluidLattice<T>& fluid,
                                             coupling::Interpolation interpolation,

@@ -7,17 +7,21 @@ namespace settler::scene {
 
 const std::vector<FidelityPreset>& fidelity_presets() {
   static const std::vector<FidelityPreset> presets = {
-      {"survey", 6, 0.04, "mrt", "float", "quadratic",
+      {"survey", 6, 0.04, lattice::CollisionKind::mrt, lattice::Precision::single,
+       coupling::Interpolation::quadratic,
        "a first look at a region of the diagram, for disks thicker than AR 0.1 (I* >= ~0.02: AR "
        "0.1 is refused below d_eq 7.5): a settling disk's drag within 2.2 % of d_eq 12; 0.3 x "
        "standard's cost"},
-      {"standard", 8, 0.04, "mrt", "float", "quadratic",
+      {"standard", 8, 0.04, lattice::CollisionKind::mrt, lattice::Precision::single,
+       coupling::Interpolation::quadratic,
        "the service's default: a settling disk's drag within 1.3 % of d_eq 12; AR 0.1 disks are "
        "1.5 cells thick, the thinnest the validation accepts"},
-      {"fine", 12, 0.04, "mrt", "float", "quadratic",
+      {"fine", 12, 0.04, lattice::CollisionKind::mrt, lattice::Precision::single,
+       coupling::Interpolation::quadratic,
        "checking a point: the study's reference resolution; a settling disk at Re_dc 249 within "
        "1 % of Clift; 5 x standard's cost"},
-      {"paper", 31.88, 0.04, "mrt", "float", "quadratic",
+      {"paper", 31.88, 0.04, lattice::CollisionKind::mrt, lattice::Precision::single,
+       coupling::Interpolation::quadratic,
        "the paper's own resolution (section 3): for a cluster, about 250 x standard's cost"},
   };
   return presets;

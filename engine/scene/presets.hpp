@@ -7,12 +7,17 @@
 #include <string>
 #include <vector>
 
+#include "coupling/body_coupling.hpp"
+#include "lattice/fluid_lattice.hpp"
+
 namespace settler::scene {
 
 struct FidelityPreset {
   std::string name;
   double deq = 8, u_ref = 0.04;
-  std::string collision = "mrt", precision = "float", interpolation = "quadratic";
+  lattice::CollisionKind collision = lattice::CollisionKind::mrt;
+  lattice::Precision precision = lattice::Precision::single;
+  coupling::Interpolation interpolation = coupling::Interpolation::quadratic;
   std::string purpose;  // what it is good for, and what it costs against standard
 };
 

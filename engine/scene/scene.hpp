@@ -22,6 +22,7 @@
 #include "coupling/body_coupling.hpp"
 #include "io/field_output.hpp"
 #include "lattice/fluid_lattice.hpp"
+#include "scene/lattice_keys.hpp"
 
 namespace settler::scene {
 
@@ -42,11 +43,16 @@ struct Fidelity {
   coupling::MomentumExchange exchange = coupling::MomentumExchange::galilean;
   bool force_averaging = true;
   int impulse_relaxation = 16;
-  std::string cover_impulses = "auto";  // auto | on | off (scene::make_bounce_back)
+  coupling::CoverImpulses cover_impulses = coupling::CoverImpulses::automatic;
   double max_surface_speed = 0.25;
 };
 
 enum class ContactsMode { automatic, on, off };  // automatic: on when two free bodies or walls
+inline const EnumNames<ContactsMode>& enum_names(ContactsMode) {
+  static const EnumNames<ContactsMode> t{
+      {ContactsMode::automatic, "auto"}, {ContactsMode::on, "on"}, {ContactsMode::off, "off"}};
+  return t;
+}
 
 struct Contacts {
   ContactsMode mode = ContactsMode::automatic;
@@ -82,7 +88,12 @@ struct Scene {
 // Reads a scene document (lattice or SI units). Throws std::invalid_argument whose message
 // starts with the field's path, e.g. "scene.bodies[1].shape.diameter: -2 (allowed: > 0)".
 Scene scene_from_json(const nlohmann::json& doc);
-nlohmann::json to_json(const Scene& s);  // always in lattice units
+nlohmann::json to_json(const Scene& s);  // always in lattice units, every key written
+// The JSON Schema of scene documents, from the same tables (schema/scene.schema.json is this).
+nlohmann::json scene_schema();
+// Whether two scene documents mean the same run: compared as read, not as text, so a document
+// written before a key was added (and so without it) matches one that has its default.
+bool same_scene(const nlohmann::json& a, const nlohmann::json& b);
 
 lattice::FluidConfig fluid_config(const Scene& s);
 

@@ -71,8 +71,7 @@ Simulation<T>::Simulation(const Scene& scene)
   const auto& f = scene.fidelity;
   if (!bodies_.empty())
     loop_.add(make_bounce_back<T>(fluid_, f.interpolation, f.exchange, f.impulse_relaxation,
-                                  moving ? "bounce_back+refill" : "bounce_back",
-                                  cover_impulses_from_string(f.cover_impulses)));
+                                  moving ? "bounce_back+refill" : "bounce_back", f.cover_impulses));
   loop_.add(make_walls<T>(boundary_name(scene)));
   loop_.add(make_collide_stream<T>());
   if (free && scene.gravity.norm() > 0) loop_.add(make_gravity_buoyancy<T>(scene.gravity, 1.0));

@@ -111,5 +111,5 @@ TEST(RigidBody, BadInputIsRefused) {
   Pose bad;
   bad.velocity = Vec3(std::nan(""), 0, 0);
   EXPECT_THROW(RigidBody(shape, 1.0, bad), std::invalid_argument);
-  EXPECT_THROW(motion_from_string("floating"), std::invalid_argument);
+  EXPECT_THROW(settler::enum_from_name<Motion>("floating", "motion"), std::invalid_argument);
 }

@@ -222,7 +222,7 @@ TEST(CollisionKernel, ConservesMassAndGainsMomentumF) {
     for (int a = 0; a < 3; ++a) {
       double jf = 0, jg = 0;
       for (int q = 0; q < 19; ++q) jf += d3q19::kE[q][a] * f[q], jg += d3q19::kE[q][a] * g[q];
-      EXPECT_NEAR(jg - jf, F[a], 1e-17) << to_string(kind) << " axis " << a;
+      EXPECT_NEAR(jg - jf, F[a], 1e-17) << settler::name_of(kind) << " axis " << a;
     }
   }
 }

@@ -60,8 +60,7 @@ INSTANTIATE_TEST_SUITE_P(
                                          lattice::CollisionKind::mrt),
                        ::testing::Values(lattice::Precision::double_, lattice::Precision::single)),
     [](const auto& info) {
-      return lattice::to_string(std::get<0>(info.param)) + "_" +
-             lattice::to_string(std::get<1>(info.param));
+      return name_of(std::get<0>(info.param)) + "_" + name_of(std::get<1>(info.param));
     });
 
 TEST(Flows, TrtWithMagicThreeSixteenthsIsExactForPoiseuille) {

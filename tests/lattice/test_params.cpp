@@ -84,11 +84,17 @@ TEST(Params, BadBodyForceIsRefused) {
 }
 
 TEST(Params, UnknownNamesAreRefused) {
-  expect_refused([] { collision_from_string("lbgk"); }, "bgk, trt, mrt");
-  expect_refused([] { precision_from_string("half"); }, "float, double");
-  expect_refused([] { face_kind_from_string("slip"); }, "periodic, wall");
-  EXPECT_EQ(collision_from_string("trt"), CollisionKind::trt);
-  EXPECT_EQ(precision_from_string("single"), Precision::single);
+  expect_refused([] { settler::enum_from_name<CollisionKind>("lbgk", "collision"); },
+                 "bgk, trt, mrt");
+  expect_refused([] { settler::enum_from_name<Precision>("half", "precision"); }, "float, double");
+  expect_refused([] { settler::enum_from_name<FaceKind>("slip", "x_lo"); }, "periodic, wall");
+  EXPECT_EQ(settler::enum_from_name<CollisionKind>("trt", "collision"), CollisionKind::trt);
+  // One name per value, the same the documents use: "single" was accepted here only.
+  expect_refused([] { settler::enum_from_name<Precision>("single", "precision"); },
+                 "float, double");
+  EXPECT_EQ(settler::name_of(Precision::single), "float");
+  for (auto k : {CollisionKind::bgk, CollisionKind::trt, CollisionKind::mrt})
+    EXPECT_EQ(settler::enum_from_name<CollisionKind>(settler::name_of(k), "collision"), k);
 }
 
 TEST(Health, NonFiniteAndRunawayValuesAreReportedWithTheirCell) {

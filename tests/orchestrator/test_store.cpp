@@ -455,11 +455,11 @@ TEST(Sweep, FidelityPresetsSetTheKnobsAndKeysBesideThemWin) {
   d.erase("run");  // the preset's own run length
   auto s = sweep_from_json(d);
   EXPECT_DOUBLE_EQ(s.fidelity.deq, 12);
-  EXPECT_EQ(s.fidelity.collision, "mrt");
+  EXPECT_EQ(s.fidelity.collision, settler::lattice::CollisionKind::mrt);
   d["fidelity"] = {{"preset", "fine"}, {"deq", 10}, {"precision", "double"}};
   s = sweep_from_json(d);
   EXPECT_DOUBLE_EQ(s.fidelity.deq, 10);
-  EXPECT_EQ(s.fidelity.precision, "double");
+  EXPECT_EQ(s.fidelity.precision, settler::lattice::Precision::double_);
   d["fidelity"] = {{"preset", "sloppy"}};
   const std::string e = error_of(d);
   EXPECT_NE(e.find("fidelity.preset"), std::string::npos) << e;
@@ -503,6 +503,45 @@ TEST(Sweep, TheSchemaDocumentsExactlyTheFieldsTheReaderTakesAndTheExamplesRead) 
     std::ifstream e(std::string(SETTLER_SOURCE_DIR "/examples/") + f);
     ASSERT_TRUE(e) << f;
     EXPECT_NO_THROW(sweep_from_json(json::parse(e))) << f;
+  }
+}
+
+TEST(Sweep, TheCommittedSchemaIsTheOneTheReaderTablesGive) {
+  std::ifstream in(SETTLER_SOURCE_DIR "/schema/sweep.schema.json");
+  ASSERT_TRUE(in);
+  EXPECT_EQ(json::parse(in), sweep_schema())
+      << "run bash scripts/write-schemas.sh and commit schema/";
+}
+
+TEST(Sweep, RefusalsCarryTheirFieldAndKind) {
+  // The web layer picks 400/409/413 from the kind and shows the field, never reading words.
+  try {
+    json d = tiny_sweep("x");
+    d["fidelity"] = {{"deq", 2}};
+    sweep_from_json(d);
+    ADD_FAILURE() << "accepted";
+  } catch (const settler::FieldError& e) {
+    EXPECT_EQ(e.field(), "fidelity.deq");
+    EXPECT_EQ(e.kind(), settler::ErrorKind::invalid);
+    EXPECT_EQ(std::string(e.what()).rfind("sweep.fidelity.deq: ", 0), 0u) << e.what();
+  }
+  SweepLimits small;
+  small.max_jobs = 1;
+  try {
+    sweep_from_json(tiny_sweep("s", {30, 60}), small);
+    ADD_FAILURE() << "accepted";
+  } catch (const settler::FieldError& e) {
+    EXPECT_EQ(e.kind(), settler::ErrorKind::too_large);
+  }
+  const auto dir = scratch("kinds");
+  Store store(dir / "s.db");
+  store.submit(sweep_from_json(tiny_sweep("a", {30})));
+  try {
+    store.submit(sweep_from_json(tiny_sweep("a", {60})));
+    ADD_FAILURE() << "accepted";
+  } catch (const settler::FieldError& e) {
+    EXPECT_EQ(e.kind(), settler::ErrorKind::conflict);
+    EXPECT_EQ(e.field(), "name");
   }
 }
 

@@ -5,7 +5,9 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <numbers>
+#include <set>
 
 #include "scene/scene.hpp"
 
@@ -189,4 +191,160 @@ TEST(Scene, SchemaDocumentsEveryFieldWritten) {
           << key << ": " << e.what();
     }
   }
+}
+
+namespace {
+
+// A value for a schema leaf other than `current` (the value a reader gives when the key is
+// absent), or null for a leaf this walk cannot vary on its own.
+json other_value(const json& prop, const json& current) {
+  if (prop.contains("enum")) {
+    for (const auto& v : prop["enum"])
+      if (v != current) return v;
+    return nullptr;
+  }
+  const std::string type = prop.value("type", "");
+  if (type == "boolean") return !current.get<bool>();
+  if (type == "string") return current == "x" ? "y" : "x";
+  if (type == "integer") {
+    const std::int64_t x = current.is_number() ? current.get<std::int64_t>() : 1;
+    const std::int64_t hi = prop.value("maximum", std::int64_t(1) << 40);
+    return x + 1 <= hi ? x + 1 : x - 1;
+  }
+  if (type == "number" && current.is_number()) return current.get<double>() * 0.875;
+  if (type == "array" && current.is_array() && current.size() == 3 && current[0].is_number()) {
+    json v = current;
+    for (auto& x : v) x = x.get<double>() * 1.25;
+    return v;
+  }
+  return nullptr;
+}
+
+const json* at_path(const json& doc, const std::vector<std::string>& path) {
+  const json* j = &doc;
+  for (const auto& k : path) {
+    if (j->is_array()) {
+      j = &(*j)[std::stoul(k)];
+      continue;
+    }
+    if (!j->contains(k)) return nullptr;
+    j = &(*j)[k];
+  }
+  return j;
+}
+
+json& put(json& doc, const std::vector<std::string>& path) {
+  json* j = &doc;
+  for (const auto& k : path) j = j->is_array() ? &(*j)[std::stoul(k)] : &(*j)[k];
+  return *j;
+}
+
+}  // namespace
+
+TEST(Scene, EveryAcceptedKeyWithANonDefaultValueSurvivesReadWriteRead) {
+  // Every leaf the schema documents is set, one at a time, to a value other than what the
+  // reader gives without it; the document written from the scene must hold the key with that
+  // value, and reading it back must write the same document again. Left out, with the reason:
+  // fidelity.preset (a preset is written as the keys it sets), units and domain.size and
+  // fluid.density (SI input is written in lattice units), settler_scene (a constant),
+  // orientation and slices (their own tests above), parameters (free-form, kept as given).
+  const json schema = scene::scene_schema();
+  const json base = scene::to_json(scene::scene_from_json(minimal()));
+  const std::set<std::string> skipped = {"settler_scene",        "units",         "parameters",
+                                         "fidelity.preset",      "domain.size",   "fluid.density",
+                                         "bodies.0.orientation", "output.slices", "domain.cells"};
+  std::vector<std::vector<std::string>> leaves;
+  std::function<void(const json&, std::vector<std::string>)> walk =
+      [&](const json& s, std::vector<std::string> p) {
+        if (s.contains("properties")) {
+          for (const auto& [k, sub] : s["properties"].items()) {
+            auto q = p;
+            q.push_back(k);
+            walk(sub, q);
+          }
+        } else if (s.value("type", "") == "array" && s.contains("items") &&
+                   s["items"].contains("properties")) {
+          p.push_back("0");
+          walk(s["items"], p);
+        } else {
+          leaves.push_back(p);
+        }
+      };
+  walk(schema, {});
+  int varied = 0;
+  for (const auto& path : leaves) {
+    std::string name;
+    for (const auto& k : path) name += (name.empty() ? "" : ".") + k;
+    bool skip = false;
+    for (const auto& s : skipped) skip = skip || name == s || name.rfind(s + ".", 0) == 0;
+    if (skip) continue;
+    const json* current = at_path(base, path);
+    if (!current) {
+      ADD_FAILURE() << name << ": documented, but not written for the minimal scene";
+      continue;
+    }
+    const json prop = [&] {
+      const json* p = &schema;
+      for (const auto& k : path) p = k == "0" ? &(*p)["items"] : &(*p)["properties"][k];
+      return *p;
+    }();
+    const json value = other_value(prop, *current);
+    if (value.is_null()) continue;
+    json doc = minimal();
+    put(doc, path) = value;
+    if (name == "bodies.0.shape.kind") doc["bodies"][0]["shape"].erase("length");  // a sphere
+    if (path[0] == "boundaries")  // opposite faces alike
+      for (const char* f : {"x", "y", "z"})
+        if (path[1][0] == *f)
+          doc["boundaries"][std::string(f) + "_lo"] = value,
+                                             doc["boundaries"][std::string(f) + "_hi"] = value;
+    if (name == "contacts.layers_body" || name == "contacts.layers_wall") {
+      json& l = put(doc, path);
+      l[2] = l[2].get<double>() / 1.25 / 1.25;  // eps2 stays below zero either way
+    }
+    json written;
+    try {
+      written = scene::to_json(scene::scene_from_json(doc));
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << name << " = " << value << " refused: " << e.what();
+      continue;
+    }
+    const json* got = at_path(written, path);
+    if (!got) {
+      ADD_FAILURE() << name << " is accepted but not written back";
+      continue;
+    }
+    EXPECT_EQ(*got, put(doc, path)) << name;
+    EXPECT_EQ(scene::to_json(scene::scene_from_json(written)), written) << name;
+    ++varied;
+  }
+  EXPECT_GE(varied, 25);
+}
+
+TEST(Scene, TheCommittedSchemaIsTheOneTheReaderTablesGive) {
+  // schema/scene.schema.json is written by scripts/write-schemas.sh from the same tables the
+  // reader uses: a key added to the reader and not to the file (or the other way) fails here.
+  std::ifstream in(SETTLER_SCHEMA_DIR "/scene.schema.json");
+  ASSERT_TRUE(in);
+  EXPECT_EQ(json::parse(in), scene::scene_schema())
+      << "run bash scripts/write-schemas.sh and commit schema/";
+}
+
+TEST(Scene, BodyNamesAreWhatTheSchemaAllows) {
+  auto d = minimal();
+  d["bodies"][0]["name"] = "lead disk";
+  refused(d, "scene.bodies[0].name", "letters, digits");
+}
+
+TEST(Scene, ADocumentWrittenBeforeAKeyExistedIsTheSameScene) {
+  // A run's scene.json from before cover_impulses was written back: it lacks the key, and must
+  // still match the scene it was started with (the resume check compares meanings).
+  const json now = scene::to_json(scene::scene_from_json(minimal()));
+  json before = now;
+  before["fidelity"].erase("cover_impulses");
+  EXPECT_NE(before, now);
+  EXPECT_TRUE(scene::same_scene(before, now));
+  json other = now;
+  other["fidelity"]["cover_impulses"] = "on";
+  EXPECT_FALSE(scene::same_scene(other, now));
 }
