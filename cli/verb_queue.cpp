@@ -208,11 +208,13 @@ void add_queue(CLI::App& app) {
       const auto j = store->job(*id);
       if (!j) throw std::invalid_argument(fmt::format("cancel: no job {}", *id));
       if (!store->request_cancel(*id))
-        throw std::invalid_argument(fmt::format(
-            "cancel: job {} is {} (only queued or running jobs can be cancelled)", *id, j->state));
-      std::printf(
-          "job %ld: %s\n", *id,
-          j->state == "running" ? "cancelling (the worker stops at its next step)" : "cancelled");
+        throw std::invalid_argument(
+            fmt::format("cancel: job {} is {} (only queued or running jobs can be cancelled)", *id,
+                        name_of(j->state)));
+      std::printf("job %ld: %s\n", *id,
+                  j->state == orch::JobState::running
+                      ? "cancelling (the worker stops at its next step)"
+                      : name_of(orch::JobState::cancelled).c_str());
     });
   }
   // retry
@@ -229,7 +231,7 @@ void add_queue(CLI::App& app) {
       if (!store->retry(*id))
         throw std::invalid_argument(
             fmt::format("retry: job {} is {} (only failed, diverged or cancelled jobs are retried)",
-                        *id, j->state));
+                        *id, name_of(j->state)));
       std::printf("job %ld: queued again\n", *id);
     });
   }
@@ -274,14 +276,8 @@ void add_queue(CLI::App& app) {
     c->add_flag("--queue", *queue, "Submit the proposals as a new campaign");
     c->callback([=] {
       auto store = open_store(*state, false);
-      json base;
-      bool found = false;
-      {
-        orch::Statement s(store->db(), "SELECT sweep FROM campaigns WHERE name = ?1");
-        s.bind(1, *campaign);
-        if (s.step()) base = json::parse(s.text(0)), found = true;
-      }
-      if (!found) throw std::invalid_argument("refine: no campaign named '" + *campaign + "'");
+      const auto base = store->campaign_sweep(*campaign);
+      if (!base) throw std::invalid_argument("refine: no campaign named '" + *campaign + "'");
       const auto proposals = orch::propose_refinement(store->results(*campaign));
       for (const auto& p : proposals)
         std::printf("I* %-10.4g Re %-8.4g  %s\n", p.istar, p.re, p.why.c_str());
@@ -298,7 +294,7 @@ void add_queue(CLI::App& app) {
           if (c.name == name) return true;
         return false;
       }());
-      const json sweep = orch::refinement_sweep(proposals, base, name);
+      const json sweep = orch::refinement_sweep(proposals, *base, name);
       if (!*queue) {
         std::printf("\n%s\n(not queued: add --queue to submit it as campaign '%s')\n",
                     sweep.dump(2).c_str(), name.c_str());

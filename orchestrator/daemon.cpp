@@ -1,6 +1,8 @@
 // The daemon's loop (see daemon.hpp).
 #include "daemon.hpp"
 
+#include "run/run_status.hpp"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/file.h>
@@ -186,7 +188,7 @@ void Daemon::log(const std::string& line) const {
 void Daemon::recover() {
   // Jobs the last daemon left running: its workers got SIGTERM when it died and drain; wait for
   // any still going, then ingest what finished and requeue the rest.
-  for (const auto& j : store_->jobs("", "running")) {
+  for (const auto& j : store_->jobs("", JobState::running)) {
     const fs::path dir = job_directory(o_.state, j.key);
     if (executor_->adopts() && j.pid) {
       // A cluster job outlives the daemon: follow it again instead of submitting it twice.
@@ -203,18 +205,20 @@ void Daemon::recover() {
       if (process_alive(*j.pid)) ::kill(pid_t(*j.pid), SIGKILL);
     }
     const auto r = read_json(dir / "result.json");
-    const std::string status = r ? r->value("status", "") : "";
+    const auto status =
+        r ? enum_names(run::RunStatus{}).find(r->value("status", "")) : std::nullopt;
     Outcome o;
-    if (status == "done" || status == "diverged") {
-      o.kind = status;
+    if (status == run::RunStatus::done || status == run::RunStatus::diverged) {
+      o.kind = status == run::RunStatus::done ? AttemptEnd::done : AttemptEnd::diverged;
       o.result = r;
       o.message = r->value("message", "");
     } else {
-      o.kind = "lost";
+      o.kind = AttemptEnd::lost;
       o.message = "the daemon stopped while it ran; resumes from its checkpoint";
     }
     store_->finish(j.id, o);
-    log(fmt::format("job {}: recovered as {}", j.id, o.kind == "lost" ? "queued" : o.kind));
+    log(fmt::format("job {}: recovered as {}", j.id,
+                    o.kind == AttemptEnd::lost ? name_of(JobState::queued) : name_of(o.kind)));
   }
 }
 
@@ -256,16 +260,16 @@ void Daemon::start(const JobRow& j) {
                     j.re, j.theta0, j.d2, j.attempts, resume ? " resumed" : "", pid));
   } catch (const ExecutorUnavailable& e) {
     Outcome o;
-    o.kind = "interrupted";  // back to the queue, no failure counted
+    o.kind = AttemptEnd::interrupted;  // back to the queue, no failure counted
     o.message = std::string("not submitted: ") + e.what();
     store_->finish(j.id, o);
     log(fmt::format("job {}: {}; queued again", j.id, o.message));
   } catch (const std::exception& e) {
     Outcome o;
-    o.kind = "failed";
+    o.kind = AttemptEnd::failed;
     o.message = std::string("could not start: ") + e.what();
     if (storage_low() || mentions_storage_error(o.message)) {
-      o.kind = "interrupted";
+      o.kind = AttemptEnd::interrupted;
       set_storage_problem(o.message);
     }
     store_->finish(j.id, o);
@@ -282,21 +286,23 @@ void Daemon::ingest(const Exit& e) {
   o.exit_code = e.exit_code;
   o.signal = e.signal;
   if (e.signal != 0) {
-    o.kind = "killed";
+    o.kind = AttemptEnd::killed;
     o.message =
         fmt::format("the worker was killed by signal {} ({})", e.signal, strsignal(e.signal));
-  } else if (e.exit_code == 0 && r && r->value("status", "") == "done") {
-    o.kind = "done";
+  } else if (e.exit_code == run::kExitDone && r &&
+             r->value("status", "") == name_of(run::RunStatus::done)) {
+    o.kind = AttemptEnd::done;
     o.result = r;
-  } else if (e.exit_code == 3 && r && r->value("status", "") == "diverged") {
-    o.kind = "diverged";
+  } else if (e.exit_code == run::kExitDiverged && r &&
+             r->value("status", "") == name_of(run::RunStatus::diverged)) {
+    o.kind = AttemptEnd::diverged;
     o.result = r;
     o.message = r->value("message", "");
-  } else if (e.exit_code == 4) {
-    o.kind = "interrupted";
+  } else if (e.exit_code == run::kExitInterrupted) {
+    o.kind = AttemptEnd::interrupted;
     o.message = "drained: checkpointed and stopped";
   } else {
-    o.kind = "failed";
+    o.kind = AttemptEnd::failed;
     o.message =
         fmt::format("exit {}: {}", e.exit_code, log_tail(dir / "log.txt", log_start_[e.job]));
     // A resume that failed may have met a damaged checkpoint: the retry starts afresh.
@@ -304,9 +310,10 @@ void Daemon::ingest(const Exit& e) {
       fs::rename(dir / "checkpoint.h5", dir / "checkpoint.h5.refused");
   }
   const bool low_at_exit = exit_storage_low_.count(e.job) && exit_storage_low_[e.job];
-  if (o.kind == "failed" && (low_at_exit || storage_low() || mentions_storage_error(o.message))) {
+  if (o.kind == AttemptEnd::failed &&
+      (low_at_exit || storage_low() || mentions_storage_error(o.message))) {
     // Not the job's fault: back to the queue without a failure, to resume when space returns.
-    o.kind = "interrupted";
+    o.kind = AttemptEnd::interrupted;
     set_storage_problem(o.message);
     o.message = "storage: " + o.message + "; queued again, no failure counted";
   }
@@ -324,8 +331,9 @@ void Daemon::ingest(const Exit& e) {
   if (o.result)
     labels = fmt::format(": pattern {}, contact {}", o.result->value("pattern", json("?")).dump(),
                          o.result->value("contact_regime", "?"));
-  log(fmt::format("job {}: {} -> {}{}{}", e.job, o.kind, after ? after->state : "?", labels,
-                  o.kind == "failed" ? " (" + o.message.substr(0, 200) + ")" : ""));
+  log(fmt::format("job {}: {} -> {}{}{}", e.job, name_of(o.kind),
+                  after ? name_of(after->state) : "?", labels,
+                  o.kind == AttemptEnd::failed ? " (" + o.message.substr(0, 200) + ")" : ""));
 }
 
 // One pass of the loop behind a boundary: a full disk, a read-only file system or an I/O error
@@ -411,7 +419,7 @@ void Daemon::tick_once() {
     trouble_ = t;
   }
   const int minute = o_.minute_of_day();
-  for (const auto& j : store_->jobs("", "running")) {
+  for (const auto& j : store_->jobs("", JobState::running)) {
     if (j.cancel_requested) executor_->drain(j.id);
   }
   for (auto id : store_->out_of_window(minute)) {
@@ -454,7 +462,7 @@ int Daemon::run() {
   }
   // Drain: every worker checkpoints and stops; their jobs return to the queue.
   log(fmt::format("settler serve: stopping; draining {} worker(s)", executor_->running()));
-  for (const auto& j : store_->jobs("", "running")) executor_->drain(j.id);
+  for (const auto& j : store_->jobs("", JobState::running)) executor_->drain(j.id);
   while (executor_->running() > 0) {
     for (const auto& e : executor_->reap()) {
       try {

@@ -31,10 +31,7 @@ SweepEstimate estimate(const Sweep& sweep, Store& store, int cores) {
   // This machine's speed from the runs it finished: result.json's MLUPS over the job's threads.
   double sum = 0;
   int n = 0;
-  Statement q(store.db(),
-              "SELECT json_extract(r.result, '$.mlups'), j.threads FROM results r JOIN jobs j ON "
-              "j.id = r.job_id WHERE r.status = 'done' AND json_extract(r.result, '$.mlups') > 0");
-  while (q.step()) sum += q.real(0) / double(std::max<std::int64_t>(1, q.integer(1))), ++n;
+  for (double m : store.finished_mlups_per_thread()) sum += m, ++n;
   if (n > 0) {
     e.mlups_per_thread = sum / n;
     e.speed_source = fmt::format("{} finished run(s) in this store", n);

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "report.hpp"
+#include "run/run_status.hpp"
 #include "store.hpp"
 
 namespace settler::orchestrator {
@@ -41,7 +42,7 @@ json sample_result(int k) {
     decisions[d] = {{"value", "periodic"},
                     {"confidence", 0.8},
                     {"why", "the leading disk's theta has 72 % of its power in one line"}};
-  return {{"status", "done"},
+  return {{"status", name_of(run::RunStatus::done)},
           {"steps", 22575},
           {"seconds", 112.0},
           {"re_measured", 120.7 + k % 13},
@@ -89,7 +90,7 @@ QueueBenchReport run_queue_bench(const QueueBenchOptions& o) {
     t = Clock::now();
     for (std::size_t k = 0; k < claimed.size(); ++k) {
       Outcome out;
-      out.kind = "done";
+      out.kind = AttemptEnd::done;
       out.exit_code = 0;
       out.result = sample_result(int(k));
       if (k == 0) r.result_bytes = double(out.result->dump().size());
@@ -102,7 +103,8 @@ QueueBenchReport run_queue_bench(const QueueBenchOptions& o) {
     t = Clock::now();
     const auto csv = results_csv(store.results());
     r.export_seconds = since(t);
-    if (claimed.size() != std::size_t(r.jobs) || store.jobs("", "done").size() != claimed.size())
+    if (claimed.size() != std::size_t(r.jobs) ||
+        store.jobs("", JobState::done).size() != claimed.size())
       throw std::runtime_error("bench queue: not every job was claimed and completed once");
   }
   for (const char* f : {"bench.db", "bench.db-wal"})

@@ -1,6 +1,8 @@
 // Adaptive refinement (see refine.hpp).
 #include "refine.hpp"
 
+#include "job_state.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -32,7 +34,7 @@ std::vector<Proposal> propose_refinement(const json& results) {
   for (const auto& r : results) {
     const double i = r.at("istar"), re = r.at("re"), t = r.at("theta0"), d = r.at("d2");
     present.insert({i, re, t, d});
-    if (r.value("status", "") != "done") continue;
+    if (r.value("status", "") != name_of(JobState::done)) continue;
     const std::string p = r.at("pattern").dump(), c = r.value("contact_regime", "unclassified");
     if (p == "\"unclassified\"" || c == "unclassified") continue;
     planes[{t, d}][{i, re}] = {p, c};

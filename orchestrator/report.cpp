@@ -57,7 +57,7 @@ long daemon_pid(const fs::path& state) {
 json status(Store& store, const fs::path& state, int cores) {
   json running = json::array();
   std::map<std::int64_t, double> remaining_fraction;  // running job -> share left
-  for (const auto& j : store.jobs("", "running")) {
+  for (const auto& j : store.jobs("", JobState::running)) {
     json r = {{"job", j.id}, {"istar", j.istar},      {"re", j.re},          {"theta0", j.theta0},
               {"d2", j.d2},  {"attempt", j.attempts}, {"threads", j.threads}};
     std::ifstream in(job_directory(state, j.key) / "progress.json");
@@ -84,30 +84,24 @@ json status(Store& store, const fs::path& state, int cores) {
     double work = 0;  // jobs' worth of work left
     for (const auto& j : store.jobs(c.name)) {
       threads = j.threads;
-      if (j.state == "queued") work += 1;
-      if (j.state == "running")
+      if (j.state == JobState::queued) work += 1;
+      if (j.state == JobState::running)
         work += remaining_fraction.count(j.id) ? remaining_fraction[j.id] : 1;
     }
     const double slots = std::max(1.0, std::floor(cores / threads));
-    const int finished = c.done + c.diverged + c.failed + c.cancelled;
-    campaigns.push_back({{"campaign", c.name},
-                         {"state", c.state},
-                         {"jobs", c.jobs},
-                         {"queued", c.queued},
-                         {"running", c.running},
-                         {"done", c.done},
-                         {"diverged", c.diverged},
-                         {"failed", c.failed},
-                         {"cancelled", c.cancelled},
-                         {"progress", c.jobs ? double(finished) / c.jobs : 1.0},
-                         {"eta_seconds", work == 0                ? json(0.0)
-                                         : std::isfinite(per_job) ? json(work * per_job / slots)
-                                                                  : json(nullptr)}});
+    const int finished = c.jobs - c.count(JobState::queued) - c.count(JobState::running);
+    json row = {{"campaign", c.name}, {"state", c.state}, {"jobs", c.jobs}};
+    for (const auto st : enum_names(JobState{}).values()) row[name_of(st)] = c.count(st);
+    row["progress"] = c.jobs ? double(finished) / c.jobs : 1.0;
+    row["eta_seconds"] = work == 0                ? json(0.0)
+                         : std::isfinite(per_job) ? json(work * per_job / slots)
+                                                  : json(nullptr);
+    campaigns.push_back(row);
   }
   const long pid = daemon_pid(state);
   const std::string storage = pid > 0 ? reported_storage_problem(state) : "";
   return {{"campaigns", campaigns},
-          {"running", running},
+          {name_of(JobState::running), running},
           {"daemon", pid > 0 ? json(pid) : json(nullptr)},
           {"storage_problem", storage.empty() ? json(nullptr) : json(storage)}};
 }
@@ -137,20 +131,26 @@ std::string status_table(const json& s) {
   if (s.value("storage_problem", json()).is_string())
     out += fmt::format("storage: {}\n  no new job is claimed until writes succeed again\n",
                        s["storage_problem"].get<std::string>());
-  out += fmt::format("\n{:<24} {:>6} {:>6} {:>7} {:>6} {:>8} {:>6} {:>9} {:>6} {:>8}\n", "campaign",
-                     "jobs", "done", "running", "queued", "diverged", "failed", "cancelled", "prog",
-                     "ETA");
-  for (const auto& c : s["campaigns"])
-    out += fmt::format("{:<24} {:>6} {:>6} {:>7} {:>6} {:>8} {:>6} {:>9} {:>5.0f}% {:>8}\n",
-                       c["campaign"].get<std::string>().substr(0, 24), c["jobs"].get<int>(),
-                       c["done"].get<int>(), c["running"].get<int>(), c["queued"].get<int>(),
-                       c["diverged"].get<int>(), c["failed"].get<int>(), c["cancelled"].get<int>(),
-                       100 * c["progress"].get<double>(),
+  // The columns of the job states, in the order the table has always shown them.
+  const JobState columns[] = {JobState::done,     JobState::running, JobState::queued,
+                              JobState::diverged, JobState::failed,  JobState::cancelled};
+  const int widths[] = {6, 7, 6, 8, 6, 9};
+  out += fmt::format("\n{:<24} {:>6}", "campaign", "jobs");
+  for (int k = 0; k < 6; ++k) out += fmt::format(" {:>{}}", name_of(columns[k]), widths[k]);
+  out += fmt::format(" {:>6} {:>8}\n", "prog", "ETA");
+  for (const auto& c : s["campaigns"]) {
+    out += fmt::format("{:<24} {:>6}", c["campaign"].get<std::string>().substr(0, 24),
+                       c["jobs"].get<int>());
+    for (int k = 0; k < 6; ++k)
+      out += fmt::format(" {:>{}}", c[name_of(columns[k])].get<int>(), widths[k]);
+    out += fmt::format(" {:>5.0f}% {:>8}\n", 100 * c["progress"].get<double>(),
                        c["eta_seconds"].is_null() ? "-" : duration(c["eta_seconds"].get<double>()));
-  if (!s["running"].empty()) {
+  }
+  const std::string running = name_of(JobState::running);  // the list of running jobs
+  if (!s[running].empty()) {
     out += fmt::format("\n{:>6} {:>10} {:>8} {:>7} {:>6} {:>15} {:>6} {:>8}\n", "job", "I*", "Re",
                        "theta0", "d2", "step", "MLUPS", "ETA");
-    for (const auto& r : s["running"]) {
+    for (const auto& r : s[running]) {
       const std::string step =
           r.contains("step") ? fmt::format("{}/{}", r["step"].get<long>(), r["steps"].get<long>())
                              : "starting";
@@ -192,17 +192,18 @@ std::string diagram_text(Store& store, const std::string& campaign) {
                    : regime == "none"     ? 'N'
                                           : '?';
     const std::string p = r["pattern"].is_number() ? r["pattern"].dump() : "?";
-    label[r["job"].get<std::int64_t>()] =
-        r["status"] == "diverged" ? "x" : fmt::format("{} {}", p, std::string(1, c));
+    label[r["job"].get<std::int64_t>()] = r["status"] == name_of(JobState::diverged)
+                                              ? "x"
+                                              : fmt::format("{} {}", p, std::string(1, c));
   }
   std::map<std::pair<double, double>, std::map<std::pair<double, double>, std::string>> planes;
   for (const auto& j : store.jobs(campaign)) {
-    std::string cell = j.state == "queued"      ? "."
-                       : j.state == "running"   ? "~"
-                       : j.state == "failed"    ? "!"
-                       : j.state == "cancelled" ? "-"
-                       : label.count(j.id)      ? label[j.id]
-                                                : "?";
+    std::string cell = j.state == JobState::queued      ? "."
+                       : j.state == JobState::running   ? "~"
+                       : j.state == JobState::failed    ? "!"
+                       : j.state == JobState::cancelled ? "-"
+                       : label.count(j.id)              ? label[j.id]
+                                                        : "?";
     planes[{j.theta0, j.d2}][{j.istar, j.re}] = cell;
   }
   std::string out;

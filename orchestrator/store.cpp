@@ -1,6 +1,7 @@
 // The durable queue (see store.hpp).
 #include "store.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -24,7 +25,7 @@ JobRow job_row(const Statement& s) {
   r.id = s.integer(0);
   r.key = s.text(1);
   r.params = s.text(2);
-  r.state = s.text(3);
+  r.state = enum_from_name<JobState>(s.text(3), "jobs.state");
   r.message = s.text(4);
   r.istar = s.real(5);
   r.re = s.real(6);
@@ -58,9 +59,9 @@ Store::Store(const std::filesystem::path& path) : db_(path) {
   migrate(db_);
 }
 
-void Store::event(std::int64_t job, const std::string& state, const std::string& detail) {
+void Store::event(std::int64_t job, JobState state, const std::string& detail) {
   Statement s(db_, "INSERT INTO events (job_id, state, detail) VALUES (?1, ?2, ?3)");
-  s.bind(1, job).bind(2, state).bind(3, detail).run();
+  s.bind(1, job).bind(2, name_of(state)).bind(3, detail).run();
 }
 
 SubmitResult Store::submit(const Sweep& sweep) {
@@ -91,7 +92,7 @@ SubmitResult Store::submit(const Sweep& sweep) {
   Statement find(db_, "SELECT id, priority FROM jobs WHERE params = ?1");
   Statement raise(db_, "UPDATE jobs SET priority = MAX(priority, ?2) WHERE id = ?1");
   Statement link(db_, "INSERT OR IGNORE INTO campaign_jobs (campaign_id, job_id) VALUES (?1, ?2)");
-  Statement queued(db_, "INSERT INTO events (job_id, state, detail) VALUES (?1, 'queued', ?2)");
+  Statement queued(db_, "INSERT INTO events (job_id, state, detail) VALUES (?1, ?2, ?3)");
   for (const auto& j : sweep.jobs()) {
     const std::string params = j.params();
     insert.reset();
@@ -107,7 +108,8 @@ SubmitResult Store::submit(const Sweep& sweep) {
     if (fresh) {
       ++r.new_jobs;
       queued.reset();
-      queued.bind(1, id).bind(2, "submitted by " + sweep.name).run();
+      queued.bind(1, id).bind(2, name_of(JobState::queued)).bind(3, "submitted by " + sweep.name);
+      queued.run();
     } else {
       ++r.existing_jobs;
       raise.reset();
@@ -123,33 +125,35 @@ SubmitResult Store::submit(const Sweep& sweep) {
 std::optional<JobRow> Store::claim(int free_cores, int minute) {
   Transaction t(db_);
   const std::string sql = fmt::format(
-      "SELECT {} FROM jobs j WHERE j.state = 'queued' AND j.cancel_requested = 0 AND "
+      "SELECT {} FROM jobs j WHERE j.state = {} AND j.cancel_requested = 0 AND "
       "j.threads <= ?2 AND EXISTS (SELECT 1 FROM campaign_jobs cj JOIN campaigns c ON c.id = "
-      "cj.campaign_id WHERE cj.job_id = j.id AND c.state = 'active' AND {}) "
+      "cj.campaign_id WHERE cj.job_id = j.id AND c.state = {} AND {}) "
       "ORDER BY j.priority DESC, j.id LIMIT 1",
-      kJobColumns, kInWindow);
+      kJobColumns, sql_literal(JobState::queued), sql_literal(CampaignState::active), kInWindow);
   Statement pick(db_, sql.c_str());
   pick.bind(1, minute).bind(2, free_cores);
   if (!pick.step()) return std::nullopt;
   JobRow r = job_row(pick);
   pick.reset();
-  Statement run(db_, fmt::format("UPDATE jobs SET state = 'running', attempts = attempts + 1, "
+  Statement run(db_, fmt::format("UPDATE jobs SET state = {}, attempts = attempts + 1, "
                                  "started_at = {}, pid = NULL, message = '' WHERE id = ?1",
-                                 kNow)
+                                 sql_literal(JobState::running), kNow)
                          .c_str());
   run.bind(1, r.id).run();
   Statement attempt(db_, "INSERT INTO attempts (job_id, number) VALUES (?1, ?2)");
   attempt.bind(1, r.id).bind(2, r.attempts + 1).run();
-  event(r.id, "running", fmt::format("attempt {}", r.attempts + 1));
+  event(r.id, JobState::running, fmt::format("attempt {}", r.attempts + 1));
   t.commit();
-  r.state = "running";
+  r.state = JobState::running;
   r.attempts += 1;
   return r;
 }
 
 void Store::set_worker(std::int64_t job, std::int64_t pid, bool resumed) {
   Transaction t(db_);
-  Statement s(db_, "UPDATE jobs SET pid = ?2 WHERE id = ?1 AND state = 'running'");
+  Statement s(db_, fmt::format("UPDATE jobs SET pid = ?2 WHERE id = ?1 AND state = {}",
+                               sql_literal(JobState::running))
+                       .c_str());
   s.bind(1, job).bind(2, pid).run();
   Statement a(db_,
               "UPDATE attempts SET pid = ?2, resumed = ?3 WHERE job_id = ?1 AND number = "
@@ -165,26 +169,28 @@ void Store::finish(std::int64_t id, const Outcome& o) {
   if (!get.step()) throw std::invalid_argument(fmt::format("no job {}", id));
   const JobRow j = job_row(get);
   get.reset();
-  if (j.state != "running") return;  // finished already (a second report is ignored)
+  if (j.state != JobState::running) return;  // finished already (a second report is ignored)
   Statement close(db_, fmt::format("UPDATE attempts SET finished_at = {}, exit_code = ?2, "
                                    "signal = ?3, outcome = ?4 WHERE job_id = ?1 AND number = ?5",
                                    kNow)
                            .c_str());
-  close.bind(1, id).bind(2, o.exit_code).bind(3, o.signal).bind(4, o.kind).bind(5, j.attempts);
-  close.run();
-  std::string next;
+  close.bind(1, id).bind(2, o.exit_code).bind(3, o.signal).bind(4, name_of(o.kind));
+  close.bind(5, j.attempts).run();
+  JobState next = JobState::failed;
   int failures = j.failures;
-  if (j.cancel_requested || o.kind == "cancelled") {
-    next = "cancelled";
-  } else if (o.kind == "done" || o.kind == "diverged") {
-    next = o.kind;
-  } else if (o.kind == "interrupted" || o.kind == "lost") {
-    next = "queued";  // drained or orphaned: resumes from its checkpoint, not a failure
+  if (j.cancel_requested || o.kind == AttemptEnd::cancelled) {
+    next = JobState::cancelled;
+  } else if (o.kind == AttemptEnd::done) {
+    next = JobState::done;
+  } else if (o.kind == AttemptEnd::diverged) {
+    next = JobState::diverged;
+  } else if (o.kind == AttemptEnd::interrupted || o.kind == AttemptEnd::lost) {
+    next = JobState::queued;  // drained or orphaned: resumes from its checkpoint, not a failure
   } else {
     failures += 1;  // failed, killed
-    next = failures < j.max_failures ? "queued" : "failed";
+    next = failures < j.max_failures ? JobState::queued : JobState::failed;
   }
-  if ((next == "done" || next == "diverged") && o.result) {
+  if ((next == JobState::done || next == JobState::diverged) && o.result) {
     const json& r = *o.result;
     auto num = [&](const char* k) -> std::optional<double> {
       return r.contains(k) && r[k].is_number() ? std::optional<double>(r[k].get<double>())
@@ -202,33 +208,38 @@ void Store::finish(std::int64_t id, const Outcome& o) {
                   "INSERT INTO results (job_id, status, re_measured, pattern, contact_regime, "
                   "pattern_confidence, contact_confidence, steps, seconds, result) VALUES "
                   "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
-    res.bind(1, id).bind(2, next).bind(3, num("re_measured")).bind(4, pattern);
+    res.bind(1, id).bind(2, name_of(next)).bind(3, num("re_measured")).bind(4, pattern);
     res.bind(5, r.value("contact_regime", std::string("unclassified"))).bind(6, pc).bind(7, cc);
     std::optional<std::int64_t> steps;
     if (r.contains("steps") && r["steps"].is_number_integer()) steps = r["steps"];
     res.bind(8, steps).bind(9, num("seconds")).bind(10, r.dump());
     res.run();
   }
-  const bool final = next != "queued";
+  const bool final = next != JobState::queued;
   Statement up(db_, fmt::format("UPDATE jobs SET state = ?2, failures = ?3, message = ?4, pid = "
                                 "NULL, finished_at = {} WHERE id = ?1",
                                 final ? kNow : "finished_at")
                         .c_str());
-  up.bind(1, id).bind(2, next).bind(3, failures).bind(4, o.message).run();
-  event(id, next, o.kind == next ? o.message : o.kind + ": " + o.message);
+  up.bind(1, id).bind(2, name_of(next)).bind(3, failures).bind(4, o.message).run();
+  event(id, next,
+        name_of(o.kind) == name_of(next) ? o.message : name_of(o.kind) + ": " + o.message);
   t.commit();
 }
 
 bool Store::request_cancel(std::int64_t id) {
   Transaction t(db_);
-  Statement now(db_, fmt::format("UPDATE jobs SET state = 'cancelled', finished_at = {} "
-                                 "WHERE id = ?1 AND state = 'queued'",
-                                 kNow)
-                         .c_str());
+  Statement now(db_,
+                fmt::format("UPDATE jobs SET state = {}, finished_at = {} "
+                            "WHERE id = ?1 AND state = {}",
+                            sql_literal(JobState::cancelled), kNow, sql_literal(JobState::queued))
+                    .c_str());
   now.bind(1, id).run();
   bool changed = db_.changes() == 1;
-  if (changed) event(id, "cancelled", "cancelled while queued");
-  Statement later(db_, "UPDATE jobs SET cancel_requested = 1 WHERE id = ?1 AND state = 'running'");
+  if (changed) event(id, JobState::cancelled, "cancelled while queued");
+  Statement later(db_, fmt::format("UPDATE jobs SET cancel_requested = 1 WHERE id = ?1 AND "
+                                   "state = {}",
+                                   sql_literal(JobState::running))
+                           .c_str());
   later.bind(1, id).run();
   changed = changed || db_.changes() == 1;
   t.commit();
@@ -245,19 +256,26 @@ int Store::cancel_campaign(const std::string& name) {
     while (s.step()) ids.push_back(s.integer(0));
   }
   Transaction t(db_);
-  Statement c(db_, "UPDATE campaigns SET state = 'cancelled' WHERE name = ?1");
+  Statement c(db_, fmt::format("UPDATE campaigns SET state = {} WHERE name = ?1",
+                               sql_literal(CampaignState::cancelled))
+                       .c_str());
   c.bind(1, name).run();
   if (db_.changes() == 0)
     throw FieldError("", "no campaign named '" + name + "'", ErrorKind::not_found);
   // Jobs another active campaign still wants are left alone.
-  Statement shared(db_,
-                   "SELECT 1 FROM campaign_jobs cj JOIN campaigns c ON c.id = cj.campaign_id "
-                   "WHERE cj.job_id = ?1 AND c.state = 'active'");
-  Statement now(db_, fmt::format("UPDATE jobs SET state = 'cancelled', finished_at = {} WHERE "
-                                 "id = ?1 AND state = 'queued'",
-                                 kNow)
-                         .c_str());
-  Statement later(db_, "UPDATE jobs SET cancel_requested = 1 WHERE id = ?1 AND state = 'running'");
+  Statement shared(db_, fmt::format("SELECT 1 FROM campaign_jobs cj JOIN campaigns c ON c.id = "
+                                    "cj.campaign_id WHERE cj.job_id = ?1 AND c.state = {}",
+                                    sql_literal(CampaignState::active))
+                            .c_str());
+  Statement now(db_,
+                fmt::format("UPDATE jobs SET state = {}, finished_at = {} WHERE "
+                            "id = ?1 AND state = {}",
+                            sql_literal(JobState::cancelled), kNow, sql_literal(JobState::queued))
+                    .c_str());
+  Statement later(db_, fmt::format("UPDATE jobs SET cancel_requested = 1 WHERE id = ?1 AND "
+                                   "state = {}",
+                                   sql_literal(JobState::running))
+                           .c_str());
   int n = 0;
   for (auto id : ids) {
     shared.reset();
@@ -265,7 +283,7 @@ int Store::cancel_campaign(const std::string& name) {
     if (shared.step()) continue;
     now.reset();
     now.bind(1, id).run();
-    if (db_.changes() == 1) event(id, "cancelled", "campaign " + name + " cancelled"), ++n;
+    if (db_.changes() == 1) event(id, JobState::cancelled, "campaign " + name + " cancelled"), ++n;
     later.reset();
     later.bind(1, id).run();
     n += db_.changes();
@@ -276,20 +294,24 @@ int Store::cancel_campaign(const std::string& name) {
 
 bool Store::retry(std::int64_t id) {
   Transaction t(db_);
-  Statement s(db_,
-              "UPDATE jobs SET state = 'queued', failures = 0, cancel_requested = 0, "
-              "message = '', finished_at = NULL WHERE id = ?1 AND state IN ('failed', "
-              "'diverged', 'cancelled')");
+  Statement s(db_, fmt::format("UPDATE jobs SET state = {}, failures = 0, cancel_requested = 0, "
+                               "message = '', finished_at = NULL WHERE id = ?1 AND state IN ({}, "
+                               "{}, {})",
+                               sql_literal(JobState::queued), sql_literal(JobState::failed),
+                               sql_literal(JobState::diverged), sql_literal(JobState::cancelled))
+                       .c_str());
   s.bind(1, id).run();
   if (db_.changes() != 1) return false;
   Statement drop(db_, "DELETE FROM results WHERE job_id = ?1");
   drop.bind(1, id).run();
   // A retried job's campaigns must be able to run it again.
   Statement revive(db_,
-                   "UPDATE campaigns SET state = 'active' WHERE id IN (SELECT campaign_id FROM "
-                   "campaign_jobs WHERE job_id = ?1)");
+                   fmt::format("UPDATE campaigns SET state = {} WHERE id IN (SELECT campaign_id "
+                               "FROM campaign_jobs WHERE job_id = ?1)",
+                               sql_literal(CampaignState::active))
+                       .c_str());
   revive.bind(1, id).run();
-  event(id, "queued", "retry");
+  event(id, JobState::queued, "retry");
   t.commit();
   return true;
 }
@@ -301,27 +323,29 @@ std::optional<JobRow> Store::job(std::int64_t id) {
   return job_row(s);
 }
 
-std::vector<JobRow> Store::jobs(const std::string& campaign, const std::string& state) {
+std::vector<JobRow> Store::jobs(const std::string& campaign, std::optional<JobState> state) {
   const std::string sql = fmt::format(
       "SELECT {} FROM jobs j WHERE (?1 = '' OR j.id IN (SELECT cj.job_id FROM campaign_jobs cj "
       "JOIN campaigns c ON c.id = cj.campaign_id WHERE c.name = ?1)) AND (?2 = '' OR j.state = "
       "?2) ORDER BY j.id",
       kJobColumns);
   Statement s(db_, sql.c_str());
-  s.bind(1, campaign).bind(2, state);
+  s.bind(1, campaign).bind(2, state ? name_of(*state) : std::string());
   std::vector<JobRow> out;
   while (s.step()) out.push_back(job_row(s));
   return out;
 }
 
 std::vector<CampaignRow> Store::campaigns() {
-  Statement s(db_,
-              "SELECT c.id, c.name, c.state, c.created_at, c.priority, c.window_start, "
-              "c.window_end, COUNT(j.id), SUM(j.state = 'queued'), SUM(j.state = 'running'), "
-              "SUM(j.state = 'done'), SUM(j.state = 'diverged'), SUM(j.state = 'failed'), "
-              "SUM(j.state = 'cancelled') FROM campaigns c LEFT JOIN campaign_jobs cj ON "
-              "cj.campaign_id = c.id LEFT JOIN jobs j ON j.id = cj.job_id GROUP BY c.id "
-              "ORDER BY c.id");
+  const auto states = enum_names(JobState{}).values();
+  std::string counts;
+  for (const auto st : states) counts += fmt::format(", SUM(j.state = {})", sql_literal(st));
+  const std::string query = fmt::format(
+      "SELECT c.id, c.name, c.state, c.created_at, c.priority, c.window_start, c.window_end, "
+      "COUNT(j.id){} FROM campaigns c LEFT JOIN campaign_jobs cj ON cj.campaign_id = c.id LEFT "
+      "JOIN jobs j ON j.id = cj.job_id GROUP BY c.id ORDER BY c.id",
+      counts);
+  Statement s(db_, query.c_str());
   std::vector<CampaignRow> out;
   while (s.step()) {
     CampaignRow c;
@@ -332,12 +356,8 @@ std::vector<CampaignRow> Store::campaigns() {
     c.priority = int(s.integer(4));
     if (!s.is_null(5)) c.window = DayWindow{int(s.integer(5)), int(s.integer(6))};
     c.jobs = int(s.integer(7));
-    c.queued = int(s.integer(8));
-    c.running = int(s.integer(9));
-    c.done = int(s.integer(10));
-    c.diverged = int(s.integer(11));
-    c.failed = int(s.integer(12));
-    c.cancelled = int(s.integer(13));
+    for (std::size_t k = 0; k < states.size(); ++k)
+      c.by_state[std::size_t(states[k])] = int(s.integer(8 + int(k)));
     out.push_back(c);
   }
   return out;
@@ -345,10 +365,10 @@ std::vector<CampaignRow> Store::campaigns() {
 
 std::vector<std::int64_t> Store::out_of_window(int minute) {
   const std::string sql = fmt::format(
-      "SELECT j.id FROM jobs j WHERE j.state = 'running' AND NOT EXISTS (SELECT 1 FROM "
+      "SELECT j.id FROM jobs j WHERE j.state = {} AND NOT EXISTS (SELECT 1 FROM "
       "campaign_jobs cj JOIN campaigns c ON c.id = cj.campaign_id WHERE cj.job_id = j.id AND "
-      "c.state = 'active' AND {})",
-      kInWindow);
+      "c.state = {} AND {})",
+      sql_literal(JobState::running), sql_literal(CampaignState::active), kInWindow);
   Statement s(db_, sql.c_str());
   s.bind(1, minute);
   std::vector<std::int64_t> out;
@@ -370,6 +390,24 @@ std::pair<double, int> Store::mean_seconds() {
   Statement s(db_, "SELECT IFNULL(AVG(seconds), 0), COUNT(seconds) FROM results");
   s.step();
   return {s.real(0), int(s.integer(1))};
+}
+
+std::vector<double> Store::finished_mlups_per_thread() {
+  const std::string query = fmt::format(
+      "SELECT json_extract(r.result, '$.mlups'), j.threads FROM results r JOIN jobs j ON j.id = "
+      "r.job_id WHERE r.status = {} AND json_extract(r.result, '$.mlups') > 0",
+      sql_literal(JobState::done));
+  Statement q(db_, query.c_str());
+  std::vector<double> out;
+  while (q.step()) out.push_back(q.real(0) / double(std::max<std::int64_t>(1, q.integer(1))));
+  return out;
+}
+
+std::optional<json> Store::campaign_sweep(const std::string& name) {
+  Statement s(db_, "SELECT sweep FROM campaigns WHERE name = ?1");
+  s.bind(1, name);
+  if (!s.step()) return std::nullopt;
+  return json::parse(s.text(0));
 }
 
 std::vector<AttemptRow> Store::attempts(std::int64_t job) {

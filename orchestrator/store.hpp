@@ -2,10 +2,10 @@
 // schema/migrations). Every change of more than one row is one transaction, so a crash, a full
 // disk or a refused request leaves no partial rows; all SQL is prepared statements.
 //
-// Job states: queued -> running -> done | diverged | failed | cancelled, and back to queued when
-// an attempt is interrupted (drain, window, restart) or fails with retries left.
+// Job states and attempt ends: job_state.hpp.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "job_state.hpp"
 #include "sqlite.hpp"
 #include "sweep.hpp"
 
@@ -21,7 +22,8 @@ namespace settler::orchestrator {
 
 struct JobRow {
   std::int64_t id = 0;
-  std::string key, params, state, message;
+  std::string key, params, message;
+  JobState state = JobState::queued;
   double istar = 0, re = 0, theta0 = 0, d2 = 0;
   int threads = 1, priority = 0, attempts = 0, failures = 0, max_failures = 3;
   int checkpoint_every = 2000;
@@ -35,20 +37,22 @@ struct CampaignRow {
   std::string name, state, created_at;
   int priority = 0;
   std::optional<DayWindow> window;
-  int jobs = 0, queued = 0, running = 0, done = 0, diverged = 0, failed = 0, cancelled = 0;
+  int jobs = 0;
+  std::array<int, 6> by_state{};  // jobs in each JobState, in the table's order
+  int count(JobState s) const { return by_state[std::size_t(s)]; }
 };
 
 struct AttemptRow {
   int number = 0;
   std::int64_t pid = 0;
   bool resumed = false;
-  std::string started_at, finished_at, outcome;
+  std::string started_at, finished_at, outcome;  // outcome: an AttemptEnd's name, '' if open
   int exit_code = -1, signal = 0;
 };
 
 struct EventRow {
   std::int64_t id = 0, job = 0;
-  std::string at, state, detail;
+  std::string at, state, detail;  // state: a JobState's name
 };
 
 struct SubmitResult {
@@ -58,7 +62,7 @@ struct SubmitResult {
 
 // How an attempt ended, as the worker pool saw it.
 struct Outcome {
-  std::string kind;  // done | diverged | failed | interrupted | killed | cancelled | lost
+  AttemptEnd kind = AttemptEnd::failed;
   int exit_code = -1, signal = 0;
   std::string message;
   std::optional<nlohmann::json> result;  // result.json, for done and diverged
@@ -86,7 +90,8 @@ class Store {
   bool retry(std::int64_t job);  // failed, diverged or cancelled -> queued, failures reset
 
   std::optional<JobRow> job(std::int64_t id);
-  std::vector<JobRow> jobs(const std::string& campaign = "", const std::string& state = "");
+  std::vector<JobRow> jobs(const std::string& campaign = "",
+                           std::optional<JobState> state = std::nullopt);
   std::vector<CampaignRow> campaigns();
   // Running jobs whose campaigns are all outside their windows at minute_of_day.
   std::vector<std::int64_t> out_of_window(int minute_of_day);
@@ -96,16 +101,22 @@ class Store {
   std::optional<nlohmann::json> result(std::int64_t job);  // one row of results(), if stored
   // Mean wall seconds of the stored results and how many there are (for ETAs).
   std::pair<double, int> mean_seconds();
+  // MLUPS per thread of each finished run that reported its speed (for estimates).
+  std::vector<double> finished_mlups_per_thread();
+  // The sweep document a campaign was submitted with, if there is such a campaign.
+  std::optional<nlohmann::json> campaign_sweep(const std::string& name);
 
   // A job's attempts, oldest first, and the event log from an id on (for the API's stream).
   std::vector<AttemptRow> attempts(std::int64_t job);
   std::vector<EventRow> events_after(std::int64_t id, int limit);
   std::int64_t last_event_id();
 
-  Db& db() { return db_; }
+  // The database itself, for tests only (everything else goes through the methods above, so
+  // a migration touches this file alone; tests/test_layers checks nothing else calls it).
+  Db& db_for_tests() { return db_; }
 
  private:
-  void event(std::int64_t job, const std::string& state, const std::string& detail);
+  void event(std::int64_t job, JobState state, const std::string& detail);
   nlohmann::json result_rows(const std::string& campaign, std::int64_t job);  // job 0: all
   Db db_;
 };

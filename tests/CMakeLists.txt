@@ -76,3 +76,6 @@ set_tests_properties(test_slurm PROPERTIES TIMEOUT 900 ENVIRONMENT "OMP_NUM_THRE
 target_compile_definitions(test_slurm PRIVATE SETTLER_BINARY="$<TARGET_FILE:settler>"
   SETTLER_SLURM_CLUSTER="${CMAKE_CURRENT_SOURCE_DIR}/orchestrator/slurm_cluster.sh")
 add_dependencies(test_slurm settler)
+
+# The seams between the layers (issue 18): a grep over the source tree.
+add_test(NAME layers COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check-layers.sh)

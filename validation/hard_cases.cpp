@@ -169,7 +169,7 @@ std::string hard_case_row(const HardCaseOutcome& o) {
                                                : std::string("-");
   };
   std::string what = o.outcome;
-  if (o.outcome == "diverged") what = "diverged: " + o.message;
+  if (o.outcome == name_of(run::RunStatus::diverged)) what = "diverged: " + o.message;
   if (!o.warnings.empty()) what += " (warned: " + o.warnings.front() + ")";
   const std::string gap =
       o.contacts > 0 ? fmt::format("{}, {:.3f}", o.contacts, o.min_gap) : std::string("0");

@@ -83,7 +83,8 @@ std::string diagram_page(const std::string& svg,
     list += fmt::format(
         "<li><a href=\"/campaigns/{0}\">{0}</a>: {1} jobs, {2} done, {3} running, "
         "{4} queued</li>",
-        xml_escape(c.name), c.jobs, c.done, c.running, c.queued);
+        xml_escape(c.name), c.jobs, c.count(orchestrator::JobState::done),
+        c.count(orchestrator::JobState::running), c.count(orchestrator::JobState::queued));
   }
   return head("settler: phase diagram") +
          fmt::format(R"(<h1>Two-disk sedimentation: phase diagram</h1>
@@ -188,7 +189,8 @@ std::string job_page(const orchestrator::JobRow& j, const json& result, const fs
 <h2>Labels</h2>{}{}
 <h2>Trajectories</h2><div id="plots">{}</div>
 <h2>Files</h2><ul>{}</ul></body></html>)",
-             j.id, j.istar, j.re, j.theta0, j.d2, xml_escape(j.state), j.attempts, j.failures,
+             j.id, j.istar, j.re, j.theta0, j.d2, xml_escape(name_of(j.state)), j.attempts,
+             j.failures,
              j.message.empty() ? "" : "<span class=\"why\">" + xml_escape(j.message) + "</span>",
              labels, reasons, plots, files);
 }
@@ -199,23 +201,28 @@ std::string campaign_page(const json& c, const std::vector<orchestrator::JobRow>
     rows += fmt::format(
         "<tr><td><a href=\"/jobs/{0}\">{0}</a></td><td>{1:g}</td><td>{2:g}</td>"
         "<td>{3:g}</td><td>{4:g}</td><td>{5}</td><td>{6}</td></tr>",
-        j.id, j.istar, j.re, j.theta0, j.d2, xml_escape(j.state), j.attempts);
+        j.id, j.istar, j.re, j.theta0, j.d2, xml_escape(name_of(j.state)), j.attempts);
   const double progress = c["progress"].get<double>();
   const std::string eta = c["eta_seconds"].is_number()
                               ? fmt::format("{:.0f} s", c["eta_seconds"].get<double>())
                               : "unknown";
   const std::string name = c["campaign"];
-  return head("settler: campaign " + name) +
-         fmt::format(R"(<h1>Campaign {}</h1>
+  // "3 done, 1 running, ...": the states in the order the page has always listed them.
+  std::string counts;
+  for (const auto st : {orchestrator::JobState::done, orchestrator::JobState::running,
+                        orchestrator::JobState::queued, orchestrator::JobState::diverged,
+                        orchestrator::JobState::failed, orchestrator::JobState::cancelled})
+    counts +=
+        fmt::format("{}{} {}", counts.empty() ? "" : ", ", c[name_of(st)].get<int>(), name_of(st));
+  return head("settler: campaign " + name) + fmt::format(R"(<h1>Campaign {}</h1>
 <p><span class="bar"><span style="width:{:.0f}%"></span></span> {:.0f} % finished, ETA {}</p>
-<p>{} jobs: {} done, {} running, {} queued, {} diverged, {} failed, {} cancelled.
+<p>{} jobs: {}.
 <a href="/?campaign={}">Its phase diagram</a>.</p>
 <table><tr><th>job</th><th>I*</th><th>Re</th><th>theta0</th><th>d2</th><th>state</th><th>attempts</th></tr>{}</table>
 </body></html>)",
-                     xml_escape(name), 100 * progress, 100 * progress, eta, c["jobs"].get<int>(),
-                     c["done"].get<int>(), c["running"].get<int>(), c["queued"].get<int>(),
-                     c["diverged"].get<int>(), c["failed"].get<int>(), c["cancelled"].get<int>(),
-                     xml_escape(name), rows);
+                                                         xml_escape(name), 100 * progress,
+                                                         100 * progress, eta, c["jobs"].get<int>(),
+                                                         counts, xml_escape(name), rows);
 }
 
 std::string not_found_page(const std::string& what) {

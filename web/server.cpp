@@ -128,7 +128,7 @@ json job_json(const orch::JobRow& j) {
           {"re", j.re},
           {"theta0", j.theta0},
           {"d2", j.d2},
-          {"state", j.state},
+          {"state", name_of(j.state)},
           {"message", j.message},
           {"threads", j.threads},
           {"priority", j.priority},
@@ -152,7 +152,7 @@ json diagram_points(orch::Store& store, const std::string& campaign) {
               {"re", j.re},
               {"theta0", j.theta0},
               {"d2", j.d2},
-              {"state", j.state},
+              {"state", name_of(j.state)},
               {"re_measured", nullptr},
               {"pattern", "unclassified"},
               {"contact_regime", "unclassified"}};
@@ -284,7 +284,8 @@ void add_campaign_routes(HttpServer& s, const Context& ctx) {
           [ctx](const HttpRequest& req, HttpResponse& res) {
             require_token(ctx, req);
             try {
-              reply(res, {{"cancelled", store_for(ctx.state).cancel_campaign(req.matches[1])}});
+              reply(res, {{name_of(orch::JobState::cancelled),
+                           store_for(ctx.state).cancel_campaign(req.matches[1])}});
             } catch (const FieldError& e) {
               throw http_error(e);
             }
@@ -294,15 +295,13 @@ void add_campaign_routes(HttpServer& s, const Context& ctx) {
 void add_job_routes(HttpServer& s, const Context& ctx) {
   s.route("GET", "/api/v1/jobs", [ctx](const HttpRequest& req, HttpResponse& res) {
     const std::string st = req.param("state");
-    static const std::set<std::string> states{"",         "queued", "running",  "done",
-                                              "diverged", "failed", "cancelled"};
-    if (!states.count(st))
+    const auto state = enum_names(orch::JobState{}).find(st);
+    if (!st.empty() && !state)
       throw HttpError(
-          400,
-          "state: '" + st + "' is not one of queued, running, done, diverged, failed, cancelled",
+          400, fmt::format("state: '{}' is not one of {}", st, enum_names(orch::JobState{}).list()),
           "state");
     json out = json::array();
-    for (const auto& j : store_for(ctx.state).jobs(req.param("campaign"), st))
+    for (const auto& j : store_for(ctx.state).jobs(req.param("campaign"), state))
       out.push_back(job_json(j));
     reply(res, out);
   });
@@ -332,8 +331,10 @@ void add_job_routes(HttpServer& s, const Context& ctx) {
               auto& store = store_for(ctx.state);
               const bool ok = act == "cancel" ? store.request_cancel(j.id) : store.retry(j.id);
               if (!ok)
-                throw HttpError(409, fmt::format("job {} is {}: it cannot be {}", j.id, j.state,
-                                                 act == "cancel" ? "cancelled" : "retried"));
+                throw HttpError(
+                    409,
+                    fmt::format("job {} is {}: it cannot be {}", j.id, name_of(j.state),
+                                act == "cancel" ? name_of(orch::JobState::cancelled) : "retried"));
               reply(res, job_json(*store.job(j.id)));
             });
   }

@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "job_state.hpp"
+
 namespace settler::web {
 
 using nlohmann::json;
@@ -136,7 +138,7 @@ std::string diagram_svg(const json& points, const std::string& title) {
   const char* regime_shape[] = {"circle", "square", "triangle", "diamond"};
   int drawn = 0;
   for (const auto& p : points) {
-    const bool finished = p.value("state", "") == "done";
+    const bool finished = p.value("state", "") == name_of(orchestrator::JobState::done);
     const double re = finished && p["re_measured"].is_number() ? p["re_measured"].get<double>()
                                                                : p["re"].get<double>();
     const double istar = p["istar"];

@@ -38,6 +38,11 @@ class EnumNames {
       if (text == n) return v;
     return std::nullopt;
   }
+  std::vector<E> values() const {
+    std::vector<E> out;
+    for (const auto& [v, n] : names_) out.push_back(v);
+    return out;
+  }
   std::vector<std::string> names() const {
     std::vector<std::string> out;
     for (const auto& [v, n] : names_) out.emplace_back(n);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <optional>
+#include <ostream>
 
 #include "common/enum_names.hpp"
 
@@ -17,6 +18,10 @@ inline const EnumNames<RunStatus>& enum_names(RunStatus) {
                                       {RunStatus::failed, "failed"},
                                       {RunStatus::interrupted, "interrupted"}};
   return t;
+}
+
+inline std::ostream& operator<<(std::ostream& o, RunStatus s) {
+  return o << name_of(s);
 }
 
 // done 0; refused input or a failure 2 (as any error of the CLI); diverged 3 (recorded, not an

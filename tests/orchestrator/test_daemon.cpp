@@ -80,7 +80,7 @@ int run_settler(const std::vector<std::string>& args, const fs::path& log) {
 using settler::test::wait_for;
 
 int count(Store& s, const std::string& sql) {
-  Statement st(s.db(), sql.c_str());
+  Statement st(s.db_for_tests(), sql.c_str());
   return st.step() ? int(st.integer(0)) : -1;
 }
 
@@ -159,7 +159,8 @@ TEST(Daemon, KillNineOfAWorkerResumesItsJobFromTheCheckpoint) {
       120s))
       << file_text(dir / "serve.log");
   ::kill(pid_t(worker), SIGKILL);
-  ASSERT_TRUE(wait_for([&] { return store.job(1)->state == "done"; }, 180s))
+  ASSERT_TRUE(
+      wait_for([&] { return store.job(1)->state == settler::orchestrator::JobState::done; }, 180s))
       << file_text(dir / "serve.log");
   ::kill(daemon, SIGTERM);
   exit_code(daemon);
@@ -198,7 +199,7 @@ TEST(Daemon, SigtermDrainsTheWorkersAndRequeuesTheirJobs) {
   ::kill(daemon, SIGTERM);
   EXPECT_EQ(exit_code(daemon), 0) << file_text(dir / "serve.log");
   const auto j = *store.job(1);
-  EXPECT_EQ(j.state, "queued");
+  EXPECT_EQ(j.state, settler::orchestrator::JobState::queued);
   EXPECT_EQ(j.failures, 0);
   EXPECT_TRUE(fs::exists(state / "jobs" / j.key / "checkpoint.h5"));
   EXPECT_EQ(count(store, "SELECT COUNT(*) FROM attempts WHERE outcome = 'interrupted'"), 1);
@@ -227,11 +228,13 @@ TEST(Daemon, ACampaignWindowPausesItsJobsOutsideAndResumesThemInside) {
       },
       60s));
   minute = 8 * 60;  // morning: outside the window
-  ASSERT_TRUE(wait_for([&] { return store.job(1)->state == "queued"; }, 60s));
+  ASSERT_TRUE(wait_for(
+      [&] { return store.job(1)->state == settler::orchestrator::JobState::queued; }, 60s));
   std::this_thread::sleep_for(1s);
-  EXPECT_EQ(store.job(1)->state, "queued");  // and not started again
+  EXPECT_EQ(store.job(1)->state, settler::orchestrator::JobState::queued);  // and not started again
   minute = 22 * 60 + 30;
-  ASSERT_TRUE(wait_for([&] { return store.job(1)->state == "done"; }, 120s));
+  ASSERT_TRUE(
+      wait_for([&] { return store.job(1)->state == settler::orchestrator::JobState::done; }, 120s));
   Daemon::request_stop();
   loop.join();
   EXPECT_EQ(count(store, "SELECT COUNT(*) FROM attempts WHERE outcome = 'interrupted'"), 1);
@@ -252,8 +255,9 @@ TEST(Daemon, CancelStopsARunningJobAndExportListsTheResults) {
   ASSERT_EQ(run_settler({"cancel", "1", "--state", state.string()}, dir / "cli.log"), 0);
   ASSERT_TRUE(wait_for(
       [&] {
-        return store.job(1)->state == "cancelled" && store.job(2)->state == "done" &&
-               store.job(3)->state == "done";
+        return store.job(1)->state == settler::orchestrator::JobState::cancelled &&
+               store.job(2)->state == settler::orchestrator::JobState::done &&
+               store.job(3)->state == settler::orchestrator::JobState::done;
       },
       120s))
       << file_text(dir / "serve.log");
@@ -263,7 +267,7 @@ TEST(Daemon, CancelStopsARunningJobAndExportListsTheResults) {
   EXPECT_EQ(run_settler({"cancel", "2", "--state", state.string()}, dir / "refused.log"), 2);
   EXPECT_NE(file_text(dir / "refused.log").find("job 2 is done"), std::string::npos);
   EXPECT_EQ(run_settler({"retry", "1", "--state", state.string()}, dir / "cli.log"), 0);
-  EXPECT_EQ(store.job(1)->state, "queued");
+  EXPECT_EQ(store.job(1)->state, settler::orchestrator::JobState::queued);
   ASSERT_EQ(run_settler({"export", "--state", state.string(), "--out", (dir / "r.csv").string()},
                         dir / "cli.log"),
             0);
@@ -309,11 +313,11 @@ TEST(Daemon, ADivergingJobIsRecordedAsDivergedAndTheDaemonGoesOn) {
   EXPECT_EQ(exit_code(daemon), 0) << file_text(dir / "serve.log");
   ASSERT_TRUE(ended) << file_text(dir / "serve.log");
   const auto j = store.job(1);
-  EXPECT_EQ(j->state, "diverged");
+  EXPECT_EQ(j->state, settler::orchestrator::JobState::diverged);
   EXPECT_NE(j->message.find("fluid: "), std::string::npos) << j->message;
-  EXPECT_EQ(store.job(2)->state, "done");  // the next job ran on
+  EXPECT_EQ(store.job(2)->state, settler::orchestrator::JobState::done);  // the next job ran on
   // The stored result says where and what, and holds nothing non-finite.
-  Statement q(store.db(), "SELECT result FROM results WHERE job_id = 1");
+  Statement q(store.db_for_tests(), "SELECT result FROM results WHERE job_id = 1");
   ASSERT_TRUE(q.step());
   const std::string text = q.text(0);
   const json r = json::parse(text);
@@ -351,7 +355,8 @@ TEST(Daemon, AFullDiskDuringAJobLeavesTheDaemonUpAndItRecoversWhenSpaceReturns) 
   ASSERT_TRUE(wait_for(
       [&] {
         const auto j = store.job(1);
-        return j && j->state == "running" && fs::exists(state / "jobs" / j->key / "checkpoint.h5");
+        return j && j->state == settler::orchestrator::JobState::running &&
+               fs::exists(state / "jobs" / j->key / "checkpoint.h5");
       },
       120s))
       << file_text(dir / "serve.log");
@@ -383,7 +388,8 @@ TEST(Daemon, AFullDiskDuringAJobLeavesTheDaemonUpAndItRecoversWhenSpaceReturns) 
   EXPECT_EQ(health["claiming_jobs"], false);
   // Space returns: the job resumes and finishes, no failure counted.
   fs::remove(filler);
-  ASSERT_TRUE(wait_for([&] { return store.job(1)->state == "done"; }, 240s))
+  ASSERT_TRUE(
+      wait_for([&] { return store.job(1)->state == settler::orchestrator::JobState::done; }, 240s))
       << file_text(dir / "serve.log");
   EXPECT_EQ(store.job(1)->failures, 0);
   EXPECT_NE(file_text(dir / "serve.log").find("writes succeed again"), std::string::npos);
@@ -431,7 +437,8 @@ TEST(Daemon, AFailedJobsMessageIsItsLastAttemptsOwn) {
   const pid_t daemon =
       spawn({"serve", "--state", state.string(), "--cores", "1", "--port", "0"}, dir / "serve.log");
   Store store(state / "settler.db");
-  ASSERT_TRUE(wait_for([&] { return store.job(1)->state == "failed"; }, 60s))
+  ASSERT_TRUE(
+      wait_for([&] { return store.job(1)->state == settler::orchestrator::JobState::failed; }, 60s))
       << file_text(dir / "serve.log");
   ::kill(daemon, SIGTERM);
   exit_code(daemon);

@@ -111,7 +111,7 @@ void serve_until(DaemonOptions o, const std::function<bool(Store&)>& done,
 }
 
 int count(Store& s, const std::string& sql) {
-  Statement st(s.db(), sql.c_str());
+  Statement st(s.db_for_tests(), sql.c_str());
   return st.step() ? int(st.integer(0)) : -1;
 }
 
@@ -148,7 +148,7 @@ TEST(SlurmExecutor, ASweepThroughSlurmMatchesTheLocalExecutorBitForBit) {
   for (const char* kind : {"local", "slurm"}) {
     auto o = options(root / kind, kind);
     serve_until(
-        o, [](Store& s) { return s.jobs("", "done").size() == 2; },
+        o, [](Store& s) { return s.jobs("", settler::orchestrator::JobState::done).size() == 2; },
         [](Daemon& d) {
           d.store().submit(sweep_from_json(sweep("pair", {30, 60}, 400)));
         });
@@ -182,7 +182,8 @@ TEST(SlurmExecutor, CancelEndsARunningJobAsCancelled) {
       },
       120s));
   s.request_cancel(1);
-  const bool ok = wait_for([&] { return s.job(1)->state == "cancelled"; }, 120s);
+  const bool ok =
+      wait_for([&] { return s.job(1)->state == settler::orchestrator::JobState::cancelled; }, 120s);
   serving.stop();
   ASSERT_TRUE(ok) << s.job(1)->state;
   EXPECT_TRUE(fs::exists(job_directory(state, s.job(1)->key) / "checkpoint.h5"));  // drained
@@ -234,7 +235,8 @@ TEST(SlurmExecutor, ADaemonKilledMidCampaignIsReattachedAndSubmitsNothingTwice) 
   ::kill(daemon, SIGKILL);  // no drain: the Slurm jobs keep running without it
   ::waitpid(daemon, nullptr, 0);
   daemon = spawn();
-  const bool ok = wait_for([&] { return s.jobs("", "done").size() == 2; }, 240s);
+  const bool ok =
+      wait_for([&] { return s.jobs("", settler::orchestrator::JobState::done).size() == 2; }, 240s);
   ::kill(daemon, SIGTERM);
   ::waitpid(daemon, nullptr, 0);
   ASSERT_TRUE(ok) << "not finished";
@@ -258,7 +260,7 @@ TEST(SlurmExecutor, TheCapOnJobsInFlightHolds) {
       [&](Store& s) {
         const auto in_slurm = run_program({"squeue", "-h", "-n", "settler-1,settler-2,settler-3"});
         most = std::max(most, int(std::count(in_slurm.out.begin(), in_slurm.out.end(), '\n')));
-        return s.jobs("", "done").size() == 3;
+        return s.jobs("", settler::orchestrator::JobState::done).size() == 3;
       },
       [](Daemon& d) {
         d.store().submit(sweep_from_json(sweep("cap", {30, 45, 60}, 400)));
@@ -316,17 +318,19 @@ TEST(SlurmExecutor, ANodeFailureRequeuesAndResumesAndAControllerRestartLosesNoth
     cluster_do("stop-controller");
     // Longer than scontrol's own ~9 s of retrying, so that the daemon's polls really fail.
     std::this_thread::sleep_for(12s);
-    EXPECT_EQ(s.job(1)->state, "running");
+    EXPECT_EQ(s.job(1)->state, settler::orchestrator::JobState::running);
     cluster_do("start-controller");
   }
-  const bool ok = restarted && wait_for([&] { return s.job(1)->state != "running"; }, 180s);
+  const bool ok =
+      restarted &&
+      wait_for([&] { return s.job(1)->state != settler::orchestrator::JobState::running; }, 180s);
   serving.stop();
   ASSERT_TRUE(checkpointed) << "no checkpoint was written";
   ASSERT_TRUE(requeued) << "Slurm did not requeue the job: " << slurm_job(slurm_id);
   ASSERT_TRUE(restarted) << slurm_job(slurm_id);
   ASSERT_TRUE(ok) << s.job(1)->state;
   const auto j = s.job(1);
-  EXPECT_EQ(j->state, "done") << j->message;
+  EXPECT_EQ(j->state, settler::orchestrator::JobState::done) << j->message;
   EXPECT_NE(j->message.find("requeued by the scheduler 1 time"), std::string::npos) << j->message;
   EXPECT_EQ(count(s, "SELECT COUNT(*) FROM attempts WHERE job_id = 1"), 1);  // nothing twice
   // The second attempt went on from the checkpoint, and the trajectory has every step once.
@@ -348,7 +352,8 @@ TEST(SlurmExecutor, AJobSubmittedWhileTheControllerIsDownWaitsInTheQueue) {
   // sbatch retries ~9 s, then fails: the job goes back to the queue, counted as no failure.
   const bool refused = wait_for([&] { return s.job(1)->message.find("not submitted") == 0; }, 60s);
   cluster_do("start-controller");
-  const bool ok = wait_for([&] { return s.job(1)->state == "done"; }, 120s);
+  const bool ok =
+      wait_for([&] { return s.job(1)->state == settler::orchestrator::JobState::done; }, 120s);
   serving.stop();
   EXPECT_TRUE(refused) << s.job(1)->state << ": " << s.job(1)->message;
   ASSERT_TRUE(ok) << s.job(1)->state << ": " << s.job(1)->message;

@@ -58,7 +58,7 @@ int count(Db& db, const char* sql) {
 
 Outcome done_with(json result) {
   Outcome o;
-  o.kind = "done";
+  o.kind = settler::orchestrator::AttemptEnd::done;
   o.exit_code = 0;
   o.result = std::move(result);
   return o;
@@ -99,11 +99,11 @@ TEST(Migrations, FromEachEarlierVersionKeepingTheData) {
           "campaign_jobs VALUES (1, 1);");
     }
     Store store(dir / "a.db");  // migrates the rest on open
-    EXPECT_EQ(schema_version(store.db()), latest_schema_version());
+    EXPECT_EQ(schema_version(store.db_for_tests()), latest_schema_version());
     ASSERT_EQ(store.campaigns().size(), 1u);
     EXPECT_EQ(store.campaigns()[0].name, "old");
     ASSERT_TRUE(store.job(1));
-    EXPECT_EQ(store.job(1)->state, "queued");
+    EXPECT_EQ(store.job(1)->state, settler::orchestrator::JobState::queued);
   }
 }
 
@@ -229,7 +229,7 @@ TEST(Store, ASecondCampaignSharesThePointsItHasInCommon) {
   // The same name twice is refused, and nothing of the second attempt is stored.
   EXPECT_THROW(store.submit(sweep_from_json(tiny_sweep("a", {120}))), std::invalid_argument);
   EXPECT_EQ(store.jobs().size(), 3u);
-  EXPECT_EQ(count(store.db(), "SELECT COUNT(*) FROM campaigns"), 2);
+  EXPECT_EQ(count(store.db_for_tests(), "SELECT COUNT(*) FROM campaigns"), 2);
 }
 
 TEST(Store, AResultIsStoredExactlyOnce) {
@@ -250,9 +250,9 @@ TEST(Store, AResultIsStoredExactlyOnce) {
       {"classification", {{"confidence", {{"pattern", 0.8}, {"contact_regime", 1.0}}}}}};
   store.finish(j->id, done_with(result));
   store.finish(j->id, done_with(result));  // a second report changes nothing
-  EXPECT_EQ(store.job(j->id)->state, "done");
-  EXPECT_EQ(count(store.db(), "SELECT COUNT(*) FROM results"), 1);
-  EXPECT_EQ(count(store.db(), "SELECT COUNT(*) FROM events WHERE state = 'done'"), 1);
+  EXPECT_EQ(store.job(j->id)->state, settler::orchestrator::JobState::done);
+  EXPECT_EQ(count(store.db_for_tests(), "SELECT COUNT(*) FROM results"), 1);
+  EXPECT_EQ(count(store.db_for_tests(), "SELECT COUNT(*) FROM events WHERE state = 'done'"), 1);
   const auto r = store.results();
   ASSERT_EQ(r.size(), 1u);
   EXPECT_EQ(r[0]["pattern"], 4);
@@ -267,31 +267,31 @@ TEST(Store, FailuresAreRetriedUpToTheCapInterruptionsAreNot) {
   d["max_failures"] = 2;
   store.submit(sweep_from_json(d));
   Outcome killed;
-  killed.kind = "killed";
+  killed.kind = settler::orchestrator::AttemptEnd::killed;
   killed.signal = 9;
   Outcome drained;
-  drained.kind = "interrupted";
+  drained.kind = settler::orchestrator::AttemptEnd::interrupted;
   drained.exit_code = 4;
   auto j = store.claim(1, 0);
   store.finish(j->id, drained);
-  EXPECT_EQ(store.job(j->id)->state, "queued");
+  EXPECT_EQ(store.job(j->id)->state, settler::orchestrator::JobState::queued);
   EXPECT_EQ(store.job(j->id)->failures, 0);
   j = store.claim(1, 0);
   store.finish(j->id, killed);
-  EXPECT_EQ(store.job(j->id)->state, "queued");
+  EXPECT_EQ(store.job(j->id)->state, settler::orchestrator::JobState::queued);
   EXPECT_EQ(store.job(j->id)->failures, 1);
   j = store.claim(1, 0);
   store.finish(j->id, killed);
-  EXPECT_EQ(store.job(j->id)->state, "failed");
+  EXPECT_EQ(store.job(j->id)->state, settler::orchestrator::JobState::failed);
   EXPECT_EQ(store.job(j->id)->attempts, 3);
   EXPECT_FALSE(store.claim(1, 0));
   // retry puts it back with its failures forgotten; a done job cannot be retried.
   EXPECT_TRUE(store.retry(j->id));
-  EXPECT_EQ(store.job(j->id)->state, "queued");
+  EXPECT_EQ(store.job(j->id)->state, settler::orchestrator::JobState::queued);
   j = store.claim(1, 0);
   store.finish(j->id, done_with({{"status", "done"}}));
   EXPECT_FALSE(store.retry(j->id));
-  EXPECT_EQ(count(store.db(), "SELECT COUNT(*) FROM attempts"), 4);
+  EXPECT_EQ(count(store.db_for_tests(), "SELECT COUNT(*) FROM attempts"), 4);
 }
 
 TEST(Store, CancelAQueuedJobNowARunningOneWhenItsWorkerStops) {
@@ -299,16 +299,16 @@ TEST(Store, CancelAQueuedJobNowARunningOneWhenItsWorkerStops) {
   Store store(dir / "s.db");
   store.submit(sweep_from_json(tiny_sweep("a", {30, 60})));
   const auto running = store.claim(1, 0);
-  const auto queued = store.jobs("", "queued").at(0);
+  const auto queued = store.jobs("", settler::orchestrator::JobState::queued).at(0);
   EXPECT_TRUE(store.request_cancel(queued.id));
-  EXPECT_EQ(store.job(queued.id)->state, "cancelled");
+  EXPECT_EQ(store.job(queued.id)->state, settler::orchestrator::JobState::cancelled);
   EXPECT_TRUE(store.request_cancel(running->id));
-  EXPECT_EQ(store.job(running->id)->state, "running");
+  EXPECT_EQ(store.job(running->id)->state, settler::orchestrator::JobState::running);
   EXPECT_TRUE(store.job(running->id)->cancel_requested);
   Outcome drained;
-  drained.kind = "interrupted";
+  drained.kind = settler::orchestrator::AttemptEnd::interrupted;
   store.finish(running->id, drained);
-  EXPECT_EQ(store.job(running->id)->state, "cancelled");
+  EXPECT_EQ(store.job(running->id)->state, settler::orchestrator::JobState::cancelled);
   EXPECT_FALSE(store.request_cancel(running->id));  // nothing left to cancel
   EXPECT_THROW(store.cancel_campaign("nope"), std::invalid_argument);
 }
@@ -413,8 +413,8 @@ TEST(Store, AFullDiskFailsTheSubmitWholeAndLeavesNoPartialRows) {
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0) << "the full disk was not reported as a database error";
   Store store(dir / "s.db");
-  EXPECT_EQ(count(store.db(), "SELECT COUNT(*) FROM campaigns"), 0);
-  EXPECT_EQ(count(store.db(), "SELECT COUNT(*) FROM jobs"), 0);
+  EXPECT_EQ(count(store.db_for_tests(), "SELECT COUNT(*) FROM campaigns"), 0);
+  EXPECT_EQ(count(store.db_for_tests(), "SELECT COUNT(*) FROM jobs"), 0);
   // And the store still works once there is room.
   EXPECT_EQ(store.submit(sweep_from_json(tiny_sweep("small", {30}))).new_jobs, 1);
 }

@@ -58,7 +58,7 @@ inline std::filesystem::path seeded_state(const std::string& name) {
            {{"dynamics", {{"value", "steady"}, {"confidence", 0.8}, {"why", "settled"}}}}}}}};
     std::ofstream(dir / "result.json") << result.dump();
     orch::Outcome o;
-    o.kind = "done";
+    o.kind = settler::orchestrator::AttemptEnd::done;
     o.exit_code = 0;
     o.result = result;
     store.finish(j->id, o);

@@ -143,7 +143,7 @@ TEST_F(Fixture, WritesNeedTheTokenAndARefusedOneChangesNothing) {
   EXPECT_EQ(client->Post("/api/v1/campaigns/seeded/cancel")->status, 401);
   EXPECT_EQ(campaigns(), before);
   orchestrator::Store s(state / "settler.db");
-  EXPECT_EQ(s.job(4)->state, "queued");
+  EXPECT_EQ(s.job(4)->state, settler::orchestrator::JobState::queued);
   // With the token.
   r = client->Post("/api/v1/campaigns", auth, doc, "application/json");
   ASSERT_EQ(r->status, 201) << r->body;

@@ -131,7 +131,7 @@ TEST_F(Hardening, RequestFramingIsStrict) {
     EXPECT_TRUE(s == 401 || s == 400) << s;
   }
   orchestrator::Store store(state / "settler.db");
-  EXPECT_EQ(store.job(4)->state, "queued");
+  EXPECT_EQ(store.job(4)->state, settler::orchestrator::JobState::queued);
 }
 
 TEST_F(Hardening, WrongMethodsGet405WithAllow) {

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# The seams of issue 18, checked on the source tree (a test in ctest):
+#  - the store owns its SQL: nothing outside orchestrator/store.* calls the store's database
+#    (tests may, through Store::db_for_tests());
+#  - job states have one name table (orchestrator/job_state.hpp; run statuses in
+#    engine/run/run_status.hpp): no state name as a string literal elsewhere in the code, the
+#    SQL migrations, docs and tests excepted.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+fail=0
+code=(engine orchestrator cli web validation bench)
+hits=$(grep -rnE '(db_for_tests|\.db\(\)|->db\(\))' --include=*.cpp --include=*.hpp "${code[@]}" |
+       grep -v '^orchestrator/store\.')
+if [ -n "$hits" ]; then
+  echo "the store's database used outside orchestrator/store.*:"; echo "$hits"; fail=1
+fi
+hits=$(grep -rnE "[\"'](queued|running|done|diverged|failed|cancelled|interrupted|killed|lost)[\"']" \
+         --include=*.cpp --include=*.hpp --include=*.js --include=*.html "${code[@]}" |
+       grep -vE '^(orchestrator/job_state\.hpp|engine/run/run_status\.hpp):' |
+       grep -vE '^[^:]+:[0-9]+:\s*//')
+if [ -n "$hits" ]; then
+  echo "job-state or run-status names written as literals (use name_of and the tables):"
+  echo "$hits"; fail=1
+fi
+[ $fail -eq 0 ] && echo "layers: the store owns its SQL; state names come from their tables"
+exit $fail
