@@ -15,6 +15,7 @@
 #include "daemon.hpp"
 #include "estimate.hpp"
 #include "input.hpp"
+#include "io/atomic_file.hpp"
 #include "refine.hpp"
 #include "report.hpp"
 #include "server.hpp"
@@ -254,13 +255,7 @@ void add_queue(CLI::App& app) {
         std::fputs(text.c_str(), stdout);
         return;
       }
-      const std::string tmp = *out + ".tmp";
-      {
-        std::ofstream f(tmp);
-        f << text;
-        if (!f) throw std::runtime_error(tmp + ": cannot write");
-      }
-      fs::rename(tmp, *out);
+      io::write_atomically(*out, text);
       std::fprintf(stderr, "%zu result(s) written to %s\n", r.size(), out->c_str());
     });
   }

@@ -22,6 +22,7 @@ add_library(settler_engine
   body/rigid_body.cpp
   body/shape.cpp
   demo/cavity.cpp
+  io/atomic_file.cpp
   io/field_output.cpp
   io/hdf5_util.cpp
   io/sealed_file.cpp

@@ -1,6 +1,7 @@
 // The daemon's loop (see daemon.hpp).
 #include "daemon.hpp"
 
+#include "io/atomic_file.hpp"
 #include "run/run_status.hpp"
 
 #include <fcntl.h>
@@ -230,13 +231,7 @@ void Daemon::start(const JobRow& j) {
     if (!fs::exists(scene_path)) {
       const auto spec = job_from_params(j.params);
       const auto s = scene::two_disk_scene(spec.scene_parameters(j.checkpoint_every));
-      const fs::path tmp = scene_path.string() + ".tmp";
-      {
-        std::ofstream out(tmp);
-        out << scene::to_json(s).dump(2) << "\n";
-        if (!out) throw std::runtime_error("cannot write " + tmp.string());
-      }
-      fs::rename(tmp, scene_path);
+      io::write_atomically(scene_path, scene::to_json(s).dump(2) + "\n");
     }
     const bool resume = fs::exists(dir / "checkpoint.h5");
     std::vector<std::string> argv{o_.settler_binary.string(),

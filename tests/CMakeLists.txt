@@ -20,7 +20,8 @@ settler_test(test_flows lattice/test_flows.cpp)
 settler_test(test_body body/test_shape.cpp body/test_rigid_body.cpp body/test_drag.cpp
   body/test_thin_bodies.cpp body/test_free_body.cpp body/test_settling.cpp
   body/test_hard_cases.cpp body/test_drag_correlation.cpp)
-settler_test(test_io io/test_field_output.cpp io/test_trajectory.cpp io/test_strict_json.cpp)
+settler_test(test_io io/test_field_output.cpp io/test_trajectory.cpp io/test_strict_json.cpp
+             io/test_atomic_file.cpp)
 target_include_directories(test_io PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(test_io PRIVATE ${HDF5_C_LIBRARIES})
 settler_test(test_cli cli/test_cli.cpp)

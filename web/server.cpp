@@ -22,6 +22,7 @@
 #include "daemon.hpp"
 #include "estimate.hpp"
 #include "http.hpp"
+#include "io/atomic_file.hpp"
 #include "io/strict_json.hpp"
 #include "openapi.hpp"
 #include "pages.hpp"
@@ -46,16 +47,7 @@ std::string ensure_token(const fs::path& state) {
   std::random_device rd;
   std::string t;
   for (int i = 0; i < 32; ++i) t += fmt::format("{:02x}", rd() & 0xff);
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    const mode_t old = ::umask(077);
-    std::ofstream out(tmp);
-    ::umask(old);
-    out << t << "\n";
-    if (!out) throw std::runtime_error(tmp.string() + ": cannot write the API token");
-  }
-  fs::permissions(tmp, fs::perms::owner_read | fs::perms::owner_write);
-  fs::rename(tmp, path);
+  io::write_atomically(path, t + "\n", fs::perms::owner_read | fs::perms::owner_write);
   return t;
 }
 

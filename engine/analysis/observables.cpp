@@ -1,9 +1,11 @@
 // Section 5 observables (see observables.hpp).
 #include "analysis/observables.hpp"
+#include "io/atomic_file.hpp"
 
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -79,29 +81,25 @@ Observables observables(const io::Trajectory& t, double deq, double weight, doub
 }
 
 void write_csv(const Observables& o, const std::filesystem::path& path) {
-  const auto tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << "step,Y*";
-    if (!o.d_star.empty()) out << ",D*";
+  std::ostringstream out;
+  out << "step,Y*";
+  if (!o.d_star.empty()) out << ",D*";
+  for (const auto& b : o.bodies) {
+    out << fmt::format(",Z*_{0},X*_{0},theta_{0},phi_{0},omega_l/omega_d_{0}", b.name);
+    if (!b.fh_star.empty()) out << fmt::format(",F_H*_{0},F_L*_{0}", b.name);
+  }
+  out << "\n";
+  for (std::size_t i = 0; i < o.step.size(); ++i) {
+    out << o.step[i] << "," << fmt::format("{:.6g}", o.y_star[i]);
+    if (!o.d_star.empty()) out << fmt::format(",{:.6g}", o.d_star[i]);
     for (const auto& b : o.bodies) {
-      out << fmt::format(",Z*_{0},X*_{0},theta_{0},phi_{0},omega_l/omega_d_{0}", b.name);
-      if (!b.fh_star.empty()) out << fmt::format(",F_H*_{0},F_L*_{0}", b.name);
+      out << fmt::format(",{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}", b.z_star[i], b.x_star[i],
+                         b.theta[i], b.phi[i], b.omega_ratio[i]);
+      if (!b.fh_star.empty()) out << fmt::format(",{:.6g},{:.6g}", b.fh_star[i], b.fl_star[i]);
     }
     out << "\n";
-    for (std::size_t i = 0; i < o.step.size(); ++i) {
-      out << o.step[i] << "," << fmt::format("{:.6g}", o.y_star[i]);
-      if (!o.d_star.empty()) out << fmt::format(",{:.6g}", o.d_star[i]);
-      for (const auto& b : o.bodies) {
-        out << fmt::format(",{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}", b.z_star[i], b.x_star[i],
-                           b.theta[i], b.phi[i], b.omega_ratio[i]);
-        if (!b.fh_star.empty()) out << fmt::format(",{:.6g},{:.6g}", b.fh_star[i], b.fl_star[i]);
-      }
-      out << "\n";
-    }
-    if (!out) throw std::runtime_error("cannot write " + tmp);
   }
-  std::filesystem::rename(tmp, path);
+  io::write_atomically(path, out.str());
 }
 
 }  // namespace settler::analysis

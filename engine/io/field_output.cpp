@@ -1,5 +1,6 @@
 // HDF5 field snapshots and their XDMF index (see field_output.hpp).
 #include "io/field_output.hpp"
+#include "io/atomic_file.hpp"
 #include "io/hdf5_util.hpp"
 
 #include <hdf5.h>
@@ -54,7 +55,6 @@ std::vector<double> vorticity(const lattice::MacroFields& m) {
 
 namespace {
 
-using h5::atomic_replace;
 using h5::check;
 using H5 = h5::Handle;
 
@@ -141,8 +141,8 @@ fs::path FieldSeriesWriter::write(const lattice::MacroFields& m, std::uint64_t s
                                               s.name(), n[0], n[1], n[2]));
   }
   const std::string name = fmt::format("{}_{:09d}.h5", prefix_, step);
-  const fs::path final_path = dir_ / name, tmp = dir_ / (name + ".tmp");
-  {
+  const fs::path final_path = dir_ / name;
+  write_atomically(final_path, [&](const fs::path& tmp) {
     H5 file{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
     if (file.id < 0) throw std::runtime_error(fmt::format("HDF5: cannot create {}", tmp.string()));
     write_attribute(file.id, "step", double(step));
@@ -152,8 +152,7 @@ fs::path FieldSeriesWriter::write(const lattice::MacroFields& m, std::uint64_t s
     for (const auto& s : slices_)
       write_region(file.id, tmp, fmt::format("/{}", s.name()), m, w, region_of(m.shape, &s), dx_);
     check(H5Fflush(file.id, H5F_SCOPE_GLOBAL), tmp, "flush");
-  }
-  atomic_replace(tmp, final_path);
+  });
   entries_.push_back({name, step, time});
   write_index(m.shape);
   return final_path;
@@ -203,14 +202,7 @@ void FieldSeriesWriter::write_index(const lattice::GridShape& shape) const {
   if (volume_) collection("volume", region_of(shape, nullptr));
   for (const auto& s : slices_) collection(s.name(), region_of(shape, &s));
   x += "  </Domain>\n</Xdmf>\n";
-  const fs::path tmp = index_path().string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << x;
-    out.flush();
-    if (!out) throw std::runtime_error(fmt::format("cannot write {}", tmp.string()));
-  }
-  atomic_replace(tmp, index_path());
+  write_atomically(index_path(), x);
 }
 
 void FieldSeriesWriter::adopt_existing(std::uint64_t step) {

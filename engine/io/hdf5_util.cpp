@@ -73,12 +73,4 @@ std::vector<double> read_doubles(hid_t file, const fs::path& path, const std::st
   return out;
 }
 
-void atomic_replace(const fs::path& tmp, const fs::path& final_path) {
-  std::error_code ec;
-  fs::rename(tmp, final_path, ec);
-  if (ec)
-    throw std::runtime_error(
-        fmt::format("cannot move {} to {}: {}", tmp.string(), final_path.string(), ec.message()));
-}
-
 }  // namespace settler::io::h5

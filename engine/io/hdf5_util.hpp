@@ -1,6 +1,6 @@
 // Small HDF5 helpers shared by the field and trajectory writers: handles that close themselves,
-// errors that name the file, whole-array datasets, and the temp-file-then-rename that keeps a
-// crash from leaving a half-written file under the final name.
+// errors that name the file, whole-array datasets. (Files are written under a temporary name
+// and renamed by io/atomic_file.hpp.)
 #pragma once
 
 #include <hdf5.h>
@@ -52,7 +52,5 @@ void write_string_attribute(hid_t obj, const char* name, const std::string& valu
 // Reads a whole dataset as doubles, with its dimensions.
 std::vector<double> read_doubles(hid_t file, const std::filesystem::path& path,
                                  const std::string& name, std::vector<hsize_t>* dims = nullptr);
-
-void atomic_replace(const std::filesystem::path& tmp, const std::filesystem::path& final_path);
 
 }  // namespace settler::io::h5

@@ -1,5 +1,6 @@
 // HDF5 trajectories (see trajectory.hpp).
 #include "io/trajectory.hpp"
+#include "io/atomic_file.hpp"
 
 #include <algorithm>
 #include <set>
@@ -120,8 +121,7 @@ Vec3 v3(const std::vector<double>& d, std::size_t i) {
 
 void Trajectory::write(const fs::path& path) const {
   const h5::Quiet quiet;
-  const fs::path tmp = path.string() + ".tmp";
-  {
+  io::write_atomically(path, [&](const fs::path& tmp) {
     h5::Handle file{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
     if (file.id < 0) throw std::runtime_error(fmt::format("HDF5: cannot create {}", tmp.string()));
     for (std::size_t b = 0; b < names_.size(); ++b) {
@@ -195,8 +195,7 @@ void Trajectory::write(const fs::path& path) const {
     escalar("peak_force", [](const ContactEpisode& e) { return e.peak_force; });
     escalar("solid", [](const ContactEpisode& e) { return e.solid ? 1.0 : 0.0; });
     h5::check(H5Fflush(file.id, H5F_SCOPE_GLOBAL), tmp, "flush");
-  }
-  h5::atomic_replace(tmp, path);
+  });
 }
 
 Trajectory Trajectory::read(const fs::path& path) {

@@ -1,5 +1,6 @@
 // Checkpoint files (see checkpoint.hpp).
 #include "run/checkpoint.hpp"
+#include "io/atomic_file.hpp"
 
 #include <stdexcept>
 
@@ -55,39 +56,40 @@ std::optional<std::string> checkpoint_problem(const fs::path& path) {
 template <class T>
 void write_checkpoint(const fs::path& path, scene::Simulation<T>& sim, std::int64_t step) {
   const h5::Quiet quiet;
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    // The user block holds the whole-file seal (io/sealed_file.hpp).
-    h5::Handle create{H5Pcreate(H5P_FILE_CREATE), H5Pclose};
-    H5Pset_userblock(create.id, io::kSealBlockBytes);
-    h5::Handle file{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, create.id, H5P_DEFAULT), H5Fclose};
-    if (file.id < 0) throw std::runtime_error(fmt::format("HDF5: cannot create {}", tmp.string()));
-    auto& fluid = sim.fluid();
-    h5::write_attribute(file.id, "step", double(step));
-    h5::write_attribute(file.id, "lattice_steps", double(fluid.steps()));
-    h5::write_attribute(file.id, "precision_bytes", double(sizeof(T)));
-    const std::vector<hsize_t> dims{hsize_t(fluid.raw_elements())};
-    for (int q = 0; q < lattice::d3q19::kQ; ++q)
-      h5::write_dataset(file.id, tmp, fmt::format("/fluid/f{:02d}", q), dims, fluid.raw_array(q),
-                        stored<T>(), native<T>());
-    h5::write_dataset(file.id, tmp, "/fluid/mask", {hsize_t(fluid.raw_fluid_bytes())},
-                      fluid.raw_fluid_bits(), H5T_STD_U8LE, H5T_NATIVE_UINT8, true);
-    std::vector<double> poses;
-    for (const auto& b : sim.bodies()) {
-      const auto row = body::to_row(b.pose());
-      poses.insert(poses.end(), row.begin(), row.end());
-    }
-    h5::write_dataset(file.id, tmp, "/bodies/poses", {hsize_t(poses.size())}, poses.data(),
-                      H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, true);
-    scene::State state;
-    sim.loop().save(state);
-    for (const auto& [key, values] : state)
-      h5::write_dataset(file.id, tmp, "/state/" + key, {hsize_t(values.size())}, values.data(),
+  io::write_atomically(path, [&](const fs::path& tmp) {
+    {
+      // The user block holds the whole-file seal (io/sealed_file.hpp).
+      h5::Handle create{H5Pcreate(H5P_FILE_CREATE), H5Pclose};
+      H5Pset_userblock(create.id, io::kSealBlockBytes);
+      h5::Handle file{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, create.id, H5P_DEFAULT), H5Fclose};
+      if (file.id < 0)
+        throw std::runtime_error(fmt::format("HDF5: cannot create {}", tmp.string()));
+      auto& fluid = sim.fluid();
+      h5::write_attribute(file.id, "step", double(step));
+      h5::write_attribute(file.id, "lattice_steps", double(fluid.steps()));
+      h5::write_attribute(file.id, "precision_bytes", double(sizeof(T)));
+      const std::vector<hsize_t> dims{hsize_t(fluid.raw_elements())};
+      for (int q = 0; q < lattice::d3q19::kQ; ++q)
+        h5::write_dataset(file.id, tmp, fmt::format("/fluid/f{:02d}", q), dims, fluid.raw_array(q),
+                          stored<T>(), native<T>());
+      h5::write_dataset(file.id, tmp, "/fluid/mask", {hsize_t(fluid.raw_fluid_bytes())},
+                        fluid.raw_fluid_bits(), H5T_STD_U8LE, H5T_NATIVE_UINT8, true);
+      std::vector<double> poses;
+      for (const auto& b : sim.bodies()) {
+        const auto row = body::to_row(b.pose());
+        poses.insert(poses.end(), row.begin(), row.end());
+      }
+      h5::write_dataset(file.id, tmp, "/bodies/poses", {hsize_t(poses.size())}, poses.data(),
                         H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, true);
-    h5::check(H5Fflush(file.id, H5F_SCOPE_GLOBAL), tmp, "flush");
-  }
-  io::seal_file(tmp);
-  h5::atomic_replace(tmp, path);
+      scene::State state;
+      sim.loop().save(state);
+      for (const auto& [key, values] : state)
+        h5::write_dataset(file.id, tmp, "/state/" + key, {hsize_t(values.size())}, values.data(),
+                          H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, true);
+      h5::check(H5Fflush(file.id, H5F_SCOPE_GLOBAL), tmp, "flush");
+    }  // closed before the seal is written over its user block
+    io::seal_file(tmp);
+  });
 }
 
 namespace {

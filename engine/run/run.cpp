@@ -1,5 +1,6 @@
 // The run loop (see run.hpp).
 #include "run/run.hpp"
+#include "io/atomic_file.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -45,14 +46,7 @@ void install_stop_handlers() {
 namespace {
 
 void write_json(const fs::path& path, const json& j) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << j.dump(2) << "\n";
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, path);
+  io::write_atomically(path, j.dump(2) + "\n");
 }
 
 std::string eta(double seconds) {

@@ -3,7 +3,7 @@
 // alive and keep answering: after every input a health request on a new connection must get
 // its 200 within 5 s. A crash anywhere in the server's threads ends this process, which is what
 // libFuzzer reports. (An input may open an event stream, which legitimately stays open: the
-// harness reads its answer for at most 200 ms and allows two streams at once.)
+// harness reads its answer until 30 ms pass without a byte and allows two streams at once.)
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
@@ -86,6 +86,7 @@ void send_all(int fd, const void* data, std::size_t size) {
   std::size_t sent = 0;
   while (sent < size) {
     const ssize_t n = ::send(fd, static_cast<const char*>(data) + sent, size - sent, MSG_NOSIGNAL);
+    if (n < 0 && errno == EINTR) continue;
     if (n <= 0) break;
     sent += std::size_t(n);
   }
@@ -94,22 +95,32 @@ void send_all(int fd, const void* data, std::size_t size) {
 // How the last read_for ended: "closed" (the server's FIN), an errno name, or "timeout".
 std::string last_end;
 
-// What arrives until the server closes or `ms` pass without a byte.
+// What arrives until the server closes or `ms` pass without a byte. A signal is not the end:
+// libFuzzer's timeout timer (SIGALRM) interrupts poll, and an EINTR taken for silence looked
+// like a server that did not answer (the failed health checks of two runs).
 std::string read_for(int fd, int ms) {
   std::string out;
   char buf[65536];
+  auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
   for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                          deadline - std::chrono::steady_clock::now())
+                          .count();
     pollfd p{fd, POLLIN, 0};
-    if (::poll(&p, 1, ms) <= 0) {
-      last_end = "timeout";
+    const int ready = left > 0 ? ::poll(&p, 1, int(left)) : 0;
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready <= 0) {
+      last_end = ready == 0 ? "timeout" : std::strerror(errno);
       break;
     }
     const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+    if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
       last_end = n == 0 ? "closed" : std::strerror(errno);
       break;
     }
     out.append(buf, std::size_t(n));
+    deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
   }
   return out;
 }
@@ -120,7 +131,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const int fd = connect_to_server();
   send_all(fd, data, size);
   ::shutdown(fd, SHUT_WR);
-  read_for(fd, 200);
+  read_for(fd, 30);  // the answer itself is not checked: an event stream never ends
   ::close(fd);
   const auto t0 = std::chrono::steady_clock::now();
   const int h = connect_to_server();
