@@ -568,6 +568,11 @@ bool same_scene(const json& a, const json& b) {
   return to_json(scene_from_json(a)) == to_json(scene_from_json(b));
 }
 
+std::shared_ptr<const body::Shape> make_shape(const BodySpec& b) {
+  if (b.shape == "sphere") return std::make_shared<body::Sphere>(b.diameter);
+  return std::make_shared<body::Cylinder>(b.diameter, b.length);
+}
+
 lattice::FluidConfig fluid_config(const Scene& s) {
   lattice::FluidConfig cfg;
   cfg.shape = s.shape;

@@ -96,5 +96,7 @@ nlohmann::json scene_schema();
 bool same_scene(const nlohmann::json& a, const nlohmann::json& b);
 
 lattice::FluidConfig fluid_config(const Scene& s);
+// The body's shape as the engine models it (the one place a spec becomes a Shape).
+std::shared_ptr<const body::Shape> make_shape(const BodySpec& b);
 
 }  // namespace settler::scene

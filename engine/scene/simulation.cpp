@@ -13,9 +13,7 @@ lattice::FluidConfig config_with_tank(const Scene& s) {
     body::Vec3 weight = body::Vec3::Zero();
     double solid = 0;
     for (const auto& b : s.bodies) {
-      const double v = b.shape == "sphere"
-                           ? std::numbers::pi / 6 * b.diameter * b.diameter * b.diameter
-                           : std::numbers::pi / 4 * b.diameter * b.diameter * b.length;
+      const double v = make_shape(b)->volume();
       solid += v;
       if (b.motion == body::Motion::free) weight += (b.density - 1) * v * s.gravity;
     }
@@ -23,11 +21,6 @@ lattice::FluidConfig config_with_tank(const Scene& s) {
     cfg.body_force = {f.x(), f.y(), f.z()};
   }
   return cfg;
-}
-
-std::shared_ptr<const body::Shape> make_shape(const BodySpec& b) {
-  if (b.shape == "sphere") return std::make_shared<body::Sphere>(b.diameter);
-  return std::make_shared<body::Cylinder>(b.diameter, b.length);
 }
 
 std::string boundary_name(const Scene& s) {

@@ -88,7 +88,7 @@ Scene two_disk_scene(const TwoDiskParameters& p) {
   return s;
 }
 
-std::vector<Finding> check_validity(const Scene& s, double memory) {
+std::vector<Finding> check_validity(const Scene& s, double memory, const ValidityLimits& lim) {
   std::vector<Finding> out;
   const bool built = s.parameters.value("builder", "") == "two-disk";
   std::size_t fastest = 0, thinnest_body = 0;
@@ -110,13 +110,13 @@ std::vector<Finding> check_validity(const Scene& s, double memory) {
     u = std::max(u, b.initial.velocity.norm());
   }
   if (s.parameters.contains("u_ref")) u = std::max(u, s.parameters["u_ref"].get<double>());
-  if (tau < 0.5 + 1e-3)
+  if (tau < lim.tau_min)
     out.push_back({true,
                    fmt::format("tau = {:.5f} is at the stability edge 1/2: raise d_eq or "
                                "u_ref (nu = u_ref d_eq / Re), or lower Re",
                                tau),
                    built ? "fidelity.deq" : "fluid.viscosity"});
-  else if (tau < 0.505)
+  else if (tau < lim.tau_warn)
     out.push_back({false,
                    fmt::format("tau = {:.4f} is close to 1/2; light thin disks were "
                                "unstable at 0.502 (docs/VALIDATION.md): consider a larger "
@@ -124,36 +124,37 @@ std::vector<Finding> check_validity(const Scene& s, double memory) {
                                tau),
                    built ? "fidelity.deq" : "fluid.viscosity"});
   const double mach = u * std::sqrt(3.0);
-  if (mach > 0.3)
+  if (mach > lim.mach_max)
     out.push_back({true,
                    fmt::format("Mach number {:.2f} (u = {:.3f}) is compressible: lower u_ref "
-                               "below 0.17",
-                               mach, u),
+                               "below {:.2f}",
+                               mach, u, lim.mach_max / std::sqrt(3.0)),
                    built ? "fidelity.u_ref" : body_field(fastest, "velocity")});
-  else if (mach > 0.17)
+  else if (mach > lim.mach_warn)
     out.push_back({false,
                    fmt::format("Mach number {:.2f}: compressibility errors grow as Ma^2; "
                                "u_ref below 0.1 keeps them under 1 %",
                                mach),
                    built ? "fidelity.u_ref" : body_field(fastest, "velocity")});
-  if (u > 0 && u / s.viscosity > 40)
+  if (u > 0 && u / s.viscosity > lim.grid_re_warn)
     out.push_back({false,
                    fmt::format("grid Reynolds number u/nu = {:.0f} (Re / d_eq) is above "
                                "the paper's own 31 (Re 1000 at d_eq 31.88): raise d_eq",
                                u / s.viscosity),
                    built ? "fidelity.deq" : "fluid.viscosity"});
-  if (thinnest < std::sqrt(2.0))
+  if (thinnest < lim.min_thickness)
     out.push_back({true,
                    fmt::format("a disk is {:.2f} cells thick: diagonal links pass through it "
                                "below sqrt 2 = 1.41; raise d_eq to at least {:.1f}",
                                thinnest,
-                               s.parameters.contains("deq")
-                                   ? s.parameters["deq"].get<double>() * std::sqrt(2.0) / thinnest
-                                   : 0.0),
+                               s.parameters.contains("deq") ? s.parameters["deq"].get<double>() *
+                                                                  lim.min_thickness / thinnest
+                                                            : 0.0),
                    built ? "fidelity.deq" : body_field(thinnest_body, "shape.length")});
-  const double bytes =
-      double(s.shape.cells()) * (s.fidelity.precision == lattice::Precision::single ? 100 : 180);
-  if (memory > 0 && bytes > 0.8 * memory)
+  const double bytes = double(s.shape.cells()) * (s.fidelity.precision == lattice::Precision::single
+                                                      ? lim.bytes_per_cell_float
+                                                      : lim.bytes_per_cell_double);
+  if (memory > 0 && bytes > lim.memory_fraction * memory)
     out.push_back({true,
                    fmt::format("the lattice needs about {:.1f} GB of {:.1f} GB: lower d_eq or "
                                "use float",
@@ -171,21 +172,17 @@ std::vector<Finding> check_validity(const Scene& s, double memory) {
                    "break the symmetry",
                    "theta0"});
   // Bodies that overlap at release would start inside the contact model's stiffest layer.
-  auto shape_of = [](const BodySpec& b) -> std::shared_ptr<const body::Shape> {
-    if (b.shape == "sphere") return std::make_shared<body::Sphere>(b.diameter);
-    return std::make_shared<body::Cylinder>(b.diameter, b.length);
-  };
   for (std::size_t i = 0; i < s.bodies.size(); ++i)
     for (std::size_t j = i + 1; j < s.bodies.size(); ++j) {
-      const auto g = contact::between(*shape_of(s.bodies[i]), s.bodies[i].initial,
-                                      *shape_of(s.bodies[j]), s.bodies[j].initial);
+      const auto g = contact::between(*make_shape(s.bodies[i]), s.bodies[i].initial,
+                                      *make_shape(s.bodies[j]), s.bodies[j].initial);
       if (g.gap < 0)
         out.push_back({true,
                        fmt::format("bodies {} and {} overlap at release by {:.2f} cells: "
                                    "raise d2 (or change theta0)",
                                    s.bodies[i].name, s.bodies[j].name, -g.gap),
                        built ? "d2" : body_field(j, "position")});
-      else if (g.gap < 1)
+      else if (g.gap < lim.near_gap)
         out.push_back({false,
                        fmt::format("bodies {} and {} start {:.2f} cells apart: in contact "
                                    "from the first step",
@@ -194,7 +191,7 @@ std::vector<Finding> check_validity(const Scene& s, double memory) {
     }
   for (int axis = 0; axis < 3; ++axis) {
     const int n = axis == 0 ? s.shape.nx : (axis == 1 ? s.shape.ny : s.shape.nz);
-    if (largest > 0 && n < largest + 2)
+    if (largest > 0 && n < largest + lim.domain_margin)
       out.push_back({true,
                      fmt::format("the domain is {} cells along {}, the largest body {:.1f}: "
                                  "enlarge the domain",

@@ -46,6 +46,21 @@ struct Finding {
   // "bodies[1].shape.length", "domain.cells").
   std::string field = "";
 };
-std::vector<Finding> check_validity(const Scene& s, double memory_bytes_available = 0);
+// The limits behind those findings, each with its evidence (the messages cite it).
+struct ValidityLimits {
+  double tau_min = 0.5 + 1e-3;  // error at or below: the stability edge tau = 1/2
+  double tau_warn = 0.505;      // warning below: light thin disks were unstable at 0.502
+  double mach_max = 0.3;        // error above: compressible flow
+  double mach_warn = 0.17;      // warning above: Ma^2 errors grow past ~3 %
+  double grid_re_warn = 40;     // u/nu above: past the paper's own 31 (Re 1000 at d_eq 31.88)
+  double min_thickness = 1.4142135623730951;  // cells: diagonal links pass through thinner
+  double bytes_per_cell_float = 100, bytes_per_cell_double = 180;  // lattice + bodies + output
+  double memory_fraction = 0.8;  // of the machine's memory a lattice may take
+  double near_gap = 1;           // cells: bodies this close at release are in contact at once
+  double domain_margin = 2;      // cells the domain must exceed the largest body by
+};
+
+std::vector<Finding> check_validity(const Scene& s, double memory_bytes_available = 0,
+                                    const ValidityLimits& limits = {});
 
 }  // namespace settler::scene
