@@ -61,244 +61,252 @@ fs::path self_binary() {
   return fs::read_symlink("/proc/self/exe");
 }
 
+void add_serve(CLI::App& app) {
+  auto* c = app.add_subcommand("serve", "The daemon: runs the queued jobs on local cores");
+  auto state = std::make_shared<std::string>(default_state());
+  auto cores = std::make_shared<int>(0);
+  auto nice = std::make_shared<int>(10);
+  auto sweep = std::make_shared<std::string>();
+  add_state_option(c, state);
+  c->add_option("--cores", *cores, "Cores for jobs (threads per job x jobs; default: all)")
+      ->check(CLI::NonNegativeNumber);
+  auto max_jobs = std::make_shared<int>(0);
+  c->add_option("--max-jobs", *max_jobs, "Cap on jobs in flight (default: none beyond --cores)")
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("--nice", *nice, "CPU priority of the workers below the daemon's")
+      ->check(CLI::Range(0, 19))
+      ->default_str("10");
+  c->add_option("--submit", *sweep, "Submit this sweep first (skipped if already submitted)");
+  auto executor = std::make_shared<std::string>("local");
+  auto slurm = std::make_shared<orch::SlurmOptions>();
+  c->add_option("--executor", *executor, "Where jobs run: local cores or a Slurm cluster")
+      ->check(CLI::IsMember({"local", "slurm"}))
+      ->default_str("local");
+  c->add_option("--slurm-partition", slurm->partition, "slurm: partition");
+  c->add_option("--slurm-account", slurm->account, "slurm: account");
+  c->add_option("--slurm-time", slurm->time_limit_minutes, "slurm: time limit, minutes")
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("--slurm-option", slurm->extra,
+                "slurm: extra sbatch option (allow-list: --mem= --qos= --constraint= --gres= "
+                "--reservation= --nice= --exclusive)");
+  c->add_option("--slurm-completion-log", slurm->completion_log,
+                "slurm: the controller's jobcomp/filetxt file (for jobs aged out)");
+  c->add_option("--slurm-poll", slurm->poll_seconds,
+                "slurm: seconds between state listings (one scontrol call for all jobs)")
+      ->check(CLI::PositiveNumber)
+      ->default_str("2");
+  auto host = std::make_shared<std::string>("127.0.0.1");
+  auto port = std::make_shared<int>(8080);
+  c->add_option("--host", *host, "Address the HTTP API listens on")->default_str("127.0.0.1");
+  c->add_option("--port", *port, "HTTP port (0: any free one, printed at start)")
+      ->check(CLI::Range(0, 65535))
+      ->default_str("8080");
+  c->callback([=] {
+    orch::DaemonOptions o;
+    o.state = *state;
+    o.cores = *cores;
+    o.max_jobs = *max_jobs;
+    o.nice = *nice;
+    o.settler_binary = self_binary();
+    o.executor = *executor;
+    o.slurm = *slurm;
+    orch::Daemon d(o);
+    if (!sweep->empty()) {
+      const auto s = orch::sweep_from_json(read_document(*sweep));
+      bool known = false;
+      for (const auto& c : d.store().campaigns()) known = known || c.name == s.name;
+      if (!known) {
+        const auto r = d.store().submit(s);
+        std::fprintf(stderr, "campaign '%s': %d new job(s), %d already known\n", s.name.c_str(),
+                     r.new_jobs, r.existing_jobs);
+      }
+    }
+    web::WebOptions wo;
+    wo.state = *state;
+    wo.host = *host;
+    wo.port = *port;
+    wo.daemon_health = [&d] {
+      const auto h = d.health();
+      return json{
+          {"storage_problem", h.storage_problem}, {"since", h.since}, {"claiming", h.claiming}};
+    };
+    web::WebServer http(wo);
+    http.start();
+    std::fprintf(stderr, "settler serve: http://%s:%d/  (writes need the token in %s)\n",
+                 host->c_str(), http.port(), (fs::path(*state) / "api-token").c_str());
+    orch::Daemon::install_signal_handlers();
+    const int rc = d.run();
+    http.stop();
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+void add_submit(CLI::App& app) {
+  auto* c = app.add_subcommand("submit", "Queue a sweep (JSON) as a campaign");
+  auto state = std::make_shared<std::string>(default_state());
+  auto file = std::make_shared<std::string>();
+  add_state_option(c, state);
+  c->add_option("sweep", *file, "Sweep document (schema/sweep.schema.json)")->required();
+  c->callback([=] {
+    const auto s = orch::sweep_from_json(read_document(*file));
+    auto store = open_store(*state, true);
+    const auto e = orch::estimate(s, *store, orch::service_cores(*state));
+    const auto r = store->submit(s);
+    std::printf("campaign '%s' (id %lld): %d new job(s), %d already queued or run%s\n",
+                s.name.c_str(), (long long)r.campaign_id, r.new_jobs, r.existing_jobs,
+                orch::daemon_pid(*state) > 0 ? "" : "; no daemon is running (settler serve)");
+    std::printf("estimate: %.3g cell updates at %.0f MLUPS per thread (%s), %d at once: %.1f h\n",
+                e.cell_updates, e.mlups_per_thread, e.speed_source.c_str(), e.concurrent_jobs,
+                e.seconds / 3600);
+  });
+}
+
+void add_status(CLI::App& app) {
+  auto* c = app.add_subcommand("status", "Campaigns and running jobs, with progress and ETA");
+  auto state = std::make_shared<std::string>(default_state());
+  auto as_json = std::make_shared<bool>(false);
+  add_state_option(c, state);
+  c->add_flag("--json", *as_json, "JSON instead of a table");
+  c->callback([=] {
+    auto store = open_store(*state, false);
+    const auto s = orch::status(*store, *state, orch::service_cores(*state));
+    std::printf("%s\n", *as_json ? s.dump(2).c_str() : orch::status_table(s).c_str());
+  });
+}
+
+void add_diagram(CLI::App& app) {
+  auto* c = app.add_subcommand("diagram", "The phase diagram so far, as a text grid");
+  auto state = std::make_shared<std::string>(default_state());
+  auto campaign = std::make_shared<std::string>();
+  add_state_option(c, state);
+  c->add_option("--campaign", *campaign, "Only this campaign's jobs");
+  c->callback([=] {
+    auto store = open_store(*state, false);
+    std::fputs(orch::diagram_text(*store, *campaign).c_str(), stdout);
+  });
+}
+
+void add_cancel(CLI::App& app) {
+  auto* c = app.add_subcommand("cancel", "Cancel a job (by id) or a whole campaign");
+  auto state = std::make_shared<std::string>(default_state());
+  auto id = std::make_shared<long>(0);
+  auto campaign = std::make_shared<std::string>();
+  add_state_option(c, state);
+  c->add_option("job", *id, "Job id")->check(CLI::PositiveNumber);
+  c->add_option("--campaign", *campaign, "Cancel every job of this campaign");
+  c->callback([=] {
+    auto store = open_store(*state, false);
+    if (!campaign->empty()) {
+      std::printf("campaign '%s': %d job(s) cancelled or being cancelled\n", campaign->c_str(),
+                  store->cancel_campaign(*campaign));
+      return;
+    }
+    if (*id <= 0) throw std::invalid_argument("cancel: give a job id or --campaign NAME");
+    const auto j = store->job(*id);
+    if (!j) throw std::invalid_argument(fmt::format("cancel: no job {}", *id));
+    if (!store->request_cancel(*id))
+      throw std::invalid_argument(
+          fmt::format("cancel: job {} is {} (only queued or running jobs can be cancelled)", *id,
+                      name_of(j->state)));
+    std::printf("job %ld: %s\n", *id,
+                j->state == orch::JobState::running
+                    ? "cancelling (the worker stops at its next step)"
+                    : name_of(orch::JobState::cancelled).c_str());
+  });
+}
+
+void add_retry(CLI::App& app) {
+  auto* c = app.add_subcommand("retry", "Queue a failed, diverged or cancelled job again");
+  auto state = std::make_shared<std::string>(default_state());
+  auto id = std::make_shared<long>(0);
+  add_state_option(c, state);
+  c->add_option("job", *id, "Job id")->required()->check(CLI::PositiveNumber);
+  c->callback([=] {
+    auto store = open_store(*state, false);
+    const auto j = store->job(*id);
+    if (!j) throw std::invalid_argument(fmt::format("retry: no job {}", *id));
+    if (!store->retry(*id))
+      throw std::invalid_argument(
+          fmt::format("retry: job {} is {} (only failed, diverged or cancelled jobs are retried)",
+                      *id, name_of(j->state)));
+    std::printf("job %ld: queued again\n", *id);
+  });
+}
+
+void add_export(CLI::App& app) {
+  auto* c = app.add_subcommand("export", "Results with their labels as CSV or JSON");
+  auto state = std::make_shared<std::string>(default_state());
+  auto format = std::make_shared<std::string>("csv");
+  auto campaign = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  add_state_option(c, state);
+  c->add_option("--format", *format, "csv or json")->check(CLI::IsMember({"csv", "json"}));
+  c->add_option("--campaign", *campaign, "Only this campaign's jobs");
+  c->add_option("--out", *out, "File to write (default: standard output)");
+  c->callback([=] {
+    auto store = open_store(*state, false);
+    const json r = store->results(*campaign);
+    const std::string text = *format == "json" ? r.dump(2) + "\n" : orch::results_csv(r);
+    if (out->empty()) {
+      std::fputs(text.c_str(), stdout);
+      return;
+    }
+    io::write_atomically(*out, text);
+    std::fprintf(stderr, "%zu result(s) written to %s\n", r.size(), out->c_str());
+  });
+}
+
+void add_refine(CLI::App& app) {
+  auto* c = app.add_subcommand(
+      "refine", "Propose (and with --queue submit) points between neighbours that disagree");
+  auto state = std::make_shared<std::string>(default_state());
+  auto campaign = std::make_shared<std::string>();
+  auto queue = std::make_shared<bool>(false);
+  add_state_option(c, state);
+  c->add_option("campaign", *campaign, "Campaign whose diagram to refine")->required();
+  c->add_flag("--queue", *queue, "Submit the proposals as a new campaign");
+  c->callback([=] {
+    auto store = open_store(*state, false);
+    const auto base = store->campaign_sweep(*campaign);
+    if (!base) throw std::invalid_argument("refine: no campaign named '" + *campaign + "'");
+    const auto proposals = orch::propose_refinement(store->results(*campaign));
+    for (const auto& p : proposals)
+      std::printf("I* %-10.4g Re %-8.4g  %s\n", p.istar, p.re, p.why.c_str());
+    if (proposals.empty()) {
+      std::printf("no neighbours disagree: nothing to refine\n");
+      return;
+    }
+    int n = 1;
+    std::string name;
+    do {
+      name = fmt::format("{}-refine-{}", *campaign, n++);
+    } while ([&] {
+      for (const auto& c : store->campaigns())
+        if (c.name == name) return true;
+      return false;
+    }());
+    const json sweep = orch::refinement_sweep(proposals, *base, name);
+    if (!*queue) {
+      std::printf("\n%s\n(not queued: add --queue to submit it as campaign '%s')\n",
+                  sweep.dump(2).c_str(), name.c_str());
+      return;
+    }
+    const auto r = store->submit(orch::sweep_from_json(sweep));
+    std::printf("campaign '%s': %d new job(s)\n", name.c_str(), r.new_jobs);
+  });
+}
+
 }  // namespace
 
 void add_queue(CLI::App& app) {
-  // serve
-  {
-    auto* c = app.add_subcommand("serve", "The daemon: runs the queued jobs on local cores");
-    auto state = std::make_shared<std::string>(default_state());
-    auto cores = std::make_shared<int>(0);
-    auto nice = std::make_shared<int>(10);
-    auto sweep = std::make_shared<std::string>();
-    add_state_option(c, state);
-    c->add_option("--cores", *cores, "Cores for jobs (threads per job x jobs; default: all)")
-        ->check(CLI::NonNegativeNumber);
-    auto max_jobs = std::make_shared<int>(0);
-    c->add_option("--max-jobs", *max_jobs, "Cap on jobs in flight (default: none beyond --cores)")
-        ->check(CLI::NonNegativeNumber);
-    c->add_option("--nice", *nice, "CPU priority of the workers below the daemon's")
-        ->check(CLI::Range(0, 19))
-        ->default_str("10");
-    c->add_option("--submit", *sweep, "Submit this sweep first (skipped if already submitted)");
-    auto executor = std::make_shared<std::string>("local");
-    auto slurm = std::make_shared<orch::SlurmOptions>();
-    c->add_option("--executor", *executor, "Where jobs run: local cores or a Slurm cluster")
-        ->check(CLI::IsMember({"local", "slurm"}))
-        ->default_str("local");
-    c->add_option("--slurm-partition", slurm->partition, "slurm: partition");
-    c->add_option("--slurm-account", slurm->account, "slurm: account");
-    c->add_option("--slurm-time", slurm->time_limit_minutes, "slurm: time limit, minutes")
-        ->check(CLI::NonNegativeNumber);
-    c->add_option("--slurm-option", slurm->extra,
-                  "slurm: extra sbatch option (allow-list: --mem= --qos= --constraint= --gres= "
-                  "--reservation= --nice= --exclusive)");
-    c->add_option("--slurm-completion-log", slurm->completion_log,
-                  "slurm: the controller's jobcomp/filetxt file (for jobs aged out)");
-    c->add_option("--slurm-poll", slurm->poll_seconds,
-                  "slurm: seconds between state listings (one scontrol call for all jobs)")
-        ->check(CLI::PositiveNumber)
-        ->default_str("2");
-    auto host = std::make_shared<std::string>("127.0.0.1");
-    auto port = std::make_shared<int>(8080);
-    c->add_option("--host", *host, "Address the HTTP API listens on")->default_str("127.0.0.1");
-    c->add_option("--port", *port, "HTTP port (0: any free one, printed at start)")
-        ->check(CLI::Range(0, 65535))
-        ->default_str("8080");
-    c->callback([=] {
-      orch::DaemonOptions o;
-      o.state = *state;
-      o.cores = *cores;
-      o.max_jobs = *max_jobs;
-      o.nice = *nice;
-      o.settler_binary = self_binary();
-      o.executor = *executor;
-      o.slurm = *slurm;
-      orch::Daemon d(o);
-      if (!sweep->empty()) {
-        const auto s = orch::sweep_from_json(read_document(*sweep));
-        bool known = false;
-        for (const auto& c : d.store().campaigns()) known = known || c.name == s.name;
-        if (!known) {
-          const auto r = d.store().submit(s);
-          std::fprintf(stderr, "campaign '%s': %d new job(s), %d already known\n", s.name.c_str(),
-                       r.new_jobs, r.existing_jobs);
-        }
-      }
-      web::WebOptions wo;
-      wo.state = *state;
-      wo.host = *host;
-      wo.port = *port;
-      wo.daemon_health = [&d] {
-        const auto h = d.health();
-        return json{
-            {"storage_problem", h.storage_problem}, {"since", h.since}, {"claiming", h.claiming}};
-      };
-      web::WebServer http(wo);
-      http.start();
-      std::fprintf(stderr, "settler serve: http://%s:%d/  (writes need the token in %s)\n",
-                   host->c_str(), http.port(), (fs::path(*state) / "api-token").c_str());
-      orch::Daemon::install_signal_handlers();
-      const int rc = d.run();
-      http.stop();
-      if (rc != 0) throw CLI::RuntimeError(rc);
-    });
-  }
-  // submit
-  {
-    auto* c = app.add_subcommand("submit", "Queue a sweep (JSON) as a campaign");
-    auto state = std::make_shared<std::string>(default_state());
-    auto file = std::make_shared<std::string>();
-    add_state_option(c, state);
-    c->add_option("sweep", *file, "Sweep document (schema/sweep.schema.json)")->required();
-    c->callback([=] {
-      const auto s = orch::sweep_from_json(read_document(*file));
-      auto store = open_store(*state, true);
-      const auto e = orch::estimate(s, *store, orch::service_cores(*state));
-      const auto r = store->submit(s);
-      std::printf("campaign '%s' (id %lld): %d new job(s), %d already queued or run%s\n",
-                  s.name.c_str(), (long long)r.campaign_id, r.new_jobs, r.existing_jobs,
-                  orch::daemon_pid(*state) > 0 ? "" : "; no daemon is running (settler serve)");
-      std::printf("estimate: %.3g cell updates at %.0f MLUPS per thread (%s), %d at once: %.1f h\n",
-                  e.cell_updates, e.mlups_per_thread, e.speed_source.c_str(), e.concurrent_jobs,
-                  e.seconds / 3600);
-    });
-  }
-  // status
-  {
-    auto* c = app.add_subcommand("status", "Campaigns and running jobs, with progress and ETA");
-    auto state = std::make_shared<std::string>(default_state());
-    auto as_json = std::make_shared<bool>(false);
-    add_state_option(c, state);
-    c->add_flag("--json", *as_json, "JSON instead of a table");
-    c->callback([=] {
-      auto store = open_store(*state, false);
-      const auto s = orch::status(*store, *state, orch::service_cores(*state));
-      std::printf("%s\n", *as_json ? s.dump(2).c_str() : orch::status_table(s).c_str());
-    });
-  }
-  // diagram
-  {
-    auto* c = app.add_subcommand("diagram", "The phase diagram so far, as a text grid");
-    auto state = std::make_shared<std::string>(default_state());
-    auto campaign = std::make_shared<std::string>();
-    add_state_option(c, state);
-    c->add_option("--campaign", *campaign, "Only this campaign's jobs");
-    c->callback([=] {
-      auto store = open_store(*state, false);
-      std::fputs(orch::diagram_text(*store, *campaign).c_str(), stdout);
-    });
-  }
-  // cancel
-  {
-    auto* c = app.add_subcommand("cancel", "Cancel a job (by id) or a whole campaign");
-    auto state = std::make_shared<std::string>(default_state());
-    auto id = std::make_shared<long>(0);
-    auto campaign = std::make_shared<std::string>();
-    add_state_option(c, state);
-    c->add_option("job", *id, "Job id")->check(CLI::PositiveNumber);
-    c->add_option("--campaign", *campaign, "Cancel every job of this campaign");
-    c->callback([=] {
-      auto store = open_store(*state, false);
-      if (!campaign->empty()) {
-        std::printf("campaign '%s': %d job(s) cancelled or being cancelled\n", campaign->c_str(),
-                    store->cancel_campaign(*campaign));
-        return;
-      }
-      if (*id <= 0) throw std::invalid_argument("cancel: give a job id or --campaign NAME");
-      const auto j = store->job(*id);
-      if (!j) throw std::invalid_argument(fmt::format("cancel: no job {}", *id));
-      if (!store->request_cancel(*id))
-        throw std::invalid_argument(
-            fmt::format("cancel: job {} is {} (only queued or running jobs can be cancelled)", *id,
-                        name_of(j->state)));
-      std::printf("job %ld: %s\n", *id,
-                  j->state == orch::JobState::running
-                      ? "cancelling (the worker stops at its next step)"
-                      : name_of(orch::JobState::cancelled).c_str());
-    });
-  }
-  // retry
-  {
-    auto* c = app.add_subcommand("retry", "Queue a failed, diverged or cancelled job again");
-    auto state = std::make_shared<std::string>(default_state());
-    auto id = std::make_shared<long>(0);
-    add_state_option(c, state);
-    c->add_option("job", *id, "Job id")->required()->check(CLI::PositiveNumber);
-    c->callback([=] {
-      auto store = open_store(*state, false);
-      const auto j = store->job(*id);
-      if (!j) throw std::invalid_argument(fmt::format("retry: no job {}", *id));
-      if (!store->retry(*id))
-        throw std::invalid_argument(
-            fmt::format("retry: job {} is {} (only failed, diverged or cancelled jobs are retried)",
-                        *id, name_of(j->state)));
-      std::printf("job %ld: queued again\n", *id);
-    });
-  }
-  // export
-  {
-    auto* c = app.add_subcommand("export", "Results with their labels as CSV or JSON");
-    auto state = std::make_shared<std::string>(default_state());
-    auto format = std::make_shared<std::string>("csv");
-    auto campaign = std::make_shared<std::string>();
-    auto out = std::make_shared<std::string>();
-    add_state_option(c, state);
-    c->add_option("--format", *format, "csv or json")->check(CLI::IsMember({"csv", "json"}));
-    c->add_option("--campaign", *campaign, "Only this campaign's jobs");
-    c->add_option("--out", *out, "File to write (default: standard output)");
-    c->callback([=] {
-      auto store = open_store(*state, false);
-      const json r = store->results(*campaign);
-      const std::string text = *format == "json" ? r.dump(2) + "\n" : orch::results_csv(r);
-      if (out->empty()) {
-        std::fputs(text.c_str(), stdout);
-        return;
-      }
-      io::write_atomically(*out, text);
-      std::fprintf(stderr, "%zu result(s) written to %s\n", r.size(), out->c_str());
-    });
-  }
-  // refine
-  {
-    auto* c = app.add_subcommand(
-        "refine", "Propose (and with --queue submit) points between neighbours that disagree");
-    auto state = std::make_shared<std::string>(default_state());
-    auto campaign = std::make_shared<std::string>();
-    auto queue = std::make_shared<bool>(false);
-    add_state_option(c, state);
-    c->add_option("campaign", *campaign, "Campaign whose diagram to refine")->required();
-    c->add_flag("--queue", *queue, "Submit the proposals as a new campaign");
-    c->callback([=] {
-      auto store = open_store(*state, false);
-      const auto base = store->campaign_sweep(*campaign);
-      if (!base) throw std::invalid_argument("refine: no campaign named '" + *campaign + "'");
-      const auto proposals = orch::propose_refinement(store->results(*campaign));
-      for (const auto& p : proposals)
-        std::printf("I* %-10.4g Re %-8.4g  %s\n", p.istar, p.re, p.why.c_str());
-      if (proposals.empty()) {
-        std::printf("no neighbours disagree: nothing to refine\n");
-        return;
-      }
-      int n = 1;
-      std::string name;
-      do {
-        name = fmt::format("{}-refine-{}", *campaign, n++);
-      } while ([&] {
-        for (const auto& c : store->campaigns())
-          if (c.name == name) return true;
-        return false;
-      }());
-      const json sweep = orch::refinement_sweep(proposals, *base, name);
-      if (!*queue) {
-        std::printf("\n%s\n(not queued: add --queue to submit it as campaign '%s')\n",
-                    sweep.dump(2).c_str(), name.c_str());
-        return;
-      }
-      const auto r = store->submit(orch::sweep_from_json(sweep));
-      std::printf("campaign '%s': %d new job(s)\n", name.c_str(), r.new_jobs);
-    });
-  }
+  add_serve(app);
+  add_submit(app);
+  add_status(app);
+  add_diagram(app);
+  add_cancel(app);
+  add_retry(app);
+  add_export(app);
+  add_refine(app);
 }
 
 }  // namespace settler::cli
