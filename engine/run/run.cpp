@@ -62,15 +62,18 @@ nlohmann::json read_json(const fs::path& p) {
   return nlohmann::json::parse(in);
 }
 
-template <class T>
-RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
+// Where a run starts: from step 0 in a fresh directory (scene.json written), or from the
+// checkpoint of the same scene. A checkpoint that fails verification is never resumed: it is
+// set aside and the run starts again from step 0, which result.json records.
+struct StartingPoint {
+  bool resume = false;
+  json checkpoint_rejected;  // null, or {reason, set_aside_as}
+};
+
+StartingPoint prepare_directory(const scene::Scene& s, const RunOptions& o) {
   const auto checkpoint_path = o.out / "checkpoint.h5";
-  const auto trajectory_path = o.out / "trajectory.h5";
-  // A checkpoint that fails verification is never resumed: it is set aside and the run starts
-  // again from step 0, which result.json records ("checkpoint_rejected").
-  bool resume = o.resume;
-  json checkpoint_rejected;
-  if (resume) {
+  StartingPoint start{o.resume, json()};
+  if (start.resume) {
     if (!fs::exists(checkpoint_path))
       throw std::runtime_error(fmt::format("--resume: no checkpoint in {}", o.out.string()));
     if (const auto why = checkpoint_problem(checkpoint_path)) {
@@ -79,15 +82,15 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
                              .count();
       const fs::path aside = o.out / fmt::format("checkpoint.rejected-{}.h5", stamp);
       fs::rename(checkpoint_path, aside);
-      checkpoint_rejected = {{"reason", *why}, {"set_aside_as", aside.filename().string()}};
+      start.checkpoint_rejected = {{"reason", *why}, {"set_aside_as", aside.filename().string()}};
       std::fprintf(stderr,
                    "settler run: %s fails verification (%s): set aside as %s; the run starts "
                    "again from step 0\n",
                    checkpoint_path.c_str(), why->c_str(), aside.filename().c_str());
-      resume = false;
+      start.resume = false;
     }
   }
-  if (resume) {
+  if (start.resume) {
     if (!scene::same_scene(read_json(o.out / "scene.json"), scene::to_json(s)))
       throw std::runtime_error(fmt::format(
           "--resume: the scene differs from the one {} was started with", o.out.string()));
@@ -95,96 +98,131 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
     fs::create_directories(o.out);
     write_json(o.out / "scene.json", scene::to_json(s));
   }
-  scene::Simulation<T> sim(s);
-  std::vector<std::string> names;
-  for (const auto& b : s.bodies) names.push_back(b.name);
-  io::Trajectory trajectory(names);
-  std::int64_t first = 1;
-  if (resume) {
-    first = read_checkpoint(checkpoint_path, sim) + 1;
-    if (fs::exists(trajectory_path)) {
-      trajectory = io::Trajectory::read(trajectory_path);
-      trajectory.truncate_after(first - 1);
+  return start;
+}
+
+// What a run writes as it goes, each at its own cadence: the trajectory (a row every
+// trajectory_every steps, the file every 50 rows and with each checkpoint), checkpoints, field
+// snapshots, the progress file for a supervising daemon and the progress line on stderr.
+template <class T>
+class RunOutputs {
+ public:
+  RunOutputs(const scene::Scene& s, const RunOptions& o, scene::Simulation<T>& sim,
+             std::int64_t steps)
+      : s_(s), o_(o), sim_(sim), steps_(steps), trajectory_(body_names(s)) {
+    if (s.output.fields_every > 0) {
+      fields_ = std::make_unique<io::FieldSeriesWriter>(o.out / "fields", "fields", s.output.volume,
+                                                        s.output.slices);
+      fs::create_directories(o.out / "fields");
     }
   }
-  std::unique_ptr<io::FieldSeriesWriter> fields;
-  if (s.output.fields_every > 0)
-    fields = std::make_unique<io::FieldSeriesWriter>(o.out / "fields", "fields", s.output.volume,
-                                                     s.output.slices);
-  if (fields) fs::create_directories(o.out / "fields");
-  if (fields && first > 1) fields->adopt_existing(std::uint64_t(first - 1));
-  const std::int64_t steps = o.steps > 0 ? o.steps : s.steps;
-  const double mass0 = sim.fluid().total_mass();  // (of this leg, on a resume)
-  StabilityLimits limits;
-  limits.fluid_every = std::max(1, o.health_every);
-  StabilityMonitor monitor(limits);
-  monitor.set_mass(mass0);
-  const auto t0 = std::chrono::steady_clock::now();
-  auto last_print = t0, last_file = t0;
-  RunResult r;
-  r.status = RunStatus::done;
-  std::int64_t done = first - 1;
-  try {
-    for (std::int64_t k = first; k <= steps; ++k) {
-      sim.step();
-      done = k;
-      // Before anything of this step is recorded: no non-finite value reaches the outputs.
-      monitor.after_step(k, sim.fluid(), sim.bodies(), sim.loop().world().hydro, k == steps);
-      trajectory.log_contacts(k, sim.contacts());
-      if (stop_requested && k < steps) {
-        // Drain: record this step, checkpoint it, stop; --resume goes on from here.
-        if (k % s.output.trajectory_every == 0)
-          trajectory.record(k, double(k), sim.bodies(), sim.loop().world().hydro, sim.contacts());
-        trajectory.write(trajectory_path);
-        write_checkpoint(checkpoint_path, sim, k);
-        r.status = RunStatus::interrupted;
-        r.message = fmt::format(
-            "stopped by a signal at step {}; checkpoint written, continue "
-            "with --resume",
-            k);
-        break;
-      }
-      // This step's row first, then the trajectory file, then the checkpoint: a resume from
-      // step k truncates the file after k, so the file written with the checkpoint must already
-      // hold row k (a worker killed before the next write would otherwise lose it for good).
-      if (k % s.output.trajectory_every == 0)
-        trajectory.record(k, double(k), sim.bodies(), sim.loop().world().hydro, sim.contacts());
-      if (s.checkpoint_every > 0 && k % s.checkpoint_every == 0 && k < steps) {
-        trajectory.write(trajectory_path);
-        write_checkpoint(checkpoint_path, sim, k);
-      } else if (k % (50 * std::int64_t(s.output.trajectory_every)) == 0) {
-        trajectory.write(trajectory_path);
-      }
-      if (fields && k % s.output.fields_every == 0) {
-        lattice::MacroFields m;
-        sim.fluid().macroscopic(m);
-        fields->write(m, std::uint64_t(k), double(k));
-      }
-      const auto now = std::chrono::steady_clock::now();
-      if (!o.progress_file.empty() &&
-          (std::chrono::duration<double>(now - last_file).count() > 2 || k == steps)) {
-        last_file = now;
-        const double secs = std::chrono::duration<double>(now - t0).count();
-        const double run = double(k - first + 1);
-        write_json(o.progress_file, {{"step", k},
-                                     {"steps", steps},
-                                     {"mlups", run * double(s.shape.cells()) / secs * 1e-6},
-                                     {"eta_seconds", secs / run * double(steps - k)}});
-      }
-      if (o.progress &&
-          (std::chrono::duration<double>(now - last_print).count() > 1 || k == steps)) {
-        last_print = now;
-        const double secs = std::chrono::duration<double>(now - t0).count();
-        const double run = double(k - first + 1);
-        const double mlups = run * double(s.shape.cells()) / secs * 1e-6;
-        std::fprintf(stderr, "\rstep %lld/%lld  t %.0f  %.0f MLUPS  ETA %s   ", (long long)k,
-                     (long long)steps, double(k), mlups,
-                     eta(secs / run * double(steps - k)).c_str());
-        std::fflush(stderr);
-      }
+
+  // On a resume: the simulation from the checkpoint, the outputs cut back to it; returns the
+  // first step still to run.
+  std::int64_t resume() {
+    const std::int64_t first = read_checkpoint(checkpoint_path(), sim_) + 1;
+    if (fs::exists(trajectory_path())) {
+      trajectory_ = io::Trajectory::read(trajectory_path());
+      trajectory_.truncate_after(first - 1);
     }
+    if (fields_ && first > 1) fields_->adopt_existing(std::uint64_t(first - 1));
+    return first;
+  }
+  void start_clock(std::int64_t first) {
+    first_ = first;
+    t0_ = last_print_ = last_file_ = std::chrono::steady_clock::now();
+  }
+
+  // After step k (checked by the stability monitor). This step's row first, then the trajectory
+  // file, then the checkpoint: a resume from step k truncates the file after k, so the file
+  // written with the checkpoint must already hold row k.
+  void after_step(std::int64_t k) {
+    trajectory_.log_contacts(k, sim_.contacts());
+    record_row(k);
+    if (s_.checkpoint_every > 0 && k % s_.checkpoint_every == 0 && k < steps_) {
+      trajectory_.write(trajectory_path());
+      write_checkpoint(checkpoint_path(), sim_, k);
+    } else if (k % (50 * std::int64_t(s_.output.trajectory_every)) == 0) {
+      trajectory_.write(trajectory_path());
+    }
+    if (fields_ && k % s_.output.fields_every == 0) {
+      lattice::MacroFields m;
+      sim_.fluid().macroscopic(m);
+      fields_->write(m, std::uint64_t(k), double(k));
+    }
+    report_progress(k);
+  }
+
+  // A stop was requested after step k: record it, checkpoint it; --resume goes on from here.
+  void drain(std::int64_t k) {
+    trajectory_.log_contacts(k, sim_.contacts());
+    record_row(k);
+    trajectory_.write(trajectory_path());
+    write_checkpoint(checkpoint_path(), sim_, k);
+  }
+
+  void finish() {
+    if (o_.progress) std::fputc('\n', stderr);
+    trajectory_.write(trajectory_path());
+  }
+
+  const io::Trajectory& trajectory() const { return trajectory_; }
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  }
+
+ private:
+  static std::vector<std::string> body_names(const scene::Scene& s) {
+    std::vector<std::string> names;
+    for (const auto& b : s.bodies) names.push_back(b.name);
+    return names;
+  }
+  fs::path checkpoint_path() const { return o_.out / "checkpoint.h5"; }
+  fs::path trajectory_path() const { return o_.out / "trajectory.h5"; }
+
+  void record_row(std::int64_t k) {
+    if (k % s_.output.trajectory_every == 0)
+      trajectory_.record(k, double(k), sim_.bodies(), sim_.loop().world().hydro, sim_.contacts());
+  }
+
+  void report_progress(std::int64_t k) {
+    const auto now = std::chrono::steady_clock::now();
+    const double secs = std::chrono::duration<double>(now - t0_).count();
+    const double run = double(k - first_ + 1);
+    if (!o_.progress_file.empty() &&
+        (std::chrono::duration<double>(now - last_file_).count() > 2 || k == steps_)) {
+      last_file_ = now;
+      write_json(o_.progress_file, {{"step", k},
+                                    {"steps", steps_},
+                                    {"mlups", run * double(s_.shape.cells()) / secs * 1e-6},
+                                    {"eta_seconds", secs / run * double(steps_ - k)}});
+    }
+    if (o_.progress &&
+        (std::chrono::duration<double>(now - last_print_).count() > 1 || k == steps_)) {
+      last_print_ = now;
+      const double mlups = run * double(s_.shape.cells()) / secs * 1e-6;
+      std::fprintf(stderr, "\rstep %lld/%lld  t %.0f  %.0f MLUPS  ETA %s   ", (long long)k,
+                   (long long)steps_, double(k), mlups,
+                   eta(secs / run * double(steps_ - k)).c_str());
+      std::fflush(stderr);
+    }
+  }
+
+  const scene::Scene& s_;
+  const RunOptions& o_;
+  scene::Simulation<T>& sim_;
+  std::int64_t steps_, first_ = 1;
+  io::Trajectory trajectory_;
+  std::unique_ptr<io::FieldSeriesWriter> fields_;
+  std::chrono::steady_clock::time_point t0_, last_print_, last_file_;
+};
+
+// The status and message of a run that ended by an exception after `done` steps. Instability
+// is detected, recorded and reported as diverged; the files written so far stay valid.
+void record_exception(RunResult& r, std::int64_t done) {
+  try {
+    throw;
   } catch (const Diverged& e) {
-    // Instability is detected, recorded and reported; the files written so far stay valid.
     r.status = RunStatus::diverged;
     r.message = fmt::format("step {}: {}", e.step, e.what());
     r.diverged = {{"step", e.step},
@@ -209,21 +247,74 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
     r.status = RunStatus::failed;
     r.message = fmt::format("step {}: {}", done + 1, e.what());
   }
-  if (o.progress) std::fputc('\n', stderr);
-  trajectory.write(trajectory_path);
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The phase-diagram label into result.json, from everything recorded so far (unclassified,
+// with the reason, for runs that are not two settling disks or too short to tell).
+void add_classification(json& result, const scene::Scene& s, const io::Trajectory& trajectory,
+                        RunStatus status) {
+  try {
+    auto c = classify_trajectory(s, trajectory);
+    withhold_unless_done(c, status);
+    for (const char* k : {"pattern", "pattern_name", "contact_regime"}) result[k] = c[k];
+    if (c.contains("features")) result["features"] = c["features"];
+    c.erase("features");
+    result["classification"] = c;
+  } catch (const std::exception& e) {
+    result["pattern"] = result["contact_regime"] = "unclassified";
+    result["classification"] = {{"reason", std::string("the classifier failed: ") + e.what()}};
+  }
+}
+
+template <class T>
+RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
+  const StartingPoint start = prepare_directory(s, o);
+  scene::Simulation<T> sim(s);
+  const std::int64_t steps = o.steps > 0 ? o.steps : s.steps;
+  RunOutputs<T> out(s, o, sim, steps);
+  const std::int64_t first = start.resume ? out.resume() : 1;
+  const double mass0 = sim.fluid().total_mass();  // (of this leg, on a resume)
+  StabilityLimits limits;
+  limits.fluid_every = std::max(1, o.health_every);
+  StabilityMonitor monitor(limits);
+  monitor.set_mass(mass0);
+  out.start_clock(first);
+  RunResult r;
+  r.status = RunStatus::done;
+  std::int64_t done = first - 1;
+  try {
+    for (std::int64_t k = first; k <= steps; ++k) {
+      sim.step();
+      done = k;
+      // Before anything of this step is recorded: no non-finite value reaches the outputs.
+      monitor.after_step(k, sim.fluid(), sim.bodies(), sim.loop().world().hydro, k == steps);
+      if (stop_requested && k < steps) {
+        out.drain(k);
+        r.status = RunStatus::interrupted;
+        r.message = fmt::format(
+            "stopped by a signal at step {}; checkpoint written, continue with --resume", k);
+        break;
+      }
+      out.after_step(k);
+    }
+  } catch (...) {
+    record_exception(r, done);
+  }
+  out.finish();
+  const double secs = out.seconds();
   r.steps = done;
   json effects = json::array();
   for (const auto& e : sim.loop().timings())
     effects.push_back({{"name", e.name}, {"seconds", e.seconds}});
-  const double deq = equivalent_diameter(s);
+  const auto& trajectory = out.trajectory();
   double re = NAN;
   if (!s.bodies.empty() && !trajectory.bodies()[0].empty()) {
     // Section 5's observables as a table beside the trajectory; the forces scaled by one
     // body's buoyant weight (1 where there is no gravity).
     const auto& b0 = sim.bodies()[0];
     const double w = std::abs(b0.density() - 1) * b0.shape().volume() * s.gravity.norm();
-    const auto obs = analysis::observables(trajectory, deq, w > 0 ? w : 1.0, s.viscosity);
+    const auto obs =
+        analysis::observables(trajectory, equivalent_diameter(s), w > 0 ? w : 1.0, s.viscosity);
     analysis::write_csv(obs, o.out / "observables.csv");
     if (trajectory.bodies()[0].size() >= 4) re = obs.re_measured;
   }
@@ -238,28 +329,16 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
       {"seconds", secs},
       {"mlups", secs > 0 ? double(done - first + 1) * double(s.shape.cells()) / secs * 1e-6 : 0.0},
       {"resumed_from", first > 1 ? json(first - 1) : json(nullptr)},
-      {"checkpoint_rejected", checkpoint_rejected},
+      {"checkpoint_rejected", start.checkpoint_rejected},
       {"effects", effects},
-      {"precision", sizeof(T) == 4 ? "float" : "double"},
+      {"precision", name_of(s.fidelity.precision)},
       {"mass_drift", (sim.fluid().total_mass() - mass0) / double(s.shape.cells())},
       {"stability", monitor.summary()},
       {"diverged_at", r.diverged},
       {"re_measured", std::isfinite(re) ? json(re) : json(nullptr)},
       {"re_method", "eq 5.2: mean -u_y of the lowest body over the second half, x d_eq / nu"},
   };
-  // The phase-diagram label, from everything recorded so far (unclassified, with the reason,
-  // for runs that are not two settling disks or too short to tell).
-  try {
-    auto c = classify_trajectory(s, trajectory);
-    withhold_unless_done(c, r.status);
-    for (const char* k : {"pattern", "pattern_name", "contact_regime"}) r.json[k] = c[k];
-    if (c.contains("features")) r.json["features"] = c["features"];
-    c.erase("features");
-    r.json["classification"] = c;
-  } catch (const std::exception& e) {
-    r.json["pattern"] = r.json["contact_regime"] = "unclassified";
-    r.json["classification"] = {{"reason", std::string("the classifier failed: ") + e.what()}};
-  }
+  add_classification(r.json, s, trajectory, r.status);
   write_json(o.out / "result.json", r.json);
   stop_requested = 0;  // a later run in this process starts afresh
   return r;
