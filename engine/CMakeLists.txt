@@ -4,6 +4,7 @@ add_library(settler_engine
   run/classify_run.cpp
   run/run.cpp
   run/stability.cpp
+  scene/effect_registry.cpp
   scene/effects.cpp
   scene/presets.cpp
   scene/scene.cpp

@@ -1,6 +1,8 @@
 // Composition of a scene's effects (see simulation.hpp).
 #include "scene/simulation.hpp"
 
+#include "scene/effect_registry.hpp"
+
 #include <numbers>
 
 namespace settler::scene {
@@ -21,12 +23,6 @@ lattice::FluidConfig config_with_tank(const Scene& s) {
     cfg.body_force = {f.x(), f.y(), f.z()};
   }
   return cfg;
-}
-
-std::string boundary_name(const Scene& s) {
-  bool periodic = false, walls = false;
-  for (auto k : s.faces) (k == lattice::FaceKind::periodic ? periodic : walls) = true;
-  return periodic && walls ? "periodic+walls" : (walls ? "walls" : "periodic");
 }
 
 }  // namespace
@@ -61,13 +57,6 @@ Simulation<T>::Simulation(const Scene& scene)
     moving = moving || spec.motion != body::Motion::fixed;
     free = free || spec.motion == body::Motion::free;
   }
-  const auto& f = scene.fidelity;
-  if (!bodies_.empty())
-    loop_.add(make_bounce_back<T>(fluid_, f.interpolation, f.exchange, f.impulse_relaxation,
-                                  moving ? "bounce_back+refill" : "bounce_back", f.cover_impulses));
-  loop_.add(make_walls<T>(boundary_name(scene)));
-  loop_.add(make_collide_stream<T>());
-  if (free && scene.gravity.norm() > 0) loop_.add(make_gravity_buoyancy<T>(scene.gravity, 1.0));
   if (wants_contacts(scene)) {
     contact::ContactSettings cs;
     for (auto* law : {&cs.pair, &cs.wall}) {
@@ -82,8 +71,11 @@ Simulation<T>::Simulation(const Scene& scene)
     cs.walls = domain_walls(fluid_config(scene));
     contacts_ = std::make_shared<contact::ContactModel>(cs);
   }
-  if (moving)
-    loop_.add(make_integrate_bodies<T>(f.force_averaging, f.max_surface_speed, contacts_));
+  // Every registered effect the scene needs, in the registry's order; then the list is checked.
+  const Assembly<T> assembly{scene_, fluid_, moving, free, contacts_};
+  for (const auto& r : effect_registry<T>())
+    if (auto e = r.make(assembly)) loop_.add(std::move(e));
+  check_effect_list(loop_.timings(), moving);
 }
 
 template class Simulation<float>;

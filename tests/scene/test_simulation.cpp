@@ -2,6 +2,7 @@
 // refilling for fixed bodies, no periodic exchange in a closed box; and it runs.
 #include <gtest/gtest.h>
 
+#include "scene/effect_registry.hpp"
 #include "scene/simulation.hpp"
 
 using namespace settler;
@@ -109,4 +110,36 @@ TEST(Simulation, ADiskFallingOntoTheFloorRestsOnItsContactLayerInsideTheDomain) 
   EXPECT_GT(lowest, -0.05) << "it sank into the floor";
   EXPECT_LT(std::abs(p.velocity.y()), 1e-4) << "it is not at rest";
   EXPECT_TRUE(sim.fluid().check_health().ok);
+}
+
+// Issue 18: effects come from one registry and the assembled list is checked before a step.
+TEST(EffectList, TheRegistryListsEveryEffectOnceInTheOrderTheyRun) {
+  const auto& r = scene::effect_registry<float>();
+  std::vector<std::string> names;
+  for (const auto& e : r) names.push_back(e.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"bounce_back", "walls", "collide_stream",
+                                             "gravity_buoyancy", "integrate_bodies"}));
+}
+
+TEST(EffectList, AListThatCannotRunIsRefusedWithItsReason) {
+  using scene::EffectTiming;
+  const EffectTiming sweep{"collide_stream", scene::kSweep, 0};
+  const EffectTiming integrate{"integrate_bodies", scene::kIntegrate, 0};
+  const EffectTiming walls{"walls", scene::kBoundaries, 0};
+  auto refused = [](const std::vector<EffectTiming>& list, bool moving, const std::string& why) {
+    try {
+      scene::check_effect_list(list, moving);
+      ADD_FAILURE() << "accepted; expected: " << why;
+    } catch (const std::logic_error& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  };
+  EXPECT_NO_THROW(scene::check_effect_list({walls, sweep, integrate}, true));
+  EXPECT_NO_THROW(scene::check_effect_list({walls, sweep}, false));
+  refused({walls, sweep, walls}, false, "twice");
+  refused({walls}, false, "exactly one sweep");
+  refused({walls, sweep, integrate, {"other_integrator", scene::kIntegrate, 0}}, true,
+          "two effects integrate");
+  refused({walls, sweep}, true, "stand still");
+  refused({walls, sweep, {"idle", 0u, 0}}, false, "joins no stage");
 }

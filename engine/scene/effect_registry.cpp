@@ -1,0 +1,90 @@
+// The list of effects and the checks on an assembled list (see effect_registry.hpp).
+#include "scene/effect_registry.hpp"
+
+#include <set>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "scene/effects.hpp"
+
+namespace settler::scene {
+
+namespace {
+
+// "periodic", "walls" or "periodic+walls": what the faces hold.
+std::string boundary_name(const Scene& s) {
+  bool periodic = false, walls = false;
+  for (auto k : s.faces) (k == lattice::FaceKind::periodic ? periodic : walls) = true;
+  return periodic && walls ? "periodic+walls" : (walls ? "walls" : "periodic");
+}
+
+template <class T>
+std::unique_ptr<Effect<T>> bounce_back_for(const Assembly<T>& a) {
+  if (a.scene.bodies.empty()) return nullptr;
+  const auto& f = a.scene.fidelity;
+  return make_bounce_back<T>(a.fluid, f.interpolation, f.exchange, f.impulse_relaxation,
+                             a.moving ? "bounce_back+refill" : "bounce_back", f.cover_impulses);
+}
+
+template <class T>
+std::unique_ptr<Effect<T>> walls_for(const Assembly<T>& a) {
+  return make_walls<T>(boundary_name(a.scene));
+}
+
+template <class T>
+std::unique_ptr<Effect<T>> collide_stream_for(const Assembly<T>&) {
+  return make_collide_stream<T>();
+}
+
+template <class T>
+std::unique_ptr<Effect<T>> gravity_buoyancy_for(const Assembly<T>& a) {
+  if (!a.free || !(a.scene.gravity.norm() > 0)) return nullptr;
+  return make_gravity_buoyancy<T>(a.scene.gravity, 1.0);
+}
+
+template <class T>
+std::unique_ptr<Effect<T>> integrate_bodies_for(const Assembly<T>& a) {
+  if (!a.moving) return nullptr;
+  const auto& f = a.scene.fidelity;
+  return make_integrate_bodies<T>(f.force_averaging, f.max_surface_speed, a.contacts);
+}
+
+}  // namespace
+
+template <class T>
+const std::vector<EffectRegistration<T>>& effect_registry() {
+  static const std::vector<EffectRegistration<T>> registry = {
+      {"bounce_back", bounce_back_for<T>},           {"walls", walls_for<T>},
+      {"collide_stream", collide_stream_for<T>},     {"gravity_buoyancy", gravity_buoyancy_for<T>},
+      {"integrate_bodies", integrate_bodies_for<T>},
+  };
+  return registry;
+}
+
+void check_effect_list(const std::vector<EffectTiming>& effects, bool moving) {
+  std::set<std::string> names;
+  std::vector<std::string> sweeps, integrators;
+  for (const auto& e : effects) {
+    if (!names.insert(e.name).second)
+      throw std::logic_error(fmt::format("the effect {} is in the step loop twice", e.name));
+    if (e.stages == 0)
+      throw std::logic_error(fmt::format("the effect {} joins no stage of the step", e.name));
+    if (e.stages & kSweep) sweeps.push_back(e.name);
+    if (e.stages & kIntegrate) integrators.push_back(e.name);
+  }
+  if (sweeps.size() != 1)
+    throw std::logic_error(fmt::format(
+        "the step loop needs exactly one sweep (stream and collide), it has {}", sweeps.size()));
+  if (integrators.size() > 1)
+    throw std::logic_error(
+        fmt::format("two effects integrate the bodies: {} and {}", integrators[0], integrators[1]));
+  if (moving && integrators.empty())
+    throw std::logic_error(
+        "a body is free or prescribed but no effect integrates it: it would stand still");
+}
+
+template const std::vector<EffectRegistration<float>>& effect_registry<float>();
+template const std::vector<EffectRegistration<double>>& effect_registry<double>();
+
+}  // namespace settler::scene

@@ -1,0 +1,44 @@
+// Effects by name (issue 18): the one list of every effect a step loop can hold, in the order
+// they run within a stage, each with the rule that says when a scene needs it. A simulation
+// asks each registration in turn; a new physical effect is its own class (scene/effect.hpp)
+// plus one line in this list (effect_registry.cpp).
+//
+// The assembled list is then checked before the first step, with messages: no effect twice,
+// exactly one fused sweep, at most one integrator (stage integrate), and one wherever a body
+// moves, since a free or prescribed body nobody integrates would silently stand still.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "contact/contact_model.hpp"
+#include "scene/effect.hpp"
+#include "scene/scene.hpp"
+
+namespace settler::scene {
+
+// What a registration sees while a simulation is assembled.
+template <class T>
+struct Assembly {
+  const Scene& scene;
+  lattice::FluidLattice<T>& fluid;
+  bool moving = false;                              // a free or prescribed body
+  bool free = false;                                // a free body
+  std::shared_ptr<contact::ContactModel> contacts;  // the contact model, if the scene wants one
+};
+
+template <class T>
+struct EffectRegistration {
+  const char* name;
+  // The effect this scene needs, or nullptr when it needs none of this kind.
+  std::unique_ptr<Effect<T>> (*make)(const Assembly<T>&);
+};
+
+template <class T>
+const std::vector<EffectRegistration<T>>& effect_registry();
+
+// Throws std::logic_error naming what is wrong with an assembled effect list.
+void check_effect_list(const std::vector<EffectTiming>& effects, bool moving);
+
+}  // namespace settler::scene
