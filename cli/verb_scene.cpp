@@ -54,8 +54,7 @@ void add_scene(CLI::App& app) {
       ->check(CLI::IsMember({"bgk", "trt", "mrt"}))
       ->capture_default_str();
   auto preset = std::make_shared<std::string>();
-  std::vector<std::string> names;
-  for (const auto& q : scene::fidelity_presets()) names.push_back(q.name);
+  const auto names = scene::fidelity_preset_names();
   two->add_option("--preset,--fidelity", *preset,
                   "A fidelity preset (settler scene presets); --deq, --u-ref, --precision and "
                   "--collision given beside it win")

@@ -13,6 +13,7 @@
 namespace settler::orchestrator {
 
 enum class JobState { queued, running, done, diverged, failed, cancelled };
+inline constexpr std::size_t kJobStates = 6;  // the table below has one name for each
 
 inline const EnumNames<JobState>& enum_names(JobState) {
   static const EnumNames<JobState> t{

@@ -38,7 +38,7 @@ struct CampaignRow {
   int priority = 0;
   std::optional<DayWindow> window;
   int jobs = 0;
-  std::array<int, 6> by_state{};  // jobs in each JobState, in the table's order
+  std::array<int, kJobStates> by_state{};  // jobs in each JobState, in the table's order
   int count(JobState s) const { return by_state[std::size_t(s)]; }
 };
 

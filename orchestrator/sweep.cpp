@@ -110,17 +110,14 @@ const params::Section<Fidelity>& fidelity_table() {
     f.custom(params::Param<Fidelity>{
         "preset", false,
         [](const json& v, const std::string& path, Fidelity& fid, const params::Units&) {
-          std::vector<std::string> names;
-          for (const auto& q : scene::fidelity_presets()) names.push_back(q.name);
+          const auto names = scene::fidelity_preset_names();
           const auto& p = scene::fidelity_preset(params::read_text(v, path, names));
           fid.deq = p.deq, fid.u_ref = p.u_ref;
           fid.precision = p.precision, fid.collision = p.collision;
         },
         nullptr,
         [](const Fidelity&) {
-          json names = json::array();
-          for (const auto& q : scene::fidelity_presets()) names.push_back(q.name);
-          return json{{"enum", names},
+          return json{{"enum", scene::fidelity_preset_names()},
                       {"description",
                        "A fidelity preset (docs/ACCURACY.md): d_eq 6, 8, 12, 31.88, all MRT, "
                        "float, quadratic; keys given beside it win."}};

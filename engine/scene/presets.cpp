@@ -27,6 +27,12 @@ const std::vector<FidelityPreset>& fidelity_presets() {
   return presets;
 }
 
+std::vector<std::string> fidelity_preset_names() {
+  std::vector<std::string> names;
+  for (const auto& p : fidelity_presets()) names.push_back(p.name);
+  return names;
+}
+
 const FidelityPreset& fidelity_preset(const std::string& name) {
   for (const auto& p : fidelity_presets())
     if (p.name == name) return p;

@@ -22,6 +22,7 @@ struct FidelityPreset {
 };
 
 const std::vector<FidelityPreset>& fidelity_presets();
+std::vector<std::string> fidelity_preset_names();  // for messages, CLI checks and schemas
 // Throws std::invalid_argument naming the presets there are.
 const FidelityPreset& fidelity_preset(const std::string& name);
 

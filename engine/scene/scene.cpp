@@ -127,9 +127,7 @@ const Section<Fidelity>& fidelity_table() {
   static const Section<Fidelity> t = [] {
     Section<Fidelity> s;
     s.custom(Param<Fidelity>{"preset", false, nullptr, nullptr, [](const Fidelity&) {
-                               json names = json::array();
-                               for (const auto& q : fidelity_presets()) names.push_back(q.name);
-                               return json{{"enum", names},
+                               return json{{"enum", fidelity_preset_names()},
                                            {"description",
                                             "A fidelity preset (docs/ACCURACY.md): the defaults "
                                             "of collision, precision and interpolation; keys "
@@ -497,8 +495,7 @@ const Section<Scene>& scene_table() {
                                // A preset gives the defaults of its keys (its d_eq is the builders'
                                // business).
                                if (v.contains("preset")) {
-                                 std::vector<std::string> names;
-                                 for (const auto& q : fidelity_presets()) names.push_back(q.name);
+                                 const auto names = fidelity_preset_names();
                                  const auto& p = fidelity_preset(
                                      params::read_text(v["preset"], path + ".preset", names));
                                  s.fidelity.collision = p.collision;

@@ -568,3 +568,9 @@ TEST(Estimate, CellUpdatesOverTheMeasuredSpeed) {
   EXPECT_NE(e.speed_source.find("2 finished"), std::string::npos);
   EXPECT_NEAR(e.seconds, cells * 300 / 200e6, 1e-9);
 }
+
+TEST(JobStates, TheNameTableHasEveryStateTheCountsHoldRoomFor) {
+  const auto states = settler::orchestrator::enum_names(settler::orchestrator::JobState{}).values();
+  ASSERT_EQ(states.size(), settler::orchestrator::kJobStates);
+  for (std::size_t k = 0; k < states.size(); ++k) EXPECT_EQ(std::size_t(states[k]), k);
+}
