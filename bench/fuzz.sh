@@ -2,6 +2,7 @@
 # A long fuzzing run: HOURS split evenly over the harnesses named (default all four), each
 # corpus kept and grown in build-fuzz/corpus/NAME across runs. Prints each harness's executions.
 #   bash bench/fuzz.sh HOURS [HARNESS...]      e.g. bench/fuzz.sh 1 http
+# SETTLER_FUZZ_RUNS=1000000 stops each harness at that many executions if it gets there first.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 hours=${1:?HOURS}

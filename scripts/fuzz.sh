@@ -5,6 +5,7 @@
 # first crash, leak, hang or sanitizer finding (the input is left as build-fuzz/crash-NAME-*).
 #   bash scripts/fuzz.sh [SECONDS] [HARNESS...]     harnesses: scene sweep http checkpoint
 # SETTLER_FUZZ_CORPUS=DIR keeps each harness's grown corpus in DIR/NAME (bench/fuzz.sh does).
+# SETTLER_FUZZ_RUNS=N also stops each harness after N executions (whichever comes first).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-45}
@@ -24,7 +25,10 @@ for h in "${harnesses[@]}"; do
   fi
   cp -rn "tests/fuzz/corpus/$h/." "$work/"
   log="build-fuzz/fuzz_$h.log"
-  if ! "build-fuzz/tests/fuzz/fuzz_$h" -max_total_time="$seconds" -max_len=65536 -timeout=20 \
+  started=$SECONDS
+  runs_limit=()
+  [ -z "${SETTLER_FUZZ_RUNS:-}" ] || runs_limit=(-runs="$SETTLER_FUZZ_RUNS")
+  if ! "build-fuzz/tests/fuzz/fuzz_$h" -max_total_time="$seconds" "${runs_limit[@]}" -max_len=65536 -timeout=20 \
        -rss_limit_mb=4096 -print_final_stats=1 -artifact_prefix="build-fuzz/crash-$h-" "$work" \
        > "$log" 2>&1; then
     tail -80 "$log"
@@ -33,6 +37,6 @@ for h in "${harnesses[@]}"; do
   fi
   runs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | awk '{print $2}')
   corpus=$(ls "$work" | wc -l)
-  echo "fuzz_$h: ${runs:-?} executions in $seconds s, corpus $corpus inputs, no finding"
+  echo "fuzz_$h: ${runs:-?} executions in $((SECONDS - started)) s (limit $seconds s), corpus $corpus inputs, no finding"
   [ -n "${SETTLER_FUZZ_CORPUS:-}" ] || rm -rf "$work"
 done
