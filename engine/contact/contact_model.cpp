@@ -49,17 +49,24 @@ double surface_speed(const RigidBody& b) {
 }
 
 // Sub-steps a law needs at effective mass me and characteristic sizes rc, r_star.
-int substeps_for(const LawSettings& law, Partner p, double me, double r_star, int per_contact) {
+int substeps_for(const LawSettings& law, Partner p, double me, double rc, double r_star,
+                 int per_contact) {
   int n = 1;
   if (law.solid_contact) n = int(std::ceil(per_contact / law.contact_steps));
-  if (law.lubrication && law.viscosity > 0) {
+  const double eps0 = law.onset(rc);
+  if (law.lubrication && law.viscosity > 0 && eps0 > law.layers.eps1) {
     // Lubrication damping c = 6 pi mu R* (lambda(eps1) - lambda(eps0)): keep c h / m_e <= 1/2.
-    const double c =
-        6 * std::numbers::pi * law.viscosity * r_star *
-        (lubrication_lambda(p, law.layers.eps1) - lubrication_lambda(p, law.layers.eps0));
+    const double c = 6 * std::numbers::pi * law.viscosity * r_star *
+                     (lubrication_lambda(p, law.layers.eps1) - lubrication_lambda(p, eps0));
     n = std::max(n, int(std::ceil(2 * c * law.dt / me)));
   }
   return n;
+}
+
+// The gap within which an interaction is followed: where the model acts or the paper's contact
+// begins, whichever is wider.
+double reach_of(const LawSettings& law, double rc) {
+  return std::max(law.onset(rc), law.layers.eps0) * rc;
 }
 
 }  // namespace
@@ -78,26 +85,29 @@ int ContactModel::broad_phase(const std::vector<RigidBody>& bodies, double dt) {
         const RigidBody& a = bodies[i];
         if (a.motion() == Motion::fixed && b.motion() == Motion::fixed) continue;
         const double rca = a.shape().characteristic_size();
-        const double reach = settings_.pair.layers.eps0 * std::min(rca, rcb);
+        const double rc = std::min(rca, rcb), reach = reach_of(settings_.pair, rc);
         const double apart =
             (b.pose().position - a.pose().position).norm() - a.shape().bounding_radius() - rb;
         if (apart > reach + move_b + 2 * surface_speed(a) * dt) continue;
         candidates_.push_back({i, j, reach, {}, false});
+        // Sub-steps keep a responding body stable; bodies on given paths do not respond.
+        if (a.motion() != Motion::free && b.motion() != Motion::free) continue;
         const double r_star = rca * rcb / (rca + rcb);
         needed = std::max(needed, substeps_for(settings_.pair, Partner::body, effective_mass(a, b),
-                                               r_star, settings_.substeps_per_contact));
+                                               rc, r_star, settings_.substeps_per_contact));
       }
     if (b.motion() == Motion::fixed) continue;
     for (int k = 0; k < int(settings_.walls.size()); ++k) {
       const Wall& w = settings_.walls[k];
-      const double reach = settings_.wall.layers.eps0 * rcb;
+      const double reach = reach_of(settings_.wall, rcb);
       if (w.normal.dot(b.pose().position - w.point) - rb > reach + move_b) continue;
       candidates_.push_back({-1 - k, j, reach, {}, false});
-      needed = std::max(needed, substeps_for(settings_.wall, Partner::wall, b.mass(), rcb,
+      if (b.motion() != Motion::free) continue;
+      needed = std::max(needed, substeps_for(settings_.wall, Partner::wall, b.mass(), rcb, rcb,
                                              settings_.substeps_per_contact));
     }
   }
-  return needed;
+  return std::max(needed, 1);
 }
 
 void ContactModel::interact(const std::vector<RigidBody>& bodies, Candidate& c,
@@ -154,6 +164,7 @@ void ContactModel::interact(const std::vector<RigidBody>& bodies, Candidate& c,
   r.lubrication += weight * lub;
   r.contact += weight * solid;
   r.touching = r.touching || f.touching;
+  r.in_range = r.in_range || g.gap < law.layers.eps0 * rc;
   r.feature_a = g.first;
   r.feature_b = g.second;
 }

@@ -40,6 +40,9 @@ struct InteractionRecord {
   Vec3 normal{0, 0, 1}, point{0, 0, 0};
   Vec3 lubrication = Vec3::Zero(), contact = Vec3::Zero();
   bool touching = false;
+  // The gap was below the paper's eps0 R_c at some sub-step: the paper's contact (section 5.2),
+  // a property of the geometry, whatever gap the lattice hands to the model at (handoff_cells).
+  bool in_range = false;
   Feature feature_a = Feature::rim, feature_b = Feature::rim;
 };
 

@@ -30,6 +30,8 @@ void LawSettings::validate() const {
   if (!(contact_steps > 0) || !std::isfinite(contact_steps))
     bad("contact_steps", contact_steps, "> 0");
   if (!(dt > 0)) bad("dt", dt, "> 0");
+  if (!(handoff_cells >= 0) || !std::isfinite(handoff_cells))
+    bad("handoff_cells", handoff_cells, ">= 0 (0: the paper's eps0)");
 }
 
 double spring_stiffness(const LawSettings& s, double me) {
@@ -46,10 +48,11 @@ NormalForce normal_force(Partner p, const LawSettings& s, double gap, double vn,
   NormalForce f;
   const double eps = gap / rc;
   const Layers& L = s.layers;
-  if (s.lubrication && s.viscosity > 0 && eps < L.eps0 && eps >= L.eps2) {
+  const double eps0 = s.onset(rc);
+  if (s.lubrication && s.viscosity > 0 && eps < eps0 && eps >= L.eps2 && eps0 > L.eps1) {
     const double e = std::max(eps, L.eps1);  // saturated below eps1
     f.lubrication = -6 * std::numbers::pi * s.viscosity * r_star * vn *
-                    (lubrication_lambda(p, e) - lubrication_lambda(p, L.eps0));
+                    (lubrication_lambda(p, e) - lubrication_lambda(p, eps0));
   }
   if (eps < 0) {
     f.touching = true;

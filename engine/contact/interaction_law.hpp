@@ -5,6 +5,11 @@
 //   eps = gap / R_c                    (R_c = min(r, l/2), the smaller partner's for a pair)
 //   eps >= eps0          nothing
 //   eps1 < eps < eps0    F_L = -6 pi mu R* v_n [lambda(eps) - lambda(eps0)]        (2.15)
+// where eps0 is the hand-off: the paper's eps0 (a fraction of R_c), or, with a hand-off in
+// cells h_c, eps0 = h_c / R_c, so that the model adds only what the lattice no longer resolves
+// (the resolved force follows the exact resistance down to a gap of about h_c at any body size,
+// docs/CONTACTS.md; a threshold in body sizes double-counts on large bodies and misses the
+// unresolved part on small ones).
 //   0 <= eps <= eps1     F_L at eps1 (the lubrication saturates)
 //   eps2 <= eps < 0      F_L(eps1) + F_ss,  F_ss = k_n |gap| - beta_n v_n           (2.17)
 //   eps < eps2           F_ss alone
@@ -30,6 +35,7 @@ double lubrication_lambda(Partner p, double eps);
 
 struct LawSettings {
   Layers layers;
+  double handoff_cells = 0;   // > 0: eps0 = handoff_cells / R_c; 0: layers.eps0 (the paper's)
   double viscosity = 0;       // dynamic viscosity mu_f (rho_f nu); 0 turns lubrication off
   double restitution = 0.97;  // e_d
   double contact_steps = 8;   // N_c: contact duration in fluid steps
@@ -37,6 +43,8 @@ struct LawSettings {
   bool lubrication = true;
   bool solid_contact = true;
   void validate() const;  // throws std::invalid_argument naming the field
+  // eps0 for a characteristic size R_c: where the lattice hands the gap to the model.
+  double onset(double rc) const { return handoff_cells > 0 ? handoff_cells / rc : layers.eps0; }
 };
 
 struct NormalForce {

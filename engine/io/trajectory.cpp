@@ -54,7 +54,7 @@ void Trajectory::record(std::int64_t step, double time, const std::vector<body::
 void add_to_episodes(std::vector<ContactEpisode>& episodes, const contact::InteractionRecord& rec,
                      std::int64_t step, std::int64_t join_within) {
   const double force = (rec.lubrication + rec.contact).norm();
-  if (!(force > 0) && !rec.touching) return;
+  if (!rec.in_range && !rec.touching) return;
   ContactEpisode* open = nullptr;
   for (auto it = episodes.rbegin(); it != episodes.rend(); ++it)
     if (it->a == rec.a && it->b == rec.b) {
@@ -170,6 +170,7 @@ void Trajectory::write(const fs::path& path) const {
     scalar("b", [](const InteractionRow& r) { return double(r.record.b); });
     scalar("gap", [](const InteractionRow& r) { return r.record.gap; });
     scalar("touching", [](const InteractionRow& r) { return r.record.touching ? 1.0 : 0.0; });
+    scalar("in_range", [](const InteractionRow& r) { return r.record.in_range ? 1.0 : 0.0; });
     auto vec = [&](const char* name, auto get) {
       put(file.id, tmp, std::string("/interactions/") + name, n, 3, column(ir, 3, get));
     };
@@ -257,6 +258,9 @@ Trajectory Trajectory::read(const fs::path& path) {
   const auto step = get("step"), a = get("a"), b = get("b"), gap = get("gap"),
              touching = get("touching"), normal = get("normal"), point = get("point"),
              lub = get("lubrication"), con = get("contact");
+  // Files written before the paper's range was recorded apart: a force meant in range then.
+  const bool has_range = H5Lexists(file.id, "/interactions/in_range", H5P_DEFAULT) > 0;
+  const auto in_range = has_range ? get("in_range") : std::vector<double>{};
   for (std::size_t i = 0; i < step.size(); ++i) {
     InteractionRow r;
     r.step = std::int64_t(step[i]);
@@ -268,6 +272,8 @@ Trajectory Trajectory::read(const fs::path& path) {
     r.record.point = v3(point, i);
     r.record.lubrication = v3(lub, i);
     r.record.contact = v3(con, i);
+    r.record.in_range =
+        has_range ? in_range[i] != 0 : (r.record.lubrication + r.record.contact).norm() > 0;
     t.interactions_.push_back(r);
   }
   t.episodes_logged_ = H5Lexists(file.id, "/episodes", H5P_DEFAULT) > 0;

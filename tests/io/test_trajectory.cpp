@@ -122,7 +122,9 @@ TEST(Trajectory, BadNamesAndBadFilesAreNamed) {
 TEST(Trajectory, ContactEpisodesAreLoggedKeptAndTruncated) {
   const auto dir = scratch("episodes");
   auto t = collide_and_record(30);
-  // The head-on pair touches once: one episode, its steps those of the touching records.
+  // The head-on pair touches once: one episode, its steps those of the records within the
+  // paper's contact range (gap below eps0 R_c) or touching: a property of the geometry, not of
+  // whether lubrication acted (it is off here) nor of where the lattice hands over to it.
   ASSERT_EQ(t.episodes().size(), 1u);
   const auto e = t.episodes()[0];
   EXPECT_EQ(e.a, 0);
@@ -131,15 +133,22 @@ TEST(Trajectory, ContactEpisodesAreLoggedKeptAndTruncated) {
   EXPECT_LT(e.min_gap, 0);
   EXPECT_GT(e.peak_force, 0);
   std::int64_t first = -1, last = -1;
-  for (const auto& r : t.interactions())
-    if (r.record.touching) {
+  int touching = 0;
+  for (const auto& r : t.interactions()) {
+    touching += r.record.touching;
+    if (r.record.touching || r.record.in_range) {
       if (first < 0) first = r.step;
       last = r.step;
     }
+  }
   EXPECT_EQ(e.first, first);
   EXPECT_EQ(e.last, last);
+  EXPECT_LT(touching, last - first + 1);  // the range begins before the solids touch
   t.write(dir / "t.h5");
   const auto back = io::Trajectory::read(dir / "t.h5");
+  ASSERT_EQ(back.interactions().size(), t.interactions().size());
+  for (std::size_t i = 0; i < t.interactions().size(); ++i)
+    EXPECT_EQ(back.interactions()[i].record.in_range, t.interactions()[i].record.in_range) << i;
   ASSERT_TRUE(back.episodes_logged());
   ASSERT_EQ(back.episodes().size(), 1u);
   EXPECT_EQ(back.episodes()[0].first, e.first);
