@@ -35,9 +35,9 @@ set_source_files_properties(lattice/test_collision.cpp body/test_shape.cpp body/
   body/test_hard_cases.cpp PROPERTIES
   COMPILE_OPTIONS -Wno-maybe-uninitialized)
 settler_test(test_contact contact/test_contact_geometry.cpp contact/test_contact_law.cpp
-  contact/test_lubrication_flow.cpp)
+  contact/test_lubrication_flow.cpp contact/test_near_contact.cpp)
 set_source_files_properties(contact/test_contact_geometry.cpp contact/test_contact_law.cpp
-  contact/test_lubrication_flow.cpp PROPERTIES
+  contact/test_lubrication_flow.cpp contact/test_near_contact.cpp PROPERTIES
   COMPILE_OPTIONS -Wno-maybe-uninitialized)
 settler_test(test_scene scene/test_scene.cpp scene/test_simulation.cpp scene/test_two_disk.cpp)
 target_compile_definitions(test_scene PRIVATE SETTLER_SCHEMA_DIR="${PROJECT_SOURCE_DIR}/schema")

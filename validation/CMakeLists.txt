@@ -1,6 +1,7 @@
 # validation/: verification cases against analytic solutions, used by the tests and by the
 # longer runs that write docs/VERIFICATION.md.
-add_library(settler_validation fluid_cases.cpp body_cases.cpp paper_setup.cpp hard_cases.cpp)
+add_library(settler_validation fluid_cases.cpp body_cases.cpp paper_setup.cpp hard_cases.cpp
+            stokes_resistance.cpp near_contact.cpp)
 target_include_directories(settler_validation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(settler_validation PUBLIC settler_engine)
 
@@ -18,3 +19,6 @@ target_link_libraries(settler-two-disks PRIVATE settler_validation CLI11::CLI11)
 
 add_executable(settler-hard-cases hard_cases_main.cpp)
 target_link_libraries(settler-hard-cases PRIVATE settler_validation CLI11::CLI11)
+
+add_executable(settler-near-contact near_contact_main.cpp)
+target_link_libraries(settler-near-contact PRIVATE settler_validation CLI11::CLI11)
