@@ -134,7 +134,9 @@ const Section<Fidelity>& fidelity_table() {
                                             "given beside it win."}};
                              }});
     declare_lattice_keys(s, &Fidelity::collision, &Fidelity::precision);
-    s.choice("interpolation", &Fidelity::interpolation, "")
+    s.boolean("mrt_magic_q", &Fidelity::mrt_magic_q,
+              "MRT: tie s_q to tau (Lambda = 3/16) so that walls sit mid-link at any tau")
+        .choice("interpolation", &Fidelity::interpolation, "")
         .choice("momentum_exchange", &Fidelity::exchange, "")
         .boolean("force_averaging", &Fidelity::force_averaging, "")
         .integer("impulse_relaxation", &Fidelity::impulse_relaxation, 1, 1000, "")
@@ -172,12 +174,18 @@ const Section<Contacts>& contacts_table() {
   static const Section<Contacts> t = [] {
     Section<Contacts> s;
     s.choice("mode", &Contacts::mode,
-             "auto: on when two bodies can meet or a body can reach a wall")
+             "auto: on when a body can come within the model's reach of a wall or another body "
+             "during the run (a free body in a box with walls always can)")
         .boolean("lubrication", &Contacts::lubrication, "")
         .boolean("solid_contact", &Contacts::solid_contact, "")
         .number("restitution", &Contacts::restitution, Range::above(0).up_to(1), "e_d")
         .number("contact_steps", &Contacts::contact_steps,
                 Range::between(1e-3, 1e4).in("fluid steps"), "")
+        .number("handoff_body", &Contacts::handoff_body, Range::between(0, 100).in("cells"),
+                "the gap between two bodies below which lubrication adds what the lattice no "
+                "longer resolves; 0: the paper's eps0 of layers_body (in body sizes)")
+        .number("handoff_wall", &Contacts::handoff_wall, Range::between(0, 100).in("cells"),
+                "the same for a body and a wall; 0: the paper's eps0 of layers_wall")
         .custom(layers_param("layers_body", &Contacts::body_layers))
         .custom(layers_param("layers_wall", &Contacts::wall_layers));
     return s;
@@ -575,6 +583,7 @@ lattice::FluidConfig fluid_config(const Scene& s) {
   cfg.shape = s.shape;
   cfg.collision.kind = s.fidelity.collision;
   cfg.collision.tau = lattice::tau_from_viscosity(s.viscosity);
+  cfg.collision.mrt_magic_q = s.fidelity.mrt_magic_q;
   for (int f = 0; f < 6; ++f) cfg.boundaries.faces[f].kind = s.faces[f];
   return cfg;
 }

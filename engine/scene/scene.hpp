@@ -38,6 +38,10 @@ struct BodySpec {
 
 struct Fidelity {
   lattice::CollisionKind collision = lattice::CollisionKind::mrt;
+  // MRT's heat-flux rate s_q tied to tau (Lambda = 3/16), so bounce-back walls sit mid-link at
+  // any tau; off: d'Humieres' fixed s_q = 1.2. Near contact at tau 0.52 it cuts the lattice's own
+  // over-resistance from 7.7x to 2.1x the exact force (docs/CONTACTS.md).
+  bool mrt_magic_q = false;
   lattice::Precision precision = lattice::Precision::single;
   coupling::Interpolation interpolation = coupling::Interpolation::quadratic;
   coupling::MomentumExchange exchange = coupling::MomentumExchange::galilean;
@@ -47,17 +51,25 @@ struct Fidelity {
   double max_surface_speed = 0.25;
 };
 
-enum class ContactsMode { automatic, on, off };  // automatic: on when two free bodies or walls
+// automatic: on when a body can come within the model's reach of a wall or another body.
+enum class ContactsMode { automatic, on, off };
 inline const EnumNames<ContactsMode>& enum_names(ContactsMode) {
   static const EnumNames<ContactsMode> t{
       {ContactsMode::automatic, "auto"}, {ContactsMode::on, "on"}, {ContactsMode::off, "off"}};
   return t;
 }
 
+// Where the lattice hands a closing gap to the lubrication model, in cells (docs/CONTACTS.md:
+// at tau 1 the resolved force follows the exact one down to about these gaps whatever the
+// body's size; two interpolated surfaces stop resolving sooner than a body and a flat wall).
+inline constexpr double kDefaultHandoffBodyCells = 1.0, kDefaultHandoffWallCells = 0.5;
+
 struct Contacts {
   ContactsMode mode = ContactsMode::automatic;
   bool lubrication = true, solid_contact = true;
   double restitution = 0.97, contact_steps = 8;
+  double handoff_body = kDefaultHandoffBodyCells;  // cells; 0: the paper's eps0 (body sizes)
+  double handoff_wall = kDefaultHandoffWallCells;
   contact::Layers body_layers = contact::paper_layers(contact::Partner::body);
   contact::Layers wall_layers = contact::paper_layers(contact::Partner::wall);
 };

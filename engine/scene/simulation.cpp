@@ -3,6 +3,7 @@
 
 #include "scene/effect_registry.hpp"
 
+#include <algorithm>
 #include <numbers>
 
 namespace settler::scene {
@@ -27,11 +28,67 @@ lattice::FluidConfig config_with_tank(const Scene& s) {
 
 }  // namespace
 
+body::Pose prescribed_pose(const body::Pose& start, double t) {
+  body::Pose p = start;
+  p.position += t * start.velocity;
+  const double angle = t * start.angular_velocity.norm();
+  if (angle > 0)
+    p.orientation = body::Quat(Eigen::AngleAxisd(angle, start.angular_velocity.normalized())) *
+                    start.orientation;
+  return p;
+}
+
+namespace {
+
+// The model's reach for a body: the larger of the paper's eps0 R_c and the hand-off in cells,
+// with a cell to spare.
+double reach_of(const Scene& s, const BodySpec& b) {
+  const double rc = make_shape(b)->characteristic_size();
+  const double eps0 = std::max(s.contacts.body_layers.eps0, s.contacts.wall_layers.eps0);
+  return std::max({eps0 * rc, s.contacts.handoff_body, s.contacts.handoff_wall}) + 1;
+}
+
+// The least distance over t in [0, T] of |d0 + t v|.
+double least_distance(const body::Vec3& d0, const body::Vec3& v, double T) {
+  const double vv = v.squaredNorm();
+  const double t = vv > 0 ? std::clamp(-d0.dot(v) / vv, 0.0, T) : 0.0;
+  return (d0 + t * v).norm();
+}
+
+}  // namespace
+
 bool wants_contacts(const Scene& s) {
   if (s.contacts.mode != ContactsMode::automatic) return s.contacts.mode == ContactsMode::on;
+  const auto walls = domain_walls(fluid_config(s));
   int free = 0;
   for (const auto& b : s.bodies) free += b.motion == body::Motion::free;
-  return s.bodies.size() >= 2 && free >= 1;
+  // A free body can go anywhere: it meets a wall if there is one, or another body.
+  if (free > 0 && (!walls.empty() || s.bodies.size() >= 2)) return true;
+  // Fixed and prescribed bodies move on straight lines (or not at all) over the run: whether
+  // their bounding spheres come within reach is known in advance.
+  const double T = double(s.steps);
+  for (std::size_t i = 0; i < s.bodies.size(); ++i) {
+    const BodySpec& b = s.bodies[i];
+    if (b.motion == body::Motion::fixed) continue;
+    const double rb = make_shape(b)->bounding_radius(), reach = reach_of(s, b);
+    const body::Vec3 p0 = b.initial.position, v = b.initial.velocity;
+    for (const auto& w : walls) {
+      const body::Vec3 n = w.normal.normalized();
+      // Distance to a plane is linear in t: its least value is at an end of the run.
+      const double d = std::min(n.dot(p0 - w.point), n.dot(p0 + T * v - w.point)) - rb;
+      if (d < reach) return true;
+    }
+    for (std::size_t j = 0; j < s.bodies.size(); ++j) {
+      if (j == i) continue;
+      const BodySpec& o = s.bodies[j];
+      const body::Vec3 vo =
+          o.motion == body::Motion::fixed ? body::Vec3::Zero() : o.initial.velocity;
+      const double apart = least_distance(o.initial.position - p0, vo - v, T) - rb -
+                           make_shape(o)->bounding_radius();
+      if (apart < std::max(reach, reach_of(s, o))) return true;
+    }
+  }
+  return false;
 }
 
 template <class T>
@@ -43,16 +100,7 @@ Simulation<T>::Simulation(const Scene& scene)
     bodies_.emplace_back(make_shape(spec), spec.density, spec.initial, spec.motion);
     if (spec.motion == body::Motion::prescribed) {
       const body::Pose start = spec.initial;
-      bodies_.back().set_trajectory([start](double t) {
-        body::Pose p = start;
-        p.position += t * start.velocity;
-        const double angle = t * start.angular_velocity.norm();
-        if (angle > 0)
-          p.orientation =
-              body::Quat(Eigen::AngleAxisd(angle, start.angular_velocity.normalized())) *
-              start.orientation;
-        return p;
-      });
+      bodies_.back().set_trajectory([start](double t) { return prescribed_pose(start, t); });
     }
     moving = moving || spec.motion != body::Motion::fixed;
     free = free || spec.motion == body::Motion::free;
@@ -66,6 +114,8 @@ Simulation<T>::Simulation(const Scene& scene)
       law->lubrication = scene.contacts.lubrication;
       law->solid_contact = scene.contacts.solid_contact;
     }
+    cs.pair.handoff_cells = scene.contacts.handoff_body;
+    cs.wall.handoff_cells = scene.contacts.handoff_wall;
     cs.pair.layers = scene.contacts.body_layers;
     cs.wall.layers = scene.contacts.wall_layers;
     cs.walls = domain_walls(fluid_config(scene));

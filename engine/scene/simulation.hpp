@@ -41,7 +41,13 @@ class Simulation {
   StepLoop<T> loop_;
 };
 
-// The contact model the scene asks for, or none (exposed for the tests of the rule above).
+// Whether the scene gets the contact model. "auto": when a body can come within the model's
+// reach of a wall or another body during the run: a free body in a box with a wall or with
+// another body always can; fixed and prescribed bodies move on straight lines, so whether they
+// come that close is known before the run (exposed for the tests of this rule).
 bool wants_contacts(const Scene& s);
+
+// Where a prescribed body is at time t: its initial velocities held (the scene's paths).
+body::Pose prescribed_pose(const body::Pose& start, double t);
 
 }  // namespace settler::scene

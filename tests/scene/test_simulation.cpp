@@ -37,9 +37,9 @@ const json closed = {{"x_lo", "wall"}, {"x_hi", "wall"}, {"y_lo", "wall"},
 
 }  // namespace
 
-TEST(Simulation, SingleDiskBuildsNoLubricationOrContact) {
-  scene::Simulation<float> sim(make(json::array({disk("a", 25)}), paper_faces));
-  EXPECT_EQ(sim.active_effects(), (Names{"bounce_back+refill", "periodic+walls", "collide_stream",
+TEST(Simulation, SingleDiskInAPeriodicBoxBuildsNoLubricationOrContact) {
+  scene::Simulation<float> sim(make(json::array({disk("a", 25)}), json::object()));
+  EXPECT_EQ(sim.active_effects(), (Names{"bounce_back+refill", "periodic", "collide_stream",
                                          "gravity_buoyancy", "integrate_bodies"}));
   EXPECT_EQ(sim.contacts(), nullptr);
   for (int s = 0; s < 20; ++s) sim.step();
@@ -78,6 +78,51 @@ TEST(Simulation, TwoFreeDisksGetContactsAndTheTankBottomBalancesTheirWeight) {
   EXPECT_EQ(scene::Simulation<float>(s).contacts(), nullptr);
 }
 
+// Issue 21: contacts "auto" is on when a body can come within the model's reach of a wall or
+// another body during the run. (It gave one free body, or a body driven into a wall, neither
+// lubrication nor solid contact.)
+TEST(ContactsAuto, AFreeBodyInABoxWithWallsGetsContacts) {
+  scene::Simulation<float> sim(make(json::array({disk("a", 25)}), paper_faces));
+  ASSERT_NE(sim.contacts(), nullptr);
+  EXPECT_EQ(sim.active_effects().back(), "contacts+integrate_bodies");
+  EXPECT_EQ(sim.contacts()->settings().walls.size(), 4u);
+}
+
+TEST(ContactsAuto, APrescribedBodyHeadingIntoAWallGetsContacts) {
+  json b = disk("p", 20, "prescribed");
+  b["velocity"] = {0, -0.01, 0};  // 10 steps of 0.01 from y = 20 never reach the floor...
+  auto s = make(json::array({b}), closed);
+  EXPECT_FALSE(scene::wants_contacts(s));
+  s.steps = 1600;  // ...1600 steps bring its rim (y - 4) to 0
+  EXPECT_TRUE(scene::wants_contacts(s));
+  EXPECT_NE(scene::Simulation<float>(s).contacts(), nullptr);
+}
+
+TEST(ContactsAuto, APrescribedBodyPassingAFixedOneGetsContactsOnlyIfItComesClose) {
+  json fixed = disk("f", 20, "fixed"), mover = disk("m", 20, "prescribed");
+  mover["position"] = {10, 20, 2};  // 8 cells before f along z...
+  mover["velocity"] = {0, 0, 0.01};
+  auto s = make(json::array({fixed, mover}), json::object());
+  s.steps = 2000;  // ...and through it: the least distance is 0 in the middle of the run
+  EXPECT_TRUE(scene::wants_contacts(s));
+  s.bodies[1].initial.position = {10, 32, 2};  // the same path 12 cells higher: 4 cells apart
+  EXPECT_FALSE(scene::wants_contacts(s));
+}
+
+TEST(ContactsAuto, FixedBodiesAndPathsThatStayAwayGetNoContactEffect) {
+  auto s = make(json::array({disk("a", 20, "fixed"), disk("b", 30, "fixed")}), closed);
+  EXPECT_FALSE(scene::wants_contacts(s));
+  scene::Simulation<float> sim(s);
+  EXPECT_EQ(sim.contacts(), nullptr);
+  for (const auto& e : sim.active_effects()) EXPECT_EQ(e.find("contacts"), std::string::npos);
+  json away = disk("p", 20, "prescribed");
+  away["velocity"] = {0, 0.001, 0};  // 10 steps up the middle of a closed box
+  EXPECT_FALSE(scene::wants_contacts(make(json::array({away}), closed)));
+  // Asked for, the model is there whatever the geometry.
+  auto on = make(json::array({away}), closed, {{"contacts", {{"mode", "on"}}}});
+  EXPECT_TRUE(scene::wants_contacts(on));
+}
+
 TEST(Simulation, PrescribedBodyMovesAtItsVelocity) {
   json b = disk("p", 20, "prescribed");
   b["velocity"] = {0, 0.01, 0};
@@ -94,9 +139,8 @@ TEST(Simulation, ADiskFallingOntoTheFloorRestsOnItsContactLayerInsideTheDomain) 
   // reached cell -1 before the first contact force).
   json b = disk("a", 8);
   b["density"] = 1.5;
-  // One disk builds no contacts by default: wall contact is asked for.
-  auto s =
-      make(json::array({b}), closed, {{"gravity", {0, -3e-3, 0}}, {"contacts", {{"mode", "on"}}}});
+  // One free disk in a closed box gets its wall contacts by default (issue 21).
+  auto s = make(json::array({b}), closed, {{"gravity", {0, -3e-3, 0}}});
   scene::Simulation<double> sim(s);
   ASSERT_NE(sim.contacts(), nullptr);
   double lowest = 1e9;
