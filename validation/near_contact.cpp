@@ -125,7 +125,7 @@ ApproachRun run_approach(const ApproachSetup& s) {
   loop.add(scene::make_collide_stream<float>());
   loop.add(scene::make_integrate_bodies<float>(false, 0.25, model));
 
-  const int mover = int(bodies.size()) - 1;  // the upper body: it moves down (-z)
+  const int mover = int(bodies.size()) - 1;  // above the wall, or the pair's upper one
   const double closing = pair ? 2 * s.speed : s.speed;
   const auto steps = std::int64_t((gap0 - s.end_gap * a) / closing);
   const auto t0 = std::chrono::steady_clock::now();

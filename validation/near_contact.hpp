@@ -23,7 +23,7 @@ struct ApproachSetup {
   Approach kind = Approach::sphere_wall;
   double size = 6;           // sphere radius, or disk diameter d_c, cells
   double aspect = 0.1;       // disks: l / d_c
-  double speed = 0.001;      // of each moving body towards the wall or the other, cells/step
+  double speed = 0.001;      // U: towards the wall, or half a pair's closing speed
   double tau = 2;            // MRT relaxation time of the shear modes
   double box = 10;           // the periodic sides of the box, in sphere radii (disk d_c / 2)
   double start_gap = 2.5;    // in sphere radii (disk d_c / 2)

@@ -5,11 +5,6 @@
 //   eps = gap / R_c                    (R_c = min(r, l/2), the smaller partner's for a pair)
 //   eps >= eps0          nothing
 //   eps1 < eps < eps0    F_L = -6 pi mu R* v_n [lambda(eps) - lambda(eps0)]        (2.15)
-// where eps0 is the hand-off: the paper's eps0 (a fraction of R_c), or, with a hand-off in
-// cells h_c, eps0 = h_c / R_c, so that the model adds only what the lattice no longer resolves
-// (the resolved force follows the exact resistance down to a gap of about h_c at any body size,
-// docs/CONTACTS.md; a threshold in body sizes double-counts on large bodies and misses the
-// unresolved part on small ones).
 //   0 <= eps <= eps1     F_L at eps1 (the lubrication saturates)
 //   eps2 <= eps < 0      F_L(eps1) + F_ss,  F_ss = k_n |gap| - beta_n v_n           (2.17)
 //   eps < eps2           F_ss alone
@@ -18,6 +13,11 @@
 //   k_n = m_e (pi^2 + ln^2 e_d) / (N_c dt)^2,   beta_n = -2 m_e ln(e_d) / (N_c dt),
 // m_e = m_i m_j/(m_i + m_j) (m_i for a wall). Over a contact of duration N_c dt this spring and
 // dashpot return the approach speed times e_d exactly. Positive forces push the partners apart.
+// eps0 is the hand-off: the paper's eps0 (a fraction of R_c), or, with a hand-off in
+// cells h_c, eps0 = h_c / R_c, so that the model adds only what the lattice no longer resolves
+// (at tau ~1 the resolved force follows the exact resistance down to about h_c at any body
+// size; a threshold in body sizes double-counts on large bodies and misses the unresolved part
+// on small ones. Below tau ~0.9 the lattice itself over-resists the closing gap: docs/CONTACTS.md).
 #pragma once
 
 namespace settler::contact {
