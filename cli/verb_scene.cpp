@@ -41,6 +41,9 @@ void add_scene(CLI::App& app) {
   two->add_option("--u-ref", p->u_ref, "Lattice velocity budget (expected fall speed)")
       ->capture_default_str();
   two->add_option("--steps", p->steps, "Steps (default: three domain heights at u_ref)");
+  two->add_flag("!--no-re-control", p->re_control,
+                "Keep the Clift-based gravity (default: scale it during the early fall until the "
+                "leading disk is at --re)");
   two->add_option("--trajectory-every", p->trajectory_every, "Steps between trajectory rows")
       ->capture_default_str();
   two->add_option("--checkpoint-every", p->checkpoint_every, "Steps between checkpoints")

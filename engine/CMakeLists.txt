@@ -7,6 +7,7 @@ add_library(settler_engine
   scene/effect_registry.cpp
   scene/effects.cpp
   scene/presets.cpp
+  scene/reynolds_control.cpp
   scene/scene.cpp
   scene/simulation.cpp
   scene/two_disk.cpp

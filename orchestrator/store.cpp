@@ -443,7 +443,8 @@ json Store::result_rows(const std::string& campaign, std::int64_t job) {
   Statement s(db_,
               "SELECT j.id, j.key, j.params, j.istar, j.re, j.theta0, j.d2, r.status, "
               "r.re_measured, r.pattern, r.contact_regime, r.pattern_confidence, "
-              "r.contact_confidence, r.steps, r.seconds FROM results r JOIN jobs j ON j.id = "
+              "r.contact_confidence, r.steps, r.seconds, json_extract(r.result, "
+              "'$.re_on_target') FROM results r JOIN jobs j ON j.id = "
               "r.job_id WHERE (?1 = '' OR j.id IN (SELECT cj.job_id FROM campaign_jobs cj JOIN "
               "campaigns c ON c.id = cj.campaign_id WHERE c.name = ?1)) AND (?2 = 0 OR j.id = ?2) "
               "ORDER BY j.id");
@@ -465,7 +466,10 @@ json Store::result_rows(const std::string& campaign, std::int64_t job) {
                    {"pattern_confidence", opt(11)},
                    {"contact_confidence", opt(12)},
                    {"steps", s.is_null(13) ? json(nullptr) : json(s.integer(13))},
-                   {"seconds", opt(14)}});
+                   {"seconds", opt(14)},
+                   // Whether the run landed within its target's tolerance (null: not known,
+                   // a result from before runs said so).
+                   {"re_on_target", s.is_null(15) ? json(nullptr) : json(s.integer(15) != 0)}});
   return out;
 }
 

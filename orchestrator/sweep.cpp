@@ -211,6 +211,10 @@ const params::Section<Sweep>& sweep_table() {
             }()))
         .object("fidelity", &Sweep::fidelity, fidelity_table())
         .group("run", run)
+        .boolean("re_control", &Sweep::re_control,
+                 "Scale gravity during the fall until the leading disk is at its target Re "
+                 "(within 3 %, or the result says off target); false: the Clift-based gravity "
+                 "alone, and the point lands where it falls.")
         .integer("threads", &Sweep::threads, 1, 256,
                  "OpenMP threads per job; the daemon runs as many jobs as fit in its cores.")
         .integer("priority", &Sweep::priority, -100, 100, "Higher runs first.")
@@ -250,16 +254,19 @@ bool DayWindow::contains(int m) const {
 }
 
 std::string JobSpec::params() const {
-  const json j = {{"istar", normalised(istar)},
-                  {"re", normalised(re)},
-                  {"theta0", normalised(theta0)},
-                  {"d2", normalised(d2)},
-                  {"deq", normalised(fidelity.deq)},
-                  {"u_ref", normalised(fidelity.u_ref)},
-                  {"precision", name_of(fidelity.precision)},
-                  {"collision", name_of(fidelity.collision)},
-                  {"steps", fidelity.steps},
-                  {"trajectory_every", fidelity.trajectory_every}};
+  json j = {{"istar", normalised(istar)},
+            {"re", normalised(re)},
+            {"theta0", normalised(theta0)},
+            {"d2", normalised(d2)},
+            {"deq", normalised(fidelity.deq)},
+            {"u_ref", normalised(fidelity.u_ref)},
+            {"precision", name_of(fidelity.precision)},
+            {"collision", name_of(fidelity.collision)},
+            {"steps", fidelity.steps},
+            {"trajectory_every", fidelity.trajectory_every}};
+  // Present only when on, so a job stored before they existed keeps its identity.
+  if (re_control) j["re_control"] = true;
+  if (tank_bottom) j["tank_bottom"] = true;
   return j.dump();  // object keys sorted: canonical
 }
 
@@ -282,6 +289,8 @@ scene::TwoDiskParameters JobSpec::scene_parameters(int checkpoint_every) const {
   p.checkpoint_every = checkpoint_every;
   p.fidelity.precision = fidelity.precision;
   p.fidelity.collision = fidelity.collision;
+  p.re_control = re_control;
+  p.tank_bottom = tank_bottom;
   return p;
 }
 
@@ -300,6 +309,8 @@ JobSpec job_from_params(const std::string& params) {
       enum_from_name<lattice::CollisionKind>(j.at("collision").get<std::string>(), "collision");
   s.fidelity.steps = j.at("steps");
   s.fidelity.trajectory_every = j.at("trajectory_every");
+  s.re_control = j.value("re_control", false);
+  s.tank_bottom = j.value("tank_bottom", false);
   return s;
 }
 
@@ -314,6 +325,7 @@ std::vector<JobSpec> Sweep::jobs() const {
       for (double d : d2) {
         JobSpec s;
         s.istar = i, s.re = r, s.theta0 = t, s.d2 = d, s.fidelity = fidelity;
+        s.re_control = re_control;
         out.push_back(s);
       }
   return out;

@@ -35,6 +35,9 @@ struct DayWindow {
 struct JobSpec {
   double istar = 0, re = 0, theta0 = 60, d2 = 2.82;
   Fidelity fidelity;
+  // Gravity scaled until the leading disk is at Re, and the tank bottom (scene/two_disk.hpp).
+  // Jobs stored before they existed had neither: their params lack the keys and read as false.
+  bool re_control = true, tank_bottom = true;
   std::string params() const;  // canonical JSON: the job's identity
   std::string key() const;     // 16 hex digits of a 64-bit FNV-1a hash of params()
   scene::TwoDiskParameters scene_parameters(int checkpoint_every) const;
@@ -46,6 +49,7 @@ struct Sweep {
   // Instead of the istar x re grid, explicit (I*, Re) points (what `settler refine` proposes).
   std::vector<std::pair<double, double>> points;
   Fidelity fidelity;
+  bool re_control = true;
   int threads = 1, priority = 0, max_failures = 3, checkpoint_every = 2000;
   std::optional<DayWindow> window;
   nlohmann::json document;  // as submitted

@@ -26,6 +26,10 @@ scene::TwoDiskParameters base(double deq, std::int64_t steps) {
   p.steps = steps;
   p.trajectory_every = 10;
   p.checkpoint_every = 0;
+  // Stress tests of the numerics, measured as docs/ACCURACY.md gives them: gravity as the
+  // builder sets it (some cases zero it) and no tank bottom.
+  p.re_control = false;
+  p.tank_bottom = false;
   return p;
 }
 

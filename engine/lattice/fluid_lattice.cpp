@@ -128,6 +128,14 @@ void FluidLattice<T>::set_force(int x, int y, int z, const Vec3& f) {
 }
 
 template <class T>
+void FluidLattice<T>::set_uniform_force(const Vec3& f) {
+  if (args_.force_mode != ForceMode::uniform)
+    throw std::logic_error("set_uniform_force: the lattice was built without a uniform force");
+  config_.body_force = f;
+  for (int a = 0; a < 3; ++a) args_.uniform_force[a] = T(f[a]);
+}
+
+template <class T>
 Vec3 FluidLattice<T>::force_at(std::size_t i) const {
   if (config_.force_field)
     return {double(force_[0][i]), double(force_[1][i]), double(force_[2][i])};

@@ -75,6 +75,9 @@ class FluidLattice {
   explicit FluidLattice(const FluidConfig& config);
 
   const FluidConfig& config() const { return config_; }
+  // A new uniform force density for a lattice built with one (the tank bottom follows a scaled
+  // gravity); throws std::logic_error for a lattice built without.
+  void set_uniform_force(const Vec3& f);
   const Layout& layout() const { return layout_; }
   const GridShape& shape() const { return config_.shape; }
   std::uint64_t steps() const { return steps_; }

@@ -34,7 +34,7 @@ json unclassified(const std::string& why) {
 
 }  // namespace
 
-json classify_trajectory(const scene::Scene& s, const io::Trajectory& t) {
+json classify_trajectory(const scene::Scene& s, const io::Trajectory& t, double gravity_scale) {
   int free = 0;
   for (const auto& b : s.bodies) free += b.motion == body::Motion::free;
   if (s.bodies.size() != 2 || free != 2)
@@ -45,7 +45,7 @@ json classify_trajectory(const scene::Scene& s, const io::Trajectory& t) {
   const double volume = b.shape == "sphere"
                             ? std::numbers::pi / 6 * std::pow(b.diameter, 3)
                             : std::numbers::pi / 4 * b.diameter * b.diameter * b.length;
-  const double weight = std::abs(b.density - 1) * volume * s.gravity.norm();
+  const double weight = std::abs(b.density - 1) * volume * gravity_scale * s.gravity.norm();
   if (!(weight > 0)) return unclassified("no buoyant weight: the disks do not settle");
   if (t.bodies().empty() || t.bodies()[0].size() < 2)
     return unclassified("too short: fewer than two trajectory rows");
@@ -89,14 +89,20 @@ json classify_directory(const std::filesystem::path& dir) {
   const auto s = scene::scene_from_json(doc);
   if (!std::filesystem::exists(trajectory_path))
     throw std::runtime_error(trajectory_path.string() + ": missing (the run wrote no trajectory)");
-  json c = classify_trajectory(s, io::Trajectory::read(trajectory_path));
   std::optional<RunStatus> status;  // unknown: no result (yet), or one that cannot be read
+  double gravity_scale = 1;
   if (std::ifstream r(dir / "result.json"); r) {
     try {
-      status = enum_names(RunStatus{}).find(json::parse(r).value("status", ""));
-    } catch (const json::parse_error&) {
+      const json result = json::parse(r);
+      status = enum_names(RunStatus{}).find(result.value("status", ""));
+      if (result.contains("gravity_used") && s.gravity.norm() > 0) {
+        const auto& g = result["gravity_used"];
+        gravity_scale = body::Vec3(g.at(0), g.at(1), g.at(2)).norm() / s.gravity.norm();
+      }
+    } catch (const json::exception&) {
     }
   }
+  json c = classify_trajectory(s, io::Trajectory::read(trajectory_path), gravity_scale);
   // A run still going (no result yet) or of unknown state is described, not labelled.
   withhold_unless_done(c, status);
   return c;

@@ -21,7 +21,10 @@ namespace settler::run {
 double equivalent_diameter(const scene::Scene& s);
 
 // Runs that are not two free bodies settling under gravity are "unclassified", with the reason.
-nlohmann::json classify_trajectory(const scene::Scene& s, const io::Trajectory& t);
+// gravity_scale: what the run's gravity was scaled by (the Reynolds controller's; result.json
+// has it as gravity_used), so forces are scaled by the buoyant weight the bodies fell under.
+nlohmann::json classify_trajectory(const scene::Scene& s, const io::Trajectory& t,
+                                   double gravity_scale = 1);
 
 // A run that did not finish ("diverged", "failed", "interrupted") gets no label: its pattern
 // and contact regime become "unclassified" with the status as the reason; the decisions and
@@ -29,7 +32,7 @@ nlohmann::json classify_trajectory(const scene::Scene& s, const io::Trajectory& 
 void withhold_unless_done(nlohmann::json& classification, std::optional<RunStatus> run_status);
 
 // Throws std::runtime_error naming the file when DIR lacks a readable scene or trajectory.
-// The run's status is read from DIR/result.json where there is one.
+// The run's status and the gravity it used are read from DIR/result.json where there is one.
 nlohmann::json classify_directory(const std::filesystem::path& dir);
 
 }  // namespace settler::run

@@ -249,12 +249,26 @@ void record_exception(RunResult& r, std::int64_t done) {
   }
 }
 
+// The target Re and whether the run reached it: the controller's target, else the builder's
+// (a run without control still says how far its point landed from where it was aimed).
+void add_reynolds_target(json& result, const scene::Scene& s, double re) {
+  double target = s.reynolds_control.target;
+  if (!(target > 0) && s.parameters.contains("re") && s.parameters["re"].is_number())
+    target = s.parameters["re"].get<double>();
+  if (!(target > 0)) return;
+  result["re_target"] = target;
+  result["re_tolerance"] = s.reynolds_control.tolerance;
+  result["re_on_target"] = std::isfinite(re)
+                               ? json(std::abs(re / target - 1) <= s.reynolds_control.tolerance)
+                               : json(nullptr);
+}
+
 // The phase-diagram label into result.json, from everything recorded so far (unclassified,
 // with the reason, for runs that are not two settling disks or too short to tell).
 void add_classification(json& result, const scene::Scene& s, const io::Trajectory& trajectory,
-                        RunStatus status) {
+                        RunStatus status, double gravity_scale) {
   try {
-    auto c = classify_trajectory(s, trajectory);
+    auto c = classify_trajectory(s, trajectory, gravity_scale);
     withhold_unless_done(c, status);
     for (const char* k : {"pattern", "pattern_name", "contact_regime"}) result[k] = c[k];
     if (c.contains("features")) result["features"] = c["features"];
@@ -304,15 +318,19 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
   const double secs = out.seconds();
   r.steps = done;
   json effects = json::array();
-  for (const auto& e : sim.loop().timings())
+  for (const auto& e : sim.loop().timings()) {
     effects.push_back({{"name", e.name}, {"seconds", e.seconds}});
+    if (!e.report.is_null()) effects.back()["report"] = e.report;
+  }
+  // The gravity the bodies fell under at the end (the Reynolds controller may have scaled it).
+  const body::Vec3 gravity = sim.loop().world().gravity_scale * s.gravity;
   const auto& trajectory = out.trajectory();
   double re = NAN;
   if (!s.bodies.empty() && !trajectory.bodies()[0].empty()) {
     // Section 5's observables as a table beside the trajectory; the forces scaled by one
     // body's buoyant weight (1 where there is no gravity).
     const auto& b0 = sim.bodies()[0];
-    const double w = std::abs(b0.density() - 1) * b0.shape().volume() * s.gravity.norm();
+    const double w = std::abs(b0.density() - 1) * b0.shape().volume() * gravity.norm();
     const auto obs =
         analysis::observables(trajectory, equivalent_diameter(s), w > 0 ? w : 1.0, s.viscosity);
     analysis::write_csv(obs, o.out / "observables.csv");
@@ -337,8 +355,10 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
       {"diverged_at", r.diverged},
       {"re_measured", std::isfinite(re) ? json(re) : json(nullptr)},
       {"re_method", "eq 5.2: mean -u_y of the lowest body over the second half, x d_eq / nu"},
+      {"gravity_used", {gravity.x(), gravity.y(), gravity.z()}},
   };
-  add_classification(r.json, s, trajectory, r.status);
+  add_reynolds_target(r.json, s, re);
+  add_classification(r.json, s, trajectory, r.status, sim.loop().world().gravity_scale);
   write_json(o.out / "result.json", r.json);
   stop_requested = 0;  // a later run in this process starts afresh
   return r;

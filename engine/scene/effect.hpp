@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "body/rigid_body.hpp"
 #include "coupling/body_coupling.hpp"
 #include "lattice/fluid_lattice.hpp"
@@ -43,6 +45,8 @@ struct World {
   std::vector<coupling::Wrench> hydro;     // from the fluid, this step
   std::vector<coupling::Wrench> external;  // from everything else, this step
   double time = 0;                         // lattice time at the start of the step
+  // The scene's gravity is multiplied by this (the Reynolds controller sets it; 1 otherwise).
+  double gravity_scale = 1;
 };
 
 // What effects carry from one step to the next, by name, for checkpoints.
@@ -59,19 +63,22 @@ class Effect {
   // a resumed run continues bit for bit. Keys are the effect's own; the loop prefixes them.
   virtual void save(State&) const {}
   virtual void restore(const State&) {}
+  // What the effect did, for result.json (null: nothing to say).
+  virtual nlohmann::json report() const { return nullptr; }
 };
 
 struct EffectTiming {
   std::string name;
   unsigned stages;
   double seconds;
+  nlohmann::json report = nullptr;  // Effect::report()
 };
 
 template <class T>
 class StepLoop {
  public:
   StepLoop(lattice::FluidLattice<T>& fluid, std::vector<body::RigidBody>& bodies)
-      : world_{fluid, bodies, {}, {}, 0.0} {}
+      : world_{fluid, bodies, {}, {}, 0.0, 1.0} {}
 
   void add(std::unique_ptr<Effect<T>> effect);
   void step();

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "scene/effects.hpp"
+#include "scene/reynolds_control.hpp"
 
 namespace settler::scene {
 
@@ -38,9 +39,14 @@ std::unique_ptr<Effect<T>> collide_stream_for(const Assembly<T>&) {
 }
 
 template <class T>
+std::unique_ptr<Effect<T>> reynolds_control_for(const Assembly<T>& a) {
+  return make_reynolds_control<T>(a.scene);
+}
+
+template <class T>
 std::unique_ptr<Effect<T>> gravity_buoyancy_for(const Assembly<T>& a) {
   if (!a.free || !(a.scene.gravity.norm() > 0)) return nullptr;
-  return make_gravity_buoyancy<T>(a.scene.gravity, 1.0);
+  return make_gravity_buoyancy<T>(a.scene.gravity, 1.0, a.fluid.config().body_force);
 }
 
 template <class T>
@@ -56,8 +62,8 @@ template <class T>
 const std::vector<EffectRegistration<T>>& effect_registry() {
   static const std::vector<EffectRegistration<T>> registry = {
       {"bounce_back", bounce_back_for<T>},           {"walls", walls_for<T>},
-      {"collide_stream", collide_stream_for<T>},     {"gravity_buoyancy", gravity_buoyancy_for<T>},
-      {"integrate_bodies", integrate_bodies_for<T>},
+      {"collide_stream", collide_stream_for<T>},     {"reynolds_control", reynolds_control_for<T>},
+      {"gravity_buoyancy", gravity_buoyancy_for<T>}, {"integrate_bodies", integrate_bodies_for<T>},
   };
   return registry;
 }
@@ -79,6 +85,20 @@ void check_effect_list(const std::vector<EffectTiming>& effects, bool moving) {
   if (integrators.size() > 1)
     throw std::logic_error(
         fmt::format("two effects integrate the bodies: {} and {}", integrators[0], integrators[1]));
+  // The controller sets the scale gravity reads in the same stage: it must come first.
+  const auto at = [&](const char* name) {
+    for (std::size_t i = 0; i < effects.size(); ++i)
+      if (effects[i].name == name) return int(i);
+    return -1;
+  };
+  if (const int control = at("reynolds_control"); control >= 0) {
+    const int gravity = at("gravity_buoyancy");
+    if (gravity < 0)
+      throw std::logic_error("reynolds_control scales gravity, but the scene has no gravity");
+    if (gravity < control)
+      throw std::logic_error(
+          "reynolds_control must run before gravity_buoyancy, which reads the scale it sets");
+  }
   if (moving && integrators.empty())
     throw std::logic_error(
         "a body is free or prescribed but no effect integrates it: it would stand still");

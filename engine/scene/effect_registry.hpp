@@ -5,7 +5,8 @@
 //
 // The assembled list is then checked before the first step, with messages: no effect twice,
 // exactly one fused sweep, at most one integrator (stage integrate), and one wherever a body
-// moves, since a free or prescribed body nobody integrates would silently stand still.
+// moves, since a free or prescribed body nobody integrates would silently stand still; the
+// Reynolds controller needs gravity_buoyancy after it (it sets the scale that one reads).
 #pragma once
 
 #include <memory>

@@ -85,7 +85,7 @@ template <class T>
 std::vector<EffectTiming> StepLoop<T>::timings() const {
   std::vector<EffectTiming> t;
   for (std::size_t i = 0; i < effects_.size(); ++i)
-    t.push_back({effects_[i]->name(), effects_[i]->stages(), seconds_[i]});
+    t.push_back({effects_[i]->name(), effects_[i]->stages(), seconds_[i], effects_[i]->report()});
   return t;
 }
 
@@ -209,20 +209,39 @@ class BounceBack final : public Effect<T> {
 template <class T>
 class GravityBuoyancy final : public Effect<T> {
  public:
-  GravityBuoyancy(const body::Vec3& g, double rho_f) : g_(g), rho_f_(rho_f) {}
+  GravityBuoyancy(const body::Vec3& g, double rho_f, const lattice::Vec3& tank_force)
+      : g_(g), rho_f_(rho_f), tank_force_(tank_force) {}
   std::string name() const override { return "gravity_buoyancy"; }
-  unsigned stages() const override { return kForces; }
-  void run(Stage, World<T>& w) override {
+  unsigned stages() const override { return kGeometry | kForces; }
+  void run(Stage stage, World<T>& w) override {
+    if (stage == kGeometry) {
+      apply_tank_bottom(w);
+      return;
+    }
     for (std::size_t b = 0; b < w.bodies.size(); ++b) {
       const auto& body = w.bodies[b];
       if (body.motion() != body::Motion::free) continue;
-      w.external[b].force += (body.density() - rho_f_) * body.shape().volume() * g_;
+      w.external[b].force +=
+          (body.density() - rho_f_) * body.shape().volume() * w.gravity_scale * g_;
     }
   }
 
  private:
+  // The tank bottom's force on the fluid balances the weight under the gravity of this step
+  // (set before the sweep, so a resumed run's first sweep sees what the unbroken one did).
+  void apply_tank_bottom(World<T>& w) {
+    const bool tank = tank_force_[0] != 0 || tank_force_[1] != 0 || tank_force_[2] != 0;
+    if (tank && w.gravity_scale != applied_scale_) {
+      applied_scale_ = w.gravity_scale;
+      w.fluid.set_uniform_force({tank_force_[0] * applied_scale_, tank_force_[1] * applied_scale_,
+                                 tank_force_[2] * applied_scale_});
+    }
+  }
+
   body::Vec3 g_;
   double rho_f_;
+  lattice::Vec3 tank_force_;
+  double applied_scale_ = 1;
 };
 
 template <class T>
@@ -308,8 +327,9 @@ std::unique_ptr<Effect<T>> make_bounce_back(lattice::FluidLattice<T>& fluid,
   return std::make_unique<BounceBack<T>>(fluid, i, e, relaxation, name, cover);
 }
 template <class T>
-std::unique_ptr<Effect<T>> make_gravity_buoyancy(const body::Vec3& g, double rho_f) {
-  return std::make_unique<GravityBuoyancy<T>>(g, rho_f);
+std::unique_ptr<Effect<T>> make_gravity_buoyancy(const body::Vec3& g, double rho_f,
+                                                 const lattice::Vec3& tank_force) {
+  return std::make_unique<GravityBuoyancy<T>>(g, rho_f, tank_force);
 }
 template <class T>
 std::unique_ptr<Effect<T>> make_integrate_bodies(bool average, double max_surface_speed,
@@ -339,7 +359,8 @@ std::vector<contact::Wall> domain_walls(const lattice::FluidConfig& cfg) {
   template std::unique_ptr<Effect<T>> make_bounce_back<T>(                                 \
       lattice::FluidLattice<T>&, coupling::Interpolation, coupling::MomentumExchange, int, \
       const std::string&, CoverImpulses);                                                  \
-  template std::unique_ptr<Effect<T>> make_gravity_buoyancy<T>(const body::Vec3&, double); \
+  template std::unique_ptr<Effect<T>> make_gravity_buoyancy<T>(const body::Vec3&, double,  \
+                                                               const lattice::Vec3&);      \
   template std::unique_ptr<Effect<T>> make_integrate_bodies<T>(                            \
       bool, double, std::shared_ptr<contact::ContactModel>);
 SETTLER_INSTANTIATE(float)

@@ -43,9 +43,12 @@ std::unique_ptr<Effect<T>> make_bounce_back(lattice::FluidLattice<T>& fluid,
                                             const std::string& name = "bounce_back",
                                             CoverImpulses cover = CoverImpulses::automatic);
 
-// (rho_s - rho_f) V g on every free body: the fluid carries no hydrostatic gradient.
+// (rho_s - rho_f) V g on every free body: the fluid carries no hydrostatic gradient. Gravity is
+// scaled by World::gravity_scale; tank_force, the tank bottom's uniform force density on the
+// fluid at scale 1 (scene.tank_bottom; zero without), follows the same scale.
 template <class T>
-std::unique_ptr<Effect<T>> make_gravity_buoyancy(const body::Vec3& g, double fluid_density);
+std::unique_ptr<Effect<T>> make_gravity_buoyancy(const body::Vec3& g, double fluid_density,
+                                                 const lattice::Vec3& tank_force = {});
 
 // Newton-Euler for free and prescribed bodies. With averaging, the hydrodynamic force used is
 // the mean of this step's and the last step's, which damps the added-mass instability of

@@ -193,6 +193,32 @@ const Section<Contacts>& contacts_table() {
   return t;
 }
 
+const Section<ReynoldsControl>& reynolds_control_table() {
+  static const Section<ReynoldsControl> t = [] {
+    Section<ReynoldsControl> s(
+        "Reach a target Reynolds number by scaling gravity (docs/SCENES.md): quickly during the "
+        "early fall, slowly (or not at all) after; the viscosity, and so tau, stay as given.");
+    s.number("target", &ReynoldsControl::target, Range::between(0, 1e5),
+             "Re = u length / nu of the lowest free body; 0: off, gravity as given")
+        .number("length", &ReynoldsControl::length, Range::between(0, 1e5).in("cells (m in SI)"),
+                "0: the volume-equivalent diameter of the lowest free body at release",
+                Quantity::length)
+        .number("fast_until", &ReynoldsControl::fast_until, Range::between(0, 1),
+                "share of the run's steps with a correction every block (the classifier's "
+                "window opens at half)")
+        .number("block", &ReynoldsControl::block, Range::between(0.1, 100),
+                "lengths of fall at the target speed between two corrections")
+        .number("window_block", &ReynoldsControl::window_block, Range::between(0, 1000),
+                "the same after fast_until, long enough not to follow a swing; 0: gravity held")
+        .number("gain", &ReynoldsControl::gain, Range::between(0.05, 2),
+                "each correction scales gravity by (u_target / u)^gain")
+        .number("tolerance", &ReynoldsControl::tolerance, Range::between(1e-4, 1),
+                "|Re / target - 1| within which a finished run is on target");
+    return s;
+  }();
+  return t;
+}
+
 const Section<Output>& output_table() {
   static const Section<Output> t = [] {
     Section<Output> s;
@@ -515,6 +541,7 @@ const Section<Scene>& scene_table() {
                              [](const Scene& s) { return fidelity_table().write(s.fidelity); },
                              [](const Scene& d) { return fidelity_table().schema(d.fidelity); }})
         .object("contacts", &Scene::contacts, contacts_table())
+        .object("reynolds_control", &Scene::reynolds_control, reynolds_control_table())
         .group("run", run)
         .group("checkpoint", checkpoint)
         .object("output", &Scene::output, output_table())

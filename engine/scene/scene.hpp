@@ -74,6 +74,18 @@ struct Contacts {
   contact::Layers wall_layers = contact::paper_layers(contact::Partner::wall);
 };
 
+// Points at a target Reynolds number (scene/reynolds_control.hpp): gravity is scaled until the
+// lowest free body falls at target nu / length, quickly in the early fall, slowly after.
+struct ReynoldsControl {
+  double target = 0;        // Re on `length`; 0: off, gravity as given
+  double length = 0;        // cells; 0: the volume-equivalent diameter of the lowest free body
+  double fast_until = 0.4;  // share of the run's steps with corrections every `block`
+  double block = 2;         // lengths of fall (at the target speed) between two corrections
+  double window_block = 8;  // the same after fast_until; 0: gravity held from then on
+  double gain = 1;          // each correction scales gravity by (u_target / u_measured)^gain
+  double tolerance = 0.03;  // |Re / target - 1| a run must end within to be on target
+};
+
 struct Output {
   int trajectory_every = 100;
   int fields_every = 0;  // 0: no field snapshots
@@ -91,6 +103,7 @@ struct Scene {
   std::vector<BodySpec> bodies;
   Fidelity fidelity;
   Contacts contacts;
+  ReynoldsControl reynolds_control;
   std::int64_t steps = 0;
   std::int64_t checkpoint_every = 0;  // 0: no checkpoints
   Output output;

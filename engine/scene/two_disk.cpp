@@ -55,6 +55,7 @@ Scene two_disk_scene(const TwoDiskParameters& p) {
   s.viscosity = p.u_ref * p.deq / p.re;
   s.faces = paper_faces();
   s.gravity = body::Vec3(0, -g, 0);
+  s.tank_bottom = p.tank_bottom;
   const body::Quat pitch = pitch_orientation(p.theta0);
   const double y_top = s.shape.ny - 6.27 * p.deq;
   for (const auto& [name, y] :
@@ -70,6 +71,10 @@ Scene two_disk_scene(const TwoDiskParameters& p) {
     s.bodies.push_back(b);
   }
   s.fidelity = p.fidelity;
+  if (p.re_control) {
+    s.reynolds_control.target = p.re;
+    s.reynolds_control.length = p.deq;
+  }
   s.steps = p.steps > 0 ? p.steps : std::int64_t(std::lround(3 * s.shape.ny / p.u_ref));
   s.checkpoint_every = p.checkpoint_every;
   s.output.trajectory_every = p.trajectory_every;
@@ -82,6 +87,8 @@ Scene two_disk_scene(const TwoDiskParameters& p) {
                   {"d2", p.d2},
                   {"deq", p.deq},
                   {"u_ref", p.u_ref},
+                  {"re_control", p.re_control},
+                  {"tank_bottom", p.tank_bottom},
                   {"aspect_ratio", ar},
                   {"re_dc", re_dc},
                   {"drag_correlation", "Clift et al. 1978, broadside disk"}};

@@ -6,8 +6,11 @@
 //          volume of the sphere of diameter d_eq
 //   Re  -> nu = u_ref d_eq / Re, and gravity such that the Clift et al. drag of a broadside
 //          disk at Re_dc = Re d_c / d_eq balances the buoyant weight at speed u_ref: the disks
-//          should fall at about u_ref (the measured Re is what the results report)
-//   domain 9.4 x 37.6 x 9.4 d_eq, walls in x and z, periodic in y; the upper disk ("trailing")
+//          should fall at about u_ref; with re_control (the default) that gravity is the
+//          controller's start, scaled during the early fall until the lowest disk falls at
+//          u_ref (scene/reynolds_control.hpp; the measured Re is what the results report)
+//   domain 9.4 x 37.6 x 9.4 d_eq, walls in x and z, periodic in y (with a tank bottom: the
+//   weight balanced by a uniform force on the fluid); the upper disk ("trailing")
 //   at (Lx/2, Ly - 6.27 d_eq, Lz/2), the lower ("leading") d2 below, both at rest.
 #pragma once
 
@@ -22,6 +25,13 @@ struct TwoDiskParameters {
   double istar = 5.97e-3, re = 100, theta0 = 60, d2 = 2.82;  // d2 in d_eq
   double deq = 8, u_ref = 0.04, density_ratio = 1.2;
   std::int64_t steps = 0;  // 0: a fall of three domain heights at u_ref
+  // Scale gravity during the early fall so that the leading disk lands at Re (the Clift-based
+  // gravity below is only the start: a pair falls 21-27 % faster than one disk).
+  bool re_control = true;
+  // The paper's "very deep tank": a uniform force on the fluid balances the disks' buoyant
+  // weight, so the periodic column does not accelerate downwards as a whole (without it a disk
+  // at Re 50 speeds up by a further 2 % of its speed over a run, docs/SCENES.md).
+  bool tank_bottom = true;
   int trajectory_every = 50, checkpoint_every = 10000, fields_every = 0;
   Fidelity fidelity;
 };

@@ -161,8 +161,31 @@ TEST(EffectList, TheRegistryListsEveryEffectOnceInTheOrderTheyRun) {
   const auto& r = scene::effect_registry<float>();
   std::vector<std::string> names;
   for (const auto& e : r) names.push_back(e.name);
-  EXPECT_EQ(names, (std::vector<std::string>{"bounce_back", "walls", "collide_stream",
-                                             "gravity_buoyancy", "integrate_bodies"}));
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"bounce_back", "walls", "collide_stream", "reynolds_control",
+                                      "gravity_buoyancy", "integrate_bodies"}));
+}
+
+// The Reynolds controller sets the scale gravity_buoyancy reads: without it there is nothing to
+// scale, and after it the scale would come a step late.
+TEST(EffectList, TheReynoldsControllerNeedsGravityAfterIt) {
+  using scene::EffectTiming;
+  const EffectTiming sweep{"collide_stream", scene::kSweep, 0};
+  const EffectTiming control{"reynolds_control", scene::kGeometry, 0};
+  const EffectTiming gravity{"gravity_buoyancy", scene::kGeometry | scene::kForces, 0};
+  const EffectTiming integrate{"integrate_bodies", scene::kIntegrate, 0};
+  EXPECT_NO_THROW(scene::check_effect_list({control, gravity, sweep, integrate}, true));
+  auto refusal = [](const std::vector<EffectTiming>& list) {
+    try {
+      scene::check_effect_list(list, true);
+    } catch (const std::logic_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(refusal({control, sweep, integrate}).find("no gravity"), std::string::npos);
+  EXPECT_NE(refusal({gravity, control, sweep, integrate}).find("before gravity_buoyancy"),
+            std::string::npos);
 }
 
 TEST(EffectList, AListThatCannotRunIsRefusedWithItsReason) {
