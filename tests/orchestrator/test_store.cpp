@@ -18,6 +18,7 @@
 #include "estimate.hpp"
 #include "migrations.hpp"
 #include "refine.hpp"
+#include "report.hpp"
 #include "store.hpp"
 
 using namespace settler::orchestrator;
@@ -188,6 +189,31 @@ TEST(Sweep, RangesAndIdentity) {
   EXPECT_THROW(sweep_from_json(z), std::invalid_argument);  // the same point twice
 }
 
+// Issue 17: the Reynolds controller and the tank bottom are part of a job's identity (they change
+// its physics), present in its params only when on, so a job stored before them keeps its key.
+TEST(Sweep, ReynoldsControlIsPartOfTheIdentityAndOldJobsKeepTheirs) {
+  const auto on = sweep_from_json(tiny_sweep("c", {50})).jobs().at(0);
+  EXPECT_TRUE(on.re_control);
+  EXPECT_TRUE(on.tank_bottom);
+  EXPECT_TRUE(on.scene_parameters(0).re_control);
+  json d = tiny_sweep("c", {50});
+  d["re_control"] = false;
+  const auto off = sweep_from_json(d).jobs().at(0);
+  EXPECT_FALSE(off.re_control);
+  EXPECT_NE(on.key(), off.key());
+  EXPECT_EQ(json::parse(off.params()).count("re_control"), 0u);
+  // A job stored before issue 17: neither key, read as neither on, its key unchanged.
+  JobSpec old = off;
+  old.tank_bottom = false;
+  json stored = json::parse(old.params());
+  EXPECT_EQ(stored.count("tank_bottom"), 0u);
+  const auto back = job_from_params(stored.dump());
+  EXPECT_FALSE(back.re_control);
+  EXPECT_FALSE(back.tank_bottom);
+  EXPECT_EQ(back.key(), old.key());
+  EXPECT_EQ(job_from_params(on.params()).key(), on.key());
+}
+
 // Issue 20: run.steps 1.5 ran as 1 step although the schema says integer.
 TEST(Sweep, IntegersAreIntegersNeverTruncated) {
   for (const char* field : {"steps", "checkpoint_every", "trajectory_every"}) {
@@ -258,6 +284,30 @@ TEST(Store, AResultIsStoredExactlyOnce) {
   EXPECT_EQ(r[0]["pattern"], 4);
   EXPECT_EQ(r[0]["contact_regime"], "single");
   EXPECT_DOUBLE_EQ(r[0]["pattern_confidence"].get<double>(), 0.8);
+  EXPECT_TRUE(r[0]["re_on_target"].is_null());  // the result does not say
+}
+
+// Issue 17: whether a run landed on its target Re is in the result rows and the CSV export.
+TEST(Store, WhetherARunLandedOnItsTargetIsInTheRowsAndTheExport) {
+  const auto dir = scratch("on-target");
+  Store store(dir / "s.db");
+  store.submit(sweep_from_json(tiny_sweep("a", {30, 60})));
+  for (bool on : {true, false}) {
+    const auto j = store.claim(1, 0);
+    ASSERT_TRUE(j);
+    store.finish(j->id, done_with({{"status", "done"},
+                                   {"re_measured", on ? 30.5 : 66.0},
+                                   {"re_target", on ? 30 : 60},
+                                   {"re_on_target", on}}));
+  }
+  const auto r = store.results();
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(r[0]["re_on_target"], true);
+  EXPECT_EQ(r[1]["re_on_target"], false);
+  const std::string csv = settler::orchestrator::results_csv(r);
+  EXPECT_NE(csv.find(",re_on_target\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",true\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",false\n"), std::string::npos) << csv;
 }
 
 TEST(Store, FailuresAreRetriedUpToTheCapInterruptionsAreNot) {
