@@ -39,16 +39,17 @@ settler_test(test_contact contact/test_contact_geometry.cpp contact/test_contact
 set_source_files_properties(contact/test_contact_geometry.cpp contact/test_contact_law.cpp
   contact/test_lubrication_flow.cpp contact/test_near_contact.cpp PROPERTIES
   COMPILE_OPTIONS -Wno-maybe-uninitialized)
-settler_test(test_scene scene/test_scene.cpp scene/test_simulation.cpp scene/test_two_disk.cpp)
+settler_test(test_scene scene/test_scene.cpp scene/test_simulation.cpp scene/test_two_disk.cpp
+  scene/test_perturbation.cpp)
 target_compile_definitions(test_scene PRIVATE SETTLER_SCHEMA_DIR="${PROJECT_SOURCE_DIR}/schema")
 set_source_files_properties(scene/test_scene.cpp scene/test_simulation.cpp
-  scene/test_two_disk.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+  scene/test_two_disk.cpp scene/test_perturbation.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 settler_test(test_run run/test_run.cpp run/test_reynolds_control.cpp)
 settler_test(test_hard_cases run/test_hard_cases.cpp)
 set_source_files_properties(run/test_run.cpp run/test_reynolds_control.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 settler_test(test_analysis analysis/test_observables.cpp analysis/test_classifier.cpp)
 set_source_files_properties(analysis/test_observables.cpp analysis/test_classifier.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
-settler_test(test_orchestrator orchestrator/test_store.cpp)
+settler_test(test_orchestrator orchestrator/test_store.cpp orchestrator/test_reference.cpp)
 target_link_libraries(test_orchestrator PRIVATE settler_orchestrator)
 target_compile_definitions(test_orchestrator PRIVATE SETTLER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 settler_test(test_daemon orchestrator/test_daemon.cpp)
