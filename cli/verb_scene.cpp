@@ -41,6 +41,16 @@ void add_scene(CLI::App& app) {
   two->add_option("--u-ref", p->u_ref, "Lattice velocity budget (expected fall speed)")
       ->capture_default_str();
   two->add_option("--steps", p->steps, "Steps (default: three domain heights at u_ref)");
+  two->add_option("--tilt", p->perturbation.tilt,
+                  "Largest turn of a disk's axis out of the release plane, degrees (seeded)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  two->add_option("--offset", p->perturbation.offset,
+                  "Largest move of a disk along x, in d_eq (seeded)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  two->add_option("--seed", p->perturbation.seed, "Seed of the release perturbation")
+      ->capture_default_str();
   two->add_flag("!--no-re-control", p->re_control,
                 "Keep the Clift-based gravity (default: scale it during the early fall until the "
                 "leading disk is at --re)");

@@ -6,6 +6,7 @@ add_library(settler_engine
   run/stability.cpp
   scene/effect_registry.cpp
   scene/effects.cpp
+  scene/perturbation.cpp
   scene/presets.cpp
   scene/reynolds_control.cpp
   scene/scene.cpp

@@ -215,6 +215,7 @@ const params::Section<Sweep>& sweep_table() {
                  "Scale gravity during the fall until the leading disk is at its target Re "
                  "(within 3 %, or the result says off target); false: the Clift-based gravity "
                  "alone, and the point lands where it falls.")
+        .object("perturbation", &Sweep::perturbation, scene::perturbation_table())
         .integer("threads", &Sweep::threads, 1, 256,
                  "OpenMP threads per job; the daemon runs as many jobs as fit in its cores.")
         .integer("priority", &Sweep::priority, -100, 100, "Higher runs first.")
@@ -267,6 +268,10 @@ std::string JobSpec::params() const {
   // Present only when on, so a job stored before they existed keeps its identity.
   if (re_control) j["re_control"] = true;
   if (tank_bottom) j["tank_bottom"] = true;
+  if (perturbation.any())
+    j["perturbation"] = {{"tilt", normalised(perturbation.tilt)},
+                         {"offset", normalised(perturbation.offset)},
+                         {"seed", perturbation.seed}};
   return j.dump();  // object keys sorted: canonical
 }
 
@@ -291,6 +296,7 @@ scene::TwoDiskParameters JobSpec::scene_parameters(int checkpoint_every) const {
   p.fidelity.collision = fidelity.collision;
   p.re_control = re_control;
   p.tank_bottom = tank_bottom;
+  p.perturbation = perturbation;
   return p;
 }
 
@@ -311,6 +317,9 @@ JobSpec job_from_params(const std::string& params) {
   s.fidelity.trajectory_every = j.at("trajectory_every");
   s.re_control = j.value("re_control", false);
   s.tank_bottom = j.value("tank_bottom", false);
+  s.perturbation = {};
+  if (j.contains("perturbation"))
+    scene::perturbation_table().read(j["perturbation"], "params.perturbation", s.perturbation);
   return s;
 }
 
@@ -326,6 +335,7 @@ std::vector<JobSpec> Sweep::jobs() const {
         JobSpec s;
         s.istar = i, s.re = r, s.theta0 = t, s.d2 = d, s.fidelity = fidelity;
         s.re_control = re_control;
+        s.perturbation = perturbation;
         out.push_back(s);
       }
   return out;

@@ -38,6 +38,8 @@ struct JobSpec {
   // Gravity scaled until the leading disk is at Re, and the tank bottom (scene/two_disk.hpp).
   // Jobs stored before they existed had neither: their params lack the keys and read as false.
   bool re_control = true, tank_bottom = true;
+  // The release perturbation; stored jobs without one had none.
+  scene::ReleasePerturbation perturbation{0.5, 0, 1};
   std::string params() const;  // canonical JSON: the job's identity
   std::string key() const;     // 16 hex digits of a 64-bit FNV-1a hash of params()
   scene::TwoDiskParameters scene_parameters(int checkpoint_every) const;
@@ -50,6 +52,7 @@ struct Sweep {
   std::vector<std::pair<double, double>> points;
   Fidelity fidelity;
   bool re_control = true;
+  scene::ReleasePerturbation perturbation{0.5, 0, 1};
   int threads = 1, priority = 0, max_failures = 3, checkpoint_every = 2000;
   std::optional<DayWindow> window;
   nlohmann::json document;  // as submitted

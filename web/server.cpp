@@ -149,8 +149,8 @@ json diagram_points(orch::Store& store, const std::string& campaign) {
               {"pattern", "unclassified"},
               {"contact_regime", "unclassified"}};
     if (const auto it = results.find(j.id); it != results.end()) {
-      for (const char* k :
-           {"re_measured", "pattern", "contact_regime", "pattern_confidence", "contact_confidence"})
+      for (const char* k : {"re_measured", "pattern", "contact_regime", "pattern_confidence",
+                            "contact_confidence", "re_on_target"})
         p[k] = it->second[k];
     }
     points.push_back(p);

@@ -146,10 +146,13 @@ std::string diagram_svg(const json& points, const std::string& title) {
     const int pattern = p["pattern"].is_number_integer() ? p["pattern"].get<int>() : 0;
     const std::string regime = p.value("contact_regime", "unclassified");
     const long job = p["job"];
-    const std::string tip =
-        xml_escape(fmt::format("job {}: I* {:g}, Re {:g} (target {:g}), {}, pattern {}, contact {}",
-                               job, istar, re, p["re"].get<double>(), p.value("state", "?"),
-                               pattern ? std::to_string(pattern) : "unclassified", regime));
+    // A finished run whose measured Re missed its target's tolerance (issue 17).
+    const bool off_target =
+        finished && p.value("re_on_target", json()).is_boolean() && !p["re_on_target"].get<bool>();
+    const std::string tip = xml_escape(fmt::format(
+        "job {}: I* {:g}, Re {:g} (target {:g}{}), {}, pattern {}, contact {}", job, istar, re,
+        p["re"].get<double>(), off_target ? ", off target" : "", p.value("state", "?"),
+        pattern ? std::to_string(pattern) : "unclassified", regime));
     for (int panel = 0; panel < 2; ++panel) {
       const LogAxes& ax = panel == 0 ? a : b;
       const double x = std::clamp(ax.px(re), ax.left, ax.left + ax.width);
@@ -165,6 +168,11 @@ std::string diagram_svg(const json& points, const std::string& title) {
           job, panel, tip);
       s += marker(shape, x, y, 6, finished && labelled ? colour : "none",
                   finished ? (labelled ? "#222" : "#999") : "#bbb");
+      if (off_target)
+        s += fmt::format(
+            "<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"9.5\" fill=\"none\" stroke=\"#c00\" "
+            "stroke-dasharray=\"2,2\" class=\"off-target\"/>",
+            x, y);
       if (panel == 0 && pattern)
         s += fmt::format(
             "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"8\" text-anchor=\"middle\" "
@@ -190,7 +198,7 @@ std::string diagram_svg(const json& points, const std::string& title) {
   }
   s += fmt::format(
       "<text x=\"575\" y=\"{:.0f}\" font-size=\"10\" fill=\"#666\">hollow: queued, running or "
-      "unclassified (at the target Re); {} point(s)</text>",
+      "unclassified (at the target Re); dashed red ring: off its target Re; {} point(s)</text>",
       ly + 22, drawn);
   s += "</svg>";
   return s;

@@ -61,9 +61,12 @@ std::unique_ptr<Effect<T>> integrate_bodies_for(const Assembly<T>& a) {
 template <class T>
 const std::vector<EffectRegistration<T>>& effect_registry() {
   static const std::vector<EffectRegistration<T>> registry = {
+      // Gravity first: it sets the tank bottom's force on the fluid at the step's start, before
+      // bounce-back's refilling reads the force (found by a resume test: a resumed run's first
+      // refill saw the unscaled force).
+      {"reynolds_control", reynolds_control_for<T>}, {"gravity_buoyancy", gravity_buoyancy_for<T>},
       {"bounce_back", bounce_back_for<T>},           {"walls", walls_for<T>},
-      {"collide_stream", collide_stream_for<T>},     {"reynolds_control", reynolds_control_for<T>},
-      {"gravity_buoyancy", gravity_buoyancy_for<T>}, {"integrate_bodies", integrate_bodies_for<T>},
+      {"collide_stream", collide_stream_for<T>},     {"integrate_bodies", integrate_bodies_for<T>},
   };
   return registry;
 }

@@ -19,45 +19,50 @@ class ReynoldsController final : public Effect<T> {
                      std::int64_t steps)
       : c_(c),
         down_(gravity.normalized()),
+        g_(gravity.norm()),
         u_target_(c.target * nu / length),
         fast_steps_(blocks(c.block, length)),
         window_steps_(c.window_block > 0 ? blocks(c.window_block, length) : 0),
         fast_until_(std::llround(c.fast_until * double(steps))) {}
 
   std::string name() const override { return "reynolds_control"; }
-  unsigned stages() const override { return kGeometry; }
+  unsigned stages() const override { return kGeometry | kForces; }
 
-  void run(Stage, World<T>& w) override {
+  void run(Stage stage, World<T>& w) override {
     const bool fast = w.time < double(fast_until_);
-    if (fast || window_steps_ > 0) sample(w, fast);
-    if (!fast) {
-      lowest_scale_ = std::min(lowest_scale_, scale_);
-      highest_scale_ = std::max(highest_scale_, scale_);
+    if (stage == kGeometry) {  // the scale of this step, before anything reads it
+      if (!fast) {
+        if (!in_window_) start_window();
+        lowest_scale_ = std::min(lowest_scale_, scale_);
+        highest_scale_ = std::max(highest_scale_, scale_);
+      }
+      w.gravity_scale = scale_;
+      return;
     }
-    w.gravity_scale = scale_;
+    if (fast || window_steps_ > 0) sample(w, fast);  // forces: this step's fluid force is in
   }
 
   void save(State& s) const override {
     s["memory"] = {scale_,
-                   double(started_),
-                   last_mean_,
-                   sum_,
+                   sum_u_,
+                   sum_drag_,
+                   sum_weight_,
                    double(in_block_),
-                   double(used_),
                    double(updates_),
                    first_update_time_,
                    lowest_scale_,
                    highest_scale_,
-                   double(in_window_)};
+                   double(in_window_),
+                   window_start_scale_};
   }
   void restore(const State& s) override {
     const auto& m = s.at("memory");
     if (m.size() != 11)
       throw std::runtime_error("checkpoint: reynolds_control's memory is malformed");
-    scale_ = m[0], started_ = m[1] != 0, last_mean_ = m[2], sum_ = m[3];
-    in_block_ = std::int64_t(m[4]), used_ = std::int64_t(m[5]), updates_ = int(m[6]);
-    first_update_time_ = m[7], lowest_scale_ = m[8], highest_scale_ = m[9];
-    in_window_ = m[10] != 0;
+    scale_ = m[0], sum_u_ = m[1], sum_drag_ = m[2], sum_weight_ = m[3];
+    in_block_ = std::int64_t(m[4]), updates_ = int(m[5]), first_update_time_ = m[6];
+    lowest_scale_ = m[7], highest_scale_ = m[8], in_window_ = m[9] != 0;
+    window_start_scale_ = m[10];
   }
 
   nlohmann::json report() const override {
@@ -80,48 +85,51 @@ class ReynoldsController final : public Effect<T> {
     return std::max<std::int64_t>(8, std::llround(lengths * length / u_target_));
   }
 
+  void start_window() {
+    in_window_ = true;
+    window_start_scale_ = scale_;
+    sum_u_ = sum_drag_ = sum_weight_ = 0, in_block_ = 0;
+  }
+
   void sample(const World<T>& w, bool fast) {
-    if (!fast && !in_window_) {  // the first step after the early fall: a fresh block
-      in_window_ = true;
-      sum_ = 0, in_block_ = 0, used_ = 0;
-    }
     const body::RigidBody* lowest = nullptr;
-    for (const auto& b : w.bodies)
-      if (b.motion() == body::Motion::free &&
-          (!lowest || b.pose().position.dot(down_) > lowest->pose().position.dot(down_)))
-        lowest = &b;
+    double drag = 0, weight = 0;
+    for (std::size_t b = 0; b < w.bodies.size(); ++b) {
+      const auto& body = w.bodies[b];
+      if (body.motion() != body::Motion::free) continue;
+      if (!lowest || body.pose().position.dot(down_) > lowest->pose().position.dot(down_))
+        lowest = &body;
+      drag -= w.hydro[b].force.dot(down_);
+      weight += (body.density() - 1) * body.shape().volume() * g_ * scale_;
+    }
     if (!lowest) return;
-    const std::int64_t block = fast ? fast_steps_ : window_steps_;
-    if (++in_block_ > (fast ? block / 2 : 0)) {
-      sum_ += lowest->pose().velocity.dot(down_);
-      ++used_;
-    }
-    if (in_block_ < block) return;
-    const double mean = sum_ / double(std::max<std::int64_t>(1, used_));
-    sum_ = 0, in_block_ = 0, used_ = 0;
-    if (!started_) {
-      started_ = last_mean_ > 0 && mean > 0 && std::abs(mean / last_mean_ - 1) < 0.1;
-      last_mean_ = mean;
-      if (!started_) return;
-    }
-    if (!(mean > 0)) return;  // rising or at rest: nothing a scale of gravity can read
-    scale_ *= std::clamp(std::pow(u_target_ / mean, c_.gain), 0.5, 2.0);
+    sum_u_ += lowest->pose().velocity.dot(down_);
+    sum_drag_ += drag, sum_weight_ += weight;
+    if (++in_block_ < (fast ? fast_steps_ : window_steps_)) return;
+    const double u = sum_u_ / double(in_block_), r = sum_drag_ / sum_weight_;
+    sum_u_ = sum_drag_ = sum_weight_ = 0, in_block_ = 0;
+    // Too early to read (still at rest, or rising): wait for the next block.
+    if (!(u > 0.2 * u_target_) || !(r > 0)) return;
+    scale_ *= std::clamp(r * std::pow(u_target_ / u, c_.gain), 0.5, 2.0);
+    if (!fast && c_.window_band > 0)
+      scale_ = std::clamp(scale_, window_start_scale_ * (1 - c_.window_band),
+                          window_start_scale_ * (1 + c_.window_band));
     if (updates_++ == 0) first_update_time_ = w.time;
   }
 
   ReynoldsControl c_;
   body::Vec3 down_;
-  double u_target_;
+  double g_, u_target_;
   std::int64_t fast_steps_, window_steps_, fast_until_;
   // Memory across steps (checkpointed).
   double scale_ = 1;
-  bool started_ = false;
-  double last_mean_ = 0, sum_ = 0;
-  std::int64_t in_block_ = 0, used_ = 0;
+  double sum_u_ = 0, sum_drag_ = 0, sum_weight_ = 0;
+  std::int64_t in_block_ = 0;
   int updates_ = 0;
   double first_update_time_ = 0;
   double lowest_scale_ = 1e300, highest_scale_ = 0;  // after the early fall
   bool in_window_ = false;
+  double window_start_scale_ = 1;
 };
 
 }  // namespace

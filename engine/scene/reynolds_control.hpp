@@ -6,20 +6,24 @@
 // results is the one whose fall has the target Re.
 //
 // The controller follows the lowest free body's speed u along gravity (the leader, which may
-// change as bodies interact) and, at the end of each block, scales gravity by
-// (u_target / u)^gain, u_target = Re nu / length, each correction kept within a factor 2.
-//   early fall (until fast_until of the run): blocks of `block` lengths of fall, u averaged over
-//     each block's second half; corrections start once two blocks agree within 10 % (the
-//     initial acceleration is over). A steady drag balance gives g ~ u^m, m from 1 (Stokes) to
-//     2 (Newton), so gain 1 removes a half to two thirds of the error per block.
+// change as bodies interact) and the free bodies' total drag D and buoyant weight W. At the end
+// of each block it scales gravity by (D/W) (u_target/u)^gain, u_target = Re nu / length, each
+// correction kept within a factor 2: if drag goes as u^gain, that is the weight whose steady
+// fall is at u_target, read before the body has reached its terminal speed (D/W < 1 while it
+// still accelerates), so corrections start with the first block. Contact forces between the
+// bodies cancel in the totals. gain 1.5 is the slope of a disk's drag at the paper's Re.
+//   early fall (until fast_until of the run): blocks of `block` lengths of fall;
 //   after (the classifier's window opens at half the run): blocks of `window_block` lengths,
-//     u averaged over the whole block, long enough not to follow a swing; 0 holds gravity.
+//     long enough not to follow a swing, gravity kept within window_band of its value at
+//     fast_until; window_block 0 holds it.
 // Why not hold it always: in the paper's periodic box a body falls through its own wake once a
 // pass, and at fixed gravity a single disk at Re 50 speeds up by 9 % over the run's last two
-// thirds (docs/SCENES.md), so a gravity held from the early fall misses the window's mean.
+// thirds (docs/SCENES.md), so a gravity held from the early fall misses the window's mean; the
+// band keeps the window's gravity within a stated few per cent.
 //
-// Joins the geometry stage (the step's start, before gravity_buoyancy reads
-// World::gravity_scale), so a resumed run sees the scale its unbroken twin did.
+// Joins the geometry stage (it sets World::gravity_scale for the step, before gravity_buoyancy
+// reads it; a resumed run so sees the scale its unbroken twin did) and the forces stage (this
+// step's fluid force is known there) to sample.
 #pragma once
 
 #include <memory>

@@ -210,8 +210,12 @@ const Section<ReynoldsControl>& reynolds_control_table() {
                 "lengths of fall at the target speed between two corrections")
         .number("window_block", &ReynoldsControl::window_block, Range::between(0, 1000),
                 "the same after fast_until, long enough not to follow a swing; 0: gravity held")
-        .number("gain", &ReynoldsControl::gain, Range::between(0.05, 2),
-                "each correction scales gravity by (u_target / u)^gain")
+        .number("window_band", &ReynoldsControl::window_band, Range::between(0, 1),
+                "after fast_until gravity stays within this share of its value then; 0: no "
+                "bound")
+        .number("gain", &ReynoldsControl::gain, Range::between(0.05, 3),
+                "each correction scales gravity by (drag / weight) (u_target / u)^gain: the "
+                "weight a steady drag D ~ u^gain needs at the target speed")
         .number("tolerance", &ReynoldsControl::tolerance, Range::between(1e-4, 1),
                 "|Re / target - 1| within which a finished run is on target");
     return s;
@@ -542,6 +546,7 @@ const Section<Scene>& scene_table() {
                              [](const Scene& d) { return fidelity_table().schema(d.fidelity); }})
         .object("contacts", &Scene::contacts, contacts_table())
         .object("reynolds_control", &Scene::reynolds_control, reynolds_control_table())
+        .object("perturbation", &Scene::perturbation, perturbation_table())
         .group("run", run)
         .group("checkpoint", checkpoint)
         .object("output", &Scene::output, output_table())

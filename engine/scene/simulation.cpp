@@ -4,6 +4,7 @@
 #include "scene/effect_registry.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numbers>
 
 namespace settler::scene {
@@ -96,8 +97,15 @@ Simulation<T>::Simulation(const Scene& scene)
     : scene_(scene), fluid_(config_with_tank(scene)), loop_(fluid_, bodies_) {
   fluid_.initialize([](int, int, int) { return std::array<double, 4>{0, 0, 0, 0}; });
   bool moving = false, free = false;
-  for (const auto& spec : scene.bodies) {
-    bodies_.emplace_back(make_shape(spec), spec.density, spec.initial, spec.motion);
+  for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
+    const BodySpec& spec = scene.bodies[i];
+    const auto shape = make_shape(spec);
+    const body::Pose release =
+        spec.motion == body::Motion::free
+            ? perturbed_release(spec.initial, scene.perturbation, i,
+                                std::cbrt(6 / std::numbers::pi * shape->volume()))
+            : spec.initial;
+    bodies_.emplace_back(shape, spec.density, release, spec.motion);
     if (spec.motion == body::Motion::prescribed) {
       const body::Pose start = spec.initial;
       bodies_.back().set_trajectory([start](double t) { return prescribed_pose(start, t); });

@@ -56,6 +56,7 @@ Scene two_disk_scene(const TwoDiskParameters& p) {
   s.faces = paper_faces();
   s.gravity = body::Vec3(0, -g, 0);
   s.tank_bottom = p.tank_bottom;
+  s.perturbation = p.perturbation;
   const body::Quat pitch = pitch_orientation(p.theta0);
   const double y_top = s.shape.ny - 6.27 * p.deq;
   for (const auto& [name, y] :
@@ -89,6 +90,7 @@ Scene two_disk_scene(const TwoDiskParameters& p) {
                   {"u_ref", p.u_ref},
                   {"re_control", p.re_control},
                   {"tank_bottom", p.tank_bottom},
+                  {"perturbation", perturbation_table().write(p.perturbation)},
                   {"aspect_ratio", ar},
                   {"re_dc", re_dc},
                   {"drag_correlation", "Clift et al. 1978, broadside disk"}};

@@ -32,6 +32,9 @@ struct TwoDiskParameters {
   // weight, so the periodic column does not accelerate downwards as a whole (without it a disk
   // at Re 50 speeds up by a further 2 % of its speed over a run, docs/SCENES.md).
   bool tank_bottom = true;
+  // A seeded tilt of each disk's axis out of the plane of release (scene/perturbation.hpp), so
+  // that planar or 3D motion is the physics' answer, reproducible from the seed.
+  ReleasePerturbation perturbation{0.5, 0, 1};
   int trajectory_every = 50, checkpoint_every = 10000, fields_every = 0;
   Fidelity fidelity;
 };

@@ -214,6 +214,32 @@ TEST(Sweep, ReynoldsControlIsPartOfTheIdentityAndOldJobsKeepTheirs) {
   EXPECT_EQ(job_from_params(on.params()).key(), on.key());
 }
 
+// Issue 17: the release perturbation (default tilt 0.5 deg, seed 1) is part of the identity;
+// a stored job without one had none.
+TEST(Sweep, ThePerturbationIsPartOfTheIdentityAndReadsBack) {
+  const auto base = sweep_from_json(tiny_sweep("p", {50})).jobs().at(0);
+  EXPECT_DOUBLE_EQ(base.perturbation.tilt, 0.5);
+  EXPECT_EQ(base.perturbation.seed, 1);
+  EXPECT_DOUBLE_EQ(base.scene_parameters(0).perturbation.tilt, 0.5);
+  json d = tiny_sweep("p", {50});
+  d["perturbation"] = {{"tilt", 0.5}, {"seed", 2}};
+  const auto other = sweep_from_json(d).jobs().at(0);
+  EXPECT_NE(base.key(), other.key());
+  EXPECT_EQ(job_from_params(other.params()).perturbation.seed, 2);
+  EXPECT_EQ(job_from_params(other.params()).key(), other.key());
+  d["perturbation"] = {{"tilt", 0}};
+  const auto none = sweep_from_json(d).jobs().at(0);
+  EXPECT_EQ(json::parse(none.params()).count("perturbation"), 0u);
+  EXPECT_FALSE(job_from_params(none.params()).perturbation.any());
+  d["perturbation"] = {{"tilt", 11}};
+  try {
+    sweep_from_json(d);
+    ADD_FAILURE() << "a tilt of 11 degrees was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("sweep.perturbation.tilt"), std::string::npos) << e.what();
+  }
+}
+
 // Issue 20: run.steps 1.5 ran as 1 step although the schema says integer.
 TEST(Sweep, IntegersAreIntegersNeverTruncated) {
   for (const char* field : {"steps", "checkpoint_every", "trajectory_every"}) {

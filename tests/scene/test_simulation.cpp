@@ -39,8 +39,8 @@ const json closed = {{"x_lo", "wall"}, {"x_hi", "wall"}, {"y_lo", "wall"},
 
 TEST(Simulation, SingleDiskInAPeriodicBoxBuildsNoLubricationOrContact) {
   scene::Simulation<float> sim(make(json::array({disk("a", 25)}), json::object()));
-  EXPECT_EQ(sim.active_effects(), (Names{"bounce_back+refill", "periodic", "collide_stream",
-                                         "gravity_buoyancy", "integrate_bodies"}));
+  EXPECT_EQ(sim.active_effects(), (Names{"gravity_buoyancy", "bounce_back+refill", "periodic",
+                                         "collide_stream", "integrate_bodies"}));
   EXPECT_EQ(sim.contacts(), nullptr);
   for (int s = 0; s < 20; ++s) sim.step();
   EXPECT_LT(sim.bodies()[0].pose().velocity.y(), 0);  // it falls
@@ -161,9 +161,8 @@ TEST(EffectList, TheRegistryListsEveryEffectOnceInTheOrderTheyRun) {
   const auto& r = scene::effect_registry<float>();
   std::vector<std::string> names;
   for (const auto& e : r) names.push_back(e.name);
-  EXPECT_EQ(names,
-            (std::vector<std::string>{"bounce_back", "walls", "collide_stream", "reynolds_control",
-                                      "gravity_buoyancy", "integrate_bodies"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"reynolds_control", "gravity_buoyancy", "bounce_back",
+                                             "walls", "collide_stream", "integrate_bodies"}));
 }
 
 // The Reynolds controller sets the scale gravity_buoyancy reads: without it there is nothing to

@@ -49,6 +49,8 @@ inline std::filesystem::path seeded_state(const std::string& name) {
         {"seconds", 12.5},
         {"mlups", 150.0},
         {"re_measured", 90.0 + 80 * k},
+        // Job 1 (target 100) fell at 90: off its target, as its result says.
+        {"re_on_target", k == 0 ? json(false) : json(nullptr)},
         {"pattern", labels[k]["pattern"]},
         {"contact_regime", labels[k]["contact_regime"]},
         {"classification",

@@ -97,6 +97,14 @@ TEST_F(Fixture, ReadsAreOpenAndListCampaignsJobsResultsAndTheDiagram) {
     ++anchors;
   EXPECT_EQ(anchors, 8u);  // every point in both panels
   EXPECT_NE(r->body.find("(b) contact regimes"), std::string::npos);
+  // Issue 17: the run off its target Re is ringed in both panels, and the points say so.
+  std::size_t rings = 0;
+  for (std::size_t at = 0; (at = r->body.find("class=\"off-target\"", at)) != std::string::npos;
+       ++at)
+    ++rings;
+  EXPECT_EQ(rings, 2u);
+  EXPECT_EQ(points[0]["re_on_target"], false);
+  EXPECT_TRUE(points[1]["re_on_target"].is_null());
 }
 
 TEST_F(Fixture, ArtifactsAreServedAndNothingOutsideTheJobDirectory) {
