@@ -12,6 +12,7 @@
 
 #include <fmt/format.h>
 
+#include "compare.hpp"
 #include "daemon.hpp"
 #include "estimate.hpp"
 #include "input.hpp"
@@ -175,14 +176,41 @@ void add_status(CLI::App& app) {
 }
 
 void add_diagram(CLI::App& app) {
-  auto* c = app.add_subcommand("diagram", "The phase diagram so far, as a text grid");
+  auto* c = app.add_subcommand(
+      "diagram", "The phase diagram so far, as a text grid; --compare paper scores it");
   auto state = std::make_shared<std::string>(default_state());
   auto campaign = std::make_shared<std::string>();
+  auto compare = std::make_shared<std::string>();
+  auto results = std::make_shared<std::string>();
+  auto as_json = std::make_shared<bool>(false);
   add_state_option(c, state);
   c->add_option("--campaign", *campaign, "Only this campaign's jobs");
+  c->add_option("--compare", *compare,
+                "Score against a reference: 'paper' (schema/reference/paper-diagram.json, "
+                "compiled in) or a reference file of that form");
+  c->add_option("--results", *results,
+                "With --compare: results from an export (settler export: a .json or .csv file, "
+                "or a folder of them) instead of the state directory")
+      ->check(CLI::ExistingPath);
+  c->add_flag("--json", *as_json, "With --compare: the comparison as JSON");
   c->callback([=] {
-    auto store = open_store(*state, false);
-    std::fputs(orch::diagram_text(*store, *campaign).c_str(), stdout);
+    if (compare->empty()) {
+      if (!results->empty() || *as_json)
+        throw CLI::ValidationError("--results and --json", "need --compare");
+      auto store = open_store(*state, false);
+      std::fputs(orch::diagram_text(*store, *campaign).c_str(), stdout);
+      return;
+    }
+    const json reference = *compare == "paper" ? orch::paper_reference() : read_document(*compare);
+    json rows;
+    if (!results->empty()) {
+      if (!campaign->empty()) throw CLI::ValidationError("--campaign", "not with --results");
+      rows = orch::results_from_export(*results);
+    } else {
+      rows = open_store(*state, false)->results(*campaign);
+    }
+    const json c = orch::compare_with_reference(reference, rows);
+    std::fputs(*as_json ? (c.dump(2) + "\n").c_str() : orch::comparison_text(c).c_str(), stdout);
   });
 }
 

@@ -14,7 +14,19 @@ add_custom_command(
   COMMENT "Embedding the SQL migrations"
   VERBATIM)
 
+# The paper's diagram as data (schema/reference/paper-diagram.json), compiled in.
+set(SETTLER_REFERENCE_JSON ${PROJECT_SOURCE_DIR}/schema/reference/paper-diagram.json)
+set(SETTLER_REFERENCE_CPP ${CMAKE_CURRENT_BINARY_DIR}/paper_reference.cpp)
+add_custom_command(
+  OUTPUT ${SETTLER_REFERENCE_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${SETTLER_REFERENCE_CPP} -DIN=${SETTLER_REFERENCE_JSON}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_reference.cmake
+  DEPENDS ${SETTLER_REFERENCE_JSON} ${CMAKE_CURRENT_SOURCE_DIR}/embed_reference.cmake
+  COMMENT "Embedding the paper's diagram"
+  VERBATIM)
+
 add_library(settler_orchestrator
+  compare.cpp
   daemon.cpp
   estimate.cpp
   executor.cpp
@@ -27,6 +39,7 @@ add_library(settler_orchestrator
   store.cpp
   sweep.cpp
   ${SETTLER_MIGRATIONS_CPP}
+  ${SETTLER_REFERENCE_CPP}
 )
 target_include_directories(settler_orchestrator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(settler_orchestrator PUBLIC settler_engine SQLite::SQLite3 fmt::fmt

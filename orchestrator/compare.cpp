@@ -1,0 +1,294 @@
+// Scoring results against the paper's diagram (see compare.hpp).
+#include "compare.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace settler::orchestrator {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+json paper_reference() {
+  return json::parse(paper_reference_text());
+}
+
+namespace {
+
+bool allowed(const json& set, const json& label) {
+  for (const auto& a : set)
+    if (a == label) return true;
+  return false;
+}
+
+// The entry's allowed set as text: "{1}", "{single, none}".
+std::string set_text(const json& set) {
+  std::string out;
+  for (const auto& a : set)
+    out += (out.empty() ? "" : ", ") + (a.is_string() ? a.get<std::string>() : a.dump());
+  return "{" + out + "}";
+}
+
+struct Tally {
+  int agree = 0, compared = 0, low_agree = 0, low_compared = 0;
+  void add(bool agrees, bool low) {
+    ++compared, agree += agrees;
+    if (low) ++low_compared, low_agree += agrees;
+  }
+  json to_json() const {
+    return {{"agree", agree},
+            {"compared", compared},
+            {"low_confidence", {{"agree", low_agree}, {"compared", low_compared}}}};
+  }
+};
+
+double number_or(const json& v, double fallback) {
+  return v.is_number() ? v.get<double>() : fallback;
+}
+
+std::string deq_of(const json& row) {
+  if (row.contains("params") && row["params"].is_object() && row["params"].contains("deq"))
+    return fmt::format("{:g}", row["params"]["deq"].get<double>());
+  if (row.contains("deq") && row["deq"].is_number())
+    return fmt::format("{:g}", row["deq"].get<double>());
+  return "unknown";
+}
+
+}  // namespace
+
+json compare_with_reference(const json& reference, const json& results, const CompareOptions& o) {
+  Tally patterns, contacts;
+  std::map<std::string, std::pair<Tally, Tally>> by_deq;
+  json entries = json::array();
+  int matched_entries = 0;
+  for (const auto& e : reference.at("entries")) {
+    const double istar = e.at("istar");
+    const auto theta = e.at("theta0");
+    const bool point = e.at("kind") == "point";
+    json matches = json::array();
+    for (const auto& r : results) {
+      if (r.value("status", "") != "done" || !r.contains("re_measured") ||
+          !r["re_measured"].is_number())
+        continue;
+      const double re = r["re_measured"], ri = r.at("istar"), th = number_or(r["theta0"], 60);
+      if (std::abs(ri / istar - 1) > o.istar_tolerance) continue;
+      if (th < theta.at(0).get<double>() - 1e-9 || th > theta.at(1).get<double>() + 1e-9) continue;
+      const bool inside =
+          point ? std::abs(re / e.at("re").get<double>() - 1) <= o.point_tolerance
+                : re >= e.at("re_from").get<double>() && re <= e.at("re_to").get<double>();
+      if (!inside) continue;
+      const json pattern = r.value("pattern", json("unclassified"));
+      const json regime = r.value("contact_regime", json("unclassified"));
+      const double pc = number_or(r.value("pattern_confidence", json()), 0);
+      const double cc = number_or(r.value("contact_confidence", json()), 0);
+      json m = {{"job", r.value("job", json())},
+                {"key", r.value("key", json())},
+                {"deq", deq_of(r)},
+                {"re_measured", re},
+                {"re_on_target", r.value("re_on_target", json())},
+                {"pattern", pattern},
+                {"contact_regime", regime},
+                {"pattern_confidence", pc},
+                {"contact_confidence", cc},
+                {"pattern_agrees", nullptr},
+                {"contact_agrees", nullptr}};
+      auto& per = by_deq[m["deq"].get<std::string>()];
+      if (!e.at("patterns").empty()) {
+        const bool ok = allowed(e["patterns"], pattern);
+        m["pattern_agrees"] = ok;
+        patterns.add(ok, pc < o.low_confidence);
+        per.first.add(ok, pc < o.low_confidence);
+      }
+      if (!e.at("contact_regimes").empty()) {
+        const bool ok = allowed(e["contact_regimes"], regime);
+        m["contact_agrees"] = ok;
+        contacts.add(ok, cc < o.low_confidence);
+        per.second.add(ok, cc < o.low_confidence);
+      }
+      matches.push_back(m);
+    }
+    matched_entries += !matches.empty();
+    json out = {{"id", e["id"]},
+                {"kind", e["kind"]},
+                {"istar", istar},
+                {"patterns", e["patterns"]},
+                {"contact_regimes", e["contact_regimes"]},
+                {"certainty", e["certainty"]},
+                {"source", e["source"]},
+                {"matches", matches}};
+    if (point)
+      out["re"] = e["re"];
+    else
+      out["re_from"] = e["re_from"], out["re_to"] = e["re_to"];
+    entries.push_back(out);
+  }
+  json deqs = json::object();
+  for (const auto& [deq, t] : by_deq)
+    deqs[deq] = {{"patterns", t.first.to_json()}, {"contact_regimes", t.second.to_json()}};
+  return {{"reference", reference.value("title", "")},
+          {"matching",
+           {{"point_tolerance", o.point_tolerance},
+            {"istar_tolerance", o.istar_tolerance},
+            {"low_confidence", o.low_confidence}}},
+          {"entries", entries},
+          {"totals",
+           {{"patterns", patterns.to_json()},
+            {"contact_regimes", contacts.to_json()},
+            {"entries", entries.size()},
+            {"entries_matched", matched_entries}}},
+          {"by_deq", deqs}};
+}
+
+std::string comparison_text(const json& c) {
+  std::string out = fmt::format("{}\n", c.value("reference", "the paper's diagram"));
+  for (const auto& e : c["entries"]) {
+    const std::string where =
+        e["kind"] == "point"
+            ? fmt::format("Re {:g}", e["re"].get<double>())
+            : fmt::format("Re {:g}-{:g}", e["re_from"].get<double>(), e["re_to"].get<double>());
+    out += fmt::format("{:<16} I* {:<8g} {:<12} paper: patterns {} contacts {} ({})\n",
+                       e["id"].get<std::string>(), e["istar"].get<double>(), where,
+                       set_text(e["patterns"]), set_text(e["contact_regimes"]),
+                       e["certainty"].get<std::string>());
+    if (e["matches"].empty()) out += "    no finished job matches\n";
+    for (const auto& m : e["matches"]) {
+      auto mark = [](const json& v) {
+        return v.is_null() ? std::string("")
+                           : std::string(v.get<bool>() ? " (agrees)" : " (differs)");
+      };
+      const std::string pattern =
+          m["pattern"].is_string() ? m["pattern"].get<std::string>() : m["pattern"].dump();
+      out += fmt::format(
+          "    job {} (d_eq {}, Re {:.1f}{}): pattern {}{}{}, contacts {}{}{}\n",
+          m["job"].is_null() ? std::string("?") : m["job"].dump(), m["deq"].get<std::string>(),
+          m["re_measured"].get<double>(),
+          m["re_on_target"].is_boolean() && !m["re_on_target"].get<bool>() ? ", off target" : "",
+          pattern, mark(m["pattern_agrees"]),
+          m["pattern_confidence"].get<double>() < c["matching"]["low_confidence"].get<double>()
+              ? " [low confidence]"
+              : "",
+          m["contact_regime"].get<std::string>(), mark(m["contact_agrees"]),
+          m["contact_confidence"].get<double>() < c["matching"]["low_confidence"].get<double>()
+              ? " [low confidence]"
+              : "");
+    }
+  }
+  const auto line = [](const char* what, const json& t) {
+    return fmt::format("{}: {} agree of {} compared (low confidence: {} of {})", what,
+                       t["agree"].get<int>(), t["compared"].get<int>(),
+                       t["low_confidence"]["agree"].get<int>(),
+                       t["low_confidence"]["compared"].get<int>());
+  };
+  const auto& t = c["totals"];
+  out += fmt::format("\n{}\n{}\nentries with a matching job: {} of {}\n",
+                     line("patterns", t["patterns"]), line("contact regimes", t["contact_regimes"]),
+                     t["entries_matched"].get<int>(), t["entries"].get<int>());
+  for (const auto& [deq, d] : c["by_deq"].items())
+    out += fmt::format("  d_eq {}: {}; {}\n", deq, line("patterns", d["patterns"]),
+                       line("contact regimes", d["contact_regimes"]));
+  return out;
+}
+
+namespace {
+
+// One CSV line into fields ("..." quoting with "" inside, as report.cpp's csv_field writes).
+std::vector<std::string> csv_fields(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"')
+        out.back() += '"', ++i;
+      else if (c == '"')
+        quoted = false;
+      else
+        out.back() += c;
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      out.emplace_back();
+    } else if (c != '\r') {
+      out.back() += c;
+    }
+  }
+  return out;
+}
+
+json rows_from_csv(const fs::path& p) {
+  std::ifstream in(p);
+  std::string line;
+  if (!std::getline(in, line)) throw std::runtime_error(p.string() + ": empty");
+  const auto header = csv_fields(line);
+  json rows = json::array();
+  for (int n = 2; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    const auto f = csv_fields(line);
+    if (f.size() != header.size())
+      throw std::runtime_error(fmt::format("{}:{}: {} fields, the header has {}", p.string(), n,
+                                           f.size(), header.size()));
+    json row;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const std::string& k = header[i];
+      if (f[i].empty()) {
+        row[k] = nullptr;
+        continue;
+      }
+      if (k == "status" || k == "contact_regime" || k == "key" ||
+          (k == "pattern" && f[i] == "unclassified")) {
+        row[k] = f[i];
+        continue;
+      }
+      try {
+        row[k] = json::parse(f[i]);
+      } catch (const json::parse_error&) {
+        row[k] = f[i];
+      }
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+json rows_from_file(const fs::path& p) {
+  if (p.extension() == ".csv") return rows_from_csv(p);
+  std::ifstream in(p);
+  if (!in) throw std::runtime_error(p.string() + ": cannot read");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw std::runtime_error(p.string() + ": not valid JSON: " + e.what());
+  }
+  if (j.is_object() && j.contains("results")) j = j["results"];
+  if (!j.is_array())
+    throw std::runtime_error(p.string() + ": not a results export (an array of rows)");
+  return j;
+}
+
+}  // namespace
+
+json results_from_export(const fs::path& path) {
+  if (!fs::is_directory(path)) return rows_from_file(path);
+  // A folder: its JSON exports, or its CSV ones if it has none (both would count rows twice).
+  json rows = json::array();
+  std::vector<fs::path> files;
+  for (const char* ext : {".json", ".csv"}) {
+    for (const auto& f : fs::directory_iterator(path))
+      if (f.path().extension() == ext) files.push_back(f.path());
+    if (!files.empty()) break;
+  }
+  if (files.empty()) throw std::runtime_error(path.string() + ": no *.json or *.csv export in it");
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files)
+    for (auto& r : rows_from_file(f)) rows.push_back(std::move(r));
+  return rows;
+}
+
+}  // namespace settler::orchestrator

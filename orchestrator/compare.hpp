@@ -1,0 +1,40 @@
+// Agreement with the paper as a number the service computes (issue 17): each entry of the
+// paper's diagram (schema/reference/paper-diagram.json, compiled in) against the finished jobs
+// that match it.
+//   point: the same Table 1 I* (within 1 %), theta0 in the entry's range, the measured Re
+//          within 10 % of the entry's;
+//   range: the same I* and theta0 rule, the measured Re inside [re_from, re_to].
+// A label agrees when it is in the entry's allowed set; an entry with an empty set does not
+// compare that label. `unclassified` is compared and disagrees (the service gave no label);
+// labels of confidence below 0.5 count and are also totalled apart. Jobs that did not finish
+// (status other than done) or have no measured Re are not compared. A job may match several
+// entries (a point inside a range): each pair is counted.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace settler::orchestrator {
+
+const char* paper_reference_text();  // the file as compiled in
+nlohmann::json paper_reference();    // parsed
+
+struct CompareOptions {
+  double point_tolerance = 0.10;  // |Re / Re_entry - 1| for a point
+  double istar_tolerance = 0.01;  // relative, to tell a Table 1 I*
+  double low_confidence = 0.5;    // below: counted, and totalled apart
+};
+
+// results: rows as Store::results() or `settler export --format json` give them.
+nlohmann::json compare_with_reference(const nlohmann::json& reference,
+                                      const nlohmann::json& results,
+                                      const CompareOptions& options = {});
+std::string comparison_text(const nlohmann::json& comparison);
+
+// Result rows from an export: a JSON file (settler export --format json), a CSV file (settler
+// export), or a folder: every *.json and *.csv in it. Throws std::runtime_error naming the file.
+nlohmann::json results_from_export(const std::filesystem::path& path);
+
+}  // namespace settler::orchestrator
