@@ -50,6 +50,7 @@ void add_scene(CLI::App& app) {
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   two->add_option("--seed", p->perturbation.seed, "Seed of the release perturbation")
+      ->check(CLI::Range(std::int64_t(0), std::int64_t(1) << 53))
       ->capture_default_str();
   two->add_flag("!--no-re-control", p->re_control,
                 "Keep the Clift-based gravity (default: scale it during the early fall until the "

@@ -10,6 +10,8 @@
 
 #include <fmt/format.h>
 
+#include "job_state.hpp"
+
 namespace settler::orchestrator {
 
 using nlohmann::json;
@@ -73,7 +75,7 @@ json compare_with_reference(const json& reference, const json& results, const Co
     const bool point = e.at("kind") == "point";
     json matches = json::array();
     for (const auto& r : results) {
-      if (r.value("status", "") != "done" || !r.contains("re_measured") ||
+      if (r.value("status", "") != name_of(JobState::done) || !r.contains("re_measured") ||
           !r["re_measured"].is_number())
         continue;
       const double re = r["re_measured"], ri = r.at("istar"), th = number_or(r["theta0"], 60);

@@ -215,6 +215,10 @@ const params::Section<Sweep>& sweep_table() {
                  "Scale gravity during the fall until the leading disk is at its target Re "
                  "(within 3 %, or the result says off target); false: the Clift-based gravity "
                  "alone, and the point lands where it falls.")
+        .boolean("tank_bottom", &Sweep::tank_bottom,
+                 "Balance the disks' buoyant weight by a uniform force on the fluid, so the "
+                 "periodic column does not fall as a whole (settler's reading of the paper's "
+                 "'very deep tank')")
         .object("perturbation", &Sweep::perturbation, scene::perturbation_table())
         .integer("threads", &Sweep::threads, 1, 256,
                  "OpenMP threads per job; the daemon runs as many jobs as fit in its cores.")
@@ -335,6 +339,7 @@ std::vector<JobSpec> Sweep::jobs() const {
         JobSpec s;
         s.istar = i, s.re = r, s.theta0 = t, s.d2 = d, s.fidelity = fidelity;
         s.re_control = re_control;
+        s.tank_bottom = tank_bottom;
         s.perturbation = perturbation;
         out.push_back(s);
       }

@@ -51,7 +51,7 @@ struct Sweep {
   // Instead of the istar x re grid, explicit (I*, Re) points (what `settler refine` proposes).
   std::vector<std::pair<double, double>> points;
   Fidelity fidelity;
-  bool re_control = true;
+  bool re_control = true, tank_bottom = true;
   scene::ReleasePerturbation perturbation{0.5, 0, 1};
   int threads = 1, priority = 0, max_failures = 3, checkpoint_every = 2000;
   std::optional<DayWindow> window;

@@ -27,9 +27,10 @@ scene::TwoDiskParameters base(double deq, std::int64_t steps) {
   p.trajectory_every = 10;
   p.checkpoint_every = 0;
   // Stress tests of the numerics, measured as docs/ACCURACY.md gives them: gravity as the
-  // builder sets it (some cases zero it) and no tank bottom.
+  // builder sets it (some cases zero it), no tank bottom, the release unperturbed.
   p.re_control = false;
   p.tank_bottom = false;
+  p.perturbation = {};
   return p;
 }
 

@@ -131,6 +131,10 @@ template <class T>
 void FluidLattice<T>::set_uniform_force(const Vec3& f) {
   if (args_.force_mode != ForceMode::uniform)
     throw std::logic_error("set_uniform_force: the lattice was built without a uniform force");
+  for (double x : f)
+    if (!(std::abs(x) < 1e-2))
+      throw std::invalid_argument(fmt::format(
+          "set_uniform_force: component {} must be finite and below 1e-2 in lattice units", x));
   config_.body_force = f;
   for (int a = 0; a < 3; ++a) args_.uniform_force[a] = T(f[a]);
 }

@@ -95,8 +95,10 @@ json classify_directory(const std::filesystem::path& dir) {
     try {
       const json result = json::parse(r);
       status = enum_names(RunStatus{}).find(result.value("status", ""));
-      if (result.contains("gravity_used") && s.gravity.norm() > 0) {
-        const auto& g = result["gravity_used"];
+      const char* key =
+          result.contains("gravity_window_mean") ? "gravity_window_mean" : "gravity_used";
+      if (result.contains(key) && s.gravity.norm() > 0) {
+        const auto& g = result[key];
         gravity_scale = body::Vec3(g.at(0), g.at(1), g.at(2)).norm() / s.gravity.norm();
       }
     } catch (const json::exception&) {

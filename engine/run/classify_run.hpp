@@ -21,8 +21,9 @@ namespace settler::run {
 double equivalent_diameter(const scene::Scene& s);
 
 // Runs that are not two free bodies settling under gravity are "unclassified", with the reason.
-// gravity_scale: what the run's gravity was scaled by (the Reynolds controller's; result.json
-// has it as gravity_used), so forces are scaled by the buoyant weight the bodies fell under.
+// gravity_scale: what the run's gravity was scaled by (the Reynolds controller's mean over its
+// window; result.json has it as gravity_window_mean), so forces are scaled by the buoyant
+// weight the bodies fell under.
 nlohmann::json classify_trajectory(const scene::Scene& s, const io::Trajectory& t,
                                    double gravity_scale = 1);
 

@@ -322,15 +322,22 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
     effects.push_back({{"name", e.name}, {"seconds", e.seconds}});
     if (!e.report.is_null()) effects.back()["report"] = e.report;
   }
-  // The gravity the bodies fell under at the end (the Reynolds controller may have scaled it).
+  // The gravity the bodies fell under at the end (the Reynolds controller may have scaled it),
+  // and its mean after the controller's early fall, which scales the forces for the labels.
   const body::Vec3 gravity = sim.loop().world().gravity_scale * s.gravity;
+  double label_scale = sim.loop().world().gravity_scale;
+  for (const auto& e : sim.loop().timings())
+    if (e.report.is_object() && e.report.contains("gravity_scale_after_fast") &&
+        e.report["gravity_scale_after_fast"].is_object())
+      label_scale = double(e.report["gravity_scale_after_fast"]["mean"]);
+  const body::Vec3 window_gravity = label_scale * s.gravity;
   const auto& trajectory = out.trajectory();
   double re = NAN;
   if (!s.bodies.empty() && !trajectory.bodies()[0].empty()) {
     // Section 5's observables as a table beside the trajectory; the forces scaled by one
     // body's buoyant weight (1 where there is no gravity).
     const auto& b0 = sim.bodies()[0];
-    const double w = std::abs(b0.density() - 1) * b0.shape().volume() * gravity.norm();
+    const double w = std::abs(b0.density() - 1) * b0.shape().volume() * window_gravity.norm();
     const auto obs =
         analysis::observables(trajectory, equivalent_diameter(s), w > 0 ? w : 1.0, s.viscosity);
     analysis::write_csv(obs, o.out / "observables.csv");
@@ -356,9 +363,10 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
       {"re_measured", std::isfinite(re) ? json(re) : json(nullptr)},
       {"re_method", "eq 5.2: mean -u_y of the lowest body over the second half, x d_eq / nu"},
       {"gravity_used", {gravity.x(), gravity.y(), gravity.z()}},
+      {"gravity_window_mean", {window_gravity.x(), window_gravity.y(), window_gravity.z()}},
   };
   add_reynolds_target(r.json, s, re);
-  add_classification(r.json, s, trajectory, r.status, sim.loop().world().gravity_scale);
+  add_classification(r.json, s, trajectory, r.status, label_scale);
   write_json(o.out / "result.json", r.json);
   stop_requested = 0;  // a later run in this process starts afresh
   return r;

@@ -52,6 +52,9 @@ std::vector<std::string> StepLoop<T>::active_effects() const {
   return names;
 }
 
+// Effects' memory is keyed by name ("effect/NAME/KEY"; names are unique in a loop), so a change
+// of the registry's order keeps old checkpoints readable. Checkpoints written before keyed it by
+// position too ("effectI/NAME/KEY"): restore reads those where the name-keyed form is absent.
 template <class T>
 void StepLoop<T>::save(State& s) const {
   s["loop/time"] = {world_.time};
@@ -59,8 +62,8 @@ void StepLoop<T>::save(State& s) const {
     State own;
     effects_[i]->save(own);
     for (auto& [key, value] : own)
-      s[fmt::format("effect{}/{}/{}", i, effects_[i]->name(), key)] = std::move(value);
-    s[fmt::format("effect{}/{}/seconds", i, effects_[i]->name())] = {seconds_[i]};
+      s[fmt::format("effect/{}/{}", effects_[i]->name(), key)] = std::move(value);
+    s[fmt::format("effect/{}/seconds", effects_[i]->name())] = {seconds_[i]};
   }
 }
 
@@ -68,14 +71,22 @@ template <class T>
 void StepLoop<T>::restore(const State& s) {
   world_.time = s.at("loop/time").at(0);
   for (std::size_t i = 0; i < effects_.size(); ++i) {
-    const std::string prefix = fmt::format("effect{}/{}/", i, effects_[i]->name());
+    const std::string name = effects_[i]->name();
     State own;
+    const std::string prefix = "effect/" + name + "/";
     for (const auto& [key, value] : s)
       if (key.rfind(prefix, 0) == 0) own[key.substr(prefix.size())] = value;
+    if (own.empty())  // an older checkpoint: "effect<position>/NAME/KEY"
+      for (const auto& [key, value] : s) {
+        const std::size_t slash = key.find('/');
+        if (key.rfind("effect", 0) != 0 || slash == std::string::npos || slash == 6) continue;
+        if (key.find_first_not_of("0123456789", 6) != slash) continue;
+        if (key.compare(slash + 1, name.size() + 1, name + "/") != 0) continue;
+        own[key.substr(slash + name.size() + 2)] = value;
+      }
     if (!own.count("seconds"))
       throw std::runtime_error(
-          fmt::format("checkpoint: it holds no state of effect {} '{}' (a different scene?)", i,
-                      effects_[i]->name()));
+          fmt::format("checkpoint: it holds no state of effect '{}' (a different scene?)", name));
     seconds_[i] = own["seconds"].at(0);
     effects_[i]->restore(own);
   }

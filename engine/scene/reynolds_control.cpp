@@ -35,6 +35,7 @@ class ReynoldsController final : public Effect<T> {
         if (!in_window_) start_window();
         lowest_scale_ = std::min(lowest_scale_, scale_);
         highest_scale_ = std::max(highest_scale_, scale_);
+        window_scale_sum_ += scale_, ++window_scale_steps_;
       }
       w.gravity_scale = scale_;
       return;
@@ -53,21 +54,32 @@ class ReynoldsController final : public Effect<T> {
                    lowest_scale_,
                    highest_scale_,
                    double(in_window_),
-                   window_start_scale_};
+                   window_start_scale_,
+                   window_sum_u_,
+                   double(window_samples_),
+                   last_mean_,
+                   window_scale_sum_,
+                   double(window_scale_steps_)};
   }
   void restore(const State& s) override {
     const auto& m = s.at("memory");
-    if (m.size() != 11)
+    if (m.size() != 16)
       throw std::runtime_error("checkpoint: reynolds_control's memory is malformed");
     scale_ = m[0], sum_u_ = m[1], sum_drag_ = m[2], sum_weight_ = m[3];
     in_block_ = std::int64_t(m[4]), updates_ = int(m[5]), first_update_time_ = m[6];
     lowest_scale_ = m[7], highest_scale_ = m[8], in_window_ = m[9] != 0;
-    window_start_scale_ = m[10];
+    window_start_scale_ = m[10], window_sum_u_ = m[11];
+    window_samples_ = std::int64_t(m[12]);
+    last_mean_ = m[13], window_scale_sum_ = m[14], window_scale_steps_ = std::int64_t(m[15]);
   }
 
   nlohmann::json report() const override {
     nlohmann::json window = nullptr;
-    if (highest_scale_ > 0) window = {{"lowest", lowest_scale_}, {"highest", highest_scale_}};
+    if (highest_scale_ > 0)
+      window = {
+          {"lowest", lowest_scale_},
+          {"highest", highest_scale_},
+          {"mean", window_scale_sum_ / double(std::max<std::int64_t>(1, window_scale_steps_))}};
     return {{"target", c_.target},
             {"u_target", u_target_},
             {"gravity_scale", scale_},
@@ -88,7 +100,8 @@ class ReynoldsController final : public Effect<T> {
   void start_window() {
     in_window_ = true;
     window_start_scale_ = scale_;
-    sum_u_ = sum_drag_ = sum_weight_ = 0, in_block_ = 0;
+    sum_u_ = sum_drag_ = sum_weight_ = window_sum_u_ = window_scale_sum_ = 0;
+    in_block_ = window_samples_ = window_scale_steps_ = 0;
   }
 
   void sample(const World<T>& w, bool fast) {
@@ -103,18 +116,31 @@ class ReynoldsController final : public Effect<T> {
       weight += (body.density() - 1) * body.shape().volume() * g_ * scale_;
     }
     if (!lowest) return;
-    sum_u_ += lowest->pose().velocity.dot(down_);
+    const double speed = lowest->pose().velocity.dot(down_);
+    sum_u_ += speed;
     sum_drag_ += drag, sum_weight_ += weight;
+    if (!fast) window_sum_u_ += speed, ++window_samples_;
     if (++in_block_ < (fast ? fast_steps_ : window_steps_)) return;
-    const double u = sum_u_ / double(in_block_), r = sum_drag_ / sum_weight_;
+    // Early: this block's mean speed. After: the window's mean so far, since the window's mean
+    // Re is what is measured (a swinging pair's leader changes speed by 10 % from block to block).
+    const double u = fast ? sum_u_ / double(in_block_) : window_sum_u_ / double(window_samples_);
+    const double r = sum_drag_ / sum_weight_;
     sum_u_ = sum_drag_ = sum_weight_ = 0, in_block_ = 0;
-    // Too early to read (still at rest, or rising): wait for the next block.
+    // Too early to read (still at rest, or rising): wait for the next block. The first
+    // correction also waits for two blocks whose speeds agree within 10 %: the fluid force
+    // holds the added mass's reaction, so drag / weight stays near 1 while a thin disk still
+    // accelerates, and a correction then would overshoot.
     if (!(u > 0.2 * u_target_) || !(r > 0)) return;
+    if (updates_ == 0 && fast) {
+      const bool steady = last_mean_ > 0 && std::abs(u / last_mean_ - 1) < 0.1;
+      last_mean_ = u;
+      if (!steady) return;
+    }
     scale_ *= std::clamp(r * std::pow(u_target_ / u, c_.gain), 0.5, 2.0);
     if (!fast && c_.window_band > 0)
       scale_ = std::clamp(scale_, window_start_scale_ * (1 - c_.window_band),
                           window_start_scale_ * (1 + c_.window_band));
-    if (updates_++ == 0) first_update_time_ = w.time;
+    if (updates_++ == 0) first_update_time_ = w.time + 1;  // the step this one ends
   }
 
   ReynoldsControl c_;
@@ -130,6 +156,11 @@ class ReynoldsController final : public Effect<T> {
   double lowest_scale_ = 1e300, highest_scale_ = 0;  // after the early fall
   bool in_window_ = false;
   double window_start_scale_ = 1;
+  double window_sum_u_ = 0;  // the lowest body's speed summed since fast_until
+  std::int64_t window_samples_ = 0;
+  double last_mean_ = 0;         // the last block's speed, until the first correction
+  double window_scale_sum_ = 0;  // the applied scale summed over the steps since fast_until
+  std::int64_t window_scale_steps_ = 0;
 };
 
 }  // namespace
@@ -149,6 +180,12 @@ std::unique_ptr<Effect<T>> make_reynolds_control(const Scene& s) {
         (!lowest || b.initial.position.dot(down) > lowest->initial.position.dot(down)))
       lowest = &b;
   if (!lowest) refuse("needs a free body to fall");
+  for (const auto& b : s.bodies)
+    if (b.motion == body::Motion::free && !(b.density > 1))
+      refuse(
+          fmt::format("body '{}' is not heavier than the fluid (density {}): the controller "
+                      "scales the gravity of falling bodies",
+                      b.name, b.density));
   const double length =
       c.length > 0 ? c.length : std::cbrt(6 / std::numbers::pi * make_shape(*lowest)->volume());
   return std::make_unique<ReynoldsController<T>>(c, s.gravity, s.viscosity, length, s.steps);

@@ -78,12 +78,12 @@ struct Contacts {
 // Points at a target Reynolds number (scene/reynolds_control.hpp): gravity is scaled until the
 // lowest free body falls at target nu / length, quickly in the early fall, slowly after.
 struct ReynoldsControl {
-  double target = 0;          // Re on `length`; 0: off, gravity as given
-  double length = 0;          // cells; 0: the volume-equivalent diameter of the lowest free body
-  double fast_until = 0.4;    // share of the run's steps with corrections every `block`
-  double block = 2;           // lengths of fall (at the target speed) between two corrections
-  double window_block = 8;    // the same after fast_until; 0: gravity held from then on
-  double window_band = 0.05;  // after fast_until gravity stays within this share of its value then
+  double target = 0;         // Re on `length`; 0: off, gravity as given
+  double length = 0;         // cells; 0: the volume-equivalent diameter of the lowest free body
+  double fast_until = 0.4;   // share of the run's steps with corrections every `block`
+  double block = 2;          // lengths of fall (at the target speed) between two corrections
+  double window_block = 8;   // the same after fast_until; 0: gravity held from then on
+  double window_band = 0.1;  // after fast_until gravity stays within this share of its value then
   double gain = 1.5;  // each correction: (drag / weight) (u_target / u)^gain, gain ~ dlog D/dlog u
   double tolerance = 0.03;  // |Re / target - 1| a run must end within to be on target
 };

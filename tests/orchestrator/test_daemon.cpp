@@ -294,6 +294,11 @@ TEST(Daemon, ADivergingJobIsRecordedAsDivergedAndTheDaemonGoesOn) {
                   {"istar", {5.97e-3}},
                   {"re", {255}},
                   {"theta0", {0}},
+                  // The documented case exactly: no perturbation (a tilt breaks the coaxial
+                  // symmetry whose loss diverges), gravity as the builder sets it, no tank.
+                  {"perturbation", {{"tilt", 0}}},
+                  {"re_control", false},
+                  {"tank_bottom", false},
                   {"fidelity", {{"preset", "standard"}}},
                   {"run", {{"steps", 3000}, {"checkpoint_every", 1000}, {"trajectory_every", 20}}}};
   std::ofstream(dir / "coaxial.json") << coaxial.dump();

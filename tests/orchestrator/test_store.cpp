@@ -202,15 +202,17 @@ TEST(Sweep, ReynoldsControlIsPartOfTheIdentityAndOldJobsKeepTheirs) {
   EXPECT_FALSE(off.re_control);
   EXPECT_NE(on.key(), off.key());
   EXPECT_EQ(json::parse(off.params()).count("re_control"), 0u);
-  // A job stored before issue 17: neither key, read as neither on, its key unchanged.
-  JobSpec old = off;
-  old.tank_bottom = false;
-  json stored = json::parse(old.params());
-  EXPECT_EQ(stored.count("tank_bottom"), 0u);
-  const auto back = job_from_params(stored.dump());
+  // A job as stored before issue 17 (its params as 702ef51 wrote them): read back with neither
+  // control, tank bottom nor perturbation, and written again to the same text, so the same key.
+  const std::string legacy =
+      R"({"collision":"mrt","d2":2.82,"deq":4.0,"istar":0.0286,"precision":"float","re":50.0,)"
+      R"("steps":300,"theta0":60.0,"trajectory_every":10,"u_ref":0.04})";
+  const auto back = job_from_params(legacy);
   EXPECT_FALSE(back.re_control);
   EXPECT_FALSE(back.tank_bottom);
-  EXPECT_EQ(back.key(), old.key());
+  EXPECT_FALSE(back.perturbation.any());
+  EXPECT_EQ(back.params(), legacy);
+  EXPECT_FALSE(back.scene_parameters(0).re_control);
   EXPECT_EQ(job_from_params(on.params()).key(), on.key());
 }
 

@@ -146,9 +146,11 @@ TEST(ReynoldsControl, AResumedRunContinuesTheControllerBitForBit) {
     ASSERT_EQ(a.bodies()[0][i].pose.position, b.bodies()[0][i].pose.position) << i;
     ASSERT_EQ(a.bodies()[0][i].pose.velocity, b.bodies()[0][i].pose.velocity) << i;
   }
+  bool found = false;
   for (const auto& e : straight["effects"]) {
-    if (e["name"] == "reynolds_control") {
-      EXPECT_GT(e["report"]["corrections"].get<int>(), 2);
-    }
+    if (e["name"] != "reynolds_control") continue;
+    found = true;
+    EXPECT_GT(e["report"]["corrections"].get<int>(), 2);
   }
+  EXPECT_TRUE(found) << straight["effects"].dump();
 }

@@ -2,6 +2,8 @@
 // refilling for fixed bodies, no periodic exchange in a closed box; and it runs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "scene/effect_registry.hpp"
 #include "scene/simulation.hpp"
 
@@ -208,4 +210,43 @@ TEST(EffectList, AListThatCannotRunIsRefusedWithItsReason) {
           "two effects integrate");
   refused({walls, sweep}, true, "stand still");
   refused({walls, sweep, {"idle", 0u, 0}}, false, "joins no stage");
+}
+
+// Found in review: effect memory was keyed by position ("effect3/gravity_buoyancy/..."), so
+// moving an effect in the registry made every older checkpoint unreadable. Keys are by name now;
+// a checkpoint in the older form, with other positions, still restores to the same memory.
+TEST(StepLoop, ACheckpointKeyedByTheOldPositionsStillRestores) {
+  const auto s = make(json::array({disk("a", 25), disk("b", 12)}), paper_faces);
+  scene::Simulation<float> a(s);
+  for (int k = 0; k < 5; ++k) a.step();
+  scene::State saved;
+  a.loop().save(saved);
+  ASSERT_TRUE(saved.count("effect/gravity_buoyancy/seconds"));
+  // The same memory as an older checkpoint wrote it, effects numbered in another order.
+  scene::State old;
+  int position = 7;
+  for (const auto& [key, value] : saved) {
+    if (key.rfind("effect/", 0) != 0) {
+      old[key] = value;
+      continue;
+    }
+    const std::string rest = key.substr(7), name = rest.substr(0, rest.find('/'));
+    old["effect" + std::to_string(position + int(name.size() % 5)) + "/" + rest] = value;
+  }
+  scene::Simulation<float> b(s);
+  ASSERT_NO_THROW(b.loop().restore(old));
+  scene::State again;
+  b.loop().save(again);
+  EXPECT_EQ(again, saved);
+  // A checkpoint lacking an effect's memory is refused, naming it.
+  scene::State without;
+  for (const auto& [key, value] : old)
+    if (key.find("/gravity_buoyancy/") == std::string::npos) without[key] = value;
+  scene::Simulation<float> c(s);
+  try {
+    c.loop().restore(without);
+    FAIL() << "a checkpoint without gravity_buoyancy's memory was restored";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("gravity_buoyancy"), std::string::npos) << e.what();
+  }
 }
