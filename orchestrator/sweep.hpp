@@ -39,7 +39,7 @@ struct JobSpec {
   // Jobs stored before they existed had neither: their params lack the keys and read as false.
   bool re_control = true, tank_bottom = true;
   // The release perturbation; stored jobs without one had none.
-  scene::ReleasePerturbation perturbation{0.5, 0, 1};
+  scene::ReleasePerturbation perturbation = scene::kDefaultReleasePerturbation;
   std::string params() const;  // canonical JSON: the job's identity
   std::string key() const;     // 16 hex digits of a 64-bit FNV-1a hash of params()
   scene::TwoDiskParameters scene_parameters(int checkpoint_every) const;
@@ -52,7 +52,7 @@ struct Sweep {
   std::vector<std::pair<double, double>> points;
   Fidelity fidelity;
   bool re_control = true, tank_bottom = true;
-  scene::ReleasePerturbation perturbation{0.5, 0, 1};
+  scene::ReleasePerturbation perturbation = scene::kDefaultReleasePerturbation;
   int threads = 1, priority = 0, max_failures = 3, checkpoint_every = 2000;
   std::optional<DayWindow> window;
   nlohmann::json document;  // as submitted

@@ -25,6 +25,9 @@ struct ReleasePerturbation {
   bool any() const { return tilt != 0 || offset != 0; }
 };
 
+// The two-disk builder's and sweeps' default: a 0.5 deg tilt, seed 1 (scene documents: none).
+inline constexpr ReleasePerturbation kDefaultReleasePerturbation{0.5, 0, 1};
+
 // The keys "tilt", "offset", "seed": one table for scene documents and sweeps.
 const params::Section<ReleasePerturbation>& perturbation_table();
 

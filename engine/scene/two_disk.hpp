@@ -34,7 +34,7 @@ struct TwoDiskParameters {
   bool tank_bottom = true;
   // A seeded tilt of each disk's axis out of the plane of release (scene/perturbation.hpp), so
   // that planar or 3D motion is the physics' answer, reproducible from the seed.
-  ReleasePerturbation perturbation{0.5, 0, 1};
+  ReleasePerturbation perturbation = kDefaultReleasePerturbation;
   int trajectory_every = 50, checkpoint_every = 10000, fields_every = 0;
   Fidelity fidelity;
 };
