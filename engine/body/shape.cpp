@@ -24,6 +24,10 @@ Cylinder::Cylinder(double diameter, double length) : r_(0.5 * diameter), l_(leng
   check_size("cylinder.length", length);
 }
 
+double Shape::equivalent_diameter() const {
+  return std::cbrt(6 / std::numbers::pi * volume());
+}
+
 double Cylinder::volume() const {
   return std::numbers::pi * r_ * r_ * l_;
 }

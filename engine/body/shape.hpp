@@ -36,6 +36,8 @@ class Shape {
   virtual Vec3 outward_normal(const Vec3& p) const = 0;
   // Characteristic size of the lubrication model, R_c = min(r, l/2) (paper section 2.1.2).
   virtual double characteristic_size() const = 0;
+  // The diameter of the sphere of the same volume (the paper's d_eq).
+  double equivalent_diameter() const;
   // Support function: a point of the shape farthest along direction d (body frame); the
   // contact geometry and its brute-force tests are built on it.
   virtual Vec3 support(const Vec3& d) const = 0;

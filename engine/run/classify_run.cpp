@@ -16,10 +16,7 @@ using nlohmann::json;
 double equivalent_diameter(const scene::Scene& s) {
   if (s.parameters.contains("deq")) return s.parameters["deq"].get<double>();
   if (s.bodies.empty()) return 0;
-  const auto& b = s.bodies[0];
-  const double v = b.shape == "sphere" ? std::numbers::pi / 6 * std::pow(b.diameter, 3)
-                                       : std::numbers::pi / 4 * b.diameter * b.diameter * b.length;
-  return std::cbrt(6 * v / std::numbers::pi);
+  return scene::make_shape(s.bodies[0])->equivalent_diameter();
 }
 
 namespace {

@@ -186,8 +186,7 @@ std::unique_ptr<Effect<T>> make_reynolds_control(const Scene& s) {
           fmt::format("body '{}' is not heavier than the fluid (density {}): the controller "
                       "scales the gravity of falling bodies",
                       b.name, b.density));
-  const double length =
-      c.length > 0 ? c.length : std::cbrt(6 / std::numbers::pi * make_shape(*lowest)->volume());
+  const double length = c.length > 0 ? c.length : make_shape(*lowest)->equivalent_diameter();
   return std::make_unique<ReynoldsController<T>>(c, s.gravity, s.viscosity, length, s.steps);
 }
 

@@ -605,6 +605,12 @@ bool same_scene(const json& a, const json& b) {
   return to_json(scene_from_json(a)) == to_json(scene_from_json(b));
 }
 
+body::Pose release_pose(const Scene& s, std::size_t i) {
+  const BodySpec& b = s.bodies.at(i);
+  if (b.motion != body::Motion::free) return b.initial;
+  return perturbed_release(b.initial, s.perturbation, i, make_shape(b)->equivalent_diameter());
+}
+
 std::shared_ptr<const body::Shape> make_shape(const BodySpec& b) {
   if (b.shape == "sphere") return std::make_shared<body::Sphere>(b.diameter);
   return std::make_shared<body::Cylinder>(b.diameter, b.length);

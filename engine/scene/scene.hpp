@@ -126,5 +126,7 @@ bool same_scene(const nlohmann::json& a, const nlohmann::json& b);
 lattice::FluidConfig fluid_config(const Scene& s);
 // The body's shape as the engine models it (the one place a spec becomes a Shape).
 std::shared_ptr<const body::Shape> make_shape(const BodySpec& b);
+// Where body i starts: its initial pose, with the scene's release perturbation if it is free.
+body::Pose release_pose(const Scene& s, std::size_t i);
 
 }  // namespace settler::scene

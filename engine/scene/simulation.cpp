@@ -99,13 +99,7 @@ Simulation<T>::Simulation(const Scene& scene)
   bool moving = false, free = false;
   for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
     const BodySpec& spec = scene.bodies[i];
-    const auto shape = make_shape(spec);
-    const body::Pose release =
-        spec.motion == body::Motion::free
-            ? perturbed_release(spec.initial, scene.perturbation, i,
-                                std::cbrt(6 / std::numbers::pi * shape->volume()))
-            : spec.initial;
-    bodies_.emplace_back(shape, spec.density, release, spec.motion);
+    bodies_.emplace_back(make_shape(spec), spec.density, release_pose(scene, i), spec.motion);
     if (spec.motion == body::Motion::prescribed) {
       const body::Pose start = spec.initial;
       bodies_.back().set_trajectory([start](double t) { return prescribed_pose(start, t); });

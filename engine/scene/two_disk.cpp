@@ -97,18 +97,6 @@ Scene two_disk_scene(const TwoDiskParameters& p) {
   return s;
 }
 
-namespace {
-
-// Where body i starts: its pose with the scene's release perturbation if it is free.
-body::Pose release_of(const Scene& s, std::size_t i) {
-  const BodySpec& b = s.bodies[i];
-  if (b.motion != body::Motion::free) return b.initial;
-  return perturbed_release(b.initial, s.perturbation, i,
-                           std::cbrt(6 / std::numbers::pi * make_shape(b)->volume()));
-}
-
-}  // namespace
-
 std::vector<Finding> check_validity(const Scene& s, double memory, const ValidityLimits& lim) {
   std::vector<Finding> out;
   const bool built = s.parameters.value("builder", "") == "two-disk";
@@ -195,8 +183,8 @@ std::vector<Finding> check_validity(const Scene& s, double memory, const Validit
   // Bodies that overlap at release would start inside the contact model's stiffest layer.
   for (std::size_t i = 0; i < s.bodies.size(); ++i)
     for (std::size_t j = i + 1; j < s.bodies.size(); ++j) {
-      const auto g = contact::between(*make_shape(s.bodies[i]), release_of(s, i),
-                                      *make_shape(s.bodies[j]), release_of(s, j));
+      const auto g = contact::between(*make_shape(s.bodies[i]), release_pose(s, i),
+                                      *make_shape(s.bodies[j]), release_pose(s, j));
       if (g.gap < 0)
         out.push_back({true,
                        fmt::format("bodies {} and {} overlap at release by {:.2f} cells: "
