@@ -12,6 +12,7 @@ namespace settler::analysis {
 namespace {
 
 constexpr const char* kUnclassified = "unclassified";
+constexpr double kProvisionalConfidence = 0.45;  // the most a provisional decision gets
 
 // 0.5 at the threshold, rising to 1 at a factor of 3 from it (either side).
 double margin(double x, double threshold) {
@@ -59,7 +60,15 @@ constexpr std::array<Row, 10> kTable{{
 }};
 
 Decision unclassified(std::string why) {
-  return {kUnclassified, 0, std::move(why)};
+  return {kUnclassified, 0, std::move(why), false};
+}
+
+// A best guess where the run is too short to be sure (not settled, a slow drift, a contact
+// still lasting, disks still closing in): below 0.5 always, nearer 0.5 the closer the run is
+// to settling (closeness 1 at the threshold).
+Decision provisional(std::string value, double closeness, std::string why) {
+  const double c = kProvisionalConfidence * std::clamp(closeness, 0.1, 1.0);
+  return {std::move(value), c, "provisional: " + std::move(why), true};
 }
 
 Decision dynamics(const Features& f, const Thresholds& t) {
@@ -98,17 +107,30 @@ Decision dynamics(const Features& f, const Thresholds& t) {
            std::max(b.theta_amplitude, b.phi_amplitude);
   });
   const auto& s = *swinger;
-  if (s.cycles < t.min_cycles)
-    return unclassified(fmt::format(
-        "a slow drift, not an oscillation: the {} disk's strongest variation of {} has {} "
-        "cycle(s) in the window (need {} to call it periodic or chaotic); run longer",
-        s.name, s.swing_signal, s.cycles, t.min_cycles));
+  if (s.cycles < t.min_cycles) {
+    // Too few cycles to call it an oscillation. Settled amplitudes below the steady limits
+    // mean it is a drift towards (or away from) a steady fall; else a swing not yet counted.
+    bool small = true;
+    for (const auto& b : f.bodies)
+      small = small && std::max(b.theta_amplitude, b.phi_amplitude) < t.steady_angle &&
+              b.slope_amplitude < t.steady_slope;
+    const char* guess = small                                ? "steady"
+                        : s.peak_fraction >= t.periodic_peak ? "periodic"
+                                                             : "chaotic";
+    return provisional(
+        guess, double(s.cycles) / t.min_cycles,
+        fmt::format("a slow drift, not an oscillation: the {} disk's strongest variation of {} "
+                    "has {} cycle(s) in the window (need {} to call it periodic or chaotic); "
+                    "{} by its amplitudes; run longer",
+                    s.name, s.swing_signal, s.cycles, t.min_cycles, guess));
+  }
   if (s.peak_fraction >= t.periodic_peak) {
     if (s.amplitude_change > t.unsettled_change)
-      return unclassified(fmt::format(
-          "not settled: the {} disk's swing amplitude changes by {:.0f} % between the halves "
-          "of the window (limit {:.0f} %); run longer",
-          s.name, 100 * s.amplitude_change, 100 * t.unsettled_change));
+      return provisional(
+          "periodic", t.unsettled_change / s.amplitude_change,
+          fmt::format("not settled: the {} disk's swing amplitude changes by {:.0f} % between "
+                      "the halves of the window (limit {:.0f} %); run longer",
+                      s.name, 100 * s.amplitude_change, 100 * t.unsettled_change));
     return {"periodic",
             std::min(margin(s.peak_fraction, t.periodic_peak),
                      margin(std::max(s.amplitude_change, 1e-3), t.unsettled_change)),
@@ -165,16 +187,19 @@ Decision contact_from_episodes(const Features& f, const Thresholds& t) {
               fmt::format("in contact to the end, over {:.0f} % of the window (>= {:.0f} %)",
                           100 * c.last_window_fraction, 100 * t.enduring_fraction)};
     if (c.last_fall >= t.late_contact_fall)
-      return unclassified(fmt::format(
-          "a contact began at Y* = {:.1f} and lasts to the end ({:.1f} d_eq, {:.0f} % of the "
-          "window): run longer to tell enduring from intermittent",
-          c.contacts.back().y_first, c.last_fall, 100 * c.last_window_fraction));
+      return provisional(
+          n >= 2 ? "multiple" : "enduring", c.last_window_fraction / t.enduring_fraction,
+          fmt::format("a contact began at Y* = {:.1f} and lasts to the end ({:.1f} d_eq, {:.0f} % "
+                      "of the window, {} contact(s) in all): run longer to tell enduring from "
+                      "intermittent",
+                      c.contacts.back().y_first, c.last_fall, 100 * c.last_window_fraction, n));
   }
   if (n >= 2)
     return {"multiple", n >= 3 ? 1.0 : 0.75,
             fmt::format("{} separate contacts ({} episodes logged)", n, c.raw_episodes)};
   if (closing)
-    return unclassified(
+    return provisional(
+        n == 1 ? "single" : "none", t.closing_rate / c.closing_rate,
         fmt::format("the disks still close in at the end (dD*/dY* = {:.4f}, D* = {:.2f}) after {} "
                     "contact(s): run longer",
                     -c.closing_rate, c.d_star_end, n));
@@ -210,6 +235,68 @@ std::string pattern_description(int p) {
   return kUnclassified;
 }
 
+namespace {
+
+// Which of a run's decisions a row of Table C1 disagrees with.
+std::vector<const Decision*> disagreements(const Classification& c, const Row& r) {
+  std::vector<const Decision*> d;
+  if (c.dynamics.value != r.dynamics) d.push_back(&c.dynamics);
+  if (c.motion.value != r.motion) d.push_back(&c.motion);
+  if (c.contact.value != r.contact) d.push_back(&c.contact);
+  if (std::string(r.orientation) != "any" && c.orientation.value != r.orientation)
+    d.push_back(&c.orientation);
+  return d;
+}
+
+const char* decision_name(const Classification& c, const Decision* d) {
+  return d == &c.dynamics  ? "dynamics"
+         : d == &c.motion  ? "motion"
+         : d == &c.contact ? "contact"
+                           : "orientation";
+}
+
+// The row the run is nearest to: the one whose disagreeing decisions the run is least sure
+// of (the least summed confidence to overturn), then the fewest, then the lowest number.
+void label_with_nearest_row(Classification& c, std::vector<std::string>& why) {
+  const Row* best = nullptr;
+  double best_cost = 1e300;
+  std::size_t best_count = 99;
+  for (const auto& r : kTable) {
+    const auto d = disagreements(c, r);
+    double cost = 0;
+    for (const auto* x : d) cost += x->confidence;
+    if (cost < best_cost - 1e-12 || (std::abs(cost - best_cost) <= 1e-12 && d.size() < best_count))
+      best = &r, best_cost = cost, best_count = d.size();
+  }
+  c.pattern = best->number;
+  c.pattern_name = best->description;
+  const auto d = disagreements(c, *best);
+  double agreeing = 1, overturned = 1;
+  for (const Decision* x : {&c.dynamics, &c.motion, &c.contact, &c.orientation}) {
+    if (std::find(d.begin(), d.end(), x) == d.end())
+      agreeing = std::min(agreeing, x->confidence);
+    else
+      overturned *= 1 - x->confidence;
+  }
+  // A row that is matched exactly: the weakest decision's confidence. One that is not: below
+  // 0.5, lower the surer the decisions it overturns.
+  c.pattern_confidence =
+      d.empty() ? agreeing : std::max(0.05, std::min(0.45, agreeing * overturned));
+  if (d.empty()) return;
+  std::string names;
+  for (const auto* x : d) {
+    c.disagreeing.push_back(decision_name(c, x));
+    names += fmt::format("{}{} {}", names.empty() ? "" : ", ", decision_name(c, x), x->value);
+  }
+  why.push_back(fmt::format(
+      "no row of Table C1 has {} dynamics, {} motion, {} contact and {} axes: nearest is pattern "
+      "{}, {} decision(s) apart (this run's {})",
+      c.dynamics.value, c.motion.value, c.contact.value, c.orientation.value, best->number,
+      d.size(), names));
+}
+
+}  // namespace
+
 Classification classify(const Features& f, const Thresholds& t) {
   Classification c;
   c.dynamics = dynamics(f, t);
@@ -222,33 +309,14 @@ Classification classify(const Features& f, const Thresholds& t) {
   std::vector<std::string> why;
   if (c.contact.value == kUnclassified) why.push_back("contact: " + c.contact.why);
   if (c.dynamics.value == kUnclassified) why.push_back("dynamics: " + c.dynamics.why);
-  if (why.empty()) {
-    for (const auto& r : kTable)
-      if (c.dynamics.value == r.dynamics && c.motion.value == r.motion &&
-          c.contact.value == r.contact &&
-          (std::string(r.orientation) == "any" || c.orientation.value == r.orientation)) {
-        c.pattern = r.number;
-        c.pattern_name = r.description;
-        c.pattern_confidence = std::min({c.dynamics.confidence, c.motion.confidence,
-                                         c.contact.confidence, c.orientation.confidence});
-      }
-    if (c.pattern == 0) {
-      // Name the nearest rows (fewest decisions differing) so the user sees what is missing.
-      int best = 5;
-      std::string nearest;
-      for (const auto& r : kTable) {
-        const int d = (c.dynamics.value != r.dynamics) + (c.motion.value != r.motion) +
-                      (c.contact.value != r.contact) +
-                      (std::string(r.orientation) != "any" && c.orientation.value != r.orientation);
-        if (d < best) best = d, nearest.clear();
-        if (d == best) nearest += (nearest.empty() ? "" : ", ") + std::to_string(r.number);
-      }
-      why.push_back(fmt::format(
-          "no row of Table C1 has {} dynamics, {} motion, {} contact and {} axes (nearest: "
-          "pattern {}, {} decision(s) apart)",
-          c.dynamics.value, c.motion.value, c.contact.value, c.orientation.value, nearest, best));
+  c.settled = why.empty();
+  for (const Decision* x : {&c.dynamics, &c.motion, &c.contact, &c.orientation})
+    if (x->provisional) {
+      c.settled = false;
+      why.push_back(fmt::format("{}: {}", decision_name(c, x), x->why));
     }
-  }
+  if (c.dynamics.value != kUnclassified && c.contact.value != kUnclassified)
+    label_with_nearest_row(c, why);
   for (const auto& w : why) c.reason += (c.reason.empty() ? "" : "; ") + w;
   return c;
 }
@@ -256,7 +324,10 @@ Classification classify(const Features& f, const Thresholds& t) {
 nlohmann::json to_json(const Classification& c) {
   using nlohmann::json;
   auto d = [](const Decision& x) {
-    return json{{"value", x.value}, {"confidence", x.confidence}, {"why", x.why}};
+    return json{{"value", x.value},
+                {"confidence", x.confidence},
+                {"why", x.why},
+                {"provisional", x.provisional}};
   };
   return {
       {"pattern", c.pattern > 0 ? json(c.pattern) : json(kUnclassified)},
@@ -264,6 +335,8 @@ nlohmann::json to_json(const Classification& c) {
       {"contact_regime", c.contact_regime},
       {"confidence", {{"pattern", c.pattern_confidence}, {"contact_regime", c.contact_confidence}}},
       {"reason", c.reason},
+      {"settled", c.settled},
+      {"nearest_row_disagrees_with", c.disagreeing},
       {"decisions",
        {{"dynamics", d(c.dynamics)},
         {"motion", d(c.motion)},

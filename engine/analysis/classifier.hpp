@@ -2,17 +2,22 @@
 // Figure 20b's four contact regimes, from the features (features.hpp).
 //
 // Four decisions are made, each with a value, a confidence in [0.5, 1] (0.5 at its threshold,
-// 1 at a factor of 3 or more from it) and the reason in words:
+// 1 at a factor of 3 or more from it) and the reason in words; a decision the run is too
+// short to be sure of (not settled, a slow drift, a contact still lasting, disks still closing
+// in) is a provisional best guess below 0.5:
 //   dynamics     steady | periodic | chaotic | tumbling
 //   motion       planar | 3d                 (Figure 20a's regimes I and II)
 //   contact      enduring | multiple | single | none
 //   orientation  vertical | horizontal | mixed  (of the disks' axes; mixed: one of each)
-// A pattern is the Table C1 row that all four match; when a decision cannot be made (too short,
-// not settled, still closing in) or no row matches, the label is "unclassified" with the reason.
-// A label is never guessed. The contact regime stands on its own decision.
+// The pattern is the Table C1 row the decisions are nearest to (docs/CLASSIFIER.md): matched
+// exactly, its confidence is the weakest decision's; otherwise below 0.5, with the decisions
+// it overturns named. Only a run too short to tell (or one that did not finish) is
+// "unclassified". The contact regime stands on its own decision. `settled`: no decision is
+// provisional (what `settle` in a scene waits for).
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -24,6 +29,7 @@ struct Decision {
   std::string value;  // "unclassified" when it cannot be made
   double confidence = 0;
   std::string why;
+  bool provisional = false;  // a best guess of a run too short to be sure (confidence < 0.5)
 };
 
 struct Classification {
@@ -31,7 +37,9 @@ struct Classification {
   std::string pattern_name;
   std::string contact_regime;  // enduring | multiple | single | none | unclassified
   double pattern_confidence = 0, contact_confidence = 0;
-  std::string reason;  // why unclassified (empty when both labels are made)
+  std::string reason;    // why unclassified, unsure or not exact (empty for a settled exact match)
+  bool settled = false;  // every decision made and none provisional
+  std::vector<std::string> disagreeing;  // decisions the nearest row overturns
   Decision dynamics, motion, contact, orientation;
 };
 

@@ -47,36 +47,12 @@ double fall_at(const Observables& o, std::int64_t step) {
   return o.y_star[i - 1] + w * (o.y_star[i] - o.y_star[i - 1]);
 }
 
-BodyFeatures body_features(const Observables& o, const BodySeries& b, std::size_t w0) {
+BodyFeatures body_features(const Observables& o, const BodySeries& b, std::size_t w0,
+                           const Thresholds& t) {
   BodyFeatures f;
   f.name = b.name;
   const auto theta = slice(b.theta, w0), phi = slice(b.phi, w0);
   const std::size_t n = theta.size();
-  // Path slopes: lateral displacement per fall, by central differences.
-  std::vector<double> sz(n, 0.0), sx(n, 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t j = w0 + i, lo = j > w0 ? j - 1 : j, hi = j + 1 < o.y_star.size() ? j + 1 : j;
-    const double dy = o.y_star[hi] - o.y_star[lo];
-    if (std::abs(dy) > 1e-12) {
-      sz[i] = (b.z_star[hi] - b.z_star[lo]) / dy;
-      sx[i] = (b.x_star[hi] - b.x_star[lo]) / dy;
-    }
-  }
-  f.theta_amplitude = settled_amplitude(theta);
-  f.phi_amplitude = settled_amplitude(phi);
-  f.slope_amplitude = std::max(settled_amplitude(sz), settled_amplitude(sx));
-  f.angle_drift = std::max(trend_change(theta), trend_change(phi));
-  f.slope_drift = std::max(trend_change(sz), trend_change(sx));
-  // The swing: pitch, or yaw where that moves more.
-  const bool use_phi = amplitude(detrend(phi)) > amplitude(detrend(theta));
-  f.swing_signal = use_phi ? "phi" : "theta";
-  const auto& swing = use_phi ? phi : theta;
-  const auto peak = dominant_peak(detrend(swing));
-  f.peak_fraction = peak.fraction;
-  f.cycles = peak.cycles;
-  const double window_fall = o.y_star.back() - o.y_star[w0];
-  f.cycle_fall = peak.cycles > 0 ? window_fall / peak.cycles : 0;
-  f.amplitude_change = amplitude_change(swing);
   // Net rotation: the axis is a line, so it is made sign-continuous first; the summed cross
   // products of successive axes cancel for an oscillation and add up for a tumble.
   Vec3 prev = axis_of(theta[0], phi[0]), turn = Vec3::Zero();
@@ -92,7 +68,6 @@ BodyFeatures body_features(const Observables& o, const BodySeries& b, std::size_
     prev = a;
     tilt += std::acos(std::min(1.0, std::abs(a.y()))) * kDeg;
     ratio += b.omega_ratio[w0 + i];
-    f.phi_max = std::max(f.phi_max, std::abs(phi[i]));
     xmin = std::min(xmin, b.x_star[w0 + i]);
     xmax = std::max(xmax, b.x_star[w0 + i]);
   }
@@ -102,6 +77,38 @@ BodyFeatures body_features(const Observables& o, const BodySeries& b, std::size_
   f.tilt_mean = tilt / double(n);
   f.omega_ratio = ratio / double(n);
   f.x_range = xmax - xmin;
+  // With its axis near horizontal (edgewise) a disk's phi turns it about the vertical: for an
+  // axisymmetric body a neutral direction, so neither unsteadiness nor a swing. Its steadiness
+  // is judged on the tilt (theta) and the path, its planarity on the path (X* range) alone.
+  f.phi_is_yaw = f.tilt_mean >= t.axis_vertical;
+  const std::vector<double> no_phi(n, 0.0);
+  const auto& phi_used = f.phi_is_yaw ? no_phi : phi;
+  for (double p : phi_used) f.phi_max = std::max(f.phi_max, std::abs(p));
+  // Path slopes: lateral displacement per fall, by central differences.
+  std::vector<double> sz(n, 0.0), sx(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t j = w0 + i, lo = j > w0 ? j - 1 : j, hi = j + 1 < o.y_star.size() ? j + 1 : j;
+    const double dy = o.y_star[hi] - o.y_star[lo];
+    if (std::abs(dy) > 1e-12) {
+      sz[i] = (b.z_star[hi] - b.z_star[lo]) / dy;
+      sx[i] = (b.x_star[hi] - b.x_star[lo]) / dy;
+    }
+  }
+  f.theta_amplitude = settled_amplitude(theta);
+  f.phi_amplitude = settled_amplitude(phi_used);
+  f.slope_amplitude = std::max(settled_amplitude(sz), settled_amplitude(sx));
+  f.angle_drift = std::max(trend_change(theta), trend_change(phi_used));
+  f.slope_drift = std::max(trend_change(sz), trend_change(sx));
+  // The swing: pitch, or yaw where that moves more (and is not a neutral turn).
+  const bool use_phi = amplitude(detrend(phi_used)) > amplitude(detrend(theta));
+  f.swing_signal = use_phi ? "phi" : "theta";
+  const auto& swing = use_phi ? phi_used : theta;
+  const auto peak = dominant_peak(detrend(swing));
+  f.peak_fraction = peak.fraction;
+  f.cycles = peak.cycles;
+  const double window_fall = o.y_star.back() - o.y_star[w0];
+  f.cycle_fall = peak.cycles > 0 ? window_fall / peak.cycles : 0;
+  f.amplitude_change = amplitude_change(swing);
   return f;
 }
 
@@ -189,7 +196,7 @@ Features compute_features(const Observables& o, const std::vector<io::ContactEpi
   f.window_first_step = o.step[w0];
   f.total_fall = o.y_star.back() - o.y_star.front();
   f.window_fall = o.y_star.back() - o.y_star[w0];
-  for (const auto& b : o.bodies) f.bodies.push_back(body_features(o, b, w0));
+  for (const auto& b : o.bodies) f.bodies.push_back(body_features(o, b, w0, t));
   f.contact = contact_features(o, episodes, logged, weight, w0, t);
   return f;
 }
@@ -212,6 +219,7 @@ nlohmann::json to_json(const Features& f) {
                       {"net_turns", b.net_turns},
                       {"tilt_mean_deg", b.tilt_mean},
                       {"phi_max_deg", b.phi_max},
+                      {"phi_is_yaw", b.phi_is_yaw},
                       {"x_range_deq", b.x_range},
                       {"omega_l_over_omega_d", b.omega_ratio}});
   json contacts = json::array();

@@ -69,7 +69,7 @@ struct ContactFeatures {
 struct BodyFeatures {
   std::string name;
   double theta_amplitude = 0;  // settled (second half of the window) pitch amplitude, degrees
-  double phi_amplitude = 0;    // settled yaw amplitude, degrees
+  double phi_amplitude = 0;    // settled yaw amplitude, degrees (0 where phi_is_yaw)
   double slope_amplitude = 0;  // settled amplitude of dZ*/dY* or dX*/dY*, the larger
   double angle_drift = 0;    // degrees: change of the fitted trend of pitch or yaw over the window
   double slope_drift = 0;    // change of the fitted trend of the path slopes over the window
@@ -79,7 +79,9 @@ struct BodyFeatures {
   double amplitude_change = 0;  // of the swing signal between the window's halves
   double net_turns = 0;         // net rotation of the axis about horizontal axes / 360 degrees
   double tilt_mean = 0;         // mean angle of the axis from the vertical, degrees
-  double phi_max = 0;           // largest |phi| in the window, degrees
+  double phi_max = 0;           // largest |phi| in the window, degrees (0 where phi_is_yaw)
+  bool phi_is_yaw = false;      // axis near horizontal: phi turns the disk about the vertical,
+                                // a neutral direction, left out of steadiness and planarity
   double x_range = 0;           // range of X* in the window, d_eq
   double omega_ratio = 0;       // mean omega_l/omega_d in the window (Figure 19)
   std::string swing_signal;     // "theta" or "phi": the one the spectrum is taken of

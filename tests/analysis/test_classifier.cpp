@@ -1,6 +1,7 @@
 // The classifier on synthetic runs: one built for each of Table C1's ten patterns and each
-// contact regime of Figure 20b, and the borderline cases it must not label (a late second
-// contact, a slow drift, a swing that has not settled, a run too short, disks still closing in).
+// contact regime of Figure 20b, the borderline cases it labels only provisionally (a slow
+// drift, a swing that has not settled, disks still closing in, a contact still lasting), the
+// nearest row where no row matches, and a run too short to label at all.
 // The series are written as a run would leave them (Observables plus the contact episode log).
 #include <gtest/gtest.h>
 
@@ -231,20 +232,73 @@ TEST(Classifier, ALateSecondContactMakesTheContactsMultiple) {
   s.contacts.push_back({85.0, 85.5});
   const auto c = classify(s);
   EXPECT_EQ(c.contact_regime, "multiple") << c.contact.why;
-  // Steady with multiple contacts is no row of Table C1: unclassified, and the reason says so.
-  EXPECT_EQ(c.pattern, 0);
+  // Steady with multiple contacts is no row of Table C1: the nearest row overturns the
+  // contact decision (1 and 4 both do, at equal cost: the lower number), below 0.5.
+  EXPECT_EQ(c.pattern, 1);
+  EXPECT_EQ(c.disagreeing, std::vector<std::string>{"contact"});
+  EXPECT_LT(c.pattern_confidence, 0.5);
+  EXPECT_GT(c.pattern_confidence, 0);
+  EXPECT_TRUE(c.settled);  // every decision made: exact or not, the run need not go on
   EXPECT_NE(c.reason.find("no row of Table C1"), std::string::npos) << c.reason;
-  EXPECT_NE(c.reason.find("nearest: pattern"), std::string::npos) << c.reason;
-  EXPECT_NE(c.reason.find("4"), std::string::npos) << c.reason;
+  EXPECT_NE(c.reason.find("nearest is pattern 1"), std::string::npos) << c.reason;
 }
 
-TEST(Classifier, ASlowDriftThatIsNotPeriodicIsNotLabelled) {
+TEST(Classifier, TheNearestRowOverturnsTheDecisionTheRunIsLeastSureOf) {
+  // Periodic planar swinging without contact (the default campaign's case): rows 2
+  // (multiple contacts) and 6 (chaotic 3d) are nearest by count; row 2 overturns one firm
+  // contact decision, row 6 two; the contact decision is the one to give up.
+  Synthetic s = periodic_multiple(false);
+  s.contacts.clear();
+  s.d_star = [](double y) { return 2.0 + 0.1 * std::sin(2 * kPi * y / 8); };
+  const auto c = classify(s);
+  ASSERT_EQ(c.dynamics.value, "periodic");
+  ASSERT_EQ(c.contact.value, "none");
+  EXPECT_EQ(c.pattern, 2);
+  EXPECT_EQ(c.disagreeing, std::vector<std::string>{"contact"});
+  EXPECT_EQ(c.contact_regime, "none");  // the contact regime still stands on its own
+  // Overturning a firm decision (confidence 1) leaves the least confidence there is.
+  EXPECT_NEAR(c.pattern_confidence, 0.05, 1e-12);
+}
+
+TEST(Classifier, AnEdgewiseDisksTurnAboutTheVerticalIsNeitherASwingNorThreeDimensional) {
+  // The trailing disk falls edgewise (axis horizontal) and slowly turns about the vertical by
+  // 40 degrees: neutral for a disk. The pair stays steady and planar.
+  Synthetic s = single_then_steady(85, 3);
+  s.phi = [](int b, double y) { return b == 0 ? 40 * (y / 100) : 0.0; };
+  analysis::Features f;
+  const auto c = classify(s, &f);
+  EXPECT_TRUE(f.bodies[0].phi_is_yaw);
+  EXPECT_FALSE(f.bodies[1].phi_is_yaw);
+  EXPECT_EQ(c.dynamics.value, "steady") << c.dynamics.why;
+  EXPECT_EQ(c.motion.value, "planar") << c.motion.why;
+  expect_pattern(c, 8, "single");
+  // The same turn of a disk whose axis is near vertical tilts it: not steady then.
+  s.phi = [](int b, double y) { return b == 1 ? 40 * (y / 100) : 0.0; };
+  EXPECT_NE(classify(s).dynamics.value, "steady");
+}
+
+// A provisional decision: a best guess below 0.5, the run not settled, the reason kept.
+void expect_provisional(const analysis::Classification& c, const analysis::Decision& d,
+                        const char* value, const char* why) {
+  EXPECT_EQ(d.value, value) << d.why;
+  EXPECT_TRUE(d.provisional);
+  EXPECT_GT(d.confidence, 0);
+  EXPECT_LT(d.confidence, 0.5);
+  EXPECT_NE(d.why.find(why), std::string::npos) << d.why;
+  EXPECT_NE(d.why.find("run longer"), std::string::npos) << d.why;
+  EXPECT_FALSE(c.settled);
+  EXPECT_GT(c.pattern, 0);  // labelled all the same, with the nearest row
+  EXPECT_LT(c.pattern_confidence, 0.5);
+  EXPECT_NE(c.reason.find(why), std::string::npos) << c.reason;
+}
+
+TEST(Classifier, ASlowDriftThatIsNotPeriodicIsLabelledProvisionally) {
   Synthetic s = single_then_steady(3, 2);
   s.theta = [](int, double y) { return 5 + 20 * (y / 100) * (y / 100); };
   const auto c = classify(s);
-  EXPECT_EQ(c.dynamics.value, "unclassified");
-  EXPECT_NE(c.dynamics.why.find("slow drift"), std::string::npos) << c.dynamics.why;
-  EXPECT_EQ(c.pattern, 0);
+  // The settled amplitude is small; the drift is what keeps it from steady.
+  expect_provisional(c, c.dynamics, "steady", "slow drift");
+  EXPECT_EQ(c.pattern, 4);
   EXPECT_EQ(c.contact_regime, "single");  // the contact regime still stands on its own
 }
 
@@ -255,15 +309,22 @@ TEST(Classifier, ASteadyObliqueDriftIsSteady) {
   EXPECT_EQ(classify(s).dynamics.value, "steady");
 }
 
-TEST(Classifier, APeriodicSwingThatHasNotSettledIsNotLabelled) {
+TEST(Classifier, APeriodicSwingThatHasNotSettledIsLabelledProvisionally) {
   Synthetic s = periodic_multiple(false);
   s.theta = [](int b, double y) {
     return 2 * std::exp(y / 40) * std::sin(2 * kPi * y / 8 + b * kPi / 2);  // still growing
   };
   const auto c = classify(s);
-  EXPECT_EQ(c.dynamics.value, "unclassified");
-  EXPECT_NE(c.dynamics.why.find("not settled"), std::string::npos) << c.dynamics.why;
-  EXPECT_EQ(c.pattern, 0);
+  expect_provisional(c, c.dynamics, "periodic", "not settled");
+  EXPECT_EQ(c.pattern, 2);
+  // Nearer the limit, nearer 0.5: a swing growing less between the halves.
+  Synthetic slower = s;
+  slower.theta = [](int b, double y) {
+    return 2 * std::exp(y / 60) * std::sin(2 * kPi * y / 8 + b * kPi / 2);
+  };
+  const auto d = classify(slower);
+  ASSERT_TRUE(d.dynamics.provisional) << d.dynamics.why;
+  EXPECT_GT(d.dynamics.confidence, c.dynamics.confidence);
 }
 
 TEST(Classifier, ADecayingSwingThatHasDiedOutIsSteady) {
@@ -285,23 +346,30 @@ TEST(Classifier, ARunTooShortToTellIsNotLabelled) {
   const auto t = classify(tiny);
   EXPECT_EQ(t.pattern, 0);
   EXPECT_EQ(t.contact_regime, "unclassified");
+  EXPECT_FALSE(t.settled);
+  EXPECT_FALSE(c.settled);
 }
 
-TEST(Classifier, DisksStillClosingInAreNotCalledContactFree) {
+TEST(Classifier, DisksStillClosingInAreContactFreeOnlyProvisionally) {
   Synthetic s = chaotic(false, 10);
   s.d_star = [](double y) { return 4.0 - 0.025 * y; };  // 1.5 at the end and closing
   const auto c = classify(s);
-  EXPECT_EQ(c.contact_regime, "unclassified");
-  EXPECT_NE(c.contact.why.find("close in"), std::string::npos) << c.contact.why;
-  EXPECT_EQ(c.pattern, 0);
+  expect_provisional(c, c.contact, "none", "close in");
+  EXPECT_LT(c.contact_confidence, 0.5);
+  EXPECT_EQ(c.pattern, 6);
 }
 
-TEST(Classifier, AContactThatBeganLateAndLastsIsNotYetEnduring) {
+TEST(Classifier, AContactThatBeganLateAndLastsIsEnduringOnlyProvisionally) {
   Synthetic s = steady_enduring();
   s.contacts = {{70.0, 99.75}};  // 30 d_eq: more than late_contact_fall, 60 % of the window
   const auto c = classify(s);
-  EXPECT_EQ(c.contact_regime, "unclassified");
-  EXPECT_NE(c.contact.why.find("run longer"), std::string::npos) << c.contact.why;
+  expect_provisional(c, c.contact, "enduring", "lasts to the end");
+  EXPECT_NEAR(c.contact.confidence, 0.45 * 0.6 / 0.8, 0.02);  // 60 % of the 80 % it needs
+  EXPECT_EQ(c.pattern, 1);
+  // After earlier contacts, a lasting one is more likely one more of them.
+  s.contacts = {{20.0, 21.0}, {70.0, 99.75}};
+  const auto m = classify(s);
+  expect_provisional(m, m.contact, "multiple", "lasts to the end");
 }
 
 TEST(Classifier, AShortContactAtTheEndAfterSeveralIsIntermittent) {
@@ -339,6 +407,9 @@ TEST(Classifier, TheLabelsAndReasonsReachTheJson) {
   EXPECT_EQ(j["pattern"], 2);
   EXPECT_EQ(j["contact_regime"], "multiple");
   EXPECT_EQ(j["decisions"]["dynamics"]["value"], "periodic");
+  EXPECT_EQ(j["decisions"]["dynamics"]["provisional"], false);
+  EXPECT_EQ(j["settled"], true);
+  EXPECT_TRUE(j["nearest_row_disagrees_with"].empty());
   Synthetic short_run;
   short_run.rows = 10;
   const auto u = analysis::to_json(classify(short_run));
