@@ -52,6 +52,11 @@ void add_scene(CLI::App& app) {
   two->add_option("--seed", p->perturbation.seed, "Seed of the release perturbation")
       ->check(CLI::Range(std::int64_t(0), std::int64_t(1) << 53))
       ->capture_default_str();
+  two->add_option("--settle-cap", p->until_settled.cap,
+                  "Run past --steps until the labels settle, at most this many times --steps; "
+                  "0 or 1: exactly --steps")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
   two->add_flag("!--no-re-control", p->re_control,
                 "Keep the Clift-based gravity (default: scale it during the early fall until the "
                 "leading disk is at --re)");

@@ -3,6 +3,7 @@ add_library(settler_engine
   run/checkpoint.cpp
   run/classify_run.cpp
   run/run.cpp
+  run/settle_watch.cpp
   run/stability.cpp
   scene/effect_registry.cpp
   scene/effects.cpp
@@ -12,6 +13,7 @@ add_library(settler_engine
   scene/scene.cpp
   scene/simulation.cpp
   scene/two_disk.cpp
+  scene/until_settled.cpp
   contact/contact_geometry.cpp
   contact/contact_model.cpp
   contact/interaction_law.cpp

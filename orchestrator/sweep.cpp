@@ -220,6 +220,7 @@ const params::Section<Sweep>& sweep_table() {
                  "periodic column does not fall as a whole (settler's reading of the paper's "
                  "'very deep tank')")
         .object("perturbation", &Sweep::perturbation, scene::perturbation_table())
+        .object("until_settled", &Sweep::until_settled, scene::until_settled_table())
         .integer("threads", &Sweep::threads, 1, 256,
                  "OpenMP threads per job; the daemon runs as many jobs as fit in its cores.")
         .integer("priority", &Sweep::priority, -100, 100, "Higher runs first.")
@@ -276,6 +277,9 @@ std::string JobSpec::params() const {
     j["perturbation"] = {{"tilt", normalised(perturbation.tilt)},
                          {"offset", normalised(perturbation.offset)},
                          {"seed", perturbation.seed}};
+  if (until_settled.on())
+    j["until_settled"] = {{"cap", normalised(until_settled.cap)},
+                          {"check_every", normalised(until_settled.check_every)}};
   return j.dump();  // object keys sorted: canonical
 }
 
@@ -301,6 +305,7 @@ scene::TwoDiskParameters JobSpec::scene_parameters(int checkpoint_every) const {
   p.re_control = re_control;
   p.tank_bottom = tank_bottom;
   p.perturbation = perturbation;
+  p.until_settled = until_settled;
   return p;
 }
 
@@ -324,6 +329,9 @@ JobSpec job_from_params(const std::string& params) {
   s.perturbation = {};
   if (j.contains("perturbation"))
     scene::perturbation_table().read(j["perturbation"], "params.perturbation", s.perturbation);
+  s.until_settled = {0, scene::kDefaultUntilSettled.check_every};
+  if (j.contains("until_settled"))
+    scene::until_settled_table().read(j["until_settled"], "params.until_settled", s.until_settled);
   return s;
 }
 
@@ -341,6 +349,7 @@ std::vector<JobSpec> Sweep::jobs() const {
         s.re_control = re_control;
         s.tank_bottom = tank_bottom;
         s.perturbation = perturbation;
+        s.until_settled = until_settled;
         out.push_back(s);
       }
   return out;

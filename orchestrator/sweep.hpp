@@ -40,6 +40,9 @@ struct JobSpec {
   bool re_control = true, tank_bottom = true;
   // The release perturbation; stored jobs without one had none.
   scene::ReleasePerturbation perturbation = scene::kDefaultReleasePerturbation;
+  // Run until the labels settle (scene/until_settled.hpp); stored jobs without it ran a fixed
+  // length.
+  scene::UntilSettled until_settled = scene::kDefaultUntilSettled;
   std::string params() const;  // canonical JSON: the job's identity
   std::string key() const;     // 16 hex digits of a 64-bit FNV-1a hash of params()
   scene::TwoDiskParameters scene_parameters(int checkpoint_every) const;
@@ -53,6 +56,7 @@ struct Sweep {
   Fidelity fidelity;
   bool re_control = true, tank_bottom = true;
   scene::ReleasePerturbation perturbation = scene::kDefaultReleasePerturbation;
+  scene::UntilSettled until_settled = scene::kDefaultUntilSettled;
   int threads = 1, priority = 0, max_failures = 3, checkpoint_every = 2000;
   std::optional<DayWindow> window;
   nlohmann::json document;  // as submitted

@@ -26,28 +26,36 @@ json unclassified(const std::string& why) {
           {"pattern_name", "unclassified"},
           {"contact_regime", "unclassified"},
           {"confidence", {{"pattern", 0.0}, {"contact_regime", 0.0}}},
-          {"reason", why}};
+          {"reason", why},
+          {"settled", false}};
+}
+
+double buoyant_weight(const scene::Scene& s, double gravity_scale) {
+  const auto& b = s.bodies[0];
+  return std::abs(b.density - 1) * scene::make_shape(b)->volume() * gravity_scale *
+         s.gravity.norm();
 }
 
 }  // namespace
 
-json classify_trajectory(const scene::Scene& s, const io::Trajectory& t, double gravity_scale) {
+std::optional<std::string> not_classifiable(const scene::Scene& s) {
   int free = 0;
   for (const auto& b : s.bodies) free += b.motion == body::Motion::free;
   if (s.bodies.size() != 2 || free != 2)
-    return unclassified("the classifier labels two free disks settling (this scene has " +
-                        std::to_string(s.bodies.size()) + " bodies, " + std::to_string(free) +
-                        " free)");
-  const auto& b = s.bodies[0];
-  const double volume = b.shape == "sphere"
-                            ? std::numbers::pi / 6 * std::pow(b.diameter, 3)
-                            : std::numbers::pi / 4 * b.diameter * b.diameter * b.length;
-  const double weight = std::abs(b.density - 1) * volume * gravity_scale * s.gravity.norm();
+    return "the classifier labels two free disks settling (this scene has " +
+           std::to_string(s.bodies.size()) + " bodies, " + std::to_string(free) + " free)";
+  if (!(buoyant_weight(s, 1) > 0)) return "no buoyant weight: the disks do not settle";
+  if (s.contacts.mode == scene::ContactsMode::off)
+    return "the scene turns contacts off: disk-disk contacts cannot be counted";
+  return std::nullopt;
+}
+
+json classify_trajectory(const scene::Scene& s, const io::Trajectory& t, double gravity_scale) {
+  if (const auto why = not_classifiable(s)) return unclassified(*why);
+  const double weight = buoyant_weight(s, gravity_scale);
   if (!(weight > 0)) return unclassified("no buoyant weight: the disks do not settle");
   if (t.bodies().empty() || t.bodies()[0].size() < 2)
     return unclassified("too short: fewer than two trajectory rows");
-  if (s.contacts.mode == scene::ContactsMode::off)
-    return unclassified("the scene turns contacts off: disk-disk contacts cannot be counted");
   const auto obs = analysis::observables(t, equivalent_diameter(s), weight, s.viscosity);
   const analysis::Thresholds thresholds;
   const auto features = analysis::compute_features(

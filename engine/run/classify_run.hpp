@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -19,6 +20,10 @@ namespace settler::run {
 
 // The diameter of the sphere of the first body's volume (the paper's d_eq).
 double equivalent_diameter(const scene::Scene& s);
+
+// Why a scene's runs cannot be labelled (not two free bodies, no buoyant weight, contacts off),
+// or nothing when they can.
+std::optional<std::string> not_classifiable(const scene::Scene& s);
 
 // Runs that are not two free bodies settling under gravity are "unclassified", with the reason.
 // gravity_scale: what the run's gravity was scaled by (the Reynolds controller's mean over its

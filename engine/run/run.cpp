@@ -16,6 +16,7 @@
 #include "io/trajectory.hpp"
 #include "run/checkpoint.hpp"
 #include "run/classify_run.hpp"
+#include "run/settle_watch.hpp"
 #include "run/stability.hpp"
 #include "scene/simulation.hpp"
 
@@ -107,9 +108,10 @@ StartingPoint prepare_directory(const scene::Scene& s, const RunOptions& o) {
 template <class T>
 class RunOutputs {
  public:
+  // steps: the run's least length; cap: its most (until_settled), shown once steps are past.
   RunOutputs(const scene::Scene& s, const RunOptions& o, scene::Simulation<T>& sim,
-             std::int64_t steps)
-      : s_(s), o_(o), sim_(sim), steps_(steps), trajectory_(body_names(s)) {
+             std::int64_t steps, std::int64_t cap)
+      : s_(s), o_(o), sim_(sim), steps_(steps), cap_(cap), trajectory_(body_names(s)) {
     if (s.output.fields_every > 0) {
       fields_ = std::make_unique<io::FieldSeriesWriter>(o.out / "fields", "fields", s.output.volume,
                                                         s.output.slices);
@@ -139,7 +141,7 @@ class RunOutputs {
   void after_step(std::int64_t k) {
     trajectory_.log_contacts(k, sim_.contacts());
     record_row(k);
-    if (s_.checkpoint_every > 0 && k % s_.checkpoint_every == 0 && k < steps_) {
+    if (s_.checkpoint_every > 0 && k % s_.checkpoint_every == 0 && k < cap_) {
       trajectory_.write(trajectory_path());
       write_checkpoint(checkpoint_path(), sim_, k);
     } else if (k % (50 * std::int64_t(s_.output.trajectory_every)) == 0) {
@@ -186,24 +188,27 @@ class RunOutputs {
   }
 
   void report_progress(std::int64_t k) {
+    const std::int64_t planned = k <= steps_ ? steps_ : cap_;  // "until settled, at most"
     const auto now = std::chrono::steady_clock::now();
     const double secs = std::chrono::duration<double>(now - t0_).count();
     const double run = double(k - first_ + 1);
     if (!o_.progress_file.empty() &&
-        (std::chrono::duration<double>(now - last_file_).count() > 2 || k == steps_)) {
+        (std::chrono::duration<double>(now - last_file_).count() > 2 || k == planned)) {
       last_file_ = now;
       write_json(o_.progress_file, {{"step", k},
-                                    {"steps", steps_},
+                                    {"steps", planned},
+                                    {"least_steps", steps_},
+                                    {"cap_steps", cap_},
                                     {"mlups", run * double(s_.shape.cells()) / secs * 1e-6},
-                                    {"eta_seconds", secs / run * double(steps_ - k)}});
+                                    {"eta_seconds", secs / run * double(planned - k)}});
     }
     if (o_.progress &&
-        (std::chrono::duration<double>(now - last_print_).count() > 1 || k == steps_)) {
+        (std::chrono::duration<double>(now - last_print_).count() > 1 || k == planned)) {
       last_print_ = now;
       const double mlups = run * double(s_.shape.cells()) / secs * 1e-6;
-      std::fprintf(stderr, "\rstep %lld/%lld  t %.0f  %.0f MLUPS  ETA %s   ", (long long)k,
-                   (long long)steps_, double(k), mlups,
-                   eta(secs / run * double(steps_ - k)).c_str());
+      std::fprintf(stderr, "\rstep %lld/%lld%s  t %.0f  %.0f MLUPS  ETA %s   ", (long long)k,
+                   (long long)planned, planned > steps_ ? " (until settled, at most)" : "",
+                   double(k), mlups, eta(secs / run * double(planned - k)).c_str());
       std::fflush(stderr);
     }
   }
@@ -211,7 +216,7 @@ class RunOutputs {
   const scene::Scene& s_;
   const RunOptions& o_;
   scene::Simulation<T>& sim_;
-  std::int64_t steps_, first_ = 1;
+  std::int64_t steps_, cap_, first_ = 1;
   io::Trajectory trajectory_;
   std::unique_ptr<io::FieldSeriesWriter> fields_;
   std::chrono::steady_clock::time_point t0_, last_print_, last_file_;
@@ -285,8 +290,11 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
   const StartingPoint start = prepare_directory(s, o);
   scene::Simulation<T> sim(s);
   const std::int64_t steps = o.steps > 0 ? o.steps : s.steps;
-  RunOutputs<T> out(s, o, sim, steps);
+  SettleWatch watch(s, steps);
+  const std::int64_t last = watch.last_step();
+  RunOutputs<T> out(s, o, sim, steps, last);
   const std::int64_t first = start.resume ? out.resume() : 1;
+  if (start.resume) watch.replay(out.trajectory(), first - 1);
   const double mass0 = sim.fluid().total_mass();  // (of this leg, on a resume)
   StabilityLimits limits;
   limits.fluid_every = std::max(1, o.health_every);
@@ -297,12 +305,14 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
   r.status = RunStatus::done;
   std::int64_t done = first - 1;
   try {
-    for (std::int64_t k = first; k <= steps; ++k) {
+    for (std::int64_t k = first; k <= last; ++k) {
       sim.step();
       done = k;
-      // Before anything of this step is recorded: no non-finite value reaches the outputs.
-      monitor.after_step(k, sim.fluid(), sim.bodies(), sim.loop().world().hydro, k == steps);
-      if (stop_requested && k < steps) {
+      // Before anything of this step is recorded: no non-finite value reaches the outputs (a
+      // step that may be the last, a check's, is checked in full).
+      monitor.after_step(k, sim.fluid(), sim.bodies(), sim.loop().world().hydro,
+                         k == last || watch.due(k));
+      if ((stop_requested || k == o.stop_at) && k < last) {
         out.drain(k);
         r.status = RunStatus::interrupted;
         r.message = fmt::format(
@@ -310,6 +320,7 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
         break;
       }
       out.after_step(k);
+      if (watch.settled_at(k, out.trajectory())) break;
     }
   } catch (...) {
     record_exception(r, done);
@@ -350,6 +361,7 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
       {"parameters", s.parameters},
       {"steps", done},
       {"steps_requested", steps},
+      {"until_settled", watch.report(done, r.status)},
       {"cells", s.shape.cells()},
       {"seconds", secs},
       {"mlups", secs > 0 ? double(done - first + 1) * double(s.shape.cells()) / secs * 1e-6 : 0.0},

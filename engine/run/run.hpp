@@ -40,7 +40,8 @@ struct RunOptions {
   // If set, {"step", "steps", "mlups", "eta_seconds"} written there (atomically) about every two
   // seconds: what a supervising daemon shows as progress and ETA.
   std::filesystem::path progress_file;
-  int health_every = 20;  // steps between checks of the whole fluid (bodies: every step)
+  int health_every = 20;     // steps between checks of the whole fluid (bodies: every step)
+  std::int64_t stop_at = 0;  // > 0: stop after this step as a signal would (checkpoint, resume)
 };
 
 struct RunResult {

@@ -473,7 +473,10 @@ Param<Scene> bodies_param() {
 const Section<Scene>& scene_table() {
   static const Section<Scene> run = [] {
     Section<Scene> s;
-    s.integer("steps", &Scene::steps, 1, std::int64_t(1) << 40, "").require("steps");
+    s.integer("steps", &Scene::steps, 1, std::int64_t(1) << 40,
+              "the run's length; with until_settled on, the least")
+        .object("until_settled", &Scene::until_settled, until_settled_table())
+        .require("steps");
     return s;
   }();
   static const Section<Scene> checkpoint = [] {

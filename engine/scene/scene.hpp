@@ -24,6 +24,7 @@
 #include "lattice/fluid_lattice.hpp"
 #include "scene/lattice_keys.hpp"
 #include "scene/perturbation.hpp"
+#include "scene/until_settled.hpp"
 
 namespace settler::scene {
 
@@ -106,8 +107,9 @@ struct Scene {
   Fidelity fidelity;
   Contacts contacts;
   ReynoldsControl reynolds_control;
-  ReleasePerturbation perturbation;  // of the free bodies' release (scene/perturbation.hpp)
-  std::int64_t steps = 0;
+  ReleasePerturbation perturbation;   // of the free bodies' release (scene/perturbation.hpp)
+  std::int64_t steps = 0;             // the run's length (the least, with until_settled on)
+  UntilSettled until_settled;         // run on until the labels settle (scene/until_settled.hpp)
   std::int64_t checkpoint_every = 0;  // 0: no checkpoints
   Output output;
   nlohmann::json parameters = nlohmann::json::object();  // the builder's inputs, kept as given

@@ -77,6 +77,7 @@ Scene two_disk_scene(const TwoDiskParameters& p) {
     s.reynolds_control.length = p.deq;
   }
   s.steps = p.steps > 0 ? p.steps : std::int64_t(std::lround(3 * s.shape.ny / p.u_ref));
+  s.until_settled = p.until_settled;
   s.checkpoint_every = p.checkpoint_every;
   s.output.trajectory_every = p.trajectory_every;
   s.output.fields_every = p.fields_every;
@@ -91,6 +92,7 @@ Scene two_disk_scene(const TwoDiskParameters& p) {
                   {"re_control", p.re_control},
                   {"tank_bottom", p.tank_bottom},
                   {"perturbation", perturbation_table().write(p.perturbation)},
+                  {"until_settled", until_settled_table().write(p.until_settled)},
                   {"aspect_ratio", ar},
                   {"re_dc", re_dc},
                   {"drag_correlation", "Clift et al. 1978, broadside disk"}};

@@ -35,6 +35,8 @@ struct TwoDiskParameters {
   // A seeded tilt of each disk's axis out of the plane of release (scene/perturbation.hpp), so
   // that planar or 3D motion is the physics' answer, reproducible from the seed.
   ReleasePerturbation perturbation = kDefaultReleasePerturbation;
+  // Run past `steps` until the labels settle, at most cap x steps (scene/until_settled.hpp).
+  UntilSettled until_settled = kDefaultUntilSettled;
   int trajectory_every = 50, checkpoint_every = 10000, fields_every = 0;
   Fidelity fidelity;
 };

@@ -11,6 +11,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "io/trajectory.hpp"
@@ -144,8 +147,16 @@ TEST(Cli, RunTakesASceneFromTheBuilderToItsResults) {
   const auto r = run_cli("run " + (dir / "scene.json").string() + " --out " +
                          (dir / "out").string() + " --quiet --threads 1");
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_TRUE(contains(r.output, "done after 20 steps")) << r.output;
-  EXPECT_TRUE(fs::exists(dir / "out" / "result.json"));
+  // The builder runs until the labels settle: 20 steps never do, so the run goes to its cap
+  // of 2.5 x 20, and says so.
+  EXPECT_TRUE(contains(r.output, "done after 50 steps")) << r.output;
+  ASSERT_TRUE(fs::exists(dir / "out" / "result.json"));
+  {
+    std::ifstream in(dir / "out" / "result.json");
+    const auto result = nlohmann::json::parse(in);
+    EXPECT_EQ(result["until_settled"]["ended_by"], "cap") << result["until_settled"].dump();
+    EXPECT_EQ(result["steps_requested"], 20);
+  }
   EXPECT_TRUE(fs::exists(dir / "out" / "trajectory.h5"));
   // `classify` re-analyses the directory: JSON with the labels (too short here) and features.
   const auto c = run_cli("classify " + (dir / "out").string());
@@ -198,7 +209,7 @@ TEST(Cli, SigtermCheckpointsAndStopsThenResumeFinishes) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   ASSERT_EQ(run_cli("scene two-disk --istar 5.97e-3 --re 100 --theta0 60 --d2 2.82 --steps 100000 "
-                    "--trajectory-every 10 > " +
+                    "--settle-cap 0 --trajectory-every 10 > " +
                     (dir / "scene.json").string())
                 .code,
             0);
@@ -257,7 +268,7 @@ TEST(Cli, AWorkerKilledAfterACheckpointResumesToTheSameTrajectory) {
   fs::create_directories(dir);
   const std::string scene = (dir / "scene.json").string();
   ASSERT_EQ(run_cli("scene two-disk --istar 5.97e-3 --re 100 --theta0 60 --d2 2.82 --steps 200 "
-                    "--trajectory-every 1 --checkpoint-every 60 > " +
+                    "--settle-cap 0 --trajectory-every 1 --checkpoint-every 60 > " +
                     scene)
                 .code,
             0);

@@ -46,6 +46,8 @@ fs::path write_sweep(const fs::path& dir, const std::string& name, json re, int 
             {"istar", {2.86e-2}},
             {"re", re},
             {"fidelity", {{"deq", 4}}},
+            // Jobs of a fixed length (a tiny run would never settle and go on to its cap).
+            {"until_settled", {{"cap", 0}}},
             {"run",
              {{"steps", steps}, {"checkpoint_every", checkpoint_every}, {"trajectory_every", 20}}}};
   d.update(extra);

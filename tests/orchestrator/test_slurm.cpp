@@ -54,6 +54,7 @@ json sweep(const std::string& name, json re, int steps) {
           {"istar", {2.86e-2}},
           {"re", re},
           {"fidelity", {{"deq", 4}}},
+          {"until_settled", {{"cap", 0}}},  // a fixed length
           {"run", {{"steps", steps}, {"checkpoint_every", 200}, {"trajectory_every", 20}}}};
 }
 

@@ -27,6 +27,7 @@ scene::Scene small_pair() {
   p.deq = 8;
   p.steps = 60;
   p.trajectory_every = 5;
+  p.until_settled = {};  // a fixed length: these tests are about the run, not its end
   auto s = scene::two_disk_scene(p);
   s.shape = {40, 80, 40};  // a small box instead of section 3's, to keep the test short
   for (auto& b : s.bodies) b.initial.position = body::Vec3(20, b.initial.position.y() - 221, 20);
@@ -216,6 +217,7 @@ TEST(Run, AResumeIsBitExactWhereRenormalisingTheOrientationWouldMoveIt) {
   p.steps = 1100;
   p.trajectory_every = 1;
   p.checkpoint_every = 1024;
+  p.until_settled = {};
   const auto s = scene::two_disk_scene(p);
   run::RunOptions o;
   o.progress = false;

@@ -1,0 +1,74 @@
+// Checks of the labels while a run goes on (see settle_watch.hpp).
+#include "run/settle_watch.hpp"
+
+#include "run/classify_run.hpp"
+
+namespace settler::run {
+
+using nlohmann::json;
+
+SettleWatch::SettleWatch(const scene::Scene& s, std::int64_t steps, Labeller labeller)
+    : labeller_(std::move(labeller)),
+      steps_(steps),
+      every_(scene::check_interval(s.until_settled, steps)),
+      first_(std::max<std::int64_t>(every_, steps - every_)),
+      cap_(steps) {
+  if (!s.until_settled.on())
+    off_why_ = "off (cap <= 1)";
+  else if (const auto why = not_classifiable(s))
+    off_why_ = "not applicable: " + *why;
+  else
+    cap_ = scene::step_cap(s.until_settled, steps);
+  // The labels' decisions do not depend on the forces' scale, so the weight's scale (which the
+  // controller's window sets only at the end) is left at 1 here.
+  if (!labeller_) labeller_ = [&s](const io::Trajectory& t) { return classify_trajectory(s, t); };
+}
+
+bool SettleWatch::due(std::int64_t k) const {
+  return off_why_.empty() && k >= first_ && (k - first_) % every_ == 0;
+}
+
+SettleWatch::Check SettleWatch::check(std::int64_t k, const io::Trajectory& t) const {
+  const json c = labeller_(t);
+  auto text = [](const json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); };
+  return {k, text(c["pattern"]), text(c["contact_regime"]), c.value("settled", false)};
+}
+
+bool SettleWatch::settled_at(std::int64_t k, const io::Trajectory& t) {
+  if (!due(k)) return false;
+  checks_.push_back(check(k, t));
+  if (k < steps_ || checks_.size() < 2) return false;
+  const auto &now = checks_.back(), &before = checks_[checks_.size() - 2];
+  ended_settled_ = now.settled && before.settled && now.pattern == before.pattern &&
+                   now.contact_regime == before.contact_regime;
+  return ended_settled_;
+}
+
+void SettleWatch::replay(const io::Trajectory& t, std::int64_t done) {
+  checks_.clear();
+  for (std::int64_t k = first_; off_why_.empty() && k <= done; k += every_) {
+    io::Trajectory then = t;
+    then.truncate_after(k);
+    checks_.push_back(check(k, then));
+  }
+}
+
+json SettleWatch::report(std::int64_t done, RunStatus status) const {
+  std::string ended_by = status != RunStatus::done ? name_of(status)
+                         : ended_settled_          ? "settled"
+                         : off_why_.empty()        ? "cap"
+                                                   : "steps";
+  json checks = json::array();
+  for (const auto& c : checks_)
+    checks.push_back({{"step", c.step},
+                      {"pattern", c.pattern},
+                      {"contact_regime", c.contact_regime},
+                      {"settled", c.settled}});
+  json r = {{"ended_by", ended_by},        {"steps", done},
+            {"least_steps", steps_},       {"cap_steps", cap_},
+            {"check_every_steps", every_}, {"checks", checks}};
+  if (!off_why_.empty()) r["watch"] = off_why_;
+  return r;
+}
+
+}  // namespace settler::run

@@ -1,0 +1,170 @@
+// Run until settled (scene/until_settled.hpp, run/settle_watch.hpp): when a run may end, on
+// scripted labels (the labeller reads only the last recorded step, so a replay from a truncated
+// trajectory sees what the run saw), and in a real run that goes to its cap and resumes there.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "body/shape.hpp"
+#include "io/trajectory.hpp"
+#include "run/run.hpp"
+#include "run/settle_watch.hpp"
+#include "scene/two_disk.hpp"
+
+using namespace settler;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A two-disk scene needing `steps`, with until_settled as given (no fluid is made here).
+scene::Scene watched(std::int64_t steps, scene::UntilSettled u) {
+  scene::TwoDiskParameters p;
+  p.deq = 4;
+  p.steps = steps;
+  p.until_settled = u;
+  return scene::two_disk_scene(p);
+}
+
+// A trajectory with a row at every step up to `last`.
+io::Trajectory rows_up_to(std::int64_t last) {
+  auto shape = std::make_shared<body::Cylinder>(4.0, 1.0);
+  std::vector<body::RigidBody> bodies{body::RigidBody(shape, 1.2, {}),
+                                      body::RigidBody(shape, 1.2, {})};
+  io::Trajectory t({"trailing", "leading"});
+  for (std::int64_t k = 1; k <= last; ++k) t.record(k, double(k), bodies, {{}, {}}, nullptr);
+  return t;
+}
+
+// Labels by the last step recorded: {pattern, settled} from the script's entry at or before it.
+run::SettleWatch::Labeller script(std::map<std::int64_t, std::pair<int, bool>> at) {
+  return [at](const io::Trajectory& t) {
+    const std::int64_t k = t.bodies()[0].empty() ? 0 : t.bodies()[0].back().step;
+    auto it = at.upper_bound(k);
+    const auto [pattern, settled] = it == at.begin() ? std::pair{0, false} : std::prev(it)->second;
+    return json{{"pattern", pattern}, {"contact_regime", "single"}, {"settled", settled}};
+  };
+}
+
+// Steps until the watch lets the run end (or its last step).
+std::int64_t run_watch(run::SettleWatch& w, std::int64_t from = 1) {
+  io::Trajectory t = rows_up_to(from - 1);
+  auto shape = std::make_shared<body::Cylinder>(4.0, 1.0);
+  std::vector<body::RigidBody> bodies{body::RigidBody(shape, 1.2, {}),
+                                      body::RigidBody(shape, 1.2, {})};
+  for (std::int64_t k = from; k <= w.last_step(); ++k) {
+    t.record(k, double(k), bodies, {{}, {}}, nullptr);
+    if (w.settled_at(k, t)) return k;
+  }
+  return w.last_step();
+}
+
+}  // namespace
+
+TEST(UntilSettled, OffRunsExactlyItsSteps) {
+  const auto s = watched(100, {});
+  run::SettleWatch w(s, 100, script({{1, {4, true}}}));
+  EXPECT_EQ(w.last_step(), 100);
+  EXPECT_FALSE(w.due(90));
+  EXPECT_EQ(run_watch(w), 100);
+  EXPECT_EQ(w.report(100, run::RunStatus::done)["ended_by"], "steps");
+}
+
+TEST(UntilSettled, ARunSettledByItsStepsEndsThereAsAFixedLengthRunWould) {
+  const auto s = watched(100, {2.5, 0.1});
+  run::SettleWatch w(s, 100, script({{1, {4, true}}}));
+  EXPECT_EQ(w.last_step(), 250);
+  EXPECT_TRUE(w.due(90));  // one check before the steps, to compare with
+  EXPECT_EQ(run_watch(w), 100);
+  const auto r = w.report(100, run::RunStatus::done);
+  EXPECT_EQ(r["ended_by"], "settled");
+  ASSERT_EQ(r["checks"].size(), 2u);
+  EXPECT_EQ(r["checks"][0]["step"], 90);
+  EXPECT_EQ(r["cap_steps"], 250);
+}
+
+TEST(UntilSettled, ARunGoesOnUntilTwoChecksAgreeOnSettledLabels) {
+  const auto s = watched(100, {2.5, 0.1});
+  // Unsettled to step 139, settled on pattern 2 from 140, on 3 from 150: ends at 160.
+  run::SettleWatch w(s, 100, script({{1, {2, false}}, {140, {2, true}}, {150, {3, true}}}));
+  EXPECT_EQ(run_watch(w), 160);
+  EXPECT_EQ(w.report(160, run::RunStatus::done)["ended_by"], "settled");
+}
+
+TEST(UntilSettled, LabelsThatNeverSettleRunToTheCapAndSaySo) {
+  const auto s = watched(100, {2.5, 0.1});
+  std::map<std::int64_t, std::pair<int, bool>> flip;
+  for (std::int64_t k = 0; k <= 250; k += 10) flip[k] = {k % 20 ? 2 : 3, true};  // alternating
+  run::SettleWatch w(s, 100, script(flip));
+  EXPECT_EQ(run_watch(w), 250);
+  const auto r = w.report(250, run::RunStatus::done);
+  EXPECT_EQ(r["ended_by"], "cap");
+  EXPECT_EQ(r["checks"].size(), 17u);  // 90, 100, ..., 250
+  EXPECT_EQ(w.report(120, run::RunStatus::interrupted)["ended_by"], "interrupted");
+}
+
+TEST(UntilSettled, AResumedWatchReplaysItsChecksAndEndsWhereTheUninterruptedOneDid) {
+  const auto s = watched(100, {2.5, 0.1});
+  const auto labels = script({{1, {2, false}}, {170, {5, true}}});
+  run::SettleWatch straight(s, 100, labels);
+  const std::int64_t end = run_watch(straight);
+  ASSERT_EQ(end, 180);
+  run::SettleWatch resumed(s, 100, labels);
+  resumed.replay(rows_up_to(175), 175);  // checkpoint at 175: checks 90..170 replayed
+  EXPECT_EQ(run_watch(resumed, 176), end);
+  EXPECT_EQ(resumed.report(end, run::RunStatus::done), straight.report(end, run::RunStatus::done));
+}
+
+TEST(UntilSettled, AWatchOfAScenesThatCannotBeLabelledKeepsItsLength) {
+  auto s = watched(100, {2.5, 0.1});
+  s.bodies.pop_back();
+  run::SettleWatch w(s, 100);
+  EXPECT_EQ(w.last_step(), 100);
+  const auto r = w.report(100, run::RunStatus::done);
+  EXPECT_EQ(r["ended_by"], "steps");
+  EXPECT_NE(r["watch"].get<std::string>().find("two free disks"), std::string::npos) << r;
+}
+
+// A real run: tiny, so its labels never settle; it goes to its cap, records the checks, and a
+// run stopped past its steps resumes to the same end, bit for bit.
+TEST(UntilSettled, ARealRunPastItsStepsResumesToTheSameEnd) {
+  scene::TwoDiskParameters p;
+  p.deq = 4;
+  p.steps = 40;
+  p.trajectory_every = 1;
+  p.checkpoint_every = 1000;
+  p.until_settled = {2, 0.25};
+  auto s = scene::two_disk_scene(p);
+  s.shape = {20, 40, 20};
+  for (auto& b : s.bodies) b.initial.position = body::Vec3(10, b.initial.position.y() - 100, 10);
+  const fs::path root = fs::temp_directory_path() / "settler-test-until-settled";
+  fs::remove_all(root);
+  run::RunOptions o;
+  o.progress = false;
+  o.out = root / "straight";
+  const auto a = run::run_scene(s, o);
+  ASSERT_EQ(a.status, run::RunStatus::done) << a.message;
+  EXPECT_EQ(a.steps, 80);
+  EXPECT_EQ(a.json["until_settled"]["ended_by"], "cap");
+  EXPECT_EQ(a.json["until_settled"]["checks"].size(), 6u);  // 30, 40, ..., 80
+  EXPECT_EQ(a.json["steps_requested"], 40);
+  // Stopped at step 60, past its steps (checkpointed there, as a signal does): resumed, it
+  // replays its checks from the trajectory and ends where the uninterrupted run did.
+  o.out = root / "resumed";
+  o.stop_at = 60;
+  const auto b1 = run::run_scene(s, o);
+  ASSERT_EQ(b1.status, run::RunStatus::interrupted) << b1.message;
+  o.stop_at = 0;
+  o.resume = true;
+  const auto b2 = run::run_scene(s, o);
+  ASSERT_EQ(b2.status, run::RunStatus::done) << b2.message;
+  EXPECT_EQ(b2.json["resumed_from"], 60);
+  EXPECT_EQ(b2.steps, a.steps);
+  EXPECT_EQ(b2.json["until_settled"]["checks"], a.json["until_settled"]["checks"]);
+  const auto ta = io::Trajectory::read(root / "straight" / "trajectory.h5");
+  const auto tb = io::Trajectory::read(o.out / "trajectory.h5");
+  ASSERT_EQ(ta.bodies()[1].size(), tb.bodies()[1].size());
+  EXPECT_EQ(ta.bodies()[1].back().pose.position, tb.bodies()[1].back().pose.position);
+}
