@@ -16,15 +16,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include "analysis/classifier.hpp"
+
 namespace settler::orchestrator {
 
 const char* paper_reference_text();  // the file as compiled in
 nlohmann::json paper_reference();    // parsed
 
 struct CompareOptions {
-  double point_tolerance = 0.10;  // |Re / Re_entry - 1| for a point
-  double istar_tolerance = 0.01;  // relative, to tell a Table 1 I*
-  double low_confidence = 0.5;    // below: counted, and totalled apart
+  double point_tolerance = 0.10;                     // |Re / Re_entry - 1| for a point
+  double istar_tolerance = 0.01;                     // relative, to tell a Table 1 I*
+  double low_confidence = analysis::kLowConfidence;  // below: counted, and totalled apart
 };
 
 // results: rows as Store::results() or `settler export --format json` give them.

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "analysis/classifier.hpp"
 #include "job_state.hpp"
 
 namespace settler::web {
@@ -37,6 +38,8 @@ std::string xml_escape(const std::string& s) {
 }
 
 namespace {
+
+using analysis::kLowConfidence;
 
 // Marker shapes and colours: patterns 1-10 (Figure 20a), regimes (Figure 20b).
 const char* kPatternColour[11] = {"#888",    "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
@@ -162,12 +165,20 @@ std::string diagram_svg(const json& points, const std::string& title) {
       for (int k = 0; k < 4 && panel == 1; ++k)
         if (regime == regimes[k]) shape = regime_shape[k], colour = regime_colour[k];
       const bool labelled = panel == 0 ? pattern > 0 : regime != "unclassified";
+      // A label of low confidence (provisional, or the nearest row only) is drawn faded.
+      const json confidence =
+          p.value(panel == 0 ? "pattern_confidence" : "contact_confidence", json());
+      const bool unsure = finished && labelled && confidence.is_number() &&
+                          confidence.get<double>() < kLowConfidence;
       s += fmt::format(
-          "<a href=\"/jobs/{0}\" xlink:href=\"/jobs/{0}\" class=\"point\" data-job=\"{0}\" "
-          "data-panel=\"{1}\"><title>{2}</title>",
-          job, panel, tip);
+          "<a href=\"/jobs/{0}\" xlink:href=\"/jobs/{0}\" class=\"point{3}\" data-job=\"{0}\" "
+          "data-panel=\"{1}\"><title>{2}{4}</title>",
+          job, panel, tip, unsure ? " low-confidence" : "",
+          unsure ? fmt::format(" (confidence {:.2f})", confidence.get<double>()) : "");
+      if (unsure) s += "<g opacity=\"0.4\">";
       s += marker(shape, x, y, 6, finished && labelled ? colour : "none",
                   finished ? (labelled ? "#222" : "#999") : "#bbb");
+      if (unsure) s += "</g>";
       if (off_target)
         s += fmt::format(
             "<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"9.5\" fill=\"none\" stroke=\"#c00\" "
@@ -198,8 +209,9 @@ std::string diagram_svg(const json& points, const std::string& title) {
   }
   s += fmt::format(
       "<text x=\"575\" y=\"{:.0f}\" font-size=\"10\" fill=\"#666\">hollow: queued, running or "
-      "unclassified (at the target Re); dashed red ring: off its target Re; {} point(s)</text>",
-      ly + 22, drawn);
+      "unclassified (at the target Re); faded: confidence below {:g}; dashed red ring: off its "
+      "target Re; {} point(s)</text>",
+      ly + 22, kLowConfidence, drawn);
   s += "</svg>";
   return s;
 }

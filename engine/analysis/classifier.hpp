@@ -25,6 +25,10 @@
 
 namespace settler::analysis {
 
+// A label below this confidence is a provisional guess or the nearest row only: comparisons
+// total it apart, the diagram draws it faded.
+inline constexpr double kLowConfidence = 0.5;
+
 struct Decision {
   std::string value;  // "unclassified" when it cannot be made
   double confidence = 0;

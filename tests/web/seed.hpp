@@ -55,7 +55,8 @@ inline std::filesystem::path seeded_state(const std::string& name) {
         {"contact_regime", labels[k]["contact_regime"]},
         {"classification",
          {{"reason", ""},
-          {"confidence", {{"pattern", 0.8}, {"contact_regime", 0.9}}},
+          // Job 2's pattern is the nearest row only (issue 17): a low confidence.
+          {"confidence", {{"pattern", k == 1 ? 0.3 : 0.8}, {"contact_regime", 0.9}}},
           {"decisions",
            {{"dynamics", {{"value", "steady"}, {"confidence", 0.8}, {"why", "settled"}}}}}}}};
     std::ofstream(dir / "result.json") << result.dump();

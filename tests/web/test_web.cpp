@@ -93,9 +93,17 @@ TEST_F(Fixture, ReadsAreOpenAndListCampaignsJobsResultsAndTheDiagram) {
   ASSERT_EQ(r->status, 200);
   EXPECT_EQ(r->get_header_value("Content-Type"), "image/svg+xml");
   std::size_t anchors = 0;
-  for (std::size_t at = 0; (at = r->body.find("class=\"point\"", at)) != std::string::npos; ++at)
+  for (std::size_t at = 0; (at = r->body.find("class=\"point", at)) != std::string::npos; ++at)
     ++anchors;
   EXPECT_EQ(anchors, 8u);  // every point in both panels
+  // Issue 17: job 2's pattern (confidence 0.3) is drawn faded, its contact regime (0.9) not.
+  std::size_t faded = 0;
+  for (std::size_t at = 0; (at = r->body.find("point low-confidence", at)) != std::string::npos;
+       ++at)
+    ++faded;
+  EXPECT_EQ(faded, 1u);
+  EXPECT_NE(r->body.find("data-job=\"2\" data-panel=\"0\"><title>job 2"), std::string::npos);
+  EXPECT_NE(r->body.find("(confidence 0.30)"), std::string::npos);
   EXPECT_NE(r->body.find("(b) contact regimes"), std::string::npos);
   // Issue 17: the run off its target Re is ringed in both panels, and the points say so.
   std::size_t rings = 0;
