@@ -286,20 +286,27 @@ void add_export(CLI::App& app) {
 
 void add_refine(CLI::App& app) {
   auto* c = app.add_subcommand(
-      "refine", "Propose (and with --queue submit) points between neighbours that disagree");
+      "refine",
+      "Propose (and with --queue submit) points between neighbours that disagree, most "
+      "uncertain first");
   auto state = std::make_shared<std::string>(default_state());
   auto campaign = std::make_shared<std::string>();
   auto queue = std::make_shared<bool>(false);
+  auto top = std::make_shared<int>(0);
   add_state_option(c, state);
   c->add_option("campaign", *campaign, "Campaign whose diagram to refine")->required();
   c->add_flag("--queue", *queue, "Submit the proposals as a new campaign");
+  c->add_option("--top", *top, "Only the N most uncertain proposals (a night's budget)")
+      ->check(CLI::NonNegativeNumber);
   c->callback([=] {
     auto store = open_store(*state, false);
     const auto base = store->campaign_sweep(*campaign);
     if (!base) throw std::invalid_argument("refine: no campaign named '" + *campaign + "'");
-    const auto proposals = orch::propose_refinement(store->results(*campaign));
+    auto proposals = orch::propose_refinement(store->results(*campaign));
+    if (*top > 0 && proposals.size() > std::size_t(*top)) proposals.resize(std::size_t(*top));
     for (const auto& p : proposals)
-      std::printf("I* %-10.4g Re %-8.4g  %s\n", p.istar, p.re, p.why.c_str());
+      std::printf("I* %-10.4g Re %-8.4g  uncertainty %.2f  %s\n", p.istar, p.re, p.uncertainty,
+                  p.why.c_str());
     if (proposals.empty()) {
       std::printf("no neighbours disagree: nothing to refine\n");
       return;

@@ -9,6 +9,8 @@
 #include <set>
 #include <tuple>
 
+#include <Eigen/Dense>
+
 #include <fmt/format.h>
 
 namespace settler::orchestrator {
@@ -17,61 +19,142 @@ using nlohmann::json;
 
 namespace {
 
-struct Label {
-  std::string pattern, contact;
+struct Labelled {
+  double istar, re;
+  std::string label;
+  double confidence;
 };
 
 double geometric_mean(double a, double b) {
   return std::stod(fmt::format("{:.4g}", std::sqrt(a * b)));
 }
 
+// Features of a point: 1, log10 I*, log10 Re (scaled by the fitted points' spread).
+struct Scaling {
+  double mi = 0, si = 1, mr = 0, sr = 1;
+  Eigen::Vector3d at(double istar, double re) const {
+    return {1.0, (std::log10(istar) - mi) / si, (std::log10(re) - mr) / sr};
+  }
+};
+
+// One logistic model per label, one against the rest, by Newton's method (IRLS).
+class LabelModels {
+ public:
+  explicit LabelModels(const std::vector<Labelled>& points) {
+    double n = double(points.size());
+    for (const auto& p : points) sc_.mi += std::log10(p.istar) / n, sc_.mr += std::log10(p.re) / n;
+    double vi = 0, vr = 0;
+    for (const auto& p : points)
+      vi += std::pow(std::log10(p.istar) - sc_.mi, 2) / n,
+          vr += std::pow(std::log10(p.re) - sc_.mr, 2) / n;
+    sc_.si = std::max(std::sqrt(vi), 0.1), sc_.sr = std::max(std::sqrt(vr), 0.1);
+    std::set<std::string> labels;
+    for (const auto& p : points) labels.insert(p.label);
+    for (const auto& l : labels) beta_[l] = fit(points, l);
+  }
+  double probability(const std::string& label, double istar, double re) const {
+    const auto it = beta_.find(label);
+    if (it == beta_.end()) return 0;
+    return 1 / (1 + std::exp(-it->second.dot(sc_.at(istar, re))));
+  }
+
+ private:
+  Eigen::Vector3d fit(const std::vector<Labelled>& points, const std::string& label) const {
+    constexpr double kRidge = 0.1;  // keeps separable labels' boundary finite and smooth
+    Eigen::Vector3d beta = Eigen::Vector3d::Zero();
+    for (int iteration = 0; iteration < 50; ++iteration) {
+      Eigen::Matrix3d h = kRidge * Eigen::Matrix3d::Identity();
+      h(0, 0) = 1e-9;  // the intercept is not regularised
+      Eigen::Vector3d g = kRidge * beta;
+      g(0) = 0;
+      for (const auto& p : points) {
+        const Eigen::Vector3d x = sc_.at(p.istar, p.re);
+        const double q = 1 / (1 + std::exp(-beta.dot(x)));
+        const double w = std::clamp(p.confidence, 0.05, 1.0);
+        g += w * (q - (p.label == label ? 1.0 : 0.0)) * x;
+        h += w * q * (1 - q) * x * x.transpose();
+      }
+      const Eigen::Vector3d step = h.ldlt().solve(g);
+      beta -= step;
+      if (step.norm() < 1e-10) break;
+    }
+    return beta;
+  }
+  Scaling sc_;
+  std::map<std::string, Eigen::Vector3d> beta_;
+};
+
+std::string label_text(const json& v) {
+  return v.is_string() ? v.get<std::string>() : v.dump();
+}
+
+double confidence_of(const json& r, const char* key) {
+  const json c = r.value(key, json());
+  return c.is_number() ? c.get<double>() : 1.0;
+}
+
 }  // namespace
 
 std::vector<Proposal> propose_refinement(const json& results) {
-  // (theta0, d2) -> (istar, re) -> label
-  std::map<std::pair<double, double>, std::map<std::pair<double, double>, Label>> planes;
+  using Plane = std::pair<double, double>;           // (theta0, d2)
+  std::map<Plane, std::vector<Labelled>> panels[2];  // patterns, contact regimes
   std::set<std::tuple<double, double, double, double>> present;
   for (const auto& r : results) {
     const double i = r.at("istar"), re = r.at("re"), t = r.at("theta0"), d = r.at("d2");
     present.insert({i, re, t, d});
     if (r.value("status", "") != name_of(JobState::done)) continue;
-    const std::string p = r.at("pattern").dump(), c = r.value("contact_regime", "unclassified");
-    if (p == "\"unclassified\"" || c == "unclassified") continue;
-    planes[{t, d}][{i, re}] = {p, c};
+    const std::string p = label_text(r.value("pattern", json("unclassified")));
+    const std::string c = r.value("contact_regime", "unclassified");
+    if (p != "unclassified")
+      panels[0][{t, d}].push_back({i, re, "pattern " + p, confidence_of(r, "pattern_confidence")});
+    if (c != "unclassified")
+      panels[1][{t, d}].push_back({i, re, "contact " + c, confidence_of(r, "contact_confidence")});
   }
+  // One proposal per point: its highest uncertainty over the panels, every reason kept.
+  std::map<std::tuple<double, double, double, double>, Proposal> by_point;
+  for (const auto& panel : panels)
+    for (const auto& entry : panel) {
+      // (named, not structured bindings: clang 14, used by the fuzz build, cannot capture those)
+      const auto& plane = entry.first;
+      const auto& points = entry.second;
+      const LabelModels models(points);
+      std::map<std::pair<double, double>, const Labelled*> at;
+      std::set<double> istars, res;
+      for (const auto& p : points)
+        at[{p.istar, p.re}] = &p, istars.insert(p.istar), res.insert(p.re);
+      const std::vector<double> I(istars.begin(), istars.end()), R(res.begin(), res.end());
+      auto consider = [&](std::pair<double, double> a, std::pair<double, double> b) {
+        const auto ia = at.find(a), ib = at.find(b);
+        if (ia == at.end() || ib == at.end()) return;
+        const Labelled &la = *ia->second, &lb = *ib->second;
+        if (la.label == lb.label) return;
+        const double i = geometric_mean(a.first, b.first), re = geometric_mean(a.second, b.second);
+        const auto key = std::make_tuple(i, re, plane.first, plane.second);
+        if (present.count(key)) return;
+        const double pa = models.probability(la.label, i, re) + 1e-12,
+                     pb = models.probability(lb.label, i, re) + 1e-12;
+        const double q = pa / (pa + pb), u = 1 - std::abs(2 * q - 1);
+        const std::string why = fmt::format(
+            "{} (confidence {:.2f}) at (I* {:g}, Re {:g}) vs {} ({:.2f}) at (I* {:g}, Re {:g}): "
+            "P({}) = {:.2f} here",
+            la.label, la.confidence, a.first, a.second, lb.label, lb.confidence, b.first, b.second,
+            la.label, q);
+        Proposal fresh;
+        fresh.istar = i, fresh.re = re, fresh.theta0 = plane.first, fresh.d2 = plane.second;
+        const auto it = by_point.try_emplace(key, fresh).first;
+        it->second.uncertainty = std::max(it->second.uncertainty, u);
+        it->second.why += (it->second.why.empty() ? "" : "; ") + why;
+      };
+      for (double re : R)
+        for (std::size_t k = 0; k + 1 < I.size(); ++k) consider({I[k], re}, {I[k + 1], re});
+      for (double i : I)
+        for (std::size_t k = 0; k + 1 < R.size(); ++k) consider({i, R[k]}, {i, R[k + 1]});
+    }
   std::vector<Proposal> out;
-  std::set<std::tuple<double, double, double, double>> proposed;
-  for (const auto& plane : planes) {
-    // (named, not structured bindings: clang 14, used by the fuzz build, cannot capture those)
-    const auto& td = plane.first;
-    const auto& points = plane.second;
-    std::set<double> istars, res;
-    for (const auto& [ir, _] : points) istars.insert(ir.first), res.insert(ir.second);
-    const std::vector<double> I(istars.begin(), istars.end()), R(res.begin(), res.end());
-    auto consider = [&](std::pair<double, double> a, std::pair<double, double> b) {
-      const auto ia = points.find(a), ib = points.find(b);
-      if (ia == points.end() || ib == points.end()) return;
-      const Label &la = ia->second, &lb = ib->second;
-      if (la.pattern == lb.pattern && la.contact == lb.contact) return;
-      const double i = geometric_mean(a.first, b.first), re = geometric_mean(a.second, b.second);
-      const auto key = std::make_tuple(i, re, td.first, td.second);
-      if (present.count(key) || !proposed.insert(key).second) return;
-      std::string what;
-      if (la.pattern != lb.pattern) what = "pattern " + la.pattern + " vs " + lb.pattern;
-      if (la.contact != lb.contact)
-        what +=
-            (what.empty() ? "" : ", ") + std::string("contact ") + la.contact + " vs " + lb.contact;
-      out.push_back({i, re, td.first, td.second,
-                     fmt::format("between (I* {}, Re {}) and (I* {}, Re {}): {}", a.first, a.second,
-                                 b.first, b.second, what)});
-    };
-    for (double re : R)
-      for (std::size_t k = 0; k + 1 < I.size(); ++k) consider({I[k], re}, {I[k + 1], re});
-    for (double i : I)
-      for (std::size_t k = 0; k + 1 < R.size(); ++k) consider({i, R[k]}, {i, R[k + 1]});
-  }
-  // Points whose only missing neighbour pairs have no result (holes in the grid) are left out.
-  std::erase_if(out, [](const Proposal& p) { return p.why.empty(); });
+  for (auto& [_, p] : by_point) out.push_back(std::move(p));
+  std::stable_sort(out.begin(), out.end(), [](const Proposal& a, const Proposal& b) {
+    return a.uncertainty > b.uncertainty;
+  });
   return out;
 }
 

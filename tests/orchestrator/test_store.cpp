@@ -522,9 +522,70 @@ TEST(Refine, ProposesPointsBetweenNeighboursThatDisagree) {
   const json sweep = refinement_sweep(p, tiny_sweep("base"), "base-refine-1");
   EXPECT_EQ(sweep["points"].size(), 2u);
   EXPECT_EQ(sweep["fidelity"]["deq"], 4);
-  // Unclassified results take no part.
+  // An unclassified pattern takes no part in the pattern panel; its contact regime still
+  // bounds the contact panel, so both proposals stand.
   results[1]["pattern"] = "unclassified";
+  EXPECT_EQ(propose_refinement(results).size(), 2u);
+  results[1]["contact_regime"] = "unclassified";
   EXPECT_TRUE(propose_refinement(results).empty());
+}
+
+// Issue 17: the README's default campaign had contact regimes single at Re 50 and none at
+// Re 120 (I* 0.0286) and no patterns; refine answered "nothing to refine".
+TEST(Refine, EachPanelIsRefinedOnItsOwnLabels) {
+  json results = json::array();
+  for (auto [re, contact] : {std::pair{20.0, "single"}, {50.0, "single"}, {120.0, "none"}})
+    results.push_back({{"istar", 2.86e-2},
+                       {"re", re},
+                       {"theta0", 60.0},
+                       {"d2", 2.82},
+                       {"status", "done"},
+                       {"pattern", "unclassified"},
+                       {"contact_regime", contact},
+                       {"contact_confidence", 1.0}});
+  const auto p = propose_refinement(results);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_DOUBLE_EQ(p[0].re, 77.46);
+  EXPECT_NE(p[0].why.find("contact single"), std::string::npos) << p[0].why;
+}
+
+TEST(Refine, ProposalsAreRankedByHowUncertainTheFittedBoundaryIsThere) {
+  // Two rows of I*: A below Re ~55, B above, and at (0.1, 1000) one A of low confidence
+  // among the Bs. The boundary's two midpoints come first; the outlier's two last.
+  json results = json::array();
+  auto add = [&](double i, double re, int pattern, double confidence) {
+    results.push_back({{"istar", i},
+                       {"re", re},
+                       {"theta0", 60.0},
+                       {"d2", 2.82},
+                       {"status", "done"},
+                       {"pattern", pattern},
+                       {"pattern_confidence", confidence},
+                       {"contact_regime", "unclassified"}});
+  };
+  for (double i : {0.01, 0.1})
+    for (double re : {10.0, 30.0, 100.0, 300.0, 1000.0}) add(i, re, re < 55 ? 1 : 2, 0.9);
+  results.back()["pattern"] = 1;
+  results.back()["pattern_confidence"] = 0.3;
+  const auto p = propose_refinement(results);
+  ASSERT_EQ(p.size(), 4u);
+  for (int k : {0, 1}) EXPECT_DOUBLE_EQ(p[k].re, 54.77) << p[k].why;
+  for (int k : {2, 3}) EXPECT_NE(p[k].re, 54.77) << p[k].why;
+  // (Measured: 1.00 and 0.73 at the boundary, the outlier pulling the second; 0.12 and 0.04.)
+  EXPECT_GT(p[1].uncertainty, 0.6);
+  EXPECT_LT(p[2].uncertainty, 0.3);
+  for (const auto& q : p) {
+    EXPECT_GE(q.uncertainty, 0);
+    EXPECT_LE(q.uncertainty, 1);
+  }
+  // Lower confidence, less pull: the outlier at full confidence makes its midpoints more
+  // uncertain than at 0.3.
+  results.back()["pattern_confidence"] = 1.0;
+  const auto sure = propose_refinement(results);
+  double u_low = 0, u_sure = 0;
+  for (const auto& q : p) u_low += q.re == 547.7 ? q.uncertainty : 0;
+  for (const auto& q : sure) u_sure += q.re == 547.7 ? q.uncertainty : 0;
+  EXPECT_GT(u_sure, u_low);
 }
 
 TEST(Sweep, FidelityPresetsSetTheKnobsAndKeysBesideThemWin) {
