@@ -4,13 +4,15 @@
 #include <exception>
 #include <string>
 
+#include "common/build_info.hpp"
 #include "verbs.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
       "settler: lattice Boltzmann simulations of settling disks, swept and classified.\n"
       "Run `settler <verb> --help` for the options of a verb."};
-  app.set_version_flag("--version", "settler 0.1.0");
+  app.set_version_flag("--version", std::string("settler ") + settler::build_version() + " (" +
+                                        settler::build_commit() + ")");
   app.require_subcommand(1);
   settler::cli::add_demo(app);
   settler::cli::add_bench(app);

@@ -43,6 +43,16 @@ add_library(settler_engine
   perf/coupled_bench.cpp
   perf/lattice_bench.cpp
 )
+# The commit the library is built from, refreshed at every build (common/build_info.hpp).
+set(SETTLER_BUILD_INFO_CPP ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
+add_custom_target(settler_build_info
+  COMMAND ${CMAKE_COMMAND} -DOUT=${SETTLER_BUILD_INFO_CPP} -DSRC=${PROJECT_SOURCE_DIR}
+          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/common/write_build_info.cmake
+  BYPRODUCTS ${SETTLER_BUILD_INFO_CPP}
+  COMMENT "Recording the commit"
+  VERBATIM)
+target_sources(settler_engine PRIVATE ${SETTLER_BUILD_INFO_CPP})
+add_dependencies(settler_engine settler_build_info)
 target_include_directories(settler_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(settler_engine PRIVATE ${HDF5_INCLUDE_DIRS})
 # XXH3 (Debian's libxxhash) seals checkpoints: a whole-file hash at memory speed.

@@ -34,6 +34,7 @@ add_library(settler_orchestrator
   queue_bench.cpp
   refine.cpp
   report.cpp
+  resolution.cpp
   slurm_executor.cpp
   sqlite.cpp
   store.cpp

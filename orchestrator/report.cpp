@@ -165,20 +165,31 @@ std::string status_table(const json& s) {
   return out;
 }
 
+namespace {
+
+std::string text_or_empty(const json& v) {
+  return v.is_string() ? csv_field(v.get<std::string>()) : std::string();
+}
+
+}  // namespace
+
 std::string results_csv(const json& results) {
   std::string out =
       "job,key,istar,re,theta0,d2,status,re_measured,pattern,contact_regime,pattern_confidence,"
-      "contact_confidence,steps,seconds,re_on_target\n";
+      "contact_confidence,steps,seconds,re_on_target,deq,resolution,commit,scene_hash\n";
   auto num = [](const json& v) { return v.is_null() ? std::string() : v.dump(); };
   for (const auto& r : results)
     out += fmt::format(
-        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r["job"].get<long>(),
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r["job"].get<long>(),
         r["key"].get<std::string>(), r["istar"].dump(), r["re"].dump(), r["theta0"].dump(),
         r["d2"].dump(), csv_field(r["status"].get<std::string>()), num(r["re_measured"]),
         r["pattern"].is_string() ? r["pattern"].get<std::string>() : r["pattern"].dump(),
         csv_field(r["contact_regime"].get<std::string>()), num(r["pattern_confidence"]),
         num(r["contact_confidence"]), num(r["steps"]), num(r["seconds"]),
-        r.value("re_on_target", json()).is_null() ? std::string() : r["re_on_target"].dump());
+        r.value("re_on_target", json()).is_null() ? std::string() : r["re_on_target"].dump(),
+        num(r.value("params", json::object()).value("deq", json())),
+        r.contains("resolution") ? r["resolution"]["state"].get<std::string>() : std::string(),
+        text_or_empty(r.value("commit", json())), text_or_empty(r.value("scene_hash", json())));
   return out;
 }
 

@@ -8,6 +8,7 @@
 
 #include "common/field_error.hpp"
 #include "migrations.hpp"
+#include "resolution.hpp"
 
 namespace settler::orchestrator {
 
@@ -377,7 +378,9 @@ std::vector<std::int64_t> Store::out_of_window(int minute) {
 }
 
 json Store::results(const std::string& campaign) {
-  return result_rows(campaign, 0);
+  json rows = result_rows(campaign, 0);
+  add_resolution_checks(rows, jobs(campaign));
+  return rows;
 }
 
 std::optional<json> Store::result(std::int64_t job) {
@@ -444,7 +447,8 @@ json Store::result_rows(const std::string& campaign, std::int64_t job) {
               "SELECT j.id, j.key, j.params, j.istar, j.re, j.theta0, j.d2, r.status, "
               "r.re_measured, r.pattern, r.contact_regime, r.pattern_confidence, "
               "r.contact_confidence, r.steps, r.seconds, json_extract(r.result, "
-              "'$.re_on_target') FROM results r JOIN jobs j ON j.id = "
+              "'$.re_on_target'), json_extract(r.result, '$.code.commit'), "
+              "json_extract(r.result, '$.scene_hash') FROM results r JOIN jobs j ON j.id = "
               "r.job_id WHERE (?1 = '' OR j.id IN (SELECT cj.job_id FROM campaign_jobs cj JOIN "
               "campaigns c ON c.id = cj.campaign_id WHERE c.name = ?1)) AND (?2 = 0 OR j.id = ?2) "
               "ORDER BY j.id");
@@ -469,7 +473,10 @@ json Store::result_rows(const std::string& campaign, std::int64_t job) {
                    {"seconds", opt(14)},
                    // Whether the run landed within its target's tolerance (null: not known,
                    // a result from before runs said so).
-                   {"re_on_target", s.is_null(15) ? json(nullptr) : json(s.integer(15) != 0)}});
+                   {"re_on_target", s.is_null(15) ? json(nullptr) : json(s.integer(15) != 0)},
+                   // The code and the scene behind the row (null: a result from before).
+                   {"commit", s.is_null(16) ? json(nullptr) : json(s.text(16))},
+                   {"scene_hash", s.is_null(17) ? json(nullptr) : json(s.text(17))}});
   return out;
 }
 

@@ -211,6 +211,30 @@ const params::Section<Sweep>& sweep_table() {
             }()))
         .object("fidelity", &Sweep::fidelity, fidelity_table())
         .group("run", run)
+        .custom(params::Param<Sweep>{
+            "verify", false,
+            [](const json& v, const std::string& path, Sweep& sw, const params::Units& u) {
+              // Read after fidelity and run: what it does not give is the sweep's.
+              Fidelity f = sw.fidelity;
+              fidelity_table().read(v, path, f, u);
+              if (!(f.deq > sw.fidelity.deq))
+                bad("verify.deq", fmt::format("{} cells: the check must be finer than the sweep's "
+                                              "d_eq of {}",
+                                              f.deq, sw.fidelity.deq));
+              // The same fall in d_eq: an explicit run length grows with d_eq.
+              if (f.steps > 0)
+                f.steps = std::llround(double(sw.fidelity.steps) * f.deq / sw.fidelity.deq);
+              sw.verify = f;
+            },
+            nullptr,
+            [](const Sweep&) {
+              json s = fidelity_table().schema(Fidelity{});
+              s["description"] =
+                  "Run every point also at this finer fidelity ({\"preset\": \"fine\"} or "
+                  "{\"deq\": 16}); keys not given are the sweep's. The two labels are compared: "
+                  "resolution-stable where they agree.";
+              return s;
+            }})
         .boolean("re_control", &Sweep::re_control,
                  "Scale gravity during the fall until the leading disk is at its target Re "
                  "(within 3 %, or the result says off target); false: the Clift-based gravity "
@@ -352,6 +376,14 @@ std::vector<JobSpec> Sweep::jobs() const {
         s.until_settled = until_settled;
         out.push_back(s);
       }
+  if (verify) {
+    const std::size_t n = out.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      JobSpec fine = out[k];
+      fine.fidelity = *verify;
+      out.push_back(fine);
+    }
+  }
   return out;
 }
 
@@ -384,7 +416,7 @@ Sweep sweep_from_json(const json& doc, const SweepLimits& limits) {
   s.theta0 = axis(doc, "theta0", 0.0, 90.0, 60.0);
   s.d2 = axis(doc, "d2", 0.5, 20.0, 2.82);
   const std::size_t n = (s.points.empty() ? s.istar.size() * s.re.size() : s.points.size()) *
-                        s.theta0.size() * s.d2.size();
+                        s.theta0.size() * s.d2.size() * (s.verify ? 2 : 1);
   if (n > limits.max_jobs)
     throw SweepTooLarge(
         fmt::format("the grid has {} points, more than the limit of {}", n, limits.max_jobs));

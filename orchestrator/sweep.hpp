@@ -54,6 +54,10 @@ struct Sweep {
   // Instead of the istar x re grid, explicit (I*, Re) points (what `settler refine` proposes).
   std::vector<std::pair<double, double>> points;
   Fidelity fidelity;
+  // Each point also at this finer fidelity (the resolution check, issue 17): keys not given
+  // are the sweep's, an explicit run length is scaled by the ratio of d_eq. Store::results
+  // pairs the two and says whether their labels agree.
+  std::optional<Fidelity> verify;
   bool re_control = true, tank_bottom = true;
   scene::ReleasePerturbation perturbation = scene::kDefaultReleasePerturbation;
   scene::UntilSettled until_settled = scene::kDefaultUntilSettled;
@@ -61,7 +65,8 @@ struct Sweep {
   std::optional<DayWindow> window;
   nlohmann::json document;  // as submitted
 
-  std::vector<JobSpec> jobs() const;  // the grid (or the points), I* slowest, d2 fastest
+  // The grid (or the points), I* slowest, d2 fastest; then the same at the verify fidelity.
+  std::vector<JobSpec> jobs() const;
 };
 
 // A sweep over the size limit (the HTTP layer answers 413 for it).

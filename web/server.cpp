@@ -152,6 +152,7 @@ json diagram_points(orch::Store& store, const std::string& campaign) {
       for (const char* k : {"re_measured", "pattern", "contact_regime", "pattern_confidence",
                             "contact_confidence", "re_on_target"})
         p[k] = it->second[k];
+      if (it->second.contains("resolution")) p["resolution"] = it->second["resolution"];
     }
     points.push_back(p);
   }

@@ -175,10 +175,21 @@ std::string diagram_svg(const json& points, const std::string& title) {
           "data-panel=\"{1}\"><title>{2}{4}</title>",
           job, panel, tip, unsure ? " low-confidence" : "",
           unsure ? fmt::format(" (confidence {:.2f})", confidence.get<double>()) : "");
+      // The resolution check (a sweep's verify): a label that changes with d_eq is hatched.
+      const json check = p.value("resolution", json());
+      const json panel_agrees = check.is_object()
+                                    ? check.value(panel == 0 ? "pattern" : "contact_regime", json())
+                                    : json();
+      const bool unstable = panel_agrees.is_boolean() && !panel_agrees.get<bool>();
       if (unsure) s += "<g opacity=\"0.4\">";
       s += marker(shape, x, y, 6, finished && labelled ? colour : "none",
                   finished ? (labelled ? "#222" : "#999") : "#bbb");
       if (unsure) s += "</g>";
+      if (unstable)
+        s += fmt::format(
+            "<path d=\"M{:.1f},{:.1f}l9,-9M{:.1f},{:.1f}l9,-9\" stroke=\"#fff\" "
+            "stroke-width=\"1.5\" class=\"resolution-unstable\"/>",
+            x - 6.5, y + 2.5, x - 2.5, y + 6.5);
       if (off_target)
         s += fmt::format(
             "<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"9.5\" fill=\"none\" stroke=\"#c00\" "
@@ -209,8 +220,8 @@ std::string diagram_svg(const json& points, const std::string& title) {
   }
   s += fmt::format(
       "<text x=\"575\" y=\"{:.0f}\" font-size=\"10\" fill=\"#666\">hollow: queued, running or "
-      "unclassified (at the target Re); faded: confidence below {:g}; dashed red ring: off its "
-      "target Re; {} point(s)</text>",
+      "unclassified (at the target Re); faded: confidence below {:g}; hatched: changes with d_eq; "
+      "dashed red ring: off its target Re; {} point(s)</text>",
       ly + 22, kLowConfidence, drawn);
   s += "</svg>";
   return s;

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "daemon.hpp"
 #include "estimate.hpp"
@@ -326,16 +327,21 @@ TEST(Store, WhetherARunLandedOnItsTargetIsInTheRowsAndTheExport) {
     store.finish(j->id, done_with({{"status", "done"},
                                    {"re_measured", on ? 30.5 : 66.0},
                                    {"re_target", on ? 30 : 60},
-                                   {"re_on_target", on}}));
+                                   {"re_on_target", on},
+                                   {"scene_hash", on ? "00000000000000aa" : "00000000000000bb"},
+                                   {"code", {{"version", "0.1.0"}, {"commit", "abc123"}}}}));
   }
   const auto r = store.results();
   ASSERT_EQ(r.size(), 2u);
   EXPECT_EQ(r[0]["re_on_target"], true);
   EXPECT_EQ(r[1]["re_on_target"], false);
+  EXPECT_EQ(r[0]["commit"], "abc123");
+  EXPECT_EQ(r[1]["scene_hash"], "00000000000000bb");
+  // Each exported row names its fidelity, the code and the scene behind it.
   const std::string csv = settler::orchestrator::results_csv(r);
-  EXPECT_NE(csv.find(",re_on_target\n"), std::string::npos) << csv;
-  EXPECT_NE(csv.find(",true\n"), std::string::npos) << csv;
-  EXPECT_NE(csv.find(",false\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",re_on_target,deq,resolution,commit,scene_hash\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",true,4.0,,abc123,00000000000000aa\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",false,4.0,,abc123,00000000000000bb\n"), std::string::npos) << csv;
 }
 
 TEST(Store, FailuresAreRetriedUpToTheCapInterruptionsAreNot) {
@@ -712,4 +718,72 @@ TEST(JobStates, TheNameTableHasEveryStateTheCountsHoldRoomFor) {
   const auto states = settler::orchestrator::enum_names(settler::orchestrator::JobState{}).values();
   ASSERT_EQ(states.size(), settler::orchestrator::kJobStates);
   for (std::size_t k = 0; k < states.size(); ++k) EXPECT_EQ(std::size_t(states[k]), k);
+}
+
+// Issue 17: a sweep's verify runs every point at a second, finer fidelity.
+TEST(Verify, EveryPointIsQueuedAgainAtTheFinerFidelityWithItsRunLengthScaled) {
+  json d = tiny_sweep("v", {30, 60});
+  d["verify"] = {{"deq", 6}};
+  const auto s = sweep_from_json(d);
+  const auto jobs = s.jobs();
+  ASSERT_EQ(jobs.size(), 4u);
+  EXPECT_DOUBLE_EQ(jobs[0].fidelity.deq, 4);
+  EXPECT_DOUBLE_EQ(jobs[2].fidelity.deq, 6);
+  EXPECT_DOUBLE_EQ(jobs[2].re, jobs[0].re);
+  EXPECT_EQ(jobs[2].fidelity.steps, 450);  // 300 x 6 / 4: the same fall in d_eq
+  EXPECT_EQ(jobs[2].fidelity.trajectory_every, jobs[0].fidelity.trajectory_every);
+  EXPECT_NE(jobs[2].key(), jobs[0].key());
+  // A preset sets what it sets; keys beside it win.
+  d["verify"] = {{"preset", "fine"}, {"u_ref", 0.03}};
+  const auto p = sweep_from_json(d).jobs();
+  EXPECT_DOUBLE_EQ(p[2].fidelity.deq, 12);
+  EXPECT_DOUBLE_EQ(p[2].fidelity.u_ref, 0.03);
+  // Not finer: refused, naming the field.
+  d["verify"] = {{"deq", 4}};
+  EXPECT_NE(error_of(d).find("verify.deq"), std::string::npos) << error_of(d);
+  d["verify"] = {{"bogus", 1}};
+  EXPECT_NE(error_of(d).find("verify"), std::string::npos) << error_of(d);
+}
+
+TEST(Verify, ResultsSayWhetherAPointsLabelsAgreeAtBothResolutions) {
+  const auto dir = scratch("verify");
+  Store store(dir / "s.db");
+  json d = tiny_sweep("v", {30, 60, 90});
+  d["verify"] = {{"deq", 6}};
+  ASSERT_EQ(store.submit(sweep_from_json(d)).new_jobs, 6);
+  // Re 30: the same labels at both (stable); Re 60: the contact regime changes (unstable);
+  // Re 90: only the coarse job finished (pending).
+  for (int k = 0; k < 6; ++k) ASSERT_TRUE(store.claim(8, 0));  // all running
+  auto finish = [&](double re, double deq, int pattern, const char* regime) {
+    for (const auto& j : store.jobs("v"))
+      if (j.re == re && json::parse(j.params)["deq"] == deq) {
+        store.finish(j.id, done_with({{"status", "done"},
+                                      {"pattern", pattern},
+                                      {"contact_regime", regime},
+                                      {"re_measured", re}}));
+      }
+  };
+  finish(30, 4, 4, "single");
+  finish(30, 6, 4, "single");
+  finish(60, 4, 4, "single");
+  finish(60, 6, 4, "none");
+  finish(90, 4, 2, "multiple");
+  std::map<std::pair<double, double>, json> by;
+  for (const auto& r : store.results("v")) by[{r["re"], r["params"]["deq"]}] = r;
+  ASSERT_EQ(by.size(), 5u);
+  auto at = [&](double re, double deq) { return by[{re, deq}]; };
+  EXPECT_EQ(at(30, 4)["resolution"]["state"], "stable");
+  EXPECT_EQ(at(30, 6)["resolution"]["state"], "stable");
+  EXPECT_EQ(at(60, 4)["resolution"]["state"], "unstable");
+  EXPECT_EQ(at(60, 4)["resolution"]["pattern"], true);
+  EXPECT_EQ(at(60, 4)["resolution"]["contact_regime"], false);
+  EXPECT_EQ(at(90, 4)["resolution"]["state"], "pending");
+  EXPECT_EQ(at(30, 4)["resolution"]["deq"], json({4.0, 6.0}));
+  // A campaign without verify says nothing of resolution.
+  store.submit(sweep_from_json(tiny_sweep("plain", {30})));
+  for (const auto& r : store.results("plain")) EXPECT_FALSE(r.contains("resolution"));
+  // The export says it too.
+  const std::string csv = results_csv(store.results("v"));
+  EXPECT_NE(csv.find(",deq,resolution,"), std::string::npos);
+  EXPECT_NE(csv.find(",4.0,unstable,"), std::string::npos) << csv;
 }

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <random>
 
+#include "common/build_info.hpp"
 #include "io/trajectory.hpp"
 #include "run/checkpoint.hpp"
 #include "run/run.hpp"
@@ -62,6 +63,21 @@ TEST(Run, SmallSceneRunsToItsResults) {
   EXPECT_EQ(j["steps"], 60);
   EXPECT_EQ(j["cells"], 40 * 80 * 40);
   EXPECT_GT(j["mlups"].get<double>(), 0);
+  // The code and the scene behind the result (what an exported row names).
+  EXPECT_EQ(j["code"]["commit"], build_commit());
+  EXPECT_FALSE(std::string(build_commit()).empty());
+  ASSERT_TRUE(j["scene_hash"].is_string());
+  EXPECT_EQ(j["scene_hash"].get<std::string>().size(), 16u);
+  {
+    auto other = small_pair();
+    other.steps = 61;
+    run::RunOptions p = o;
+    p.out = scratch("results-other");
+    const auto q = run::run_scene(other, p);
+    EXPECT_NE(q.json["scene_hash"], j["scene_hash"]);
+    p.out = scratch("results-again");
+    EXPECT_EQ(run::run_scene(small_pair(), p).json["scene_hash"], j["scene_hash"]);
+  }
   std::vector<std::string> names;
   for (const auto& e : j["effects"]) names.push_back(e["name"]);
   EXPECT_EQ(names, (std::vector<std::string>{"reynolds_control", "gravity_buoyancy",

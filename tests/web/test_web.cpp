@@ -115,6 +115,52 @@ TEST_F(Fixture, ReadsAreOpenAndListCampaignsJobsResultsAndTheDiagram) {
   EXPECT_TRUE(points[1]["re_on_target"].is_null());
 }
 
+// Issue 17: a point run at two d_eq (a sweep's verify) says in the API whether its labels agree,
+// and the diagram hatches a label that changes.
+TEST_F(Fixture, TheResolutionCheckReachesTheApiAndTheDiagram) {
+  {
+    orchestrator::Store store(state / "settler.db");
+    json d = small_sweep("verified");
+    d["istar"] = {1.37e-1};
+    d["verify"] = {{"deq", 10}};
+    d["priority"] = 50;  // claimed before the seeded campaign's queued job
+    ASSERT_EQ(store.submit(orchestrator::sweep_from_json(d)).new_jobs, 2);
+    for (const char* regime : {"single", "none"}) {
+      const auto j = store.claim(8, 0);
+      ASSERT_TRUE(j);
+      orchestrator::Outcome o;
+      o.kind = orchestrator::AttemptEnd::done;
+      o.result = {
+          {"status", "done"},
+          {"pattern", 4},
+          {"contact_regime", regime},
+          {"re_measured", 50.0},
+          {"classification", {{"confidence", {{"pattern", 0.9}, {"contact_regime", 0.9}}}}}};
+      store.finish(j->id, o);
+    }
+  }
+  auto r = client->Get("/api/v1/diagram?campaign=verified");
+  ASSERT_EQ(r->status, 200);
+  const auto points = body(r)["points"];
+  ASSERT_EQ(points.size(), 2u);
+  for (const auto& p : points) {
+    EXPECT_EQ(p["resolution"]["state"], "unstable") << p;
+    EXPECT_EQ(p["resolution"]["pattern"], true);
+    EXPECT_EQ(p["resolution"]["contact_regime"], false);
+    EXPECT_EQ(p["resolution"]["deq"], json({8.0, 10.0}));
+  }
+  r = client->Get("/api/v1/diagram.svg?campaign=verified");
+  ASSERT_EQ(r->status, 200);
+  std::size_t hatched = 0;
+  for (std::size_t at = 0; (at = r->body.find("resolution-unstable", at)) != std::string::npos;
+       ++at)
+    ++hatched;
+  EXPECT_EQ(hatched, 2u);  // both jobs' contact markers, not their patterns
+  // The seeded campaign has no check: no resolution in its points.
+  r = client->Get("/api/v1/diagram?campaign=seeded");
+  for (const auto& p : body(r)["points"]) EXPECT_FALSE(p.contains("resolution"));
+}
+
 TEST_F(Fixture, ArtifactsAreServedAndNothingOutsideTheJobDirectory) {
   auto r = client->Get("/api/v1/jobs/1/artifacts");
   ASSERT_EQ(r->status, 200);
