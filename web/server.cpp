@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/field_error.hpp"
+#include "compare.hpp"
 #include "daemon.hpp"
 #include "estimate.hpp"
 #include "http.hpp"
@@ -375,6 +376,15 @@ void add_job_routes(HttpServer& s, const Context& ctx) {
           });
 }
 
+// The paper's diagram beneath the points, unless ?reference=none.
+json reference_overlay(const HttpRequest& req) {
+  const std::string r = req.param("reference");
+  if (r == "none") return nullptr;
+  if (!r.empty() && r != "paper")
+    throw HttpError(400, "reference: '" + r + "' (allowed: paper, none)", "reference");
+  return orch::paper_reference();
+}
+
 void add_diagram_routes(HttpServer& s, const Context& ctx) {
   s.route("GET", "/api/v1/diagram", [ctx](const HttpRequest& req, HttpResponse& res) {
     reply(res, {{"campaign", req.param("campaign")},
@@ -384,7 +394,7 @@ void add_diagram_routes(HttpServer& s, const Context& ctx) {
     const std::string c = req.param("campaign");
     res.content_type = "image/svg+xml";
     res.body = diagram_svg(diagram_points(store_for(ctx.state), c),
-                           c.empty() ? "all campaigns" : "campaign " + c);
+                           c.empty() ? "all campaigns" : "campaign " + c, reference_overlay(req));
   });
 }
 
@@ -439,7 +449,8 @@ void add_page_routes(HttpServer& s, const Context& ctx) {
     const std::string c = req.param("campaign");
     auto& store = store_for(ctx.state);
     reply_html(res, diagram_page(diagram_svg(diagram_points(store, c),
-                                             c.empty() ? "all campaigns" : "campaign " + c),
+                                             c.empty() ? "all campaigns" : "campaign " + c,
+                                             reference_overlay(req)),
                                  store.campaigns(), c, long(store.last_event_id())));
   });
   s.route("GET", "/jobs/([^/]+)", [ctx](const HttpRequest& req, HttpResponse& res) {

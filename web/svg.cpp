@@ -124,7 +124,57 @@ std::string log_frame(const LogAxes& a, const std::string& title) {
 
 }  // namespace
 
-std::string diagram_svg(const json& points, const std::string& title) {
+namespace {
+
+// The paper's statements beneath the points (see svg.hpp); returns the SVG and counts them.
+std::string reference_overlay(const json& reference, const LogAxes& a, const LogAxes& b,
+                              const char* const regimes[4], const char* const regime_colour[4]) {
+  std::string s = "<g class=\"reference\">";
+  for (const auto& e : reference.value("entries", json::array())) {
+    const double istar = e.value("istar", 0.0);
+    if (!(istar > 0)) continue;
+    const std::string tip = xml_escape(fmt::format(
+        "paper, {} ({}): I* {:g}, {}; patterns {}, contact {}; section {}", e.value("id", "?"),
+        e.value("certainty", "?"), istar,
+        e.value("kind", "") == "range"
+            ? fmt::format("Re {:g}-{:g}", e.value("re_from", 0.0), e.value("re_to", 0.0))
+            : fmt::format("Re {:g}", e.value("re", 0.0)),
+        e.value("patterns", json::array()).dump(), e.value("contact_regimes", json::array()).dump(),
+        e.value("source", json::object()).value("section", "?")));
+    for (int panel = 0; panel < 2; ++panel) {
+      const LogAxes& ax = panel == 0 ? a : b;
+      const json allowed = e.value(panel == 0 ? "patterns" : "contact_regimes", json::array());
+      if (allowed.empty()) continue;  // the paper says nothing of this panel here
+      std::string colour = "#999";
+      if (allowed.size() == 1) {
+        if (panel == 0 && allowed[0].is_number_integer())
+          colour = kPatternColour[std::clamp(allowed[0].get<int>(), 0, 10)];
+        for (int k = 0; k < 4 && panel == 1; ++k)
+          if (allowed[0] == regimes[k]) colour = regime_colour[k];
+      }
+      const double y = std::clamp(ax.py(istar), ax.top, ax.top + ax.height);
+      if (e.value("kind", "") == "range") {
+        const double x0 = std::clamp(ax.px(e.value("re_from", 1.0)), ax.left, ax.left + ax.width);
+        const double x1 = std::clamp(ax.px(e.value("re_to", 1.0)), ax.left, ax.left + ax.width);
+        s += fmt::format(
+            "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"12\" fill=\"{}\" "
+            "fill-opacity=\"0.18\" class=\"reference-range\"><title>{}</title></rect>",
+            x0, y - 6, std::max(1.0, x1 - x0), colour, tip);
+      } else {
+        s += fmt::format(
+            "<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"11\" fill=\"none\" stroke=\"{}\" "
+            "stroke-width=\"1.5\" stroke-dasharray=\"3,2\" class=\"reference-point\"><title>{}"
+            "</title></circle>",
+            std::clamp(ax.px(e.value("re", 1.0)), ax.left, ax.left + ax.width), y, colour, tip);
+      }
+    }
+  }
+  return s + "</g>";
+}
+
+}  // namespace
+
+std::string diagram_svg(const json& points, const std::string& title, const json& reference) {
   const int W = 1000, H = 500;
   LogAxes a{1, std::log10(3000.0), std::log10(2e-3), std::log10(0.5), 70, 50, 360, 320};
   LogAxes b = a;
@@ -136,9 +186,10 @@ std::string diagram_svg(const json& points, const std::string& title) {
       W, H, W, H, xml_escape(title));
   s += log_frame(a, "(a) falling patterns");
   s += log_frame(b, "(b) contact regimes");
-  const char* regimes[] = {"enduring", "multiple", "single", "none"};
-  const char* regime_colour[] = {"#d62728", "#ff7f0e", "#2ca02c", "#1f77b4"};
-  const char* regime_shape[] = {"circle", "square", "triangle", "diamond"};
+  const char* const regimes[] = {"enduring", "multiple", "single", "none"};
+  const char* const regime_colour[] = {"#d62728", "#ff7f0e", "#2ca02c", "#1f77b4"};
+  const char* const regime_shape[] = {"circle", "square", "triangle", "diamond"};
+  if (reference.is_object()) s += reference_overlay(reference, a, b, regimes, regime_colour);
   int drawn = 0;
   for (const auto& p : points) {
     const bool finished = p.value("state", "") == name_of(orchestrator::JobState::done);
@@ -223,6 +274,12 @@ std::string diagram_svg(const json& points, const std::string& title) {
       "unclassified (at the target Re); faded: confidence below {:g}; hatched: changes with d_eq; "
       "dashed red ring: off its target Re; {} point(s)</text>",
       ly + 22, kLowConfidence, drawn);
+  if (reference.is_object())
+    s += fmt::format(
+        "<text x=\"75\" y=\"{:.0f}\" font-size=\"10\" fill=\"#666\">beneath: the paper's "
+        "statements (schema/reference/paper-diagram.json): shaded bands its ranges, dashed rings "
+        "its stated points, in the colour of the label it allows (grey: several)</text>",
+        ly + 36);
   s += "</svg>";
   return s;
 }

@@ -13,7 +13,11 @@ namespace settler::web {
 // points: rows of {job, istar, re, re_measured, pattern (1..10 or "unclassified"),
 // contact_regime, state}. Finished points sit at their measured Re (the target where there is
 // none); unfinished ones are drawn hollow at the target Re.
-std::string diagram_svg(const nlohmann::json& points, const std::string& title);
+// reference: the paper's diagram as data (schema/reference/paper-diagram.json), drawn beneath
+// the points: a range as a band at its I*, a stated point as a dashed ring, each in the colour
+// of the label the paper allows there (grey where it allows several); null: none.
+std::string diagram_svg(const nlohmann::json& points, const std::string& title,
+                        const nlohmann::json& reference = nullptr);
 
 struct Series {
   std::string label;

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "compare.hpp"
 #include "seed.hpp"
 #include "server.hpp"
 #include "store.hpp"
@@ -159,6 +160,43 @@ TEST_F(Fixture, TheResolutionCheckReachesTheApiAndTheDiagram) {
   // The seeded campaign has no check: no resolution in its points.
   r = client->Get("/api/v1/diagram?campaign=seeded");
   for (const auto& p : body(r)["points"]) EXPECT_FALSE(p.contains("resolution"));
+}
+
+// Issue 17: the diagram draws the paper's statements beneath the points (a band per range, a
+// dashed ring per stated point, in each panel the paper says something of), unless asked not to.
+TEST_F(Fixture, TheDiagramDrawsThePapersStatementsBeneathThePoints) {
+  std::size_t ranges = 0, stated = 0;
+  const json reference = orchestrator::paper_reference();
+  for (const auto& e : reference["entries"])
+    for (const char* panel : {"patterns", "contact_regimes"})
+      if (!e[panel].empty()) {
+        if (e["kind"] == "range")
+          ++ranges;
+        else
+          ++stated;
+      }
+  ASSERT_GT(ranges, 10u);
+  ASSERT_GT(stated, 5u);
+  auto count = [](const std::string& body, const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t at = 0; (at = body.find(what, at)) != std::string::npos; ++at) ++n;
+    return n;
+  };
+  for (const char* path : {"/api/v1/diagram.svg?campaign=seeded", "/?campaign=seeded"}) {
+    const auto r = client->Get(path);
+    ASSERT_EQ(r->status, 200) << path;
+    EXPECT_EQ(count(r->body, "class=\"reference-range\""), ranges) << path;
+    EXPECT_EQ(count(r->body, "class=\"reference-point\""), stated) << path;
+    EXPECT_NE(r->body.find("paper, fig12 (stated)"), std::string::npos);
+    // Beneath: the overlay comes before the first point.
+    EXPECT_LT(r->body.find("class=\"reference\""), r->body.find("class=\"point"));
+  }
+  auto r = client->Get("/api/v1/diagram.svg?campaign=seeded&reference=none");
+  ASSERT_EQ(r->status, 200);
+  EXPECT_EQ(count(r->body, "reference-"), 0u);
+  r = client->Get("/api/v1/diagram.svg?reference=bogus");
+  EXPECT_EQ(r->status, 400);
+  EXPECT_NE(r->body.find("reference"), std::string::npos) << r->body;
 }
 
 TEST_F(Fixture, ArtifactsAreServedAndNothingOutsideTheJobDirectory) {
