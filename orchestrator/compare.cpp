@@ -147,9 +147,14 @@ json compare_with_reference(const json& reference, const json& results, const Co
           {"by_deq", deqs}};
 }
 
-std::string comparison_text(const json& c) {
+std::string comparison_text(const json& c, bool matched_only) {
   std::string out = fmt::format("{}\n", c.value("reference", "the paper's diagram"));
+  int left_out = 0;
   for (const auto& e : c["entries"]) {
+    if (matched_only && e["matches"].empty()) {
+      ++left_out;
+      continue;
+    }
     const std::string where =
         e["kind"] == "point"
             ? fmt::format("Re {:g}", e["re"].get<double>())
@@ -187,6 +192,11 @@ std::string comparison_text(const json& c) {
                        t["low_confidence"]["agree"].get<int>(),
                        t["low_confidence"]["compared"].get<int>());
   };
+  if (left_out > 0)
+    out += fmt::format(
+        "({} entries without a matching job left out: settler diagram --compare "
+        "paper lists them)\n",
+        left_out);
   const auto& t = c["totals"];
   out += fmt::format("\n{}\n{}\nentries with a matching job: {} of {}\n",
                      line("patterns", t["patterns"]), line("contact regimes", t["contact_regimes"]),

@@ -33,7 +33,8 @@ struct CompareOptions {
 nlohmann::json compare_with_reference(const nlohmann::json& reference,
                                       const nlohmann::json& results,
                                       const CompareOptions& options = {});
-std::string comparison_text(const nlohmann::json& comparison);
+// matched_only: leave out the entries no finished job matches (counted in one line instead).
+std::string comparison_text(const nlohmann::json& comparison, bool matched_only = false);
 
 // Result rows from an export: a JSON file (settler export --format json), a CSV file (settler
 // export), or a folder: every *.json and *.csv in it. Throws std::runtime_error naming the file.

@@ -1,6 +1,8 @@
 // The daemon's loop (see daemon.hpp).
 #include "daemon.hpp"
 
+#include "compare.hpp"
+
 #include "io/atomic_file.hpp"
 #include "run/run_status.hpp"
 
@@ -432,9 +434,12 @@ void Daemon::tick_once() {
     busy_ = true;
   }
   if (busy_ && executor_->running() == 0) {
-    // Everything runnable has run: show the diagram as it stands.
+    // Everything runnable has run: show the diagram as it stands, and how it agrees with the
+    // paper (settler diagram --compare paper).
     busy_ = false;
-    log("queue idle: every runnable job has finished\n" + diagram_text(*store_));
+    log("queue idle: every runnable job has finished\n" + diagram_text(*store_) +
+        "\nagreement with the paper (settler diagram --compare paper):\n" +
+        comparison_text(compare_with_reference(paper_reference(), store_->results()), true));
   }
 }
 

@@ -271,15 +271,16 @@ std::string diagram_svg(const json& points, const std::string& title, const json
   }
   s += fmt::format(
       "<text x=\"575\" y=\"{:.0f}\" font-size=\"10\" fill=\"#666\">hollow: queued, running or "
-      "unclassified (at the target Re); faded: confidence below {:g}; hatched: changes with d_eq; "
+      "unclassified (at the target Re); faded: confidence below {:g};</text>"
+      "<text x=\"575\" y=\"{:.0f}\" font-size=\"10\" fill=\"#666\">hatched: changes with d_eq; "
       "dashed red ring: off its target Re; {} point(s)</text>",
-      ly + 22, kLowConfidence, drawn);
+      ly + 22, kLowConfidence, ly + 35, drawn);
   if (reference.is_object())
     s += fmt::format(
         "<text x=\"75\" y=\"{:.0f}\" font-size=\"10\" fill=\"#666\">beneath: the paper's "
         "statements (schema/reference/paper-diagram.json): shaded bands its ranges, dashed rings "
         "its stated points, in the colour of the label it allows (grey: several)</text>",
-        ly + 36);
+        ly + 52);
   s += "</svg>";
   return s;
 }

@@ -282,8 +282,12 @@ TEST(Daemon, CancelStopsARunningJobAndExportListsTheResults) {
   const std::string grid = file_text(dir / "diagram.log");
   EXPECT_NE(grid.find("I* \\ Re"), std::string::npos) << grid;
   EXPECT_NE(grid.find("     ."), std::string::npos) << grid;
-  // The daemon printed it when its queue ran dry.
-  EXPECT_NE(file_text(dir / "serve.log").find("queue idle"), std::string::npos);
+  // The daemon printed it when its queue ran dry, and the agreement with the paper (issue 17:
+  // what the README's main job ends with).
+  const std::string log = file_text(dir / "serve.log");
+  EXPECT_NE(log.find("queue idle"), std::string::npos);
+  EXPECT_NE(log.find("agreement with the paper"), std::string::npos) << log;
+  EXPECT_NE(log.find("contact regimes:"), std::string::npos) << log;
 }
 
 TEST(Daemon, ADivergingJobIsRecordedAsDivergedAndTheDaemonGoesOn) {
