@@ -15,8 +15,8 @@ double Units::to_lattice(Quantity q, double x) const {
       return x;
     case Quantity::length:
       return x / dx;
-    case Quantity::position:  // SI x = 0 is the face of the box, half a cell before cell 0
-      return x / dx - 0.5;
+    case Quantity::position:  // SI x = 0 is the face of the box, lattice 0 (cell i: [i, i+1])
+      return x / dx;
     case Quantity::velocity:
       return x * dt / dx;
     case Quantity::rate:

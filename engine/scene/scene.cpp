@@ -451,7 +451,7 @@ Param<Scene> bodies_param() {
                 refuse(at + ".shape.length", "a sphere has no length");
               if (spec.shape == "sphere") spec.length = 0;
               for (int k = 0; k < 3; ++k)
-                if (spec.initial.position[k] < -0.5 || spec.initial.position[k] > n[k] - 0.5)
+                if (spec.initial.position[k] < 0 || spec.initial.position[k] > n[k])
                   refuse(at + ".position", fmt::format("outside the domain along {}", "xyz"[k]));
               s.bodies.push_back(spec);
             }

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <set>
 
+#include "scene/effects.hpp"
 #include "scene/scene.hpp"
 
 using namespace settler;
@@ -145,8 +146,27 @@ TEST(Scene, SiUnitsFollowAppendixBAndKeepTheReynoldsNumber) {
   const double fr_si = u * u / (9.81 * dc);
   const double v = s.bodies[0].initial.velocity.y();
   EXPECT_NEAR(v * v / (-s.gravity.y() * s.bodies[0].diameter) / fr_si, 1.0, 1e-12);
-  // Cell centres sit half a cell in from the faces: x = 20 dx is between cells 19 and 20.
-  EXPECT_NEAR(s.bodies[0].initial.position.x(), 19.5, 1e-9);
+  // Issue 21: one mapping for scene, coupler, contacts and fields. Cell i spans [i, i + 1]
+  // with its centre at i + 0.5 (where the coupler and the field output put it), the box faces
+  // (the walls of the fluid and of the contact model) at 0 and n: SI x = 20 dx is lattice 20,
+  // the face between cells 19 and 20, and the SI centre of the box is its lattice centre.
+  EXPECT_NEAR(s.bodies[0].initial.position.x(), 20.0, 1e-9);
+  EXPECT_NEAR(s.bodies[0].initial.position.y(), 60.0, 1e-9);
+  {
+    json centred = d;
+    centred["bodies"][0]["position"] = {20 * dx, 40 * dx, 20 * dx};
+    centred["boundaries"] = {{"x_lo", "wall"}, {"x_hi", "wall"}, {"y_lo", "wall"},
+                             {"y_hi", "wall"}, {"z_lo", "wall"}, {"z_hi", "wall"}};
+    const auto c = scene::scene_from_json(centred);
+    const auto walls = scene::domain_walls(scene::fluid_config(c));
+    ASSERT_EQ(walls.size(), 6u);
+    const body::Vec3 p = c.bodies[0].initial.position;
+    for (int a = 0; a < 3; ++a) {
+      const double low = (p - walls[2 * a].point).dot(walls[2 * a].normal);
+      const double high = (p - walls[2 * a + 1].point).dot(walls[2 * a + 1].normal);
+      EXPECT_NEAR(low, high, 1e-9) << "axis " << a;
+    }
+  }
   json bad = d;
   bad["fluid"].erase("density");
   refused(bad, "scene.fluid.density", "kg/m^3");
