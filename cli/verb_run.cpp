@@ -40,18 +40,25 @@ void add_run(CLI::App& app) {
   auto force = std::make_shared<bool>(false);
   run->add_flag("--force", *force,
                 "Run a scene the validation refuses (tau at 1/2, disks thinner than a link, ...)");
+  auto strict = std::make_shared<bool>(false);
+  run->add_flag("--strict", *strict,
+                "Refuse a scene with warnings too (an SI box rounded to cells, tau near 1/2, ...)");
   run->add_flag("--resume", o->resume, "Continue from --out's checkpoint (the same scene)");
-  run->callback([scene_path, o, out, threads, quiet, progress_file, force] {
+  run->callback([scene_path, o, out, threads, quiet, progress_file, force, strict] {
     const nlohmann::json doc = read_json_document(*scene_path);
     const auto s = scene::scene_from_json(doc);
     // The limits of scene validation, before anything runs: errors stop it (unless --force),
     // naming the knob to turn.
     bool refused = false;
     for (const auto& f : scene::check_validity(s)) {
+      const bool error = f.error || *strict;
       std::fprintf(stderr, "settler run: %s: %s%s%s\n",
-                   f.error ? (*force ? "error (forced)" : "error") : "warning", f.field.c_str(),
-                   f.field.empty() ? "" : ": ", f.message.c_str());
-      refused = refused || (f.error && !*force);
+                   error ? (*force    ? "error (forced)"
+                            : f.error ? "error"
+                                      : "warning (--strict)")
+                         : "warning",
+                   f.field.c_str(), f.field.empty() ? "" : ": ", f.message.c_str());
+      refused = refused || (error && !*force);
     }
     if (refused) throw CLI::RuntimeError(2);
     if (*threads > 0) omp_set_num_threads(*threads);

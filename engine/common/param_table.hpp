@@ -267,7 +267,8 @@ class Section {
   json write(const T& v) const {
     json j = json::object();
     for (const auto& p : params_)
-      if (p.write) j[p.key] = p.write(v);
+      if (p.write)
+        if (json w = p.write(v); !w.is_null()) j[p.key] = std::move(w);  // null: not written
     return j;
   }
 

@@ -387,6 +387,8 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
       {"gravity_used", {gravity.x(), gravity.y(), gravity.z()}},
       {"gravity_window_mean", {window_gravity.x(), window_gravity.y(), window_gravity.z()}},
   };
+  // A scene written in SI: the conversion beside the lattice values, to read the run back.
+  if (s.si.on) r.json["si_frame"] = scene::to_json(s)["si_frame"];
   add_reynolds_target(r.json, s, re);
   add_classification(r.json, s, trajectory, r.status, label_scale);
   write_json(o.out / "result.json", r.json);

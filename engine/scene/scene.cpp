@@ -307,6 +307,45 @@ Units units_of(const json& doc) {
   return u;
 }
 
+// "si_frame": written for scenes read from SI (what scene.json keeps of the conversion), read
+// back as a record; a lattice document without it has none.
+Param<Scene> si_frame_param() {
+  return {
+      "si_frame", false,
+      [](const json& v, const std::string& path, Scene& s, const Units&) {
+        if (!v.is_object()) refuse(path, "must be an object");
+        params::only_keys(v, path,
+                          {"dx_m", "dt_s", "density_kg_m3", "mass_unit_kg", "size_requested_m",
+                           "size_simulated_m"});
+        s.si.on = true;
+        s.si.dx = params::read_number(v.value("dx_m", json(1.0)), path + ".dx_m", Range::above(0));
+        s.si.dt = params::read_number(v.value("dt_s", json(1.0)), path + ".dt_s", Range::above(0));
+        s.si.density = params::read_number(v.value("density_kg_m3", json(1.0)),
+                                           path + ".density_kg_m3", Range::above(0));
+        if (v.contains("size_requested_m"))
+          s.si.size_requested =
+              params::read_vec3(v["size_requested_m"], path + ".size_requested_m");
+      },
+      [](const Scene& s) -> json {
+        if (!s.si.on) return nullptr;
+        const auto& f = s.si;
+        return {{"dx_m", f.dx},
+                {"dt_s", f.dt},
+                {"density_kg_m3", f.density},
+                {"mass_unit_kg", f.mass_unit()},
+                {"size_requested_m",
+                 {f.size_requested.x(), f.size_requested.y(), f.size_requested.z()}},
+                {"size_simulated_m", {f.dx * s.shape.nx, f.dx * s.shape.ny, f.dx * s.shape.nz}}};
+      },
+      [](const Scene&) {
+        return json{{"type", "object"},
+                    {"description",
+                     "Written, not to be given: for a scene read from SI, the conversion "
+                     "(metres per cell, seconds per step, the fluid's density, kg per lattice "
+                     "mass unit) and the box asked for and simulated, in metres."}};
+      }};
+}
+
 Param<Scene> domain_param() {
   return {"domain", true,
           [](const json& dom, const std::string& path, Scene& s, const Units& u) {
@@ -328,6 +367,7 @@ Param<Scene> domain_param() {
             } else {
               if (!u.si) refuse(path + ".size", "needs \"units\": {\"system\": \"si\", ...}");
               const Vec3 size = params::read_vec3(dom["size"], path + ".size");
+              s.si.size_requested = size;
               for (int k = 0; k < 3; ++k) {
                 n[k] = int(std::lround(u.to_lattice(Quantity::length, size[k])));
                 if (n[k] < 4 || n[k] > 4096)
@@ -500,6 +540,7 @@ const Section<Scene>& scene_table() {
                             return json{{"const", 1}};
                           }})
         .text("name", &Scene::name, "")
+        .custom(si_frame_param())
         .custom(Param<Scene>{
             "units", false, nullptr,
             [](const Scene&) {
@@ -580,6 +621,12 @@ Scene scene_from_json(const json& doc) {
   const Units u = units_of(doc);
   Scene s;
   scene_table().read(doc, "scene", s, u);
+  if (u.si) {
+    s.si.on = true;
+    s.si.dx = u.dx, s.si.dt = u.dt, s.si.density = u.rho;
+    if (s.si.size_requested == Vec3::Zero())  // the box given in cells
+      s.si.size_requested = u.dx * Vec3(s.shape.nx, s.shape.ny, s.shape.nz);
+  }
   const int n[3] = {s.shape.nx, s.shape.ny, s.shape.nz};
   for (std::size_t i = 0; i < s.output.slices.size(); ++i) {
     auto& sl = s.output.slices[i];

@@ -96,8 +96,19 @@ struct Output {
   std::vector<io::SliceSpec> slices;
 };
 
+// Where a scene was written in SI (units.system = si): the conversion it was read with and the
+// box it asked for, kept so a run can be read back in SI (scene.json's and result.json's
+// "si_frame") and so rounding the box to whole cells is seen (check_validity warns).
+struct SiFrame {
+  bool on = false;
+  double dx = 1, dt = 1, density = 1;              // m per cell, s per step, kg/m^3 of the fluid
+  body::Vec3 size_requested = body::Vec3::Zero();  // m, as the document gave it
+  double mass_unit() const { return density * dx * dx * dx; }  // kg per lattice mass unit
+};
+
 struct Scene {
   std::string name;
+  SiFrame si;  // on only for scenes read from SI documents
   lattice::GridShape shape;
   double viscosity = 0;                      // lattice units
   std::array<lattice::FaceKind, 6> faces{};  // per face: periodic (default), wall, ...

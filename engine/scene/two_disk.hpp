@@ -70,9 +70,10 @@ struct ValidityLimits {
   double grid_re_warn = 40;     // u/nu above: past the paper's own 31 (Re 1000 at d_eq 31.88)
   double min_thickness = 1.4142135623730951;  // cells: diagonal links pass through thinner
   double bytes_per_cell_float = 100, bytes_per_cell_double = 180;  // lattice + bodies + output
-  double memory_fraction = 0.8;  // of the machine's memory a lattice may take
-  double near_gap = 1;           // cells: bodies this close at release are in contact at once
-  double domain_margin = 2;      // cells the domain must exceed the largest body by
+  double memory_fraction = 0.8;   // of the machine's memory a lattice may take
+  double near_gap = 1;            // cells: bodies this close at release are in contact at once
+  double domain_margin = 2;       // cells the domain must exceed the largest body by
+  double si_rounding_warn = 0.1;  // cells an SI box may grow or shrink by rounding to cells
 };
 
 std::vector<Finding> check_validity(const Scene& s, double memory_bytes_available = 0,

@@ -204,6 +204,35 @@ TEST(Cli, RunRefusesASceneTheValidationRefusesUnlessForced) {
   EXPECT_TRUE(forced.code == 0 || forced.code == 3) << forced.output;  // done or diverged
 }
 
+// Issue 21: an SI box that rounding to cells moves is warned of, refused with --strict; a run of
+// an SI scene writes the conversion into result.json, to read it back in SI.
+TEST(Cli, AnSiSceneIsWarnedOfRoundingRefusedWithStrictAndReadableInSi) {
+  const fs::path dir = fs::temp_directory_path() / "settler-test-cli-si";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "scene.json") << R"({"settler_scene": 1,
+    "units": {"system": "si", "dx": 0.001, "tau": 0.8},
+    "fluid": {"viscosity": 1e-6, "density": 1000},
+    "domain": {"size": [0.0105, 0.008, 0.008]}, "run": {"steps": 5}})";
+  const std::string scene = (dir / "scene.json").string(), out = (dir / "out").string();
+  const auto strict = run_cli("run " + scene + " --out " + out + " --quiet --threads 1 --strict");
+  EXPECT_EQ(strict.code, 2) << strict.output;
+  EXPECT_TRUE(contains(strict.output, "warning (--strict): domain.size[0]")) << strict.output;
+  EXPECT_FALSE(fs::exists(dir / "out" / "result.json"));
+  const auto r = run_cli("run " + scene + " --out " + out + " --quiet --threads 1");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "warning: domain.size[0]")) << r.output;
+  EXPECT_TRUE(contains(r.output, "10.50 cells")) << r.output;
+  std::ifstream in(dir / "out" / "result.json");
+  const auto result = nlohmann::json::parse(in);
+  ASSERT_TRUE(result.contains("si_frame")) << result.dump();
+  EXPECT_DOUBLE_EQ(result["si_frame"]["dx_m"].get<double>(), 0.001);
+  EXPECT_GT(result["si_frame"]["dt_s"].get<double>(), 0);
+  EXPECT_NEAR(result["si_frame"]["size_simulated_m"][0].get<double>(), 0.011, 1e-12);
+  std::ifstream scene_in(dir / "out" / "scene.json");
+  EXPECT_TRUE(nlohmann::json::parse(scene_in).contains("si_frame"));
+}
+
 TEST(Cli, SigtermCheckpointsAndStopsThenResumeFinishes) {
   const fs::path dir = fs::temp_directory_path() / "settler-test-cli-sigterm";
   fs::remove_all(dir);

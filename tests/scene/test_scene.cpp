@@ -11,6 +11,7 @@
 
 #include "scene/effects.hpp"
 #include "scene/scene.hpp"
+#include "scene/two_disk.hpp"
 
 using namespace settler;
 using nlohmann::json;
@@ -267,12 +268,14 @@ TEST(Scene, EveryAcceptedKeyWithANonDefaultValueSurvivesReadWriteRead) {
   // value, and reading it back must write the same document again. Left out, with the reason:
   // fidelity.preset (a preset is written as the keys it sets), units and domain.size and
   // fluid.density (SI input is written in lattice units), settler_scene (a constant),
-  // orientation and slices (their own tests above), parameters (free-form, kept as given).
+  // orientation and slices (their own tests above), parameters (free-form, kept as given),
+  // si_frame (a record written only for scenes read from SI: its own test below).
   const json schema = scene::scene_schema();
   const json base = scene::to_json(scene::scene_from_json(minimal()));
-  const std::set<std::string> skipped = {"settler_scene",        "units",         "parameters",
-                                         "fidelity.preset",      "domain.size",   "fluid.density",
-                                         "bodies.0.orientation", "output.slices", "domain.cells"};
+  const std::set<std::string> skipped = {
+      "settler_scene", "units",         "parameters",           "fidelity.preset",
+      "domain.size",   "fluid.density", "bodies.0.orientation", "output.slices",
+      "domain.cells",  "si_frame"};
   std::vector<std::vector<std::string>> leaves;
   std::function<void(const json&, std::vector<std::string>)> walk =
       [&](const json& s, std::vector<std::string> p) {
@@ -367,4 +370,50 @@ TEST(Scene, ADocumentWrittenBeforeAKeyExistedIsTheSameScene) {
   json other = now;
   other["fidelity"]["cover_impulses"] = "on";
   EXPECT_FALSE(scene::same_scene(other, now));
+}
+
+// Issue 21 items 4 and 5: an SI box rounded to whole cells is said (a warning naming the field,
+// the cells and the metres simulated), and the conversion is kept in scene.json to read back.
+TEST(Scene, AnSiBoxRoundedToCellsIsWarnedOfAndTheConversionIsKept) {
+  json d = json::parse(R"({"settler_scene": 1, "units": {"system": "si", "tau": 0.8},
+    "fluid": {"viscosity": 1e-6, "density": 1000}, "run": {"steps": 10}})");
+  d["units"]["dx"] = 15e-3 / 16;  // 16 cells per 15 mm: 100 mm is 106.67 cells
+  d["domain"] = {{"size", {0.1, 0.08, 0.075}}};
+  const auto s = scene::scene_from_json(d);
+  EXPECT_EQ(s.shape.nx, 107);
+  ASSERT_TRUE(s.si.on);
+  EXPECT_DOUBLE_EQ(s.si.dx, 15e-3 / 16);
+  EXPECT_DOUBLE_EQ(s.si.size_requested.x(), 0.1);
+  std::vector<scene::Finding> rounding;
+  for (const auto& f : scene::check_validity(s))
+    if (f.field.rfind("domain.size", 0) == 0) rounding.push_back(f);
+  // x: 106.67 -> 107 (+0.33); y: 85.33 -> 85 (-0.33); z: 80 exactly, no warning.
+  ASSERT_EQ(rounding.size(), 2u);
+  EXPECT_FALSE(rounding[0].error);
+  EXPECT_EQ(rounding[0].field, "domain.size[0]");
+  EXPECT_NE(rounding[0].message.find("106.67 cells"), std::string::npos) << rounding[0].message;
+  EXPECT_NE(rounding[0].message.find("+0.33 cells"), std::string::npos) << rounding[0].message;
+  EXPECT_EQ(rounding[1].field, "domain.size[1]");
+  // scene.json keeps the conversion and both boxes; read back, the record is the same.
+  const json written = scene::to_json(s);
+  ASSERT_TRUE(written.contains("si_frame"));
+  EXPECT_DOUBLE_EQ(written["si_frame"]["dx_m"].get<double>(), 15e-3 / 16);
+  EXPECT_NEAR(written["si_frame"]["dt_s"].get<double>(), s.si.dt, 1e-18);
+  EXPECT_NEAR(written["si_frame"]["mass_unit_kg"].get<double>(), 1000 * std::pow(15e-3 / 16, 3),
+              1e-18);
+  EXPECT_NEAR(written["si_frame"]["size_simulated_m"][0].get<double>(), 107 * 15e-3 / 16, 1e-15);
+  const auto again = scene::scene_from_json(written);
+  EXPECT_TRUE(again.si.on);
+  EXPECT_DOUBLE_EQ(again.si.dt, s.si.dt);
+  EXPECT_EQ(again.si.size_requested, s.si.size_requested);
+  EXPECT_TRUE(scene::same_scene(written, scene::to_json(again)));
+  // A box dx divides is not warned of; a lattice scene has no frame.
+  d["domain"] = {{"size", {0.075, 0.075, 0.075}}};
+  for (const auto& f : scene::check_validity(scene::scene_from_json(d)))
+    EXPECT_NE(f.field.rfind("domain.size", 0), 0u) << f.message;
+  json lattice = d;
+  lattice.erase("units");
+  lattice["fluid"] = {{"viscosity", 0.1}};
+  lattice["domain"] = {{"cells", {8, 8, 8}}};
+  EXPECT_FALSE(scene::to_json(scene::scene_from_json(lattice)).contains("si_frame"));
 }
