@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "common/field_error.hpp"
+#include "common/hash.hpp"
 #include "common/param_table.hpp"
 #include "scene/lattice_keys.hpp"
 #include "scene/presets.hpp"
@@ -308,9 +309,7 @@ std::string JobSpec::params() const {
 }
 
 std::string JobSpec::key() const {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : params()) h = (h ^ c) * 1099511628211ull;
-  return fmt::format("{:016x}", h);
+  return fnv1a64_hex(params());
 }
 
 scene::TwoDiskParameters JobSpec::scene_parameters(int checkpoint_every) const {

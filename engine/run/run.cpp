@@ -13,6 +13,7 @@
 
 #include "analysis/observables.hpp"
 #include "common/build_info.hpp"
+#include "common/hash.hpp"
 #include "io/field_output.hpp"
 #include "io/trajectory.hpp"
 #include "run/checkpoint.hpp"
@@ -49,13 +50,6 @@ namespace {
 
 void write_json(const fs::path& path, const json& j) {
   io::write_atomically(path, j.dump(2) + "\n");
-}
-
-// 16 hex digits of the 64-bit FNV-1a hash of a text (the scene as run, for exported rows).
-std::string fnv1a64(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
-  return fmt::format("{:016x}", h);
 }
 
 std::string eta(double seconds) {
@@ -366,7 +360,7 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
       {"status", name_of(r.status)},
       {"message", r.message},
       {"scene", s.name},
-      {"scene_hash", fnv1a64(scene::to_json(s).dump())},
+      {"scene_hash", fnv1a64_hex(scene::to_json(s).dump())},
       {"code", {{"version", build_version()}, {"commit", build_commit()}}},
       {"parameters", s.parameters},
       {"steps", done},
