@@ -503,16 +503,18 @@ TEST(Store, AFullDiskFailsTheSubmitWholeAndLeavesNoPartialRows) {
   EXPECT_EQ(store.submit(sweep_from_json(tiny_sweep("small", {30}))).new_jobs, 1);
 }
 
+// A finished result row at (I*, Re), theta0 60, d2 2.82, for the refinement tests.
+static json finished_row(double istar, double re) {
+  return {{"istar", istar}, {"re", re}, {"theta0", 60.0}, {"d2", 2.82}, {"status", "done"}};
+}
+
 TEST(Refine, ProposesPointsBetweenNeighboursThatDisagree) {
   json results = json::array();
   auto add = [&](double i, double re, json pattern, const char* contact) {
-    results.push_back({{"istar", i},
-                       {"re", re},
-                       {"theta0", 60.0},
-                       {"d2", 2.82},
-                       {"status", "done"},
-                       {"pattern", pattern},
-                       {"contact_regime", contact}});
+    json r = finished_row(i, re);
+    r["pattern"] = pattern;
+    r["contact_regime"] = contact;
+    results.push_back(r);
   };
   add(0.01, 100, 1, "enduring");
   add(0.01, 400, 2, "multiple");
@@ -560,14 +562,11 @@ TEST(Refine, ProposalsAreRankedByHowUncertainTheFittedBoundaryIsThere) {
   // among the Bs. The boundary's two midpoints come first; the outlier's two last.
   json results = json::array();
   auto add = [&](double i, double re, int pattern, double confidence) {
-    results.push_back({{"istar", i},
-                       {"re", re},
-                       {"theta0", 60.0},
-                       {"d2", 2.82},
-                       {"status", "done"},
-                       {"pattern", pattern},
-                       {"pattern_confidence", confidence},
-                       {"contact_regime", "unclassified"}});
+    json r = finished_row(i, re);
+    r["pattern"] = pattern;
+    r["pattern_confidence"] = confidence;
+    r["contact_regime"] = "unclassified";
+    results.push_back(r);
   };
   for (double i : {0.01, 0.1})
     for (double re : {10.0, 30.0, 100.0, 300.0, 1000.0}) add(i, re, re < 55 ? 1 : 2, 0.9);
