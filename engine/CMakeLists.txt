@@ -2,6 +2,7 @@
 add_library(settler_engine
   run/checkpoint.cpp
   run/classify_run.cpp
+  run/flow_report.cpp
   run/run.cpp
   run/settle_watch.cpp
   run/stability.cpp
@@ -16,10 +17,12 @@ add_library(settler_engine
   scene/until_settled.cpp
   contact/contact_geometry.cpp
   contact/contact_model.cpp
+  contact/face_film.cpp
   contact/interaction_law.cpp
   coupling/body_coupling.cpp
   analysis/classifier.cpp
   analysis/features.cpp
+  analysis/flow_coefficients.cpp
   analysis/observables.cpp
   analysis/signal.cpp
   common/param_table.cpp

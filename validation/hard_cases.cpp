@@ -67,6 +67,9 @@ std::vector<HardCase> hard_cases() {
                  auto s = two_disk(d, n, [](P& p) { p.theta0 = 0, p.d2 = 1.3; });
                  for (auto& b : s.bodies) b.density = 3;
                  s.gravity.setZero();  // a pure collision: the bodies' energy can only fall
+                 // The spring and dashpot at a fast approach: the squeeze film (on by default)
+                 // would stop the faces short of the paper's contact range (tests FaceFilm.*).
+                 s.contacts.handoff_face = 0;
                  s.bodies[0].initial.velocity = body::Vec3(0, -0.1, 0);
                  s.bodies[1].initial.velocity = body::Vec3(0, 0.1, 0);
                  s.name += " (thrown together)";

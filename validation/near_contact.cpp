@@ -114,6 +114,7 @@ ApproachRun run_approach(const ApproachSetup& s) {
   cs.walls = scene::domain_walls(cfg);
   cs.pair.viscosity = cs.wall.viscosity = run.viscosity;
   cs.pair.handoff_cells = cs.wall.handoff_cells = s.handoff_cells;
+  cs.pair.face_handoff_cells = cs.wall.face_handoff_cells = s.face_handoff_cells;
   cs.pair.lubrication = cs.wall.lubrication = s.lubrication;
   cs.pair.solid_contact = cs.wall.solid_contact = false;
   auto model = std::make_shared<contact::ContactModel>(cs);

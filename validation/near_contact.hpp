@@ -29,6 +29,7 @@ struct ApproachSetup {
   double start_gap = 2.5;    // in sphere radii (disk d_c / 2)
   double end_gap = 0.005;    // in sphere radii (disk d_c / 2)
   double handoff_cells = 0;  // the model's hand-off (0: the paper's eps0)
+  double face_handoff_cells = 0;  // disks: the squeeze film's hand-off (0: no film)
   bool lubrication = true;   // the model on (its force is recorded apart from the lattice's)
   bool magic_q = false;      // MRT's s_q tied to tau (Lambda = 3/16): walls mid-link at any tau
   std::string interpolation = "quadratic";  // of the bodies' bounce-back: simple, linear, ...

@@ -9,9 +9,11 @@
 //   settler-near-contact --case disk-pair --size 15 --speed 0.002 --handoff 0.5 --json
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <numbers>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -78,6 +80,51 @@ json disk_tables(const ApproachRun& run) {
            {"total", mean_over_cell(run, gap, [&](const ApproachStep& st) {
               return (st.resolved + st.lubrication) / unit;
             })}});
+  // Reynolds' squeeze film, the exact force for parallel faces at gaps small against the face
+  // (3 pi mu V R^4 / 2 h^3, V the closing speed), in the same unit.
+  const bool pair = run.setup.kind == Approach::disk_pair;
+  const double closing = (pair ? 2 : 1) * run.setup.speed;
+  const double face_r = 0.5 * run.setup.size;
+  const auto film = [&](double h) {
+    return 3 * std::numbers::pi * run.viscosity * closing * std::pow(face_r, 4) / (2 * h * h * h) /
+           unit;
+  };
+  // Averaged over the same steps as the forces (the mean of 1/h^3 over [h/2, 3h/2] is 1.78 /
+  // h^3), at each step's middle (a step's gap is the one it starts from).
+  for (auto& r : rows) {
+    r["film"] = mean_over_cell(run, r["gap_cells"].get<double>(), [&](const ApproachStep& st) {
+      return film(st.gap - 0.5 * closing);
+    });
+    r["total_over_film"] = r["total"].get<double>() / r["film"].get<double>();
+  }
+  // The largest step-to-step change of the total below a gap of 2 cells (the start's transient
+  // is not near contact), where it happens, and the median change.
+  std::vector<double> changes;
+  double largest = 0, largest_at = 0;
+  for (std::size_t k = 1; k < run.steps.size(); ++k) {
+    const auto& p = run.steps[k - 1];
+    const auto& q = run.steps[k];
+    if (q.gap >= 2) continue;
+    const double d = std::abs(q.resolved + q.lubrication - p.resolved - p.lubrication) / unit;
+    changes.push_back(d);
+    if (d > largest) largest = d, largest_at = q.gap;
+  }
+  // ... relative to the total there (its mean magnitude over the 20 steps around: the total
+  // grows as 1/h^3, and a pair's may pass through zero).
+  double largest_rel = 0, largest_rel_at = 0;
+  const auto total_at = [&](std::size_t k) {
+    return run.steps[k].resolved + run.steps[k].lubrication;
+  };
+  for (std::size_t k = 1; k < run.steps.size(); ++k) {
+    if (run.steps[k].gap >= 2) continue;
+    double around = 0;
+    int n = 0;
+    for (std::size_t j = k > 10 ? k - 10 : 0; j < std::min(run.steps.size(), k + 10); ++j, ++n)
+      around += std::abs(total_at(j));
+    const double d = std::abs(total_at(k) - total_at(k - 1));
+    if (around > 0 && d * n / around > largest_rel)
+      largest_rel = d * n / around, largest_rel_at = run.steps[k].gap;
+  }
   // The step where the model first acts, the change of the total there, and the largest
   // step-to-step change over the 40 steps before.
   int first = -1;
@@ -87,6 +134,14 @@ json disk_tables(const ApproachRun& run) {
       break;
     }
   json out = {{"rows", rows}};
+  if (!changes.empty()) {
+    std::nth_element(changes.begin(), changes.begin() + changes.size() / 2, changes.end());
+    out["largest_change"] = largest;
+    out["largest_change_gap_cells"] = largest_at;
+    out["median_change"] = changes[changes.size() / 2];
+    out["largest_relative_change"] = largest_rel;
+    out["largest_relative_change_gap_cells"] = largest_rel_at;
+  }
   if (first > 41) {
     auto total = [&](int k) { return run.steps[k].resolved + run.steps[k].lubrication; };
     double before = 0;
@@ -123,10 +178,19 @@ void print(const ApproachRun& run, const json& t) {
       std::printf("  %g: %.3f", r["gap_cells"].get<double>(), r["resolved"].get<double>());
     std::printf("\n");
   } else {
-    std::printf("%9s %9s %12s %12s   (force / mu U d_c)\n", "cells", "gap/d_c", "lattice", "total");
+    std::printf("%9s %9s %12s %12s %12s %9s   (force / mu U d_c)\n", "cells", "gap/d_c", "lattice",
+                "total", "film", "tot/film");
     for (const auto& r : t["rows"])
-      std::printf("%9.3f %9.4f %12.4f %12.4f\n", r["gap_cells"].get<double>(),
-                  r["gap_dc"].get<double>(), r["resolved"].get<double>(), r["total"].get<double>());
+      std::printf("%9.3f %9.4f %12.4f %12.4f %12.4f %9.4f\n", r["gap_cells"].get<double>(),
+                  r["gap_dc"].get<double>(), r["resolved"].get<double>(), r["total"].get<double>(),
+                  r["film"].get<double>(), r["total_over_film"].get<double>());
+    if (t.contains("largest_change"))
+      std::printf(
+          "largest step change of the total %.4f at gap %.3f cells (median %.4f); largest "
+          "relative to the total %.4f at gap %.3f cells\n",
+          t["largest_change"].get<double>(), t["largest_change_gap_cells"].get<double>(),
+          t["median_change"].get<double>(), t["largest_relative_change"].get<double>(),
+          t["largest_relative_change_gap_cells"].get<double>());
     if (t.contains("jump_at_handoff"))
       std::printf("hand-off at gap %.3f cells: total changes by %.4f, steps before by up to %.4f\n",
                   t["handoff_gap_cells"].get<double>(), t["jump_at_handoff"].get<double>(),
@@ -153,6 +217,9 @@ int main(int argc, char** argv) {
   app.add_option("--end-gap", s.end_gap, "Last gap in radii")->capture_default_str();
   app.add_option("--handoff", s.handoff_cells, "The model's hand-off in cells (0: the paper's)")
       ->capture_default_str();
+  app.add_option("--face-handoff", s.face_handoff_cells,
+                 "Disks: the squeeze film's hand-off in cells (0: no film, the paper's law)")
+      ->capture_default_str();
   app.add_option("--interpolation", s.interpolation, "simple, linear or quadratic bounce-back")
       ->capture_default_str();
   app.add_flag("--magic-q", s.magic_q, "Tie MRT's s_q to tau (Lambda = 3/16)");
@@ -171,6 +238,7 @@ int main(int argc, char** argv) {
       doc["magic_q"] = s.magic_q;
       doc["interpolation"] = s.interpolation;
       doc["handoff_cells"] = s.handoff_cells;
+      doc["face_handoff_cells"] = s.face_handoff_cells;
       doc["box"] = run.shape;
       doc["seconds"] = run.seconds;
       doc["reynolds"] = 2 * run.radius * s.speed / run.viscosity;

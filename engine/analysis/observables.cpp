@@ -31,7 +31,8 @@ double yaw_degrees(const Vec3& axis) {
   return std::atan2(a.x(), std::hypot(a.y(), a.z())) * kDeg;
 }
 
-Observables observables(const io::Trajectory& t, double deq, double weight, double nu) {
+Observables observables(const io::Trajectory& t, double deq, double weight, double nu,
+                        const Vec3& down_in) {
   if (!(deq > 0) || !(weight > 0) || !(nu > 0))
     throw std::invalid_argument("observables: d_eq, the weight and nu must be positive");
   Observables o;
@@ -40,13 +41,14 @@ Observables observables(const io::Trajectory& t, double deq, double weight, doub
   const std::size_t n = rows[0].size(), nb = rows.size();
   for (const auto& r : rows)
     if (r.size() != n) throw std::invalid_argument("observables: bodies with different row counts");
-  // The leading body: the lowest over the second half (it may change during a run, eq 5.2
-  // takes the one that leads at the terminal state).
-  double lowest = 1e300;
+  const Vec3 down = down_in.norm() > 0 ? Vec3(down_in.normalized()) : Vec3(0, -1, 0);
+  // The leading body: the lowest (farthest along gravity) over the second half (it may change
+  // during a run, eq 5.2 takes the one that leads at the terminal state).
+  double lowest = -1e300;
   for (std::size_t b = 0; b < nb; ++b) {
-    double y = 0;
-    for (std::size_t i = n / 2; i < n; ++i) y += rows[b][i].pose.position.y();
-    if (y < lowest) lowest = y, o.leading = int(b);
+    double depth = 0;
+    for (std::size_t i = n / 2; i < n; ++i) depth += rows[b][i].pose.position.dot(down);
+    if (depth > lowest) lowest = depth, o.leading = int(b);
   }
   o.bodies.resize(nb);
   for (std::size_t b = 0; b < nb; ++b) o.bodies[b].name = t.names()[b];
@@ -54,8 +56,9 @@ Observables observables(const io::Trajectory& t, double deq, double weight, doub
   double u_sum = 0;
   for (std::size_t i = 0; i < n; ++i) {
     o.step.push_back(rows[0][i].step);
+    o.time.push_back(rows[0][i].time);
     o.y_star.push_back((y0 - rows[o.leading][i].pose.position.y()) / deq);
-    if (i >= n / 2) u_sum += -rows[o.leading][i].pose.velocity.y();
+    if (i >= n / 2) u_sum += rows[o.leading][i].pose.velocity.dot(down);
     if (nb == 2)
       o.d_star.push_back((rows[0][i].pose.position - rows[1][i].pose.position).norm() / deq);
     for (std::size_t b = 0; b < nb; ++b) {
@@ -69,6 +72,9 @@ Observables observables(const io::Trajectory& t, double deq, double weight, doub
       const double wl = r.pose.angular_velocity.dot(axis);
       const double wd = (r.pose.angular_velocity - wl * axis).norm();
       s.omega_ratio.push_back(wd > 0 ? std::abs(wl) / wd : 0.0);
+      s.position.push_back(r.pose.position);
+      s.velocity.push_back(r.pose.velocity);
+      s.force.push_back(r.hydro.force);
       if (nb == 2) {
         const Vec3 nji = (r.pose.position - rows[1 - b][i].pose.position).normalized();
         s.fh_star.push_back(r.hydro.force.dot(nji) / weight);
@@ -76,26 +82,45 @@ Observables observables(const io::Trajectory& t, double deq, double weight, doub
       }
     }
   }
-  o.re_measured = u_sum / double(n - n / 2) * deq / nu;
+  o.settling_speed = u_sum / double(n - n / 2);
+  o.re_measured = o.settling_speed * deq / nu;
   return o;
 }
 
-void write_csv(const Observables& o, const std::filesystem::path& path) {
+void write_csv(const Observables& o, const std::filesystem::path& path, const SiScale* si) {
   std::ostringstream out;
   out << "step,Y*";
+  if (si) out << ",t_s";
   if (!o.d_star.empty()) out << ",D*";
   for (const auto& b : o.bodies) {
     out << fmt::format(",Z*_{0},X*_{0},theta_{0},phi_{0},omega_l/omega_d_{0}", b.name);
     if (!b.fh_star.empty()) out << fmt::format(",F_H*_{0},F_L*_{0}", b.name);
+    out << fmt::format(",x_{0},y_{0},z_{0},u_{0},v_{0},w_{0},Fx_{0},Fy_{0},Fz_{0}", b.name);
+    if (si)
+      out << fmt::format(
+          ",x_m_{0},y_m_{0},z_m_{0},u_m/s_{0},v_m/s_{0},w_m/s_{0},Fx_N_{0},Fy_N_{0},Fz_N_{0}",
+          b.name);
   }
   out << "\n";
+  const auto triple = [&out](const Vec3& v, double scale) {
+    out << fmt::format(",{:.8g},{:.8g},{:.8g}", v.x() * scale, v.y() * scale, v.z() * scale);
+  };
   for (std::size_t i = 0; i < o.step.size(); ++i) {
     out << o.step[i] << "," << fmt::format("{:.6g}", o.y_star[i]);
+    if (si) out << fmt::format(",{:.8g}", o.time[i] * si->dt);
     if (!o.d_star.empty()) out << fmt::format(",{:.6g}", o.d_star[i]);
     for (const auto& b : o.bodies) {
       out << fmt::format(",{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}", b.z_star[i], b.x_star[i],
                          b.theta[i], b.phi[i], b.omega_ratio[i]);
       if (!b.fh_star.empty()) out << fmt::format(",{:.6g},{:.6g}", b.fh_star[i], b.fl_star[i]);
+      triple(b.position[i], 1);
+      triple(b.velocity[i], 1);
+      triple(b.force[i], 1);
+      if (si) {
+        triple(b.position[i], si->dx);
+        triple(b.velocity[i], si->dx / si->dt);
+        triple(b.force[i], si->mass * si->dx / (si->dt * si->dt));
+      }
     }
     out << "\n";
   }

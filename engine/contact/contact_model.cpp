@@ -2,8 +2,11 @@
 // contact_model.hpp).
 #include "contact/contact_model.hpp"
 
+#include "contact/face_film.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <fmt/format.h>
@@ -66,7 +69,19 @@ int substeps_for(const LawSettings& law, Partner p, double me, double rc, double
 // The gap within which an interaction is followed: where the model acts or the paper's contact
 // begins, whichever is wider.
 double reach_of(const LawSettings& law, double rc) {
-  return std::max(law.onset(rc), law.layers.eps0) * rc;
+  return std::max(std::max(law.onset(rc), law.layers.eps0) * rc, law.face_handoff_cells);
+}
+
+// The mass that a force along n at point x meets: the free bodies' translation and rotation
+// in series (a body that does not respond adds nothing); infinite if none responds.
+double mass_at_point(const RigidBody* a, const RigidBody& b, const Vec3& x, const Vec3& n) {
+  double inverse = 0;
+  for (const RigidBody* body : {a, &b}) {
+    if (!body || body->motion() != Motion::free) continue;
+    const Vec3 rn = (x - body->pose().position).cross(n);
+    inverse += 1 / body->mass() + rn.dot(body->inertia_world().inverse() * rn);
+  }
+  return inverse > 0 ? 1 / inverse : std::numeric_limits<double>::infinity();
 }
 
 }  // namespace
@@ -139,21 +154,46 @@ void ContactModel::interact(const std::vector<RigidBody>& bodies, Candidate& c,
   const double vn = (b.velocity_at(g.point) - va).dot(g.normal);
   const NormalForce f =
       normal_force(wall ? Partner::wall : Partner::body, law, g.gap, vn, rc, r_star, me);
-  const Vec3 lub = f.lubrication * g.normal, solid = f.solid * g.normal, total = lub + solid;
-  out[c.b].force += total;
-  out[c.b].torque += (g.point - b.pose().position).cross(total);
-  lubrication_on_[c.b].force += weight * lub;
-  lubrication_on_[c.b].torque += weight * (g.point - b.pose().position).cross(lub);
-  contact_on_[c.b].force += weight * solid;
-  contact_on_[c.b].torque += weight * (g.point - b.pose().position).cross(solid);
-  if (!wall) {
-    out[c.a].force -= total;
-    out[c.a].torque -= (g.point - a->pose().position).cross(total);
-    lubrication_on_[c.a].force -= weight * lub;
-    lubrication_on_[c.a].torque -= weight * (g.point - a->pose().position).cross(lub);
-    contact_on_[c.a].force -= weight * solid;
-    contact_on_[c.a].torque -= weight * (g.point - a->pose().position).cross(solid);
+  // Faces closing parallel: the squeeze film, where it resists more than the sphere law.
+  double lub_n = f.lubrication;
+  Vec3 lub_at = g.point;
+  if (law.face_handoff_cells > 0 && law.lubrication && law.viscosity > 0 &&
+      g.gap < law.face_handoff_cells && g.gap >= law.layers.eps2 * rc) {
+    const auto film = wall ? face_film(settings_.walls[-1 - c.a], b.shape(), b.pose())
+                           : face_film(a->shape(), a->pose(), b.shape(), b.pose(), g.normal);
+    if (film) {
+      const double damping = squeeze_film_damping(law.viscosity, film->area, film->gap,
+                                                  law.face_handoff_cells, law.layers.eps1 * rc);
+      const Vec3 va_film = wall ? Vec3::Zero() : a->velocity_at(film->centroid);
+      const double vn_film = (b.velocity_at(film->centroid) - va_film).dot(g.normal);
+      // The approach speed the sub-step would end with under the other forces: with it, a
+      // film pressed by a steady force lets the faces close at force / c, as a real one does.
+      const auto accel = [&](const RigidBody* body, int index) -> Vec3 {
+        if (!body || body->motion() != Motion::free) return Vec3::Zero();
+        return out[index].force / body->mass();
+      };
+      const double an = (accel(&b, c.b) - accel(a, c.a)).dot(g.normal);
+      const double film_n =
+          -implicit_damping(damping, sub_dt_, mass_at_point(a, b, film->centroid, g.normal)) *
+          (vn_film + sub_dt_ * an);
+      if (std::abs(film_n) > std::abs(lub_n)) {
+        lub_n = film_n;
+        lub_at = film->centroid;
+      }
+    }
   }
+  const Vec3 lub = lub_n * g.normal, solid = f.solid * g.normal;
+  const auto apply = [&](const RigidBody& body, int index, double sign) {
+    const Vec3 r_lub = lub_at - body.pose().position, r_solid = g.point - body.pose().position;
+    out[index].force += sign * (lub + solid);
+    out[index].torque += sign * (r_lub.cross(lub) + r_solid.cross(solid));
+    lubrication_on_[index].force += sign * weight * lub;
+    lubrication_on_[index].torque += sign * weight * r_lub.cross(lub);
+    contact_on_[index].force += sign * weight * solid;
+    contact_on_[index].torque += sign * weight * r_solid.cross(solid);
+  };
+  apply(b, c.b, 1);
+  if (!wall) apply(*a, c.a, -1);
   InteractionRecord& r = c.record;
   if (!c.seen || g.gap < r.gap) r.gap = g.gap;
   c.seen = true;
@@ -212,6 +252,7 @@ void ContactModel::advance(std::vector<RigidBody>& bodies, const std::vector<Wre
   // Velocity Verlet in n sub-steps; the trapezoid weights make the records the step's impulse
   // divided by dt.
   const double h = dt / n;
+  sub_dt_ = h;
   std::vector<Wrench> w = base;
   add_interactions(bodies, w, 0.5 / n);
   for (int s = 0; s < n; ++s) {

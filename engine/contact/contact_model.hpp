@@ -93,6 +93,7 @@ class ContactModel {
   std::vector<body::Wrench> lubrication_on_, contact_on_;
   std::map<std::pair<int, int>, Vec3> normals_;  // last normal per pair: seeds the narrow phase
   int last_substeps_ = 0;
+  double sub_dt_ = 1;  // the current sub-step: the squeeze film's implicit damping needs it
 };
 
 }  // namespace settler::contact

@@ -32,6 +32,8 @@ void LawSettings::validate() const {
   if (!(dt > 0)) bad("dt", dt, "> 0");
   if (!(handoff_cells >= 0) || !std::isfinite(handoff_cells))
     bad("handoff_cells", handoff_cells, ">= 0 (0: the paper's eps0)");
+  if (!(face_handoff_cells >= 0) || !std::isfinite(face_handoff_cells))
+    bad("face_handoff_cells", face_handoff_cells, ">= 0 (0: no squeeze film)");
 }
 
 double spring_stiffness(const LawSettings& s, double me) {

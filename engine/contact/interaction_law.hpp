@@ -35,11 +35,12 @@ double lubrication_lambda(Partner p, double eps);
 
 struct LawSettings {
   Layers layers;
-  double handoff_cells = 0;   // > 0: eps0 = handoff_cells / R_c; 0: layers.eps0 (the paper's)
-  double viscosity = 0;       // dynamic viscosity mu_f (rho_f nu); 0 turns lubrication off
-  double restitution = 0.97;  // e_d
-  double contact_steps = 8;   // N_c: contact duration in fluid steps
-  double dt = 1;              // the fluid time step
+  double handoff_cells = 0;       // > 0: eps0 = handoff_cells / R_c; 0: layers.eps0 (the paper's)
+  double face_handoff_cells = 0;  // > 0: faces closing parallel get the squeeze film below it
+  double viscosity = 0;           // dynamic viscosity mu_f (rho_f nu); 0 turns lubrication off
+  double restitution = 0.97;      // e_d
+  double contact_steps = 8;       // N_c: contact duration in fluid steps
+  double dt = 1;                  // the fluid time step
   bool lubrication = true;
   bool solid_contact = true;
   void validate() const;  // throws std::invalid_argument naming the field

@@ -56,7 +56,7 @@ json classify_trajectory(const scene::Scene& s, const io::Trajectory& t, double 
   if (!(weight > 0)) return unclassified("no buoyant weight: the disks do not settle");
   if (t.bodies().empty() || t.bodies()[0].size() < 2)
     return unclassified("too short: fewer than two trajectory rows");
-  const auto obs = analysis::observables(t, equivalent_diameter(s), weight, s.viscosity);
+  const auto obs = analysis::observables(t, equivalent_diameter(s), weight, s.viscosity, s.gravity);
   const analysis::Thresholds thresholds;
   const auto features = analysis::compute_features(
       obs, t.episodes_logged() ? t.episodes() : analysis::sampled_episodes(t), t.episodes_logged(),

@@ -18,6 +18,7 @@
 #include "io/trajectory.hpp"
 #include "run/checkpoint.hpp"
 #include "run/classify_run.hpp"
+#include "run/flow_report.hpp"
 #include "run/settle_watch.hpp"
 #include "run/stability.hpp"
 #include "scene/simulation.hpp"
@@ -345,16 +346,20 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
       label_scale = double(e.report["gravity_scale_after_fast"]["mean"]);
   const body::Vec3 window_gravity = label_scale * s.gravity;
   const auto& trajectory = out.trajectory();
-  double re = NAN;
+  double re = NAN, settling_speed = NAN;
   if (!s.bodies.empty() && !trajectory.bodies()[0].empty()) {
     // Section 5's observables as a table beside the trajectory; the forces scaled by one
     // body's buoyant weight (1 where there is no gravity).
     const auto& b0 = sim.bodies()[0];
     const double w = std::abs(b0.density() - 1) * b0.shape().volume() * window_gravity.norm();
-    const auto obs =
-        analysis::observables(trajectory, equivalent_diameter(s), w > 0 ? w : 1.0, s.viscosity);
-    analysis::write_csv(obs, o.out / "observables.csv");
-    if (trajectory.bodies()[0].size() >= 4) re = obs.re_measured;
+    const auto obs = analysis::observables(trajectory, equivalent_diameter(s), w > 0 ? w : 1.0,
+                                           s.viscosity, s.gravity);
+    const analysis::SiScale si{s.si.dx, s.si.dt, s.si.mass_unit()};
+    analysis::write_csv(obs, o.out / "observables.csv", s.si.on ? &si : nullptr);
+    if (trajectory.bodies()[0].size() >= 4) {
+      re = obs.re_measured;
+      settling_speed = obs.settling_speed;
+    }
   }
   r.json = {
       {"status", name_of(r.status)},
@@ -377,12 +382,26 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
       {"stability", monitor.summary()},
       {"diverged_at", r.diverged},
       {"re_measured", std::isfinite(re) ? json(re) : json(nullptr)},
-      {"re_method", "eq 5.2: mean -u_y of the lowest body over the second half, x d_eq / nu"},
+      {"re_method",
+       "eq 5.2: the mean velocity along gravity (-y without gravity) of the lowest body over the "
+       "second half, x d_eq / nu"},
+      {"settling_speed", std::isfinite(settling_speed) ? json(settling_speed) : json(nullptr)},
       {"gravity_used", {gravity.x(), gravity.y(), gravity.z()}},
       {"gravity_window_mean", {window_gravity.x(), window_gravity.y(), window_gravity.z()}},
   };
   // A scene written in SI: the conversion beside the lattice values, to read the run back.
-  if (s.si.on) r.json["si_frame"] = scene::to_json(s)["si_frame"];
+  if (s.si.on) {
+    r.json["si_frame"] = scene::to_json(s)["si_frame"];
+    r.json["si"] = {
+        {"settling_speed_m_per_s",
+         std::isfinite(settling_speed) ? json(settling_speed * s.si.dx / s.si.dt) : json(nullptr)},
+        {"gravity_used_m_per_s2",
+         {gravity.x() * s.si.dx / (s.si.dt * s.si.dt), gravity.y() * s.si.dx / (s.si.dt * s.si.dt),
+          gravity.z() * s.si.dx / (s.si.dt * s.si.dt)}},
+        {"kinematic_viscosity_m2_per_s", s.viscosity * s.si.dx * s.si.dx / s.si.dt},
+        {"simulated_seconds", double(done) * s.si.dt}};
+  }
+  if (auto flow = flow_report(s, trajectory); !flow.is_null()) r.json["flow"] = flow;
   add_reynolds_target(r.json, s, re);
   add_classification(r.json, s, trajectory, r.status, label_scale);
   write_json(o.out / "result.json", r.json);

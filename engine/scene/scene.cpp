@@ -186,6 +186,10 @@ const Section<Contacts>& contacts_table() {
                 "longer resolves; 0: the paper's eps0 of layers_body (in body sizes)")
         .number("handoff_wall", &Contacts::handoff_wall, Range::between(0, 100).in("cells"),
                 "the same for a body and a wall; 0: the paper's eps0 of layers_wall")
+        .number("handoff_face", &Contacts::handoff_face, Range::between(0, 100).in("cells"),
+                "the mean gap below which a disk's face closing parallel on another face or a "
+                "wall gets the squeeze film on their overlap; 0: none (the paper's sphere law "
+                "alone)")
         .custom(layers_param("layers_body", &Contacts::body_layers))
         .custom(layers_param("layers_wall", &Contacts::wall_layers));
     return s;
@@ -433,18 +437,62 @@ Param<Scene> fluid_param() {
           }};
 }
 
+// A face: a kind's name, or {"kind", "velocity" (walls and inlets), "delta_rho" (outlets)}.
+void read_face(const json& v, const std::string& path, int f, Scene& s, const Units& u) {
+  const std::vector<std::string> kinds = {"periodic", "wall", "velocity_inlet", "pressure_outlet",
+                                          "outflow"};
+  FaceFlow flow;
+  std::string kind;
+  if (v.is_object()) {
+    params::only_keys(v, path, {"kind", "velocity", "delta_rho"});
+    if (!v.contains("kind")) refuse(path + ".kind", "missing");
+    kind = params::read_text(v["kind"], path + ".kind", kinds);
+    if (v.contains("velocity")) {
+      if (kind != "wall" && kind != "velocity_inlet")
+        refuse(path + ".velocity", "only a wall or a velocity_inlet has a velocity");
+      const Vec3 x = params::read_vec3(v["velocity"], path + ".velocity");
+      for (int k = 0; k < 3; ++k) flow.velocity[k] = u.to_lattice(Quantity::velocity, x[k]);
+    }
+    if (v.contains("delta_rho")) {
+      if (kind != "pressure_outlet")
+        refuse(path + ".delta_rho", "only a pressure_outlet has a delta_rho");
+      flow.delta_rho =
+          params::read_number(v["delta_rho"], path + ".delta_rho", Range::between(-0.1, 0.1));
+    }
+  } else {
+    kind = params::read_text(v, path, kinds);
+  }
+  const auto k = enum_from_name<lattice::FaceKind>(kind, kFaceNames[f]);
+  const int axis = f / 2;
+  const double inward = f % 2 == 0 ? 1 : -1;  // the face's normal into the box
+  const double normal = flow.velocity[axis] * inward;
+  if (k == lattice::FaceKind::wall && flow.velocity[axis] != 0)
+    refuse(path + ".velocity",
+           fmt::format("a wall moves along itself only: the {} component must be 0", "xyz"[axis]));
+  if (k == lattice::FaceKind::velocity_inlet) {
+    if (!(normal > 0))
+      refuse(path + ".velocity", fmt::format("an inlet's velocity must point into the box ({}{})",
+                                             inward > 0 ? "+" : "-", "xyz"[axis]));
+    const double speed = std::hypot(flow.velocity[0], flow.velocity[1], flow.velocity[2]);
+    if (speed > 0.2)
+      refuse(path + ".velocity",
+             fmt::format("{:.3g} cells per step (allowed: up to 0.2; the lattice is weakly "
+                         "compressible, keep it below 0.1)",
+                         speed));
+  }
+  s.faces[f] = k;
+  s.face_flow[f] = flow;
+}
+
 Param<Scene> boundaries_param() {
   return {
       "boundaries", false,
-      [](const json& bd, const std::string& path, Scene& s, const Units&) {
+      [](const json& bd, const std::string& path, Scene& s, const Units& u) {
         if (!bd.is_object()) refuse(path, "must be an object");
         params::only_keys(bd, path, {"x_lo", "x_hi", "y_lo", "y_hi", "z_lo", "z_hi"});
         for (int f = 0; f < 6; ++f)
           if (bd.contains(kFaceNames[f]))
-            s.faces[f] = enum_from_name<lattice::FaceKind>(
-                params::read_text(bd[kFaceNames[f]], path + "." + kFaceNames[f],
-                                  {"periodic", "wall"}),
-                kFaceNames[f]);
+            read_face(bd[kFaceNames[f]], path + "." + kFaceNames[f], f, s, u);
         for (int axis = 0; axis < 3; ++axis)
           if ((s.faces[2 * axis] == lattice::FaceKind::periodic) !=
               (s.faces[2 * axis + 1] == lattice::FaceKind::periodic))
@@ -454,16 +502,46 @@ Param<Scene> boundaries_param() {
       },
       [](const Scene& s) {
         json faces;
-        for (int f = 0; f < 6; ++f) faces[kFaceNames[f]] = name_of(s.faces[f]);
+        for (int f = 0; f < 6; ++f) {
+          const FaceFlow& flow = s.face_flow[f];
+          if (flow.empty()) {
+            faces[kFaceNames[f]] = name_of(s.faces[f]);
+            continue;
+          }
+          json face = {{"kind", name_of(s.faces[f])}};
+          if (flow.velocity != lattice::Vec3{}) face["velocity"] = flow.velocity;
+          if (flow.delta_rho != 0) face["delta_rho"] = flow.delta_rho;
+          faces[kFaceNames[f]] = face;
+        }
         return faces;
       },
       [](const Scene&) {
+        const json kinds = {"periodic", "wall", "velocity_inlet", "pressure_outlet", "outflow"};
+        const json face = {
+            {"oneOf",
+             {{{"enum", kinds}},
+              {{"type", "object"},
+               {"additionalProperties", false},
+               {"required", {"kind"}},
+               {"properties",
+                {{"kind", {{"enum", kinds}}},
+                 {"velocity",
+                  vec3_schema("wall: its velocity along itself (a moving wall); velocity_inlet: "
+                              "the inflow, pointing into the box (cells per step, or m/s)")},
+                 {"delta_rho",
+                  {{"type", "number"},
+                   {"minimum", -0.1},
+                   {"maximum", 0.1},
+                   {"description",
+                    "pressure_outlet: the density offset at the face, p = cs^2 delta_rho"}}}}}}}},
+            {"default", "periodic"}};
         json props;
-        for (const char* f : kFaceNames)
-          props[f] = {{"enum", {"periodic", "wall"}}, {"default", "periodic"}};
+        for (const char* f : kFaceNames) props[f] = face;
         return json{{"type", "object"},
                     {"additionalProperties", false},
-                    {"description", "Per face; opposite faces are both periodic or neither."},
+                    {"description",
+                     "Per face: a kind, or {kind, velocity | delta_rho}; opposite faces are both "
+                     "periodic or neither."},
                     {"properties", props}};
       }};
 }
@@ -672,8 +750,21 @@ lattice::FluidConfig fluid_config(const Scene& s) {
   cfg.collision.kind = s.fidelity.collision;
   cfg.collision.tau = lattice::tau_from_viscosity(s.viscosity);
   cfg.collision.mrt_magic_q = s.fidelity.mrt_magic_q;
-  for (int f = 0; f < 6; ++f) cfg.boundaries.faces[f].kind = s.faces[f];
+  for (int f = 0; f < 6; ++f) {
+    cfg.boundaries.faces[f].kind = s.faces[f];
+    cfg.boundaries.faces[f].velocity = s.face_flow[f].velocity;
+    cfg.boundaries.faces[f].density = s.face_flow[f].delta_rho;
+  }
   return cfg;
+}
+
+std::optional<body::Vec3> stream_velocity(const Scene& s) {
+  for (int f = 0; f < 6; ++f)
+    if (s.faces[f] == lattice::FaceKind::velocity_inlet) {
+      const auto& v = s.face_flow[f].velocity;
+      return body::Vec3(v[0], v[1], v[2]);
+    }
+  return std::nullopt;
 }
 
 }  // namespace settler::scene

@@ -14,6 +14,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,9 @@ inline const EnumNames<ContactsMode>& enum_names(ContactsMode) {
 // at tau 1 the resolved force follows the exact one down to about these gaps whatever the
 // body's size; two interpolated surfaces stop resolving sooner than a body and a flat wall).
 inline constexpr double kDefaultHandoffBodyCells = 1.0, kDefaultHandoffWallCells = 0.5;
+// Below this mean gap (cells) faces closing parallel get the squeeze film (contact/face_film):
+// the lattice's force follows the film's order down to about one cell (docs/CONTACTS.md).
+inline constexpr double kDefaultHandoffFaceCells = 1.0;
 
 struct Contacts {
   ContactsMode mode = ContactsMode::automatic;
@@ -72,6 +76,7 @@ struct Contacts {
   double restitution = 0.97, contact_steps = 8;
   double handoff_body = kDefaultHandoffBodyCells;  // cells; 0: the paper's eps0 (body sizes)
   double handoff_wall = kDefaultHandoffWallCells;
+  double handoff_face = kDefaultHandoffFaceCells;  // cells; 0: no squeeze film (the paper's law)
   contact::Layers body_layers = contact::paper_layers(contact::Partner::body);
   contact::Layers wall_layers = contact::paper_layers(contact::Partner::wall);
 };
@@ -106,12 +111,21 @@ struct SiFrame {
   double mass_unit() const { return density * dx * dx * dx; }  // kg per lattice mass unit
 };
 
+// What a non-periodic face carries besides its kind: a wall's (tangential) velocity, an
+// inlet's inflow velocity, a pressure outlet's density offset (p = cs^2 delta_rho).
+struct FaceFlow {
+  lattice::Vec3 velocity{};  // lattice units
+  double delta_rho = 0;
+  bool empty() const { return velocity == lattice::Vec3{} && delta_rho == 0; }
+};
+
 struct Scene {
   std::string name;
   SiFrame si;  // on only for scenes read from SI documents
   lattice::GridShape shape;
   double viscosity = 0;                      // lattice units
   std::array<lattice::FaceKind, 6> faces{};  // per face: periodic (default), wall, ...
+  std::array<FaceFlow, 6> face_flow{};       // per face: moving wall, inflow, outlet pressure
   body::Vec3 gravity = body::Vec3::Zero();
   bool tank_bottom = false;  // balance the buoyant weight by a uniform force on the fluid
   std::vector<BodySpec> bodies;
@@ -137,6 +151,8 @@ nlohmann::json scene_schema();
 bool same_scene(const nlohmann::json& a, const nlohmann::json& b);
 
 lattice::FluidConfig fluid_config(const Scene& s);
+// The free stream of a scene with a velocity inlet (the first inlet's velocity), if any.
+std::optional<body::Vec3> stream_velocity(const Scene& s);
 // The body's shape as the engine models it (the one place a spec becomes a Shape).
 std::shared_ptr<const body::Shape> make_shape(const BodySpec& b);
 // Where body i starts: its initial pose, with the scene's release perturbation if it is free.

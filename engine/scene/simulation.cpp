@@ -46,7 +46,9 @@ namespace {
 double reach_of(const Scene& s, const BodySpec& b) {
   const double rc = make_shape(b)->characteristic_size();
   const double eps0 = std::max(s.contacts.body_layers.eps0, s.contacts.wall_layers.eps0);
-  return std::max({eps0 * rc, s.contacts.handoff_body, s.contacts.handoff_wall}) + 1;
+  return std::max({eps0 * rc, s.contacts.handoff_body, s.contacts.handoff_wall,
+                   s.contacts.handoff_face}) +
+         1;
 }
 
 // The least distance over t in [0, T] of |d0 + t v|.
@@ -118,6 +120,7 @@ Simulation<T>::Simulation(const Scene& scene)
     }
     cs.pair.handoff_cells = scene.contacts.handoff_body;
     cs.wall.handoff_cells = scene.contacts.handoff_wall;
+    cs.pair.face_handoff_cells = cs.wall.face_handoff_cells = scene.contacts.handoff_face;
     cs.pair.layers = scene.contacts.body_layers;
     cs.wall.layers = scene.contacts.wall_layers;
     cs.walls = domain_walls(fluid_config(scene));

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 
 #include "analysis/observables.hpp"
 
@@ -74,4 +75,52 @@ TEST(Observables, PairSeriesFromAKnownTrajectory) {
   EXPECT_NE(header.find("theta_trailing"), std::string::npos) << header;
   EXPECT_NE(header.find("F_L*_leading"), std::string::npos) << header;
   EXPECT_NE(header.find("D*"), std::string::npos) << header;
+}
+
+// Issue 21: Re was -u_y whatever the gravity; a body falling along -z read ~0.
+TEST(Observables, ReIsMeasuredAlongGravityAndSiColumnsAreWritten) {
+  io::Trajectory t({"upper", "lower"});
+  const double deq = 6, nu = 0.02;
+  auto shape = std::make_shared<body::Sphere>(6.0);
+  for (int k = 0; k < 8; ++k) {
+    body::Pose up, lo;
+    up.position = Vec3(10, 10 + 0.3 * k, 80 - 0.04 * k);  // drifting in y
+    up.velocity = Vec3(0, 0.3, -0.04);
+    lo.position = Vec3(10, 10, 60 - 0.05 * k);
+    lo.velocity = Vec3(0, 0, -0.05);
+    std::vector<body::RigidBody> bodies;
+    bodies.emplace_back(shape, 2.0, up);
+    bodies.emplace_back(shape, 2.0, lo);
+    const std::vector<body::Wrench> hydro{{Vec3(0, 0, 0.5), Vec3::Zero()},
+                                          {Vec3(0, 0, 0.25), Vec3::Zero()}};
+    t.record(10 * k, 10.0 * k, bodies, hydro, nullptr);
+  }
+  const auto o = analysis::observables(t, deq, 1.0, nu, Vec3(0, 0, -9.8));
+  EXPECT_EQ(o.leading, 1);  // the lower along z, though the upper one is lower in y
+  EXPECT_NEAR(o.settling_speed, 0.05, 1e-12);
+  EXPECT_NEAR(o.re_measured, 0.05 * deq / nu, 1e-9);
+  const analysis::SiScale si{1e-3, 1e-4, 1e3 * 1e-9};  // 1 mm, 0.1 ms, water
+  const auto csv = std::filesystem::temp_directory_path() / "settler-observables-si.csv";
+  analysis::write_csv(o, csv, &si);
+  std::ifstream in(csv);
+  std::string header, row;
+  std::getline(in, header);
+  std::getline(in, row);
+  std::getline(in, row);  // k = 1
+  for (const char* col : {"t_s", "z_lower", "w_m/s_lower", "z_m_lower", "Fz_N_lower"})
+    EXPECT_NE(header.find(col), std::string::npos) << col;
+  // Pick the lower body's z in metres and its force in newtons by column name.
+  auto column = [&](const std::string& name) -> double {
+    std::vector<std::string> h, r;
+    std::stringstream hs(header), rs(row);
+    for (std::string c; std::getline(hs, c, ',');) h.push_back(c);
+    for (std::string c; std::getline(rs, c, ',');) r.push_back(c);
+    for (std::size_t i = 0; i < h.size(); ++i)
+      if (h[i] == name) return std::stod(r[i]);
+    return NAN;
+  };
+  EXPECT_NEAR(column("t_s"), 10 * 1e-4, 1e-12);
+  EXPECT_NEAR(column("z_m_lower"), (60 - 0.05) * 1e-3, 1e-9);
+  EXPECT_NEAR(column("w_m/s_lower"), -0.05 * 1e-3 / 1e-4, 1e-9);
+  EXPECT_NEAR(column("Fz_N_lower"), 0.25 * 1e-6 * 1e-3 / 1e-8, 1e-9);
 }
