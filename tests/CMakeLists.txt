@@ -45,7 +45,7 @@ target_compile_definitions(test_scene PRIVATE SETTLER_SCHEMA_DIR="${PROJECT_SOUR
 set_source_files_properties(scene/test_scene.cpp scene/test_simulation.cpp
   scene/test_two_disk.cpp scene/test_perturbation.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 settler_test(test_run run/test_run.cpp run/test_reynolds_control.cpp run/test_settle_watch.cpp
-  run/test_flow_scenes.cpp)
+  run/test_flow_scenes.cpp run/test_mass_conservation.cpp)
 settler_test(test_hard_cases run/test_hard_cases.cpp)
 set_source_files_properties(run/test_run.cpp run/test_reynolds_control.cpp run/test_settle_watch.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 settler_test(test_analysis analysis/test_observables.cpp analysis/test_classifier.cpp)

@@ -81,7 +81,9 @@ FlowCoefficients flow_coefficients(const io::Trajectory& t, int body, const body
     if (a < 0 && b >= 0)
       crossings.push_back(rows[i - 1].time + (rows[i].time - rows[i - 1].time) * (-a / (b - a)));
   }
-  if (crossings.size() >= 3) {
+  // Only a lift that fluctuates (rms above 1 % of the drag) has a frequency: a steady wake's
+  // round-off crosses its mean too.
+  if (crossings.size() >= 3 && out.lift_rms > kLiftFluctuationShare * std::abs(out.drag)) {
     const double f = double(crossings.size() - 1) / (crossings.back() - crossings.front());
     out.strouhal = f * out.length / speed;
   }

@@ -14,6 +14,9 @@
 
 namespace settler::analysis {
 
+// The lift's rms, as a share of the drag, below which the wake counts as steady (no St).
+inline constexpr double kLiftFluctuationShare = 0.01;
+
 struct FlowCoefficients {
   double drag = 0;                     // mean C_D
   double lift_mean = 0, lift_rms = 0;  // C_L: mean, and rms about it

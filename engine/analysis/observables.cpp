@@ -75,6 +75,7 @@ Observables observables(const io::Trajectory& t, double deq, double weight, doub
       s.position.push_back(r.pose.position);
       s.velocity.push_back(r.pose.velocity);
       s.force.push_back(r.hydro.force);
+      s.torque.push_back(r.hydro.torque);
       if (nb == 2) {
         const Vec3 nji = (r.pose.position - rows[1 - b][i].pose.position).normalized();
         s.fh_star.push_back(r.hydro.force.dot(nji) / weight);
@@ -95,10 +96,12 @@ void write_csv(const Observables& o, const std::filesystem::path& path, const Si
   for (const auto& b : o.bodies) {
     out << fmt::format(",Z*_{0},X*_{0},theta_{0},phi_{0},omega_l/omega_d_{0}", b.name);
     if (!b.fh_star.empty()) out << fmt::format(",F_H*_{0},F_L*_{0}", b.name);
-    out << fmt::format(",x_{0},y_{0},z_{0},u_{0},v_{0},w_{0},Fx_{0},Fy_{0},Fz_{0}", b.name);
+    out << fmt::format(
+        ",x_{0},y_{0},z_{0},u_{0},v_{0},w_{0},Fx_{0},Fy_{0},Fz_{0},Tx_{0},Ty_{0},Tz_{0}", b.name);
     if (si)
       out << fmt::format(
-          ",x_m_{0},y_m_{0},z_m_{0},u_m/s_{0},v_m/s_{0},w_m/s_{0},Fx_N_{0},Fy_N_{0},Fz_N_{0}",
+          ",x_m_{0},y_m_{0},z_m_{0},u_m/s_{0},v_m/s_{0},w_m/s_{0},Fx_N_{0},Fy_N_{0},Fz_N_{0},"
+          "Tx_Nm_{0},Ty_Nm_{0},Tz_Nm_{0}",
           b.name);
   }
   out << "\n";
@@ -116,10 +119,13 @@ void write_csv(const Observables& o, const std::filesystem::path& path, const Si
       triple(b.position[i], 1);
       triple(b.velocity[i], 1);
       triple(b.force[i], 1);
+      triple(b.torque[i], 1);
       if (si) {
+        const double newton = si->mass * si->dx / (si->dt * si->dt);
         triple(b.position[i], si->dx);
         triple(b.velocity[i], si->dx / si->dt);
-        triple(b.force[i], si->mass * si->dx / (si->dt * si->dt));
+        triple(b.force[i], newton);
+        triple(b.torque[i], newton * si->dx);
       }
     }
     out << "\n";

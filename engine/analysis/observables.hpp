@@ -11,7 +11,7 @@
 //   omega_l/omega_d  spin about the axis over the rate about a diameter (Figure 19)
 // and the measured Re of eq 5.2, along the direction of gravity (the paper's is -y). For one
 // body the pair quantities are absent. Every body's position, velocity and hydrodynamic force
-// are kept as well, in lattice units and, for a scene written in SI, in SI (write_csv).
+// and torque are kept as well, in lattice units and, for a scene written in SI, in SI.
 #pragma once
 
 #include <filesystem>
@@ -25,7 +25,7 @@ namespace settler::analysis {
 struct BodySeries {
   std::string name;
   std::vector<double> z_star, x_star, theta, phi, fh_star, fl_star, omega_ratio;
-  std::vector<body::Vec3> position, velocity, force;  // lattice units
+  std::vector<body::Vec3> position, velocity, force, torque;  // lattice units, hydrodynamic
 };
 
 // Lattice to SI: metres per cell, seconds per step, kilograms per lattice mass unit.
@@ -52,8 +52,8 @@ Observables observables(const io::Trajectory& t, double deq, double weight, doub
 double pitch_degrees(const body::Vec3& axis);
 double yaw_degrees(const body::Vec3& axis);
 
-// With `si`, every body's position (m), velocity (m/s) and force (N) in SI beside the lattice
-// columns, and the time in seconds.
+// With `si`, every body's position (m), velocity (m/s), force (N) and torque (N m) in SI beside
+// the lattice columns, and the time in seconds.
 void write_csv(const Observables& o, const std::filesystem::path& path,
                const SiScale* si = nullptr);
 

@@ -147,10 +147,15 @@ void BodyCoupler<T>::update_geometry(const std::vector<body::RigidBody>& bodies)
   for (std::size_t b = 0; b < bodies.size(); ++b)
     std::erase_if(now[b], [&](const Cell& c) { return !solid_now.insert(c.index).second; });
   impulses_.assign(bodies.size(), Wrench{});
+  std::vector<double>& mass_debt = mass_debt_;  // covered minus refilled, per body
+  mass_debt.assign(bodies.size(), 0.0);
   // Cells being covered hand their momentum to the body that covers them.
   for (std::size_t b = 0; b < bodies.size() && placed_; ++b)
     for (const auto& c : now[b]) {
       if (!fluid_.is_fluid_index(c.index)) continue;
+      const double m = fluid_.moments(c.index)[0];
+      mass_debt[b] += m;
+      stats_.mass_covered += m;
       const Vec3 j = momentum(c.index);
       impulses_[b].force += j;
       impulses_[b].torque += (c.centre - bodies[b].pose().position).cross(j);
@@ -171,6 +176,9 @@ void BodyCoupler<T>::update_geometry(const std::vector<body::RigidBody>& bodies)
             static_cast<std::ptrdiff_t>(nb) == static_cast<std::ptrdiff_t>(c.index) + L.offset(q);
       }
       refill(c.index, c.centre, bodies[b], usable);
+      const double m = fluid_.moments(c.index)[0];
+      mass_debt[b] -= m;
+      stats_.mass_refilled += m;
       const Vec3 j = momentum(c.index);  // created in the fluid, taken from the body
       impulses_[b].force -= j;
       impulses_[b].torque -= (c.centre - bodies[b].pose().position).cross(j);
@@ -233,15 +241,35 @@ void BodyCoupler<T>::update_geometry(const std::vector<body::RigidBody>& bodies)
   placed_ = true;
 }
 
+// What a body's covering, refilling and links took from the fluid this step, back into the
+// fluid cells next to it (those its links start from) as rest population: it stays in the cell
+// through streaming, adds that mass and no momentum.
+template <class T>
+void BodyCoupler<T>::return_mass(const std::vector<double>& debt) {
+  for (std::size_t b = 0; b < debt.size() && b < links_.size(); ++b) {
+    if (debt[b] == 0 || links_[b].empty()) continue;
+    std::vector<std::size_t> cells;
+    cells.reserve(links_[b].size());
+    for (const auto& l : links_[b]) cells.push_back(l.cell);
+    std::sort(cells.begin(), cells.end());
+    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    const double dm = debt[b] / double(cells.size());
+    for (const std::size_t i : cells) fluid_.slot(0, i) = T(double(fluid_.slot(0, i)) + dm);
+    stats_.mass_returned += debt[b];
+  }
+}
+
 template <class T>
 void BodyCoupler<T>::apply(const std::vector<body::RigidBody>& bodies,
                            std::vector<Wrench>& wrenches) {
   wrenches.assign(bodies.size(), Wrench{});
+  std::vector<double> injected(bodies.size(), 0.0);  // mass the links add to the fluid
 #pragma omp parallel for schedule(dynamic)
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     const auto& body = bodies[b];
     const Vec3 centre = body.pose().position;
     Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+    double mass = 0;
     for (const Link& l : links_[b]) {
       const int q = l.q, qb = d3q19::opposite(q);
       const double qw = l.qw;
@@ -269,6 +297,7 @@ void BodyCoupler<T>::apply(const std::vector<body::RigidBody>& bodies,
               (2 * qw - 1) / (2 * qw + 1) * double(fluid_.slot(q, l.ff));
       }
       fluid_.slot(q, l.solid) = T(f);
+      mass += double(T(f)) - fb;  // x_f receives f instead of keeping fb
       // Momentum given to the body: f*_qbar (e_qbar - u_w) - f_q (e_q - u_w), eq 2.12.
       Vec3 df = -(fb + f) * e;
       if (exchange_ == MomentumExchange::galilean) df += (f - fb) * uw;
@@ -276,7 +305,20 @@ void BodyCoupler<T>::apply(const std::vector<body::RigidBody>& bodies,
       torque += (l.wall - centre).cross(df);
     }
     wrenches[b] = {force, torque};
+    injected[b] = mass;
   }
+  // The step's balance per body: covered minus refilled (update_geometry) minus what the links
+  // add. Interpolated bounce-back does not conserve mass at a link, and a moving body covers
+  // compressed fluid ahead and refills behind at a lower density; the two nearly cancel but not
+  // quite, and the rest drifted (-5.5e-5 per cell over 2 500 steps of a sphere settling in a
+  // closed box).
+  mass_debt_.resize(bodies.size(), 0.0);
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    stats_.mass_links += injected[b];
+    mass_debt_[b] -= injected[b];
+  }
+  if (conserve_mass_) return_mass(mass_debt_);
+  mass_debt_.assign(bodies.size(), 0.0);
 }
 
 template class BodyCoupler<float>;

@@ -70,6 +70,10 @@ struct Link {
 struct CouplingStats {
   std::array<std::size_t, 3> links_by_order{};  // 0, 1, 2
   std::size_t solid_cells = 0, refilled_cells = 0, refilled_without_neighbour = 0;
+  // Since construction: the fluid's (excess) mass in the cells bodies covered, in the cells
+  // refilled behind them, the mass the links added (f written minus f heading for the wall),
+  // and what was put back around the bodies to balance them.
+  double mass_covered = 0, mass_refilled = 0, mass_links = 0, mass_returned = 0;
 };
 
 template <class T>
@@ -88,6 +92,12 @@ class BodyCoupler {
   // call places the bodies: the fluid found inside them is discarded, not handed over.
   const std::vector<Wrench>& impulses() const { return impulses_; }
   const CouplingStats& stats() const { return stats_; }
+  // The fluid's mass changes at a body: interpolated bounce-back does not conserve it at a
+  // link, and a moving body covers and refills cells of different densities (the net drifted
+  // by -5.5e-5 per cell over 2 500 steps of a sphere settling in a closed box). On (the
+  // default), each apply() puts the step's balance back into the fluid cells next to the body
+  // as rest population: no momentum, and the fluid's mass kept to round-off.
+  void set_conserve_mass(bool on) { conserve_mass_ = on; }
 
  private:
   struct Cell {
@@ -99,12 +109,15 @@ class BodyCoupler {
   void refill(std::size_t index, const Vec3& centre, const body::RigidBody& b,
               const std::vector<std::uint8_t>& was_fluid_nearby);
   Vec3 momentum(std::size_t index) const;  // sum f*_q e_q of a cell
+  void return_mass(const std::vector<double>& debt);
 
   lattice::FluidLattice<T>& fluid_;
   Interpolation interpolation_;
   MomentumExchange exchange_;
   std::vector<Wrench> impulses_;
-  bool placed_ = false;                   // update_geometry() has run once
+  bool placed_ = false;  // update_geometry() has run once
+  bool conserve_mass_ = true;
+  std::vector<double> mass_debt_;         // per body: covered minus refilled since the last apply()
   std::vector<std::vector<Cell>> solid_;  // per body, cells covered now
   std::vector<std::vector<Link>> links_;  // per body
   CouplingStats stats_;

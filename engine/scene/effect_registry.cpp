@@ -25,7 +25,8 @@ std::unique_ptr<Effect<T>> bounce_back_for(const Assembly<T>& a) {
   if (a.scene.bodies.empty()) return nullptr;
   const auto& f = a.scene.fidelity;
   return make_bounce_back<T>(a.fluid, f.interpolation, f.exchange, f.impulse_relaxation,
-                             a.moving ? "bounce_back+refill" : "bounce_back", f.cover_impulses);
+                             a.moving ? "bounce_back+refill" : "bounce_back", f.cover_impulses,
+                             f.conserve_mass);
 }
 
 template <class T>

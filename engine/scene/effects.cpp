@@ -126,7 +126,8 @@ template <class T>
 class BounceBack final : public Effect<T> {
  public:
   BounceBack(lattice::FluidLattice<T>& fluid, coupling::Interpolation i,
-             coupling::MomentumExchange e, int relaxation, std::string name, CoverImpulses cover)
+             coupling::MomentumExchange e, int relaxation, std::string name, CoverImpulses cover,
+             bool conserve_mass)
       : coupler_(fluid, i, e),
         relaxation_(relaxation),
         name_(std::move(name)),
@@ -135,9 +136,18 @@ class BounceBack final : public Effect<T> {
     if (relaxation < 1)
       throw std::invalid_argument(
           fmt::format("coupling.impulse_relaxation: {} (allowed: >= 1 steps)", relaxation));
+    coupler_.set_conserve_mass(conserve_mass);
   }
   std::string name() const override { return name_; }
   unsigned stages() const override { return kGeometry | kBoundaries; }
+  // The fluid mass bodies took by covering and gave by refilling, and what was put back.
+  nlohmann::json report() const override {
+    const auto& st = coupler_.stats();
+    return {{"mass_covered", st.mass_covered},
+            {"mass_refilled", st.mass_refilled},
+            {"mass_links", st.mass_links},
+            {"mass_returned", st.mass_returned}};
+  }
   void run(Stage stage, World<T>& w) override {
     if (stage == kGeometry) {
       if (!resume_poses_.empty()) {
@@ -334,8 +344,8 @@ template <class T>
 std::unique_ptr<Effect<T>> make_bounce_back(lattice::FluidLattice<T>& fluid,
                                             coupling::Interpolation i, coupling::MomentumExchange e,
                                             int relaxation, const std::string& name,
-                                            CoverImpulses cover) {
-  return std::make_unique<BounceBack<T>>(fluid, i, e, relaxation, name, cover);
+                                            CoverImpulses cover, bool conserve_mass) {
+  return std::make_unique<BounceBack<T>>(fluid, i, e, relaxation, name, cover, conserve_mass);
 }
 template <class T>
 std::unique_ptr<Effect<T>> make_gravity_buoyancy(const body::Vec3& g, double rho_f,
@@ -369,7 +379,7 @@ std::vector<contact::Wall> domain_walls(const lattice::FluidConfig& cfg) {
   template std::unique_ptr<Effect<T>> make_walls<T>(const std::string&);                   \
   template std::unique_ptr<Effect<T>> make_bounce_back<T>(                                 \
       lattice::FluidLattice<T>&, coupling::Interpolation, coupling::MomentumExchange, int, \
-      const std::string&, CoverImpulses);                                                  \
+      const std::string&, CoverImpulses, bool);                                            \
   template std::unique_ptr<Effect<T>> make_gravity_buoyancy<T>(const body::Vec3&, double,  \
                                                                const lattice::Vec3&);      \
   template std::unique_ptr<Effect<T>> make_integrate_bodies<T>(                            \

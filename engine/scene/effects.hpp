@@ -41,7 +41,8 @@ std::unique_ptr<Effect<T>> make_bounce_back(lattice::FluidLattice<T>& fluid,
                                             coupling::MomentumExchange exchange,
                                             int impulse_relaxation = 1,
                                             const std::string& name = "bounce_back",
-                                            CoverImpulses cover = CoverImpulses::automatic);
+                                            CoverImpulses cover = CoverImpulses::automatic,
+                                            bool conserve_mass = true);
 
 // (rho_s - rho_f) V g on every free body: the fluid carries no hydrostatic gradient. Gravity is
 // scaled by World::gravity_scale; tank_force, the tank bottom's uniform force density on the

@@ -144,7 +144,10 @@ const Section<Fidelity>& fidelity_table() {
                 "momentum of covered and uncovered cells to the body: auto is on for the "
                 "conventional exchange, off for the Galilean-invariant one")
         .number("max_surface_speed", &Fidelity::max_surface_speed,
-                Range::between(1e-3, 1).in("cells per step"), "");
+                Range::between(1e-3, 1).in("cells per step"), "")
+        .boolean("conserve_mass", &Fidelity::conserve_mass,
+                 "put back, around a moving body, the fluid mass its covering and refilling "
+                 "take (off: the fluid loses mass with every cell a body travels)");
     return s;
   }();
   return t;

@@ -52,6 +52,8 @@ struct Fidelity {
   int impulse_relaxation = 16;
   coupling::CoverImpulses cover_impulses = coupling::CoverImpulses::automatic;
   double max_surface_speed = 0.25;
+  // Put back the fluid mass moving bodies take by covering and refilling (body_coupling.hpp).
+  bool conserve_mass = true;
 };
 
 // automatic: on when a body can come within the model's reach of a wall or another body.

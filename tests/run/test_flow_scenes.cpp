@@ -130,7 +130,7 @@ TEST(FlowScenes, ABodyInAStreamGetsItsDragLiftAndStrouhal) {
   EXPECT_LT(ball["C_D"].get<double>(), 40.0);
   EXPECT_LT(std::abs(ball["C_L_mean"].get<double>()), 0.1 * ball["C_D"].get<double>());
   EXPECT_NEAR(ball["projected_area"].get<double>(), std::numbers::pi * 16, 1e-9);
-  EXPECT_TRUE(ball["strouhal"].is_null() || ball["strouhal"].get<double>() > 0);
+  EXPECT_TRUE(ball["strouhal"].is_null()) << ball;  // a steady wake has no frequency
 }
 
 TEST(FlowScenes, TheStrouhalNumberIsTheLiftsFrequency) {
