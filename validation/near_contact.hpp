@@ -21,17 +21,17 @@ std::string approach_name(Approach a);
 
 struct ApproachSetup {
   Approach kind = Approach::sphere_wall;
-  double size = 6;           // sphere radius, or disk diameter d_c, cells
-  double aspect = 0.1;       // disks: l / d_c
-  double speed = 0.001;      // U: towards the wall, or half a pair's closing speed
-  double tau = 2;            // MRT relaxation time of the shear modes
-  double box = 10;           // the periodic sides of the box, in sphere radii (disk d_c / 2)
-  double start_gap = 2.5;    // in sphere radii (disk d_c / 2)
-  double end_gap = 0.005;    // in sphere radii (disk d_c / 2)
-  double handoff_cells = 0;  // the model's hand-off (0: the paper's eps0)
+  double size = 6;                // sphere radius, or disk diameter d_c, cells
+  double aspect = 0.1;            // disks: l / d_c
+  double speed = 0.001;           // U: towards the wall, or half a pair's closing speed
+  double tau = 2;                 // MRT relaxation time of the shear modes
+  double box = 10;                // the periodic sides of the box, in sphere radii (disk d_c / 2)
+  double start_gap = 2.5;         // in sphere radii (disk d_c / 2)
+  double end_gap = 0.005;         // in sphere radii (disk d_c / 2)
+  double handoff_cells = 0;       // the model's hand-off (0: the paper's eps0)
   double face_handoff_cells = 0;  // disks: the squeeze film's hand-off (0: no film)
-  bool lubrication = true;   // the model on (its force is recorded apart from the lattice's)
-  bool magic_q = false;      // MRT's s_q tied to tau (Lambda = 3/16): walls mid-link at any tau
+  bool lubrication = true;        // the model on (its force is recorded apart from the lattice's)
+  bool magic_q = false;  // MRT's s_q tied to tau (Lambda = 3/16): walls mid-link at any tau
   std::string interpolation = "quadratic";  // of the bodies' bounce-back: simple, linear, ...
 };
 

@@ -237,6 +237,15 @@ void BodyCoupler<T>::update_geometry(const std::vector<body::RigidBody>& bodies)
   }
   for (const auto& c : by_order)
     for (int k = 0; k < 3; ++k) stats_.links_by_order[k] += c[k];
+  // The fluid cells the links start from, once per rebuild (return_mass uses them every step).
+  link_cells_.resize(bodies.size());
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    auto& cells = link_cells_[b];
+    cells.clear();
+    for (const auto& l : links_[b]) cells.push_back(l.cell);
+    std::sort(cells.begin(), cells.end());
+    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+  }
   solid_ = std::move(now);
   placed_ = true;
 }
@@ -246,13 +255,9 @@ void BodyCoupler<T>::update_geometry(const std::vector<body::RigidBody>& bodies)
 // through streaming, adds that mass and no momentum.
 template <class T>
 void BodyCoupler<T>::return_mass(const std::vector<double>& debt) {
-  for (std::size_t b = 0; b < debt.size() && b < links_.size(); ++b) {
-    if (debt[b] == 0 || links_[b].empty()) continue;
-    std::vector<std::size_t> cells;
-    cells.reserve(links_[b].size());
-    for (const auto& l : links_[b]) cells.push_back(l.cell);
-    std::sort(cells.begin(), cells.end());
-    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+  for (std::size_t b = 0; b < debt.size() && b < link_cells_.size(); ++b) {
+    const auto& cells = link_cells_[b];
+    if (debt[b] == 0 || cells.empty()) continue;
     const double dm = debt[b] / double(cells.size());
     for (const std::size_t i : cells) fluid_.slot(0, i) = T(double(fluid_.slot(0, i)) + dm);
     stats_.mass_returned += debt[b];

@@ -120,6 +120,7 @@ class BodyCoupler {
   std::vector<double> mass_debt_;         // per body: covered minus refilled since the last apply()
   std::vector<std::vector<Cell>> solid_;  // per body, cells covered now
   std::vector<std::vector<Link>> links_;  // per body
+  std::vector<std::vector<std::size_t>> link_cells_;  // per body: distinct cells of its links
   CouplingStats stats_;
 };
 
