@@ -5,7 +5,6 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
-#include <unordered_set>
 
 #include <fmt/format.h>
 
@@ -56,6 +55,11 @@ bool BodyCoupler<T>::wrap(const std::array<long, 3>& c, std::size_t& index) cons
   return true;
 }
 
+// The cells whose centre lies inside the body, row by row along x, each marked `surface` unless
+// all its 18 lattice neighbours are inside too (only surface cells can start a link, so the link
+// rebuild visits the body's surface, not its volume). A row whose inside cells are one interval
+// [x0, x1] (any convex body) tells its neighbours' test by its ends; a row with a gap counts as
+// empty for its neighbours and is all surface itself, which is merely conservative.
 template <class T>
 std::vector<typename BodyCoupler<T>::Cell> BodyCoupler<T>::cells_inside(
     const body::RigidBody& b) const {
@@ -67,9 +71,21 @@ std::vector<typename BodyCoupler<T>::Cell> BodyCoupler<T>::cells_inside(
     lo[a] = static_cast<long>(std::floor(p[a] - h[a] - 0.5));
     hi[a] = static_cast<long>(std::ceil(p[a] + h[a] - 0.5));
   }
+  struct Row {
+    long x0 = 1, x1 = 0;  // inside cells span [x0, x1]; empty when x0 > x1
+    bool interval = true;
+    std::size_t first = 0;  // position of the row's first cell in `cells`
+  };
+  const long ny = hi[1] - lo[1] + 3, nz = hi[2] - lo[2] + 3;  // one empty row around
+  std::vector<Row> rows(static_cast<std::size_t>(ny * nz));
+  const auto row_at = [&](long y, long z) -> Row& {
+    return rows[static_cast<std::size_t>((z - lo[2] + 1) * ny + (y - lo[1] + 1))];
+  };
   std::vector<Cell> cells;
   for (long z = lo[2]; z <= hi[2]; ++z)
-    for (long y = lo[1]; y <= hi[1]; ++y)
+    for (long y = lo[1]; y <= hi[1]; ++y) {
+      Row& row = row_at(y, z);
+      row.first = cells.size();
       for (long x = lo[0]; x <= hi[0]; ++x) {
         const Vec3 centre(x + 0.5, y + 0.5, z + 0.5);
         if (!b.shape().inside(Rt * (centre - p))) continue;
@@ -79,8 +95,34 @@ std::vector<typename BodyCoupler<T>::Cell> BodyCoupler<T>::cells_inside(
               "body at ({:.2f}, {:.2f}, {:.2f}) reaches cell ({}, {}, {}) outside the domain "
               "through a non-periodic face",
               p.x(), p.y(), p.z(), x, y, z));
-        cells.push_back({index, centre});
+        if (row.x0 > row.x1) row.x0 = x;
+        row.x1 = x;
+        cells.push_back({index, centre, true});
       }
+      row.interval = long(cells.size() - row.first) == row.x1 - row.x0 + 1;
+    }
+  for (long z = lo[2]; z <= hi[2]; ++z)
+    for (long y = lo[1]; y <= hi[1]; ++y) {
+      const Row& row = row_at(y, z);
+      if (row.x0 > row.x1 || !row.interval) continue;
+      // Deep cells: inside this row's ends, and covered by the face-neighbour rows (dy or dz of
+      // one) for x-1..x+1 and by the diagonal rows (dy and dz of one) at x.
+      long deep_lo = row.x0 + 1, deep_hi = row.x1 - 1;
+      for (long dz = -1; dz <= 1; ++dz)
+        for (long dy = -1; dy <= 1; ++dy) {
+          if (dy == 0 && dz == 0) continue;
+          const Row& n = row_at(y + dy, z + dz);
+          const long reach = (dy == 0 || dz == 0) ? 1 : 0;
+          if (n.x0 > n.x1 || !n.interval) {
+            deep_lo = 1, deep_hi = 0;
+            continue;
+          }
+          deep_lo = std::max(deep_lo, n.x0 + reach);
+          deep_hi = std::min(deep_hi, n.x1 - reach);
+        }
+      for (long x = std::max(deep_lo, row.x0); x <= std::min(deep_hi, row.x1); ++x)
+        cells[row.first + static_cast<std::size_t>(x - row.x0)].surface = false;
+    }
   return cells;
 }
 
@@ -91,7 +133,7 @@ std::vector<typename BodyCoupler<T>::Cell> BodyCoupler<T>::cells_inside(
 // fluid neighbour exists, so we read it as the one most aligned with the outward normal.
 template <class T>
 void BodyCoupler<T>::refill(std::size_t index, const Vec3& centre, const body::RigidBody& b,
-                            const std::vector<std::uint8_t>& usable) {
+                            const std::array<std::uint8_t, lattice::d3q19::kQ>& usable) {
   const Vec3 n = b.rotation() * b.shape().outward_normal(b.to_body(centre));
   const Vec3 uw = b.velocity_at(centre);
   const auto& L = fluid_.layout();
@@ -126,10 +168,29 @@ void BodyCoupler<T>::refill(std::size_t index, const Vec3& centre, const body::R
 
 template <class T>
 void BodyCoupler<T>::update_geometry(const std::vector<body::RigidBody>& bodies) {
+  // Bodies where they were at the last update (fixed ones, or a pause): the cells and links
+  // are those already built, and nothing was covered or refilled.
+  bool unmoved = placed_ && placed_at_.size() == bodies.size();
+  for (std::size_t b = 0; unmoved && b < bodies.size(); ++b)
+    unmoved = bodies[b].pose().position == placed_at_[b].first &&
+              bodies[b].pose().orientation.coeffs() == placed_at_[b].second.coeffs();
+  if (unmoved) {
+    impulses_.assign(bodies.size(), Wrench{});
+    mass_debt_.assign(bodies.size(), 0.0);
+    return;
+  }
+  placed_at_.clear();
+  for (const auto& b : bodies) placed_at_.emplace_back(b.pose().position, b.pose().orientation);
   solid_.resize(bodies.size());
   links_.resize(bodies.size());
   std::vector<std::vector<Cell>> now(bodies.size());
-  std::unordered_set<std::size_t> solid_now;
+  // Cells solid now, marked in a bitmap over the padded lattice: set here, cleared at the next
+  // call from the cells recorded then, so the cost follows the bodies' cells, not the domain.
+  solid_mark_.resize(fluid_.layout().padded_cells() / 64 + 1, 0);
+  for (const auto& cells : solid_)
+    for (const auto& c : cells) solid_mark_[c.index / 64] = 0;
+  const auto solid_now = [&](std::size_t i) { return (solid_mark_[i / 64] >> (i % 64)) & 1u; };
+  std::size_t solid_count = 0;
   // Bodies are independent: one thread each (two disks on two cores).
   std::string error;
 #pragma omp parallel for schedule(dynamic)
@@ -145,7 +206,12 @@ void BodyCoupler<T>::update_geometry(const std::vector<body::RigidBody>& bodies)
   // A cell inside two bodies (overlap during a contact) belongs to the first one only, so that
   // no slot is written twice and no momentum is counted twice.
   for (std::size_t b = 0; b < bodies.size(); ++b)
-    std::erase_if(now[b], [&](const Cell& c) { return !solid_now.insert(c.index).second; });
+    std::erase_if(now[b], [&](const Cell& c) {
+      if (solid_now(c.index)) return true;
+      solid_mark_[c.index / 64] |= std::uint64_t{1} << (c.index % 64);
+      ++solid_count;
+      return false;
+    });
   impulses_.assign(bodies.size(), Wrench{});
   std::vector<double>& mass_debt = mass_debt_;  // covered minus refilled, per body
   mass_debt.assign(bodies.size(), 0.0);
@@ -164,15 +230,15 @@ void BodyCoupler<T>::update_geometry(const std::vector<body::RigidBody>& bodies)
   const auto& L = fluid_.layout();
   for (std::size_t b = 0; b < bodies.size(); ++b)
     for (const auto& c : solid_[b]) {
-      if (solid_now.count(c.index) || fluid_.is_fluid_index(c.index)) continue;
-      std::vector<std::uint8_t> usable(d3q19::kQ, 0);
+      if (solid_now(c.index) || fluid_.is_fluid_index(c.index)) continue;
+      std::array<std::uint8_t, d3q19::kQ> usable{};
       for (int q = 1; q < d3q19::kQ; ++q) {
         std::size_t nb;
         const std::array<long, 3> cc = {long(std::floor(c.centre.x())) + d3q19::kE[q][0],
                                         long(std::floor(c.centre.y())) + d3q19::kE[q][1],
                                         long(std::floor(c.centre.z())) + d3q19::kE[q][2]};
         usable[q] =
-            wrap(cc, nb) && fluid_.is_fluid_index(nb) && !solid_now.count(nb) &&
+            wrap(cc, nb) && fluid_.is_fluid_index(nb) && !solid_now(nb) &&
             static_cast<std::ptrdiff_t>(nb) == static_cast<std::ptrdiff_t>(c.index) + L.offset(q);
       }
       refill(c.index, c.centre, bodies[b], usable);
@@ -185,9 +251,10 @@ void BodyCoupler<T>::update_geometry(const std::vector<body::RigidBody>& bodies)
     }
   for (std::size_t b = 0; b < bodies.size(); ++b)
     for (const auto& c : solid_[b])
-      if (!solid_now.count(c.index)) fluid_.set_fluid_index(c.index, true);
-  for (const auto& i : solid_now) fluid_.set_fluid_index(i, false);
-  stats_.solid_cells = solid_now.size();
+      if (!solid_now(c.index)) fluid_.set_fluid_index(c.index, true);
+  for (const auto& cells : now)
+    for (const auto& c : cells) fluid_.set_fluid_index(c.index, false);
+  stats_.solid_cells = solid_count;
 
   // Boundary links around each body, one thread per body.
   stats_.links_by_order = {};
@@ -199,23 +266,32 @@ void BodyCoupler<T>::update_geometry(const std::vector<body::RigidBody>& bodies)
     const body::Mat3 Rt = body.rotation().transpose();
     auto& links = links_[b];
     links.clear();
+    const long extent[3] = {fluid_.shape().nx, fluid_.shape().ny, fluid_.shape().nz};
     by_order[b] = {};
     for (const auto& c : now[b]) {
+      if (!c.surface) continue;
       const std::array<long, 3> cb = {long(std::floor(c.centre.x())),
                                       long(std::floor(c.centre.y())),
                                       long(std::floor(c.centre.z()))};
-      for (int q = 1; q < d3q19::kQ; ++q) {
+      // Three cells from every face, the cells along a link are plain offsets (no wrapping).
+      bool inner = true;
+      for (int a = 0; a < 3; ++a) inner = inner && cb[a] >= 3 && cb[a] < extent[a] - 3;
+      const auto along = [&](int q, long k, std::size_t& index) {
+        if (inner) {
+          index = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(c.index) +
+                                           k * fluid_.layout().offset(q));
+          return true;
+        }
         const auto& e = d3q19::kE[q];
+        return wrap({cb[0] + k * e[0], cb[1] + k * e[1], cb[2] + k * e[2]}, index);
+      };
+      for (int q = 1; q < d3q19::kQ; ++q) {
         std::size_t xf, ff, fff;
-        if (!wrap({cb[0] + e[0], cb[1] + e[1], cb[2] + e[2]}, xf) || !fluid_.is_fluid_index(xf))
-          continue;
+        if (!along(q, 1, xf) || !fluid_.is_fluid_index(xf)) continue;
         const Vec3 pf = c.centre + e_of(q);
         const double qw = body.shape().entry_fraction(Rt * (pf - p), Rt * (c.centre - p));
-        const bool has_ff = wrap({cb[0] + 2 * e[0], cb[1] + 2 * e[1], cb[2] + 2 * e[2]}, ff) &&
-                            fluid_.is_fluid_index(ff);
-        const bool has_fff = has_ff &&
-                             wrap({cb[0] + 3 * e[0], cb[1] + 3 * e[1], cb[2] + 3 * e[2]}, fff) &&
-                             fluid_.is_fluid_index(fff);
+        const bool has_ff = along(q, 2, ff) && fluid_.is_fluid_index(ff);
+        const bool has_fff = has_ff && along(q, 3, fff) && fluid_.is_fluid_index(fff);
         std::uint8_t order = 0;
         if (interpolation_ == Interpolation::quadratic && has_ff && has_fff)
           order = 2;
@@ -238,13 +314,20 @@ void BodyCoupler<T>::update_geometry(const std::vector<body::RigidBody>& bodies)
   for (const auto& c : by_order)
     for (int k = 0; k < 3; ++k) stats_.links_by_order[k] += c[k];
   // The fluid cells the links start from, once per rebuild (return_mass uses them every step).
+  // Distinct cells by a bitmap (set, then cleared from the list), in the links' order.
   link_cells_.resize(bodies.size());
+  link_mark_.resize(fluid_.layout().padded_cells() / 64 + 1, 0);
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     auto& cells = link_cells_[b];
     cells.clear();
-    for (const auto& l : links_[b]) cells.push_back(l.cell);
-    std::sort(cells.begin(), cells.end());
-    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    for (const auto& l : links_[b]) {
+      std::uint64_t& word = link_mark_[l.cell / 64];
+      const std::uint64_t bit = std::uint64_t{1} << (l.cell % 64);
+      if (word & bit) continue;
+      word |= bit;
+      cells.push_back(l.cell);
+    }
+    for (const std::size_t i : cells) link_mark_[i / 64] = 0;
   }
   solid_ = std::move(now);
   placed_ = true;

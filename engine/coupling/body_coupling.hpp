@@ -103,11 +103,12 @@ class BodyCoupler {
   struct Cell {
     std::size_t index;  // padded index of the wrapped cell
     Vec3 centre;        // unwrapped centre
+    bool surface;       // some lattice neighbour lies outside the body (cells_inside)
   };
   bool wrap(const std::array<long, 3>& c, std::size_t& index) const;
   std::vector<Cell> cells_inside(const body::RigidBody& b) const;
   void refill(std::size_t index, const Vec3& centre, const body::RigidBody& b,
-              const std::vector<std::uint8_t>& was_fluid_nearby);
+              const std::array<std::uint8_t, lattice::d3q19::kQ>& usable);
   Vec3 momentum(std::size_t index) const;  // sum f*_q e_q of a cell
   void return_mass(const std::vector<double>& debt);
 
@@ -115,11 +116,14 @@ class BodyCoupler {
   Interpolation interpolation_;
   MomentumExchange exchange_;
   std::vector<Wrench> impulses_;
-  bool placed_ = false;  // update_geometry() has run once
+  bool placed_ = false;                                 // update_geometry() has run once
+  std::vector<std::pair<Vec3, body::Quat>> placed_at_;  // the poses it ran with last
   bool conserve_mass_ = true;
   std::vector<double> mass_debt_;         // per body: covered minus refilled since the last apply()
   std::vector<std::vector<Cell>> solid_;  // per body, cells covered now
-  std::vector<std::vector<Link>> links_;  // per body
+  std::vector<std::uint64_t> solid_mark_;  // bit per padded cell: solid at the last update
+  std::vector<std::uint64_t> link_mark_;   // bit per padded cell: scratch, all clear between uses
+  std::vector<std::vector<Link>> links_;   // per body
   std::vector<std::vector<std::size_t>> link_cells_;  // per body: distinct cells of its links
   CouplingStats stats_;
 };

@@ -63,13 +63,7 @@ FluidLattice<T>::FluidLattice(const FluidConfig& config)
   first_touch();
 
   for (int q = 0; q < d3q19::kQ; ++q) offset_[q] = layout_.offset(q);
-  const auto& c = links_.copies;
-  for (std::uint64_t parity = 0; parity < 2; ++parity) {
-    resolved_[parity].resize(c.size());
-    for (std::size_t k = 0; k < c.size(); ++k)
-      resolved_[parity][k] = {&slot_at_parity(parity, Slot::q(c.dst[k]), Slot::i(c.dst[k])),
-                              &slot_at_parity(parity, Slot::q(c.src[k]), Slot::i(c.src[k]))};
-  }
+  for (std::uint64_t parity = 0; parity < 2; ++parity) runs_[parity] = merge_copy_runs(parity);
   args_.arrays = store_.arrays();
   args_.offset = offset_;
   args_.fluid_bits = fluid_bits_;
@@ -85,6 +79,60 @@ FluidLattice<T>::FluidLattice(const FluidConfig& config)
     args_.uniform_force[a] = T(config_.body_force[a]);
     args_.force_field[a] = force_[a];
   }
+}
+
+// The copy links of one parity as runs (see CopyRun). A link's slots are resolved to the array
+// that holds them at this parity and an element index there; sorted by destination, successive
+// links join a run while both arrays stay the same, both indices advance by the run's stride and
+// the added constant is equal.
+template <class T>
+std::vector<typename FluidLattice<T>::CopyRun> FluidLattice<T>::merge_copy_runs(
+    std::uint64_t parity) const {
+  struct Resolved {
+    int dst_array, src_array;
+    std::ptrdiff_t dst, src;
+    T add;
+  };
+  const auto resolve = [&](std::uint64_t slot, int& array, std::ptrdiff_t& element) {
+    const int q = Slot::q(slot);
+    const std::size_t i = Slot::i(slot);
+    array = parity == 0 ? q : d3q19::opposite(q);
+    element = static_cast<std::ptrdiff_t>(i) + (parity == 0 ? offset_[q] : 0);
+  };
+  const auto& c = links_.copies;
+  std::vector<Resolved> links(c.size());
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    resolve(c.dst[k], links[k].dst_array, links[k].dst);
+    resolve(c.src[k], links[k].src_array, links[k].src);
+    links[k].add = c.add[k];
+  }
+  std::sort(links.begin(), links.end(), [](const Resolved& a, const Resolved& b) {
+    return a.dst_array != b.dst_array ? a.dst_array < b.dst_array : a.dst < b.dst;
+  });
+  std::vector<CopyRun> runs;
+  for (std::size_t k = 0; k < links.size();) {
+    const Resolved& first = links[k];
+    std::size_t end = k + 1;
+    std::ptrdiff_t stride = 0;
+    if (end < links.size()) {
+      const Resolved& next = links[end];
+      stride = next.dst - first.dst;
+      if (next.dst_array == first.dst_array && next.src_array == first.src_array &&
+          next.src - first.src == stride && next.add == first.add)
+        for (++end; end < links.size(); ++end) {
+          const Resolved& l = links[end];
+          const Resolved& prev = links[end - 1];
+          if (l.dst_array != first.dst_array || l.src_array != first.src_array ||
+              l.dst - prev.dst != stride || l.src - prev.src != stride || l.add != first.add)
+            break;
+        }
+    }
+    runs.push_back({store_.array(first.dst_array) + first.dst,
+                    store_.array(first.src_array) + first.src, end - k > 1 ? stride : 1, end - k,
+                    first.add});
+    k = end;
+  }
+  return runs;
 }
 
 // Fault the pages in with the sweep's own thread decomposition.
@@ -169,11 +217,22 @@ template <class T>
 void FluidLattice<T>::apply_domain_boundaries() {
   // The links are logical slots resolved for this parity. Destinations are ghost slots and
   // sources interior ones, so no link reads what another writes.
-  const auto* r = resolved_[steps_ % 2].data();
-  const T* add = links_.copies.add.data();
-  const std::size_t n = links_.copies.size();
+  const auto& runs = runs_[steps_ % 2];
+  const std::size_t n = runs.size();
 #pragma omp parallel for schedule(static)
-  for (std::size_t k = 0; k < n; ++k) *r[k].dst = *r[k].src + add[k];
+  for (std::size_t k = 0; k < n; ++k) {
+    const CopyRun& r = runs[k];
+    T* __restrict dst = r.dst;
+    const T* __restrict src = r.src;
+    const T add = r.add;
+    if (r.stride == 1)
+      for (std::size_t j = 0; j < r.count; ++j) dst[j] = src[j] + add;
+    else
+      for (std::size_t j = 0; j < r.count; ++j) {
+        const auto at = static_cast<std::ptrdiff_t>(j) * r.stride;
+        dst[at] = src[at] + add;
+      }
+  }
 
   // Pressure outlet by non-equilibrium extrapolation: the ghost takes the boundary cell's
   // populations with the density shifted so that drho, extrapolated linearly, equals the
@@ -343,7 +402,7 @@ double FluidLattice<T>::bytes_per_cell() const {
   const auto& c = links_.copies;
   const double links = double(c.size()) * (2 * sizeof(std::uint64_t) + sizeof(T)) +
                        double(links_.pressure.size() * sizeof(PressureCell)) +
-                       double((resolved_[0].size() + resolved_[1].size()) * sizeof(ResolvedCopy));
+                       double((runs_[0].size() + runs_[1].size()) * sizeof(CopyRun));
   const double bytes = double(store_.bytes_reserved()) + double(fluid_bits_storage_.size()) +
                        double(3 * force_storage_[0].size() * sizeof(T)) + links;
   return bytes / double(shape().cells());

@@ -135,6 +135,8 @@ class FluidLattice {
   Health check_health(double max_speed = 0.35) const;
 
   const BoundaryLinks<T>& boundary_links() const { return links_; }
+  // Runs the copy links were merged into for the current parity (see CopyRun).
+  std::size_t boundary_runs() const { return runs_[steps_ % 2].size(); }
   // Bytes held per interior cell (populations, fluid bits, force field, boundary links).
   double bytes_per_cell() const;
   // Bytes moved per cell update by the sweep: 19 reads and 19 writes, in place.
@@ -153,13 +155,19 @@ class FluidLattice {
   std::array<T*, 3> force_{};
   BoundaryLinks<T> links_;
   std::array<std::ptrdiff_t, d3q19::kQ> offset_{};
-  // The copy links resolved to element addresses for each step parity, so the boundary pass is
-  // a plain gather-add-scatter with no decoding on the way (it is ~20 % of a sweep otherwise).
-  struct ResolvedCopy {
+  // The copy links resolved to element addresses for each step parity and merged into runs:
+  // sorted by destination, the links of a face in one array form rows of equal stride (1 along
+  // a y or z face, the row stride along an x face) and the same added constant, so the boundary
+  // pass is a strided copy-add per run with a few bytes of table per row, not 20 per link.
+  struct CopyRun {
     T* dst;
     const T* src;
+    std::ptrdiff_t stride;  // elements between a run's successive links, in dst and in src
+    std::size_t count;
+    T add;
   };
-  std::array<std::vector<ResolvedCopy>, 2> resolved_;
+  std::array<std::vector<CopyRun>, 2> runs_;
+  std::vector<CopyRun> merge_copy_runs(std::uint64_t parity) const;
   StreamCollideArgs<T> args_;
   std::uint64_t steps_ = 0;
 };

@@ -116,10 +116,23 @@ class Walls final : public Effect<T> {
   explicit Walls(std::string name) : name_(std::move(name)) {}
   std::string name() const override { return name_; }
   unsigned stages() const override { return kBoundaries; }
-  void run(Stage, World<T>& w) override { w.fluid.apply_domain_boundaries(); }
+  void run(Stage, World<T>& w) override {
+    w.fluid.apply_domain_boundaries();
+    fluid_ = &w.fluid;
+  }
+  // The work the pass does: links (ghost slots written per step), the runs they were merged
+  // into and the cells of the pressure outlets.
+  nlohmann::json report() const override {
+    if (!fluid_) return nullptr;
+    const auto& l = fluid_->boundary_links();
+    return {{"links", l.copies.size()},
+            {"runs", fluid_->boundary_runs()},
+            {"pressure_cells", l.pressure.size()}};
+  }
 
  private:
   std::string name_;
+  const lattice::FluidLattice<T>* fluid_ = nullptr;
 };
 
 template <class T>
@@ -146,7 +159,9 @@ class BounceBack final : public Effect<T> {
     return {{"mass_covered", st.mass_covered},
             {"mass_refilled", st.mass_refilled},
             {"mass_links", st.mass_links},
-            {"mass_returned", st.mass_returned}};
+            {"mass_returned", st.mass_returned},
+            {"links", st.links_by_order[0] + st.links_by_order[1] + st.links_by_order[2]},
+            {"solid_cells", st.solid_cells}};
   }
   void run(Stage stage, World<T>& w) override {
     if (stage == kGeometry) {

@@ -154,3 +154,51 @@ TEST(BodyCoupler, OverlappingBodiesShareNoSolidCell) {
   coupler.apply(bodies, w);
   EXPECT_TRUE(w[0].force.allFinite() && w[1].force.allFinite());
 }
+
+// The link rebuild visits only the cells on a body's surface (cells_inside marks the cells whose
+// 18 neighbours all lie inside as deep): every pair (fluid cell, direction) whose source is solid
+// must still get its link, for a sphere, a thin tilted disk, a thick cylinder and a body that
+// wraps across the periodic faces, and after the body has moved.
+TEST(BodyCoupler, EveryLinkFromASolidCellIsBuiltWhereverTheBodyIs) {
+  const int n = 24;
+  struct Case {
+    std::shared_ptr<body::Shape> shape;
+    Vec3 position;
+  };
+  const std::vector<Case> cases = {
+      {std::make_shared<body::Sphere>(11.3), Vec3(12.2, 11.9, 12.4)},
+      {std::make_shared<body::Cylinder>(15.05, 1.505), Vec3(12.2, 11.9, 12.4)},
+      {std::make_shared<body::Cylinder>(9.0, 9.0), Vec3(11.7, 12.3, 12.1)},
+      {std::make_shared<body::Sphere>(10.0), Vec3(1.3, 23.1, 12.6)},  // across two faces
+  };
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    lattice::FluidLattice<double> fluid(box(n));
+    coupling::BodyCoupler<double> coupler(fluid, coupling::Interpolation::quadratic);
+    body::Pose p;
+    p.position = cases[k].position;
+    p.orientation = body::Quat(Eigen::AngleAxisd(0.7, Vec3(1, 0.3, 0.2).normalized()));
+    std::vector<body::RigidBody> bodies;
+    bodies.emplace_back(cases[k].shape, 1.2, p);
+    for (int move = 0; move < 2; ++move) {
+      coupler.update_geometry(bodies);
+      std::set<std::pair<std::size_t, int>> expected, built;
+      for (int z = 0; z < n; ++z)
+        for (int y = 0; y < n; ++y)
+          for (int x = 0; x < n; ++x) {
+            if (!fluid.is_fluid(x, y, z)) continue;
+            for (int q = 1; q < 19; ++q) {
+              const auto& e = lattice::d3q19::kE[q];
+              if (!fluid.is_fluid((x - e[0] + n) % n, (y - e[1] + n) % n, (z - e[2] + n) % n))
+                expected.insert({fluid.cell_index(x, y, z), q});
+            }
+          }
+      for (const auto& l : coupler.links(0)) built.insert({l.cell, l.q});
+      EXPECT_EQ(built, expected) << "case " << k << ", move " << move;
+      EXPECT_EQ(coupler.links(0).size(), expected.size()) << "case " << k;
+      body::Pose moved = bodies[0].pose();
+      moved.position += Vec3(0.37, -0.61, 0.23);
+      moved.orientation = body::Quat(Eigen::AngleAxisd(0.2, Vec3::UnitZ())) * moved.orientation;
+      bodies[0].set_pose(moved);
+    }
+  }
+}

@@ -89,6 +89,50 @@ TEST(BoundaryLinks, OneLinkPerMissingPopulationWallsWinAtEdges) {
   EXPECT_EQ(links.count_by_kind[static_cast<int>(FaceKind::periodic)], missing - through_x);
 }
 
+// The boundary pass runs over the links merged into runs (rows of a face in one array); it must
+// write exactly what the link table says, link by link, at both step parities, for every kind
+// of face including a velocity profile that varies along the face (no two links of a row share
+// the added constant there).
+TEST(BoundaryLinks, ThePassWritesEveryLinkOfTheTableAtBothParities) {
+  FluidConfig c;
+  c.shape = {9, 7, 5};
+  c.boundaries.faces[x_lo].kind = FaceKind::wall;
+  c.boundaries.faces[x_hi].kind = FaceKind::wall;
+  c.boundaries.faces[x_hi].velocity = {0, 0.01, -0.02};
+  c.boundaries.faces[y_lo].kind = FaceKind::velocity_inlet;
+  c.boundaries.faces[y_lo].profile = [](const Vec3& p) { return Vec3{0.001 * p[0], 0.03, 0}; };
+  c.boundaries.faces[y_hi].kind = FaceKind::outflow;
+  FluidLattice<double> lat(c);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-0.1, 0.1);
+  const auto& table = lat.boundary_links().copies;
+  ASSERT_GT(table.size(), 0u);
+  for (int parity = 0; parity < 2; ++parity) {
+    for (int z = 0; z < 5; ++z)
+      for (int y = 0; y < 7; ++y)
+        for (int x = 0; x < 9; ++x)
+          for (int q = 0; q < 19; ++q) lat.set_post_collision(x, y, z, q, u(rng));
+    lat.apply_domain_boundaries();
+    for (std::size_t k = 0; k < table.size(); ++k) {
+      const double want = lat.slot(Slot::q(table.src[k]), Slot::i(table.src[k])) + table.add[k];
+      ASSERT_EQ(lat.slot(Slot::q(table.dst[k]), Slot::i(table.dst[k])), want)
+          << "link " << k << " at parity " << parity;
+    }
+    lat.collide_stream();
+  }
+}
+
+// In a closed box the links of a y or z face merge into rows along x and those of an x face into
+// columns: the pass runs over a table a small fraction of the links' size.
+TEST(BoundaryLinks, AClosedBoxsLinksMergeIntoRows) {
+  FluidConfig c;
+  c.shape = {32, 24, 16};
+  c.boundaries = DomainBoundaries::closed_box();
+  FluidLattice<float> lat(c);
+  const std::size_t links = lat.boundary_links().copies.size();
+  EXPECT_LT(lat.boundary_runs() * 8, links) << lat.boundary_runs() << " runs for " << links;
+}
+
 TEST(BoundaryLinks, OutflowCopiesFromTheGhostsInnerNeighbour) {
   // A linear shear u_y(x... ) leaving through x_hi by zero-gradient outflow: with walls absent
   // and the shear along y periodic, the outflow of a field uniform in x is exact.
