@@ -29,6 +29,7 @@ add_library(settler_engine
   body/drag_correlation.cpp
   body/rigid_body.cpp
   body/shape.cpp
+  body/surface_mesh.cpp
   demo/cavity.cpp
   io/atomic_file.cpp
   io/field_output.cpp

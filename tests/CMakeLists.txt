@@ -19,7 +19,7 @@ settler_test(test_lattice
 settler_test(test_flows lattice/test_flows.cpp)
 settler_test(test_body body/test_shape.cpp body/test_rigid_body.cpp body/test_drag.cpp
   body/test_thin_bodies.cpp body/test_free_body.cpp body/test_settling.cpp
-  body/test_hard_cases.cpp body/test_drag_correlation.cpp)
+  body/test_hard_cases.cpp body/test_drag_correlation.cpp body/test_surface_mesh.cpp)
 settler_test(test_io io/test_field_output.cpp io/test_trajectory.cpp io/test_strict_json.cpp
              io/test_atomic_file.cpp)
 target_include_directories(test_io PRIVATE ${HDF5_INCLUDE_DIRS})
@@ -83,3 +83,9 @@ add_dependencies(test_slurm settler)
 
 # The seams between the layers (issue 18): a grep over the source tree.
 add_test(NAME layers COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check-layers.sh)
+
+# The bodies in the field snapshots' XDMF, read back with ElementTree and h5py (issue 19).
+add_test(NAME body_surfaces_xdmf COMMAND /usr/bin/python3
+  ${CMAKE_CURRENT_SOURCE_DIR}/io/check_body_surfaces.py $<TARGET_FILE:settler>
+  ${CMAKE_BINARY_DIR}/test-artifacts/body-surfaces)
+set_tests_properties(body_surfaces_xdmf PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")

@@ -133,7 +133,44 @@ FieldSeriesWriter::FieldSeriesWriter(fs::path dir, std::string prefix, bool volu
     throw std::runtime_error(fmt::format("cannot create {}: {}", dir_.string(), ec.message()));
 }
 
-fs::path FieldSeriesWriter::write(const lattice::MacroFields& m, std::uint64_t step, double time) {
+namespace {
+
+void write_body(hid_t file, const fs::path& path, const BodySnapshot& b, double dx) {
+  const std::string g = "/bodies/" + b.name;
+  const std::size_t np = b.surface.points.size(), nt = b.surface.triangles.size();
+  std::vector<float> points, velocity, omega;
+  std::vector<std::int32_t> triangles, id(np, b.id);
+  for (const auto& p : b.surface.points)
+    for (int a = 0; a < 3; ++a) {
+      points.push_back(float(p[a] * dx));
+      velocity.push_back(float(b.velocity[a]));
+      omega.push_back(float(b.angular_velocity[a]));
+    }
+  for (const auto& t : b.surface.triangles)
+    for (int v : t) triangles.push_back(v);
+  write_dataset(file, path, g + "/points", {np, 3}, points);
+  write_dataset(file, path, g + "/velocity", {np, 3}, velocity);
+  write_dataset(file, path, g + "/angular_velocity", {np, 3}, omega);
+  write_dataset(file, path, g + "/triangles", {nt, 3}, {}, H5T_STD_I32LE, H5T_NATIVE_INT32,
+                triangles.data());
+  write_dataset(file, path, g + "/id", {np}, {}, H5T_STD_I32LE, H5T_NATIVE_INT32, id.data());
+}
+
+}  // namespace
+
+fs::path FieldSeriesWriter::write(const lattice::MacroFields& m, std::uint64_t step, double time,
+                                  const std::vector<BodySnapshot>& bodies) {
+  if (entries_.empty() && bodies_.empty())
+    for (const auto& b : bodies)
+      bodies_.push_back({b.name, b.surface.points.size(), b.surface.triangles.size()});
+  bool same = bodies.size() == bodies_.size();
+  for (std::size_t i = 0; same && i < bodies.size(); ++i)
+    same = bodies[i].name == bodies_[i].name &&
+           bodies[i].surface.points.size() == bodies_[i].points &&
+           bodies[i].surface.triangles.size() == bodies_[i].triangles;
+  if (!same)
+    throw std::invalid_argument(
+        "field snapshots: the bodies differ from those of the series' first snapshot");
   for (const auto& s : slices_) {
     const int n[3] = {m.shape.nx, m.shape.ny, m.shape.nz};
     if (s.axis < 0 || s.axis > 2 || s.index < 0 || s.index >= n[s.axis])
@@ -151,6 +188,7 @@ fs::path FieldSeriesWriter::write(const lattice::MacroFields& m, std::uint64_t s
     if (volume_) write_region(file.id, tmp, "/volume", m, w, region_of(m.shape, nullptr), dx_);
     for (const auto& s : slices_)
       write_region(file.id, tmp, fmt::format("/{}", s.name()), m, w, region_of(m.shape, &s), dx_);
+    for (const auto& b : bodies) write_body(file.id, tmp, b, dx_);
     check(H5Fflush(file.id, H5F_SCOPE_GLOBAL), tmp, "flush");
   });
   entries_.push_back({name, step, time});
@@ -201,8 +239,46 @@ void FieldSeriesWriter::write_index(const lattice::GridShape& shape) const {
   };
   if (volume_) collection("volume", region_of(shape, nullptr));
   for (const auto& s : slices_) collection(s.name(), region_of(shape, &s));
+  for (const auto& b : bodies_) {
+    x += fmt::format(
+        "    <Grid Name=\"body_{}\" GridType=\"Collection\" CollectionType=\"Temporal\">\n",
+        b.name);
+    for (const auto& e : entries_) {
+      const auto item = [&](const std::string& dims, const char* type, int prec, const char* ds) {
+        return fmt::format(
+            "<DataItem Dimensions=\"{}\" NumberType=\"{}\" Precision=\"{}\" "
+            "Format=\"HDF\">{}:/bodies/{}/{}</DataItem>",
+            dims, type, prec, e.file, b.name, ds);
+      };
+      const std::string p3 = fmt::format("{} 3", b.points);
+      x += fmt::format("      <Grid Name=\"body_{}_{}\" GridType=\"Uniform\">\n", b.name, e.step);
+      x += fmt::format("        <Time Value=\"{}\"/>\n", e.time);
+      x += fmt::format(
+          "        <Topology TopologyType=\"Triangle\" NumberOfElements=\"{}\">{}</Topology>\n",
+          b.triangles, item(fmt::format("{} 3", b.triangles), "Int", 4, "triangles"));
+      x += "        <Geometry GeometryType=\"XYZ\">" + item(p3, "Float", 4, "points") +
+           "</Geometry>\n";
+      x += fmt::format(
+          "        <Attribute Name=\"body_id\" AttributeType=\"Scalar\" "
+          "Center=\"Node\">{}</Attribute>\n",
+          item(std::to_string(b.points), "Int", 4, "id"));
+      for (const char* v : {"velocity", "angular_velocity"})
+        x += fmt::format(
+            "        <Attribute Name=\"{}\" AttributeType=\"Vector\" "
+            "Center=\"Node\">{}</Attribute>\n",
+            v, item(p3, "Float", 4, v));
+      x += "      </Grid>\n";
+    }
+    x += "    </Grid>\n";
+  }
   x += "  </Domain>\n</Xdmf>\n";
   write_atomically(index_path(), x);
+}
+
+void FieldSeriesWriter::expect_bodies(const std::vector<BodySnapshot>& bodies) {
+  bodies_.clear();
+  for (const auto& b : bodies)
+    bodies_.push_back({b.name, b.surface.points.size(), b.surface.triangles.size()});
 }
 
 void FieldSeriesWriter::adopt_existing(std::uint64_t step) {

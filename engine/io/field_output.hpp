@@ -4,7 +4,10 @@
 // (p = cs^2 drho, paper eq 2.4), vorticity (curl of u, central differences) and the fluid mask,
 // as float32 on the cell centres; the whole volume and/or planar slices. <prefix>.xmf lists all
 // snapshots as temporal collections (one for the volume, one per slice) on rectilinear grids
-// with explicit coordinates. Every file is written to a temporary name and renamed, so a crash
+// with explicit coordinates. The bodies' surfaces at the snapshot's time go into the same file
+// (/bodies/<name>: triangles, points, and per point the body's id, velocity and angular
+// velocity), indexed as one temporal collection of triangle meshes per body, so ParaView shows
+// the disks inside the flow. Every file is written to a temporary name and renamed, so a crash
 // never leaves a half-written snapshot or index behind.
 #pragma once
 
@@ -13,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "body/surface_mesh.hpp"
 #include "lattice/fluid_lattice.hpp"
 
 namespace settler::io {
@@ -26,6 +30,14 @@ struct SliceSpec {
 // Curl of the velocity on the cell centres: central differences inside, one-sided at borders.
 std::vector<double> vorticity(const lattice::MacroFields& m);  // interleaved wx, wy, wz
 
+// A body at a snapshot's time: its surface in lattice coordinates and its motion.
+struct BodySnapshot {
+  std::string name;
+  int id = 0;
+  body::SurfaceMesh surface;
+  body::Vec3 velocity = body::Vec3::Zero(), angular_velocity = body::Vec3::Zero();
+};
+
 class FieldSeriesWriter {
  public:
   // dx and origin convert cell indices to the coordinates written (lattice units by default).
@@ -33,7 +45,10 @@ class FieldSeriesWriter {
                     std::vector<SliceSpec> slices, double dx = 1.0);
 
   // Writes one snapshot and rewrites the XDMF index; returns the HDF5 path.
-  std::filesystem::path write(const lattice::MacroFields& m, std::uint64_t step, double time);
+  // Every snapshot must hold the same bodies, with meshes of the same size (the index lists
+  // them for every snapshot, those adopted on a resume included).
+  std::filesystem::path write(const lattice::MacroFields& m, std::uint64_t step, double time,
+                              const std::vector<BodySnapshot>& bodies = {});
 
   std::filesystem::path index_path() const { return dir_ / (prefix_ + ".xmf"); }
 
@@ -41,6 +56,8 @@ class FieldSeriesWriter {
   // index again (time = step), so the next write lists the whole series. Later ones are left
   // to be overwritten by the resumed run, which recomputes them bit for bit.
   void adopt_existing(std::uint64_t step);
+  // The bodies every snapshot holds (a resumed run's adopted snapshots are indexed with them).
+  void expect_bodies(const std::vector<BodySnapshot>& bodies);
   std::size_t snapshots() const { return entries_.size(); }
 
  private:
@@ -48,6 +65,10 @@ class FieldSeriesWriter {
     std::string file;
     std::uint64_t step;
     double time;
+  };
+  struct BodyGrid {
+    std::string name;
+    std::size_t points, triangles;
   };
   void write_index(const lattice::GridShape& shape) const;
 
@@ -57,6 +78,7 @@ class FieldSeriesWriter {
   std::vector<SliceSpec> slices_;
   double dx_;
   std::vector<Entry> entries_;
+  std::vector<BodyGrid> bodies_;  // as the first write (or the run's scene) gave them
 };
 
 }  // namespace settler::io

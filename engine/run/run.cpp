@@ -119,6 +119,7 @@ class RunOutputs {
       fields_ = std::make_unique<io::FieldSeriesWriter>(o.out / "fields", "fields", s.output.volume,
                                                         s.output.slices);
       fs::create_directories(o.out / "fields");
+      fields_->expect_bodies(body_snapshots());
     }
   }
 
@@ -153,9 +154,20 @@ class RunOutputs {
     if (fields_ && k % s_.output.fields_every == 0) {
       lattice::MacroFields m;
       sim_.fluid().macroscopic(m);
-      fields_->write(m, std::uint64_t(k), double(k));
+      fields_->write(m, std::uint64_t(k), double(k), body_snapshots());
     }
     report_progress(k);
+  }
+
+  // The bodies' surfaces and motion, for the field snapshots.
+  std::vector<io::BodySnapshot> body_snapshots() const {
+    std::vector<io::BodySnapshot> out;
+    const auto names = body_names(s_);
+    const auto& bodies = sim_.bodies();
+    for (std::size_t i = 0; i < bodies.size(); ++i)
+      out.push_back({names.at(i), int(i), body::surface_mesh(bodies[i]), bodies[i].pose().velocity,
+                     bodies[i].pose().angular_velocity});
+    return out;
   }
 
   // A stop was requested after step k: record it, checkpoint it; --resume goes on from here.

@@ -278,13 +278,15 @@ TEST(Run, AResumedRunsFieldIndexListsTheWholeSeries) {
   ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
   std::ifstream in(o.out / "fields" / "fields.xmf");
   const std::string xmf((std::istreambuf_iterator<char>(in)), {});
-  // One collection (one slice): every step listed once, the snapshot at 15 recomputed, not
-  // added twice, and the ones before the checkpoint kept.
+  // Three collections (one slice, each disk's surface): every step listed once in each, the
+  // snapshot at 15 recomputed, not added twice, and the ones before the checkpoint kept.
   for (int k = 5; k <= 30; k += 5) {
     const std::string time = "<Time Value=\"" + std::to_string(k) + "\"/>";
-    EXPECT_NE(xmf.find(time), std::string::npos) << time;
-    EXPECT_EQ(xmf.find(time), xmf.rfind(time)) << time;
+    int listed = 0;
+    for (auto at = xmf.find(time); at != std::string::npos; at = xmf.find(time, at + 1)) ++listed;
+    EXPECT_EQ(listed, 3) << time;
   }
+  EXPECT_NE(xmf.find("Name=\"body_leading\""), std::string::npos);
 }
 
 TEST(Run, ResumeRefusesAnotherSceneOrNoCheckpoint) {
