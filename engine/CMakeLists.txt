@@ -32,6 +32,7 @@ add_library(settler_engine
   body/surface_mesh.cpp
   demo/cavity.cpp
   io/atomic_file.cpp
+  io/body_series.cpp
   io/field_output.cpp
   io/hdf5_util.cpp
   io/sealed_file.cpp

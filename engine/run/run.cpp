@@ -14,6 +14,7 @@
 #include "analysis/observables.hpp"
 #include "common/build_info.hpp"
 #include "common/hash.hpp"
+#include "io/body_series.hpp"
 #include "io/field_output.hpp"
 #include "io/trajectory.hpp"
 #include "run/checkpoint.hpp"
@@ -176,11 +177,20 @@ class RunOutputs {
     record_row(k);
     trajectory_.write(trajectory_path());
     write_checkpoint(checkpoint_path(), sim_, k);
+    write_body_series();
   }
 
   void finish() {
     if (o_.progress) std::fputc('\n', stderr);
     trajectory_.write(trajectory_path());
+    write_body_series();
+  }
+
+  // bodies.h5 and trajectory.xmf: the bodies' surfaces at every trajectory row, for ParaView.
+  void write_body_series() const {
+    std::vector<const body::Shape*> shapes;
+    for (const auto& b : sim_.bodies()) shapes.push_back(&b.shape());
+    io::write_body_series(trajectory_, shapes, o_.out);
   }
 
   const io::Trajectory& trajectory() const { return trajectory_; }

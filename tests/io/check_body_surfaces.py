@@ -1,10 +1,11 @@
-"""The bodies in the field snapshots' XDMF, read back with real readers (issue 19 item 3).
+"""The bodies in the XDMF indexes, read back with real readers (issue 19 item 3).
 
 Runs a tilted disk and a sphere falling in a small box with volume snapshots, then reads
 fields/fields.xmf with ElementTree and the HDF5 it points to with h5py, as ParaView would:
 every snapshot lists each body as a triangle mesh whose DataItems resolve, the mesh is closed
 (each edge once in each direction), and its centroid lies within a cell of the body's position
-in trajectory.h5 at that step.
+in trajectory.h5 at that step. The same for trajectory.xmf (the bodies alone at every
+trajectory row, from bodies.h5, each time step a hyperslab of the points).
 
   python3 check_body_surfaces.py SETTLER_BINARY WORK_DIR
 """
@@ -41,6 +42,40 @@ def data(item, base):
         return f[path][()]
 
 
+def hyperslab(item, base):
+    """An XDMF HyperSlab DataItem: start, stride, count (one row each) over an HDF5 dataset."""
+    spec, source = item.findall("DataItem")
+    start, stride, count = np.array(spec.text.split(), dtype=int).reshape(3, -1)
+    whole = data(source, base)
+    index = tuple(slice(a, a + s * c, s) for a, s, c in zip(start, stride, count))
+    return whole[index].reshape(-1, 3)
+
+
+def closed(triangles):
+    directed = Counter((int(t[k]), int(t[(k + 1) % 3])) for t in triangles for k in range(3))
+    return all(c == 1 and directed[(b, a)] == 1 for (a, b), c in directed.items())
+
+
+def check_trajectory_index(run, traj):
+    root = ET.parse(run / "trajectory.xmf").getroot()
+    grids = {g.get("Name"): g for g in root.find("Domain").findall("Grid")}
+    checked = 0
+    for name in ("disk", "ball"):
+        series = grids[f"body_{name}"].findall("Grid")
+        steps = list(traj[f"bodies/{name}/step"][()])
+        assert len(series) == len(steps), (name, len(series), len(steps))
+        for g in series:
+            step = int(float(g.find("Time").get("Value")))
+            points = hyperslab(g.find("Geometry/DataItem"), run)
+            triangles = data(g.find("Topology/DataItem"), run)
+            assert closed(triangles), f"{name} at step {step}: not closed"
+            where = traj[f"bodies/{name}/position"][steps.index(step)]
+            off = np.linalg.norm(points.mean(axis=0) - where)
+            assert off < 1.0, f"{name} at step {step}: centroid {off:.3f} cells off (trajectory)"
+            checked += 1
+    return checked
+
+
 def main():
     binary, work = sys.argv[1], Path(sys.argv[2])
     shutil.rmtree(work, ignore_errors=True)
@@ -64,10 +99,7 @@ def main():
             triangles = data(g.find("Topology/DataItem"), fields)
             assert int(g.find("Topology").get("NumberOfElements")) == len(triangles)
             assert triangles.min() == 0 and triangles.max() == len(points) - 1
-            directed = Counter((int(t[k]), int(t[(k + 1) % 3])) for t in triangles
-                               for k in range(3))
-            assert all(c == 1 and directed[(b, a)] == 1 for (a, b), c in directed.items()), \
-                f"{name} at step {step}: the surface is not closed"
+            assert closed(triangles), f"{name} at step {step}: the surface is not closed"
             attributes = {a.get("Name"): data(a.find("DataItem"), fields)
                           for a in g.findall("Attribute")}
             assert set(attributes) == {"body_id", "velocity", "angular_velocity"}, attributes
@@ -78,7 +110,9 @@ def main():
             velocity = traj[f"bodies/{name}/velocity"][steps.index(step)]
             assert np.allclose(attributes["velocity"][0], velocity, rtol=1e-5, atol=1e-7)
             checked += 1
-    print(f"{checked} body surfaces read back closed and in place")
+    along = check_trajectory_index(work / "run", traj)
+    print(f"{checked} body surfaces of the field snapshots and {along} of trajectory.xmf read "
+          "back closed and in place")
 
 
 if __name__ == "__main__":
