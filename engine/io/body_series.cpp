@@ -3,6 +3,7 @@
 
 #include <hdf5.h>
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -16,8 +17,15 @@ namespace settler::io {
 
 namespace fs = std::filesystem;
 
+body::Vec3 into_period(const body::Vec3& position, const std::array<double, 3>& period) {
+  body::Vec3 shift = body::Vec3::Zero();
+  for (int a = 0; a < 3; ++a)
+    if (period[a] > 0) shift[a] = -period[a] * std::floor(position[a] / period[a]);
+  return shift;
+}
+
 void write_body_series(const Trajectory& trajectory, const std::vector<const body::Shape*>& shapes,
-                       const fs::path& dir) {
+                       const fs::path& dir, const std::array<double, 3>& period) {
   const auto& names = trajectory.names();
   if (shapes.size() != names.size())
     throw std::invalid_argument(
@@ -38,8 +46,9 @@ void write_body_series(const Trajectory& trajectory, const std::vector<const bod
       points.reserve(rows.size() * mesh.points.size() * 3);
       for (const auto& row : rows) {
         const body::Mat3 R = row.pose.orientation.normalized().toRotationMatrix();
+        const body::Vec3 shift = into_period(row.pose.position, period);
         for (const auto& p : mesh.points) {
-          const body::Vec3 w = row.pose.position + R * p;
+          const body::Vec3 w = row.pose.position + shift + R * p;
           for (int a = 0; a < 3; ++a) points.push_back(float(w[a]));
         }
       }

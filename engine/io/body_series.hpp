@@ -7,6 +7,7 @@
 // (and when it drains), to a temporary name and renamed.
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <vector>
 
@@ -15,8 +16,13 @@
 
 namespace settler::io {
 
-// shapes[i] is the shape of trajectory body i. Writes dir/bodies.h5 and dir/trajectory.xmf.
+// The shift that brings `position` into [0, period) along each axis with a period (> 0).
+body::Vec3 into_period(const body::Vec3& position, const std::array<double, 3>& period);
+
+// shapes[i] is the shape of trajectory body i; period: the domain's length along its periodic
+// axes (0 elsewhere), so that each surface is drawn inside the domain. Writes dir/bodies.h5 and
+// dir/trajectory.xmf.
 void write_body_series(const Trajectory& trajectory, const std::vector<const body::Shape*>& shapes,
-                       const std::filesystem::path& dir);
+                       const std::filesystem::path& dir, const std::array<double, 3>& period = {});
 
 }  // namespace settler::io

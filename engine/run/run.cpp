@@ -165,10 +165,24 @@ class RunOutputs {
     std::vector<io::BodySnapshot> out;
     const auto names = body_names(s_);
     const auto& bodies = sim_.bodies();
-    for (std::size_t i = 0; i < bodies.size(); ++i)
+    const auto period = periods();
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
       out.push_back({names.at(i), int(i), body::surface_mesh(bodies[i]), bodies[i].pose().velocity,
                      bodies[i].pose().angular_velocity});
+      const body::Vec3 shift = io::into_period(bodies[i].pose().position, period);
+      for (auto& p : out.back().surface.points) p += shift;
+    }
     return out;
+  }
+
+  // The domain's length along each periodic axis (0 along the others): pictures draw a body
+  // that has crossed a periodic face where the fluid is, not at its unwrapped position.
+  std::array<double, 3> periods() const {
+    const auto& n = sim_.fluid().shape();
+    const int len[3] = {n.nx, n.ny, n.nz};
+    std::array<double, 3> p{};
+    for (int a = 0; a < 3; ++a) p[a] = sim_.fluid().periodic(a) ? len[a] : 0.0;
+    return p;
   }
 
   // A stop was requested after step k: record it, checkpoint it; --resume goes on from here.
@@ -190,7 +204,7 @@ class RunOutputs {
   void write_body_series() const {
     std::vector<const body::Shape*> shapes;
     for (const auto& b : sim_.bodies()) shapes.push_back(&b.shape());
-    io::write_body_series(trajectory_, shapes, o_.out);
+    io::write_body_series(trajectory_, shapes, o_.out, periods());
   }
 
   const io::Trajectory& trajectory() const { return trajectory_; }

@@ -23,17 +23,32 @@ import numpy as np
 SCENE = {
     "settler_scene": 1, "name": "surfaces", "domain": {"cells": [24, 40, 24]},
     "fluid": {"viscosity": 0.1},
-    "boundaries": {f"{a}_{s}": "wall" for a in "xyz" for s in ("lo", "hi")},
+    # y periodic: the sphere, started low and moving down, crosses the bottom face and must be
+    # drawn at the top, where the fluid is, not at its unwrapped position below the domain.
+    "boundaries": {f"{a}_{s}": ("periodic" if a == "y" else "wall")
+                   for a in "xyz" for s in ("lo", "hi")},
     "gravity": [0, -1e-4, 0],
     "bodies": [
         {"name": "disk", "shape": {"kind": "cylinder", "diameter": 10, "length": 3},
          "density": 1.5, "position": [12, 28, 12], "orientation": {"axis": [1, 0.2, 0], "angle_deg": 70},
          "motion": "free"},
-        {"name": "ball", "shape": {"kind": "sphere", "diameter": 6}, "density": 1.5,
-         "position": [12, 12, 12], "motion": "free"}],
+        {"name": "ball", "shape": {"kind": "sphere", "diameter": 6}, "density": 8,
+         "position": [12, 0.8, 12], "velocity": [0, -0.06, 0], "motion": "free"}],
     "run": {"steps": 120},
     "output": {"trajectory_every": 40, "fields_every": 40, "volume": True},
 }
+
+
+PERIOD = np.array([0.0, 40.0, 0.0])  # the domain's length along its periodic axes
+
+
+def drawn_at(position):
+    """Where a picture draws a body: its position brought into the domain on periodic axes."""
+    wrapped = np.array(position, dtype=float)
+    for a in range(3):
+        if PERIOD[a] > 0:
+            wrapped[a] %= PERIOD[a]
+    return wrapped
 
 
 def data(item, base):
@@ -69,7 +84,7 @@ def check_trajectory_index(run, traj):
             points = hyperslab(g.find("Geometry/DataItem"), run)
             triangles = data(g.find("Topology/DataItem"), run)
             assert closed(triangles), f"{name} at step {step}: not closed"
-            where = traj[f"bodies/{name}/position"][steps.index(step)]
+            where = drawn_at(traj[f"bodies/{name}/position"][steps.index(step)])
             off = np.linalg.norm(points.mean(axis=0) - where)
             assert off < 1.0, f"{name} at step {step}: centroid {off:.3f} cells off (trajectory)"
             checked += 1
@@ -88,7 +103,7 @@ def main():
     grids = {g.get("Name"): g for g in root.find("Domain").findall("Grid")}
     assert "volume" in grids, sorted(grids)
     traj = h5py.File(work / "run" / "trajectory.h5", "r")
-    checked = 0
+    checked = crossed = 0
     for name in ("disk", "ball"):
         series = grids[f"body_{name}"].findall("Grid")
         assert len(series) == 3, (name, len(series))
@@ -104,12 +119,14 @@ def main():
                           for a in g.findall("Attribute")}
             assert set(attributes) == {"body_id", "velocity", "angular_velocity"}, attributes
             assert len(attributes["velocity"]) == len(points)
-            where = traj[f"bodies/{name}/position"][steps.index(step)]
-            off = np.linalg.norm(points.mean(axis=0) - where)
+            unwrapped = traj[f"bodies/{name}/position"][steps.index(step)]
+            crossed += name == "ball" and unwrapped[1] < 0
+            off = np.linalg.norm(points.mean(axis=0) - drawn_at(unwrapped))
             assert off < 1.0, f"{name} at step {step}: centroid {off:.3f} cells from its position"
             velocity = traj[f"bodies/{name}/velocity"][steps.index(step)]
             assert np.allclose(attributes["velocity"][0], velocity, rtol=1e-5, atol=1e-7)
             checked += 1
+    assert crossed > 0, "the sphere never crossed the periodic face: the wrap went untested"
     along = check_trajectory_index(work / "run", traj)
     print(f"{checked} body surfaces of the field snapshots and {along} of trajectory.xmf read "
           "back closed and in place")
