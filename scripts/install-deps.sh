@@ -6,7 +6,7 @@ packages=(
   cmake ninja-build g++ pkg-config
   libhwy-dev libfmt-dev libcli11-dev nlohmann-json3-dev libeigen3-dev
   libhdf5-dev hdf5-tools libsqlite3-dev libmicrohttpd-dev libxxhash-dev libcpp-httplib-dev libgtest-dev
-  clang-14 libfuzzer-14-dev curl python3-h5py
+  clang-14 libfuzzer-14-dev curl python3-h5py python3-pandas python3-matplotlib
   chromium nodejs wrk
   slurmctld slurmd slurm-client munge
 )

@@ -89,3 +89,8 @@ add_test(NAME body_surfaces_xdmf COMMAND /usr/bin/python3
   ${CMAKE_CURRENT_SOURCE_DIR}/io/check_body_surfaces.py $<TARGET_FILE:settler>
   ${CMAKE_BINARY_DIR}/test-artifacts/body-surfaces)
 set_tests_properties(body_surfaces_xdmf PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+
+# examples/analysis.py (pandas, h5py, matplotlib) on a tiny job: it keeps working (issue 19).
+add_test(NAME example_analysis COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_analysis.sh
+  $<TARGET_FILE:settler> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-artifacts/example-analysis)
+set_tests_properties(example_analysis PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
