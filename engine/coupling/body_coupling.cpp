@@ -179,16 +179,15 @@ void BodyCoupler<T>::update_geometry(const std::vector<body::RigidBody>& bodies)
     mass_debt_.assign(bodies.size(), 0.0);
     return;
   }
-  placed_at_.clear();
-  for (const auto& b : bodies) placed_at_.emplace_back(b.pose().position, b.pose().orientation);
-  solid_.resize(bodies.size());
-  links_.resize(bodies.size());
-  std::vector<std::vector<Cell>> now(bodies.size());
   // Cells solid now, marked in a bitmap over the padded lattice: set here, cleared at the next
-  // call from the cells recorded then, so the cost follows the bodies' cells, not the domain.
+  // call from the cells recorded then (before solid_ is resized: a body dropped from the list
+  // must not leave its bits), so the cost follows the bodies' cells, not the domain.
   solid_mark_.resize(fluid_.layout().padded_cells() / 64 + 1, 0);
   for (const auto& cells : solid_)
     for (const auto& c : cells) solid_mark_[c.index / 64] = 0;
+  solid_.resize(bodies.size());
+  links_.resize(bodies.size());
+  std::vector<std::vector<Cell>> now(bodies.size());
   const auto solid_now = [&](std::size_t i) { return (solid_mark_[i / 64] >> (i % 64)) & 1u; };
   std::size_t solid_count = 0;
   // Bodies are independent: one thread each (two disks on two cores).
@@ -331,6 +330,8 @@ void BodyCoupler<T>::update_geometry(const std::vector<body::RigidBody>& bodies)
   }
   solid_ = std::move(now);
   placed_ = true;
+  placed_at_.clear();  // only once the update went through (cells_inside may throw)
+  for (const auto& b : bodies) placed_at_.emplace_back(b.pose().position, b.pose().orientation);
 }
 
 // What a body's covering, refilling and links took from the fluid this step, back into the

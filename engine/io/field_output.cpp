@@ -191,7 +191,7 @@ fs::path FieldSeriesWriter::write(const lattice::MacroFields& m, std::uint64_t s
     for (const auto& b : bodies) write_body(file.id, tmp, b, dx_);
     check(H5Fflush(file.id, H5F_SCOPE_GLOBAL), tmp, "flush");
   });
-  entries_.push_back({name, step, time});
+  entries_.push_back({name, step, time, !bodies.empty()});
   write_index(m.shape);
   return final_path;
 }
@@ -244,6 +244,7 @@ void FieldSeriesWriter::write_index(const lattice::GridShape& shape) const {
         "    <Grid Name=\"body_{}\" GridType=\"Collection\" CollectionType=\"Temporal\">\n",
         b.name);
     for (const auto& e : entries_) {
+      if (!e.bodies) continue;
       const auto item = [&](const std::string& dims, const char* type, int prec, const char* ds) {
         return fmt::format(
             "<DataItem Dimensions=\"{}\" NumberType=\"{}\" Precision=\"{}\" "
@@ -295,7 +296,15 @@ void FieldSeriesWriter::adopt_existing(std::uint64_t step) {
     if (!std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
       continue;
     const std::uint64_t k = std::stoull(digits);
-    if (k <= step) entries_.push_back({name, k, double(k)});
+    if (k > step) continue;
+    // A snapshot from before the body surfaces existed is listed without them.
+    bool has_bodies = false;
+    const hid_t f = H5Fopen(e.path().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f >= 0) {
+      has_bodies = H5Lexists(f, "bodies", H5P_DEFAULT) > 0;
+      H5Fclose(f);
+    }
+    entries_.push_back({name, k, double(k), has_bodies});
   }
   std::sort(entries_.begin(), entries_.end(),
             [](const Entry& a, const Entry& b) { return a.step < b.step; });

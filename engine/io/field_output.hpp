@@ -65,6 +65,7 @@ class FieldSeriesWriter {
     std::string file;
     std::uint64_t step;
     double time;
+    bool bodies = true;  // holds /bodies (snapshots written before the surfaces did not)
   };
   struct BodyGrid {
     std::string name;

@@ -141,3 +141,28 @@ TEST(FieldSeries, RefusesBadRequests) {
   EXPECT_THROW(io::FieldSeriesWriter(blocker / "sub", "f", true, {}), std::runtime_error);
   fs::remove(blocker);
 }
+
+// A run resumed across the upgrade that added the bodies' surfaces: its older snapshots hold no
+// /bodies, and the index must not point ParaView at datasets that are not there.
+TEST(FieldSeries, AdoptedSnapshotsWithoutBodiesAreIndexedWithoutThem) {
+  const auto dir = fresh_dir("fields-adopt");
+  const lattice::GridShape s{8, 6, 5};
+  const auto m = rotation(s, {0.0, 0.0, 0.01});
+  {
+    io::FieldSeriesWriter before(dir, "fields", false, {{2, 2}});
+    before.write(m, 10, 10.0);  // as the code before the surfaces wrote it
+    before.write(m, 20, 20.0);
+  }
+  io::BodySnapshot ball{"ball", 0, body::surface_mesh(body::Sphere(3.0), 8), {}, {}};
+  io::FieldSeriesWriter after(dir, "fields", false, {{2, 2}});
+  after.expect_bodies({ball});
+  after.adopt_existing(20);
+  after.write(m, 30, 30.0, {ball});
+  std::ifstream in(after.index_path());
+  const std::string xmf((std::istreambuf_iterator<char>(in)), {});
+  const std::string bodies = xmf.substr(xmf.find("Name=\"body_ball\""));
+  EXPECT_EQ(bodies.find("fields_000000010.h5"), std::string::npos);
+  EXPECT_EQ(bodies.find("fields_000000020.h5"), std::string::npos);
+  EXPECT_NE(bodies.find("fields_000000030.h5:/bodies/ball/points"), std::string::npos);
+  EXPECT_NE(xmf.find("fields_000000010.h5:/slice_z2/velocity"), std::string::npos);
+}
