@@ -23,6 +23,7 @@ add_library(settler_engine
   analysis/classifier.cpp
   analysis/features.cpp
   analysis/flow_coefficients.cpp
+  analysis/motion.cpp
   analysis/observables.cpp
   analysis/signal.cpp
   common/param_table.cpp

@@ -48,7 +48,8 @@ settler_test(test_run run/test_run.cpp run/test_reynolds_control.cpp run/test_se
   run/test_flow_scenes.cpp run/test_mass_conservation.cpp)
 settler_test(test_hard_cases run/test_hard_cases.cpp)
 set_source_files_properties(run/test_run.cpp run/test_reynolds_control.cpp run/test_settle_watch.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
-settler_test(test_analysis analysis/test_observables.cpp analysis/test_classifier.cpp)
+settler_test(test_analysis analysis/test_observables.cpp analysis/test_classifier.cpp
+             analysis/test_motion.cpp)
 set_source_files_properties(analysis/test_observables.cpp analysis/test_classifier.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 settler_test(test_orchestrator orchestrator/test_store.cpp orchestrator/test_reference.cpp
   orchestrator/test_compare.cpp)
@@ -70,7 +71,7 @@ settler_test(test_browser web/test_browser.cpp)
 target_include_directories(test_browser PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/web)
 target_link_libraries(test_browser PRIVATE settler_web settler_orchestrator)
 target_compile_definitions(test_browser PRIVATE
-  SETTLER_E2E_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/web/e2e/diagram_click.mjs"
+  SETTLER_E2E_DIR="${CMAKE_CURRENT_SOURCE_DIR}/web/e2e"
   SETTLER_ARTIFACTS_DIR="${CMAKE_BINARY_DIR}/test-artifacts")
 # The Slurm tests share one cluster per process, so they run as one ctest test.
 add_executable(test_slurm orchestrator/test_slurm.cpp)

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "motion_view.hpp"
 #include "svg.hpp"
 
 namespace settler::web {
@@ -169,6 +170,22 @@ std::string job_page(const orchestrator::JobRow& j, const json& result, const fs
   } else {
     plots = "<p>No observables yet.</p>";
   }
+  // Sequential snapshots of the bodies and the animation (the paper's Figures 9 and 16); they
+  // grow with a running job's trajectory.
+  std::string motion = "<p>No trajectory yet.</p>";
+  const bool live =
+      j.state == orchestrator::JobState::queued || j.state == orchestrator::JobState::running;
+  try {
+    std::vector<std::string> names;
+    if (const auto m = job_motion(dir, 12, &names))
+      motion = "<div id=\"snapshots\">" + motion_svg(*m, names) + "</div>" +
+               motion_animation_html(j.id, live);
+    else if (live)
+      motion = "<div id=\"snapshots\"><p>No trajectory yet.</p></div>" +
+               motion_animation_html(j.id, live);
+  } catch (const std::exception& e) {
+    motion = "<p class=\"why\">The motion cannot be drawn: " + xml_escape(e.what()) + "</p>";
+  }
   // Field snapshots and other files.
   std::string files;
   std::error_code ec;
@@ -188,11 +205,12 @@ std::string job_page(const orchestrator::JobRow& j, const json& result, const fs
 <p>State <b id="state">{}</b>, attempt {}, failures {} {}</p>
 <h2>Labels</h2>{}{}
 <h2>Trajectories</h2><div id="plots">{}</div>
+<h2>Motion</h2>{}
 <h2>Files</h2><ul>{}</ul></body></html>)",
              j.id, j.istar, j.re, j.theta0, j.d2, xml_escape(name_of(j.state)), j.attempts,
              j.failures,
              j.message.empty() ? "" : "<span class=\"why\">" + xml_escape(j.message) + "</span>",
-             labels, reasons, plots, files);
+             labels, reasons, plots, motion, files);
 }
 
 std::string campaign_page(const json& c, const std::vector<orchestrator::JobRow>& jobs) {

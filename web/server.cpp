@@ -25,6 +25,7 @@
 #include "http.hpp"
 #include "io/atomic_file.hpp"
 #include "io/strict_json.hpp"
+#include "motion_view.hpp"
 #include "openapi.hpp"
 #include "pages.hpp"
 #include "report.hpp"
@@ -101,6 +102,16 @@ std::optional<std::int64_t> job_id(const std::string& s) {
   for (char c : s)
     if (c < '0' || c > '9') return std::nullopt;
   return std::stoll(s);
+}
+
+// An optional whole-number query parameter in [lo, hi], or the 400 that names it.
+std::size_t count_param(const HttpRequest& req, const std::string& name, std::size_t fallback,
+                        std::size_t lo, std::size_t hi) {
+  if (!req.has_param(name)) return fallback;
+  const auto v = job_id(req.param(name));
+  if (!v || std::size_t(*v) < lo || std::size_t(*v) > hi)
+    throw HttpError(400, fmt::format("{}: a whole number in [{}, {}]", name, lo, hi), name);
+  return std::size_t(*v);
 }
 
 // The job named by the route's first group, or the 400/404 that says why not.
@@ -365,6 +376,25 @@ void add_job_routes(HttpServer& s, const Context& ctx) {
             ::close(fd);
             res.body = std::move(body);
             res.content_type = content_type(*file);
+          });
+  // The motion as the job page draws it: frames for the animation, and the snapshot figure.
+  s.route("GET", "/api/v1/jobs/([^/]+)/motion", [ctx](const HttpRequest& req, HttpResponse& res) {
+    const auto j = with_job(ctx, req);
+    const std::size_t frames = count_param(req, "frames", 120, 2, 400);
+    std::vector<std::string> names;
+    const auto m = job_motion(orch::job_directory(ctx.state, j.key), frames, &names);
+    if (!m) throw HttpError(404, fmt::format("job {} has no trajectory yet", j.id));
+    reply(res, motion_json(*m, names));
+  });
+  s.route("GET", "/api/v1/jobs/([^/]+)/motion.svg",
+          [ctx](const HttpRequest& req, HttpResponse& res) {
+            const auto j = with_job(ctx, req);
+            const std::size_t n = count_param(req, "snapshots", 12, 2, 40);
+            std::vector<std::string> names;
+            const auto m = job_motion(orch::job_directory(ctx.state, j.key), n, &names);
+            if (!m) throw HttpError(404, fmt::format("job {} has no trajectory yet", j.id));
+            res.content_type = "image/svg+xml";
+            res.body = motion_svg(*m, names);
           });
   s.route("GET", "/api/v1/jobs/([^/]+)/observables",
           [ctx](const HttpRequest& req, HttpResponse& res) {

@@ -6,6 +6,8 @@
 #include <fstream>
 
 #include "compare.hpp"
+#include "io/trajectory.hpp"
+#include "scene/two_disk.hpp"
 #include "seed.hpp"
 #include "server.hpp"
 #include "store.hpp"
@@ -351,4 +353,62 @@ TEST_F(Fixture, PagesForAPerson) {
   ASSERT_EQ(r->status, 200);
   EXPECT_NE(r->body.find("75 % finished"), std::string::npos) << r->body;
   EXPECT_EQ(client->Get("/campaigns/nope")->status, 404);
+}
+
+TEST_F(Fixture, TheMotionOfAJobIsServedOnceItHasATrajectory) {
+  EXPECT_EQ(client->Get("/api/v1/jobs/1/motion")->status, 404);
+  EXPECT_EQ(client->Get("/api/v1/jobs/1/motion.svg")->status, 404);
+  // Job 1 gets a scene and a trajectory of its two disks falling side by side.
+  scene::TwoDiskParameters p;
+  p.deq = 4;
+  const auto s = scene::two_disk_scene(p);
+  const fs::path dir =
+      orchestrator::job_directory(state, orchestrator::Store(state / "settler.db").job(1)->key);
+  std::ofstream(dir / "scene.json") << scene::to_json(s).dump();
+  std::vector<body::RigidBody> bodies;
+  for (std::size_t i = 0; i < s.bodies.size(); ++i)
+    bodies.emplace_back(scene::make_shape(s.bodies[i]), 1.2, scene::release_pose(s, i));
+  io::Trajectory t({s.bodies[0].name, s.bodies[1].name});
+  for (int k = 0; k <= 60; ++k) {
+    for (auto& b : bodies) {
+      body::Pose q = b.pose();
+      q.position.y() -= 0.5;
+      b.set_pose(q);
+    }
+    t.record(50 * k, 50.0 * k, bodies, std::vector<body::Wrench>(2), nullptr);
+  }
+  t.write(dir / "trajectory.h5");
+  auto r = client->Get("/api/v1/jobs/1/motion?frames=5");
+  ASSERT_EQ(r->status, 200);
+  const json m = body(r);
+  ASSERT_EQ(m["frames"].size(), 5u);
+  EXPECT_EQ(m["bodies"], json({s.bodies[0].name, s.bodies[1].name}));
+  EXPECT_NEAR(m["total_fall"].get<double>(), 60 * 0.5 / 4, 1e-3);
+  EXPECT_NEAR(m["frames"][4]["fall"].get<double>(), 60 * 0.5 / 4, 1e-3);
+  EXPECT_EQ(m["frames"][2]["yz"].size(), 2u);
+  EXPECT_GE(m["frames"][2]["yz"][0].size(), 4u);
+  EXPECT_EQ(body(client->Get("/api/v1/jobs/1/motion"))["frames"].size(), 61u);  // every row
+  r = client->Get("/api/v1/jobs/1/motion.svg?snapshots=7");
+  ASSERT_EQ(r->status, 200);
+  EXPECT_EQ(r->get_header_value("Content-Type").rfind("image/svg+xml", 0), 0u);
+  std::size_t outlines = 0;
+  for (std::size_t at = 0; (at = r->body.find("class=\"outline\"", at)) != std::string::npos; ++at)
+    ++outlines;
+  EXPECT_EQ(outlines, 7u * 2 * 2);
+  const std::string page = client->Get("/jobs/1")->body;
+  EXPECT_NE(page.find("id=\"animation\""), std::string::npos);
+  EXPECT_NE(page.find("class=\"settler-motion\""), std::string::npos);
+  // Bad counts name the parameter.
+  for (const char* q : {"frames=1", "frames=401", "frames=ten", "frames=-3"}) {
+    r = client->Get(std::string("/api/v1/jobs/1/motion?") + q);
+    EXPECT_EQ(r->status, 400) << q;
+    EXPECT_EQ(body(r)["field"], "frames") << q;
+  }
+  EXPECT_EQ(body(client->Get("/api/v1/jobs/1/motion.svg?snapshots=0"))["field"], "snapshots");
+  // A scene that cannot be read is said so, on the API and on the page.
+  std::ofstream(dir / "scene.json") << "{broken";
+  r = client->Get("/api/v1/jobs/1/motion");
+  EXPECT_EQ(r->status, 500);
+  EXPECT_NE(body(r)["error"].get<std::string>().find("scene.json"), std::string::npos);
+  EXPECT_NE(client->Get("/jobs/1")->body.find("The motion cannot be drawn"), std::string::npos);
 }
