@@ -10,7 +10,10 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-option(SETTLER_NATIVE "Tune for this CPU (-march=native, 512-bit vectors)" ON)
+# Off (the default): a baseline x86-64 binary that runs on any x86-64 CPU, the lattice kernels
+# compiled for several SIMD targets and the best one picked at run time (Highway's dynamic
+# dispatch). On: everything tuned for the build machine's CPU only (-march=native).
+option(SETTLER_NATIVE "Tune for this CPU only (-march=native, 512-bit vectors, one SIMD target)" OFF)
 option(SETTLER_WERROR "Treat warnings as errors" OFF)
 option(SETTLER_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SETTLER_FUZZ "Sanitizer build with the libFuzzer harnesses (clang; see scripts/fuzz.sh)" OFF)
@@ -40,13 +43,21 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 # Google Highway: portable explicit SIMD (aligned/streaming stores, masks). Debian ships no CMake
-# package for 1.0.3, so find the header and library; only the statically selected target is built.
+# package for 1.0.3, so find the header and library. The kernels (lattice/stream_collide.cpp,
+# perf/bandwidth.cpp) go through hwy/foreach_target.h: in the default build they are compiled
+# for AVX3 (AVX-512), AVX2, SSE4 and the scalar fallback (SSSE3 left out: no CPU worth
+# dispatching to lacks SSE4) and the best the CPU runs is chosen at run time; a native build
+# compiles only its static target.
 find_path(HWY_INCLUDE_DIR hwy/highway.h REQUIRED)
 find_library(HWY_LIBRARY hwy REQUIRED)
 add_library(hwy_static INTERFACE)
 target_include_directories(hwy_static INTERFACE ${HWY_INCLUDE_DIR})
 target_link_libraries(hwy_static INTERFACE ${HWY_LIBRARY})
-target_compile_definitions(hwy_static INTERFACE HWY_COMPILE_ONLY_STATIC=1)
+if(SETTLER_NATIVE)
+  target_compile_definitions(hwy_static INTERFACE HWY_COMPILE_ONLY_STATIC=1)
+else()
+  target_compile_definitions(hwy_static INTERFACE HWY_DISABLED_TARGETS=HWY_SSSE3)
+endif()
 
 add_subdirectory(engine)
 add_subdirectory(orchestrator)

@@ -1,18 +1,34 @@
 // settler: particle-resolved simulations of two disks settling in a viscous fluid, swept over
 // (I*, Re, theta0, d2), classified and served as a phase diagram. This is the entry point.
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string>
 
 #include "common/build_info.hpp"
+#include "lattice/stream_collide.hpp"
 #include "verbs.hpp"
 
 int main(int argc, char** argv) {
+  // SETTLER_SIMD_TARGET=avx2 (or sse4, scalar): run the kernels on that target or a lesser one,
+  // before anything dispatches. Inherited by the jobs a daemon starts.
+  if (const char* t = std::getenv("SETTLER_SIMD_TARGET"); t && *t) {
+    const std::string why = settler::lattice::limit_simd_target(t);
+    if (!why.empty()) {
+      std::fprintf(stderr, "settler: error: SETTLER_SIMD_TARGET: %s\n", why.c_str());
+      return 2;
+    }
+  }
   CLI::App app{
       "settler: lattice Boltzmann simulations of settling disks, swept and classified.\n"
       "Run `settler <verb> --help` for the options of a verb."};
+  std::string built;
+  for (const auto& t : settler::lattice::simd_targets_built())
+    built += (built.empty() ? "" : ", ") + t;
   app.set_version_flag("--version", std::string("settler ") + settler::build_version() + " (" +
-                                        settler::build_commit() + ")");
+                                        settler::build_commit() + ")\nSIMD target " +
+                                        settler::lattice::simd_target() +
+                                        " (built and runnable here: " + built + ")");
   app.require_subcommand(1);
   settler::cli::add_demo(app);
   settler::cli::add_bench(app);

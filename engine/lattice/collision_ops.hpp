@@ -10,7 +10,15 @@
 // non-conserved ones, and folds the rates and the row norms of M into one coefficient each,
 // so it costs about what TRT costs instead of a dense 19x19 transform (tests/lattice compare it
 // to that dense transform to round-off).
-#pragma once
+//
+// Compiled once per Highway target (see unroll.hpp): a toggle guard, not #pragma once, and
+// everything inside the target's namespace.
+#if defined(SETTLER_LATTICE_COLLISION_OPS_TOGGLE) == defined(HWY_TARGET_TOGGLE)
+#ifdef SETTLER_LATTICE_COLLISION_OPS_TOGGLE
+#undef SETTLER_LATTICE_COLLISION_OPS_TOGGLE
+#else
+#define SETTLER_LATTICE_COLLISION_OPS_TOGGLE
+#endif
 
 #include <hwy/highway.h>
 
@@ -18,9 +26,9 @@
 #include "lattice/d3q19.hpp"
 #include "lattice/unroll.hpp"
 
-namespace settler::lattice::simd {
+HWY_BEFORE_NAMESPACE();
+namespace settler::lattice::HWY_NAMESPACE::simd {
 
-using lattice::static_for;
 namespace hn = hwy::HWY_NAMESPACE;
 
 template <class D>
@@ -275,4 +283,7 @@ HWY_INLINE void collide_mrt(D d, V<D>* f, const MrtCoef<hn::TFromD<D>>& c, const
   pair(17, E_yz - a_pyz, Y_yz - Z_yz);
 }
 
-}  // namespace settler::lattice::simd
+}  // namespace settler::lattice::HWY_NAMESPACE::simd
+HWY_AFTER_NAMESPACE();
+
+#endif  // toggle guard

@@ -37,15 +37,19 @@ T* align64(std::vector<T>& v) {
   auto p = reinterpret_cast<std::uintptr_t>(v.data());
   return reinterpret_cast<T*>((p + 63) / 64 * 64);
 }
-std::size_t row_multiple(std::size_t lanes) {
-  return std::max<std::size_t>(lanes, 8);
+// Rows padded to whole 64-byte lines (and at least 8 cells, one byte of fluid bits): a multiple
+// of every dispatched target's vector, so the layout, and with it a checkpoint, is the same
+// whichever target runs.
+template <class T>
+std::size_t row_multiple() {
+  return std::max<std::size_t>({simd_lanes<T>(), 64 / sizeof(T), 8});
 }
 }  // namespace
 
 template <class T>
 FluidLattice<T>::FluidLattice(const FluidConfig& config)
     : config_((validate(config), config)),
-      layout_(config.shape, row_multiple(simd_lanes<T>())),
+      layout_(config.shape, row_multiple<T>()),
       store_(layout_.padded_cells()) {
   const std::size_t cells = layout_.padded_cells();
   fluid_bits_storage_.assign(cells / 8 + 128, 0);
@@ -217,22 +221,7 @@ template <class T>
 void FluidLattice<T>::apply_domain_boundaries() {
   // The links are logical slots resolved for this parity. Destinations are ghost slots and
   // sources interior ones, so no link reads what another writes.
-  const auto& runs = runs_[steps_ % 2];
-  const std::size_t n = runs.size();
-#pragma omp parallel for schedule(static)
-  for (std::size_t k = 0; k < n; ++k) {
-    const CopyRun& r = runs[k];
-    T* __restrict dst = r.dst;
-    const T* __restrict src = r.src;
-    const T add = r.add;
-    if (r.stride == 1)
-      for (std::size_t j = 0; j < r.count; ++j) dst[j] = src[j] + add;
-    else
-      for (std::size_t j = 0; j < r.count; ++j) {
-        const auto at = static_cast<std::ptrdiff_t>(j) * r.stride;
-        dst[at] = src[at] + add;
-      }
-  }
+  copy_runs(runs_[steps_ % 2]);
 
   // Pressure outlet by non-equilibrium extrapolation: the ghost takes the boundary cell's
   // populations with the density shifted so that drho, extrapolated linearly, equals the

@@ -159,13 +159,7 @@ class FluidLattice {
   // sorted by destination, the links of a face in one array form rows of equal stride (1 along
   // a y or z face, the row stride along an x face) and the same added constant, so the boundary
   // pass is a strided copy-add per run with a few bytes of table per row, not 20 per link.
-  struct CopyRun {
-    T* dst;
-    const T* src;
-    std::ptrdiff_t stride;  // elements between a run's successive links, in dst and in src
-    std::size_t count;
-    T add;
-  };
+  using CopyRun = lattice::CopyRun<T>;
   std::array<std::vector<CopyRun>, 2> runs_;
   std::vector<CopyRun> merge_copy_runs(std::uint64_t parity) const;
   StreamCollideArgs<T> args_;

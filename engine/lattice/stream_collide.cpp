@@ -1,16 +1,30 @@
-// The two AA sweeps for every operator, force mode and precision (see stream_collide.hpp).
+// The two AA sweeps for every operator, force mode and precision (see stream_collide.hpp),
+// compiled for each Highway target of the build and chosen at run time: hwy/foreach_target.h
+// includes this file once per target (HWY_TARGET_INCLUDE), the part between
+// HWY_BEFORE_NAMESPACE and HWY_AFTER_NAMESPACE is that target's code, and the HWY_ONCE part
+// holds the dispatch.
 #include "lattice/stream_collide.hpp"
+
+#include <omp.h>
+
+#include <cctype>
+#include <cstdint>
+#include <string>
+#include <type_traits>
+#include <utility>
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "lattice/stream_collide.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
 
 #include <hwy/cache_control.h>
 #include <hwy/highway.h>
-#include <omp.h>
-
-#include <utility>
 
 #include "lattice/collision_ops.hpp"
 #include "lattice/unroll.hpp"
 
-namespace settler::lattice {
+HWY_BEFORE_NAMESPACE();
+namespace settler::lattice::HWY_NAMESPACE {
 
 namespace hn = hwy::HWY_NAMESPACE;
 
@@ -122,7 +136,7 @@ void dispatch_parity(const StreamCollideArgs<T>& a, const Coef& coef) {
 }  // namespace
 
 template <class T>
-void stream_collide(const StreamCollideArgs<T>& a) {
+void stream_collide_any(const StreamCollideArgs<T>& a) {
   const CollisionConfig& c = a.collision;
   switch (c.kind) {
     case CollisionKind::bgk: {
@@ -140,13 +154,140 @@ void stream_collide(const StreamCollideArgs<T>& a) {
 }
 
 template <class T>
+void copy_runs_any(const std::vector<CopyRun<T>>& runs) {
+  const std::size_t n = runs.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k) {
+    const CopyRun<T>& r = runs[k];
+    T* __restrict dst = r.dst;
+    const T* __restrict src = r.src;
+    const T add = r.add;
+    if (r.stride == 1)
+      for (std::size_t j = 0; j < r.count; ++j) dst[j] = src[j] + add;
+    else
+      for (std::size_t j = 0; j < r.count; ++j) {
+        const auto at = static_cast<std::ptrdiff_t>(j) * r.stride;
+        dst[at] = src[at] + add;
+      }
+  }
+}
+
+// What the dispatch table holds: plain functions, one per precision.
+void CopyRunsFloat(const std::vector<CopyRun<float>>& r) {
+  copy_runs_any(r);
+}
+void CopyRunsDouble(const std::vector<CopyRun<double>>& r) {
+  copy_runs_any(r);
+}
+void StreamCollideFloat(const StreamCollideArgs<float>& a) {
+  stream_collide_any(a);
+}
+void StreamCollideDouble(const StreamCollideArgs<double>& a) {
+  stream_collide_any(a);
+}
+std::size_t LanesFloat() {
+  return hn::Lanes(hn::ScalableTag<float>());
+}
+std::size_t LanesDouble() {
+  return hn::Lanes(hn::ScalableTag<double>());
+}
+const char* TargetName() {
+  return hwy::TargetName(HWY_TARGET);
+}
+
+}  // namespace settler::lattice::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace settler::lattice {
+
+HWY_EXPORT(StreamCollideFloat);
+HWY_EXPORT(CopyRunsFloat);
+HWY_EXPORT(CopyRunsDouble);
+HWY_EXPORT(StreamCollideDouble);
+HWY_EXPORT(LanesFloat);
+HWY_EXPORT(LanesDouble);
+HWY_EXPORT(TargetName);
+
+template <class T>
+void stream_collide(const StreamCollideArgs<T>& a) {
+  if constexpr (std::is_same_v<T, float>)
+    HWY_DYNAMIC_DISPATCH(StreamCollideFloat)(a);
+  else
+    HWY_DYNAMIC_DISPATCH(StreamCollideDouble)(a);
+}
+
+template <class T>
+void copy_runs(const std::vector<CopyRun<T>>& runs) {
+  if constexpr (std::is_same_v<T, float>)
+    HWY_DYNAMIC_DISPATCH(CopyRunsFloat)(runs);
+  else
+    HWY_DYNAMIC_DISPATCH(CopyRunsDouble)(runs);
+}
+
+template <class T>
 std::size_t simd_lanes() {
-  return hn::Lanes(hn::ScalableTag<T>());
+  if constexpr (std::is_same_v<T, float>)
+    return HWY_DYNAMIC_DISPATCH(LanesFloat)();
+  else
+    return HWY_DYNAMIC_DISPATCH(LanesDouble)();
+}
+
+std::string simd_target() {
+  return HWY_DYNAMIC_DISPATCH(TargetName)();
+}
+
+namespace {
+
+// The targets of this build the CPU runs, under DisableTargets' limit, best first. Highway
+// 1.0.3's SupportedTargets() also resets the dispatch choice to what the CPU alone supports,
+// dropping a limit, so the choice is set again from the limited set after every call.
+std::vector<std::int64_t> runnable_targets() {
+  const std::int64_t supported = hwy::SupportedTargets();
+  hwy::GetChosenTarget().Update(supported);
+  std::vector<std::int64_t> out;
+  for (std::int64_t t = supported & HWY_TARGETS; t != 0; t &= t - 1) out.push_back(t & ~(t - 1));
+  return out;
+}
+
+std::string lower_case(std::string s) {
+  for (auto& ch : s) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+  return s;
+}
+
+}  // namespace
+
+std::vector<std::string> simd_targets_built() {
+  std::vector<std::string> names;
+  for (const auto t : runnable_targets()) names.push_back(hwy::TargetName(t));
+  return names;
+}
+
+std::string limit_simd_target(const std::string& name) {
+  hwy::DisableTargets(0);  // back to every target this CPU runs
+  const auto all = runnable_targets();
+  if (name.empty()) return "";
+  std::int64_t chosen = 0;
+  std::string known;
+  for (const auto t : all) {
+    const std::string n = lower_case(hwy::TargetName(t));
+    known += (known.empty() ? "" : ", ") + n;
+    if (n == name) chosen = t;
+  }
+  if (chosen == 0)
+    return "'" + name + "' is not a SIMD target of this build that this CPU runs (" + known + ")";
+  // Targets are bits, better ones lower: disable every bit below the chosen one.
+  hwy::DisableTargets(chosen - 1);
+  runnable_targets();
+  return "";
 }
 
 template void stream_collide<float>(const StreamCollideArgs<float>&);
 template void stream_collide<double>(const StreamCollideArgs<double>&);
+template void copy_runs<float>(const std::vector<CopyRun<float>>&);
+template void copy_runs<double>(const std::vector<CopyRun<double>>&);
 template std::size_t simd_lanes<float>();
 template std::size_t simd_lanes<double>();
 
 }  // namespace settler::lattice
+#endif  // HWY_ONCE

@@ -16,6 +16,8 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "lattice/collision.hpp"
 #include "lattice/d3q19.hpp"
@@ -41,8 +43,34 @@ struct StreamCollideArgs {
 template <class T>
 void stream_collide(const StreamCollideArgs<T>& args);
 
-// SIMD row length of the storage type: rows are padded to a multiple of it.
+// The boundary pass's copy links merged into runs (FluidLattice::merge_copy_runs): dst[j s] =
+// src[j s] + add for j < count. Dispatched like the sweep, so the contiguous runs move at the
+// target's vector width in the portable build too.
+template <class T>
+struct CopyRun {
+  T* dst;
+  const T* src;
+  std::ptrdiff_t stride;  // elements between a run's successive links, in dst and in src
+  std::size_t count;
+  T add;
+};
+template <class T>
+void copy_runs(const std::vector<CopyRun<T>>& runs);
+
+// SIMD row length of the storage type on the dispatched target.
 template <class T>
 std::size_t simd_lanes();
+
+// The kernels are compiled for several SIMD targets (Highway's dynamic dispatch) and the best
+// one this CPU supports runs: its name ("AVX3", "AVX2", "SSE4", "SCALAR"; the build's static
+// target only in a SETTLER_NATIVE build), and the targets built that this CPU can run (under
+// the limit below, if one is set).
+std::string simd_target();
+std::vector<std::string> simd_targets_built();
+// Runs the kernels on the target `name` (lower case, one of simd_targets_built()) or a lesser
+// one, never a better one: what SETTLER_SIMD_TARGET asks for (a test of the fallbacks, or a
+// node whose widest vectors are slower); "" lifts the limit. Returns "" or why it cannot.
+// Call it before the kernels run (it resets Highway's dispatch table), not while they run.
+std::string limit_simd_target(const std::string& name);
 
 }  // namespace settler::lattice

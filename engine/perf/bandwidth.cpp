@@ -1,23 +1,29 @@
-// Bandwidth ceiling passes (see bandwidth.hpp), vectorised like the sweep.
+// Bandwidth ceiling passes (see bandwidth.hpp), vectorised like the sweep and dispatched to the
+// same Highway target (hwy/foreach_target.h includes this file once per target).
 #include "perf/bandwidth.hpp"
 
-#include "lattice/unroll.hpp"
+#include <type_traits>
+#include <utility>
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "perf/bandwidth.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
 
 #include <hwy/cache_control.h>
 #include <hwy/highway.h>
 
-#include <utility>
+#include "lattice/unroll.hpp"
 
-namespace settler::perf {
+HWY_BEFORE_NAMESPACE();
+namespace settler::perf::HWY_NAMESPACE {
 
 namespace hn = hwy::HWY_NAMESPACE;
 using lattice::d3q19::kQ;
-
 // The sweep's own unrolling, so the ceiling is not handicapped by loop overhead.
-using lattice::static_for;
+using lattice::HWY_NAMESPACE::static_for;
 
 template <class T, bool kPrefetch>
-double inplace19_pass(const std::array<T*, kQ>& a, const lattice::Layout& L) {
+double pass(const std::array<T*, kQ>& a, const lattice::Layout& L) {
   using DT = hn::ScalableTag<T>;
   const DT d;
   const std::size_t N = hn::Lanes(d), sx = L.row_stride();
@@ -40,11 +46,48 @@ double inplace19_pass(const std::array<T*, kQ>& a, const lattice::Layout& L) {
   return 2.0 * kQ * sizeof(T) * double(sx) * ny * nz;
 }
 
-template double inplace19_pass<float, false>(const std::array<float*, kQ>&, const lattice::Layout&);
-template double inplace19_pass<double, false>(const std::array<double*, kQ>&,
+double PassFloat(const std::array<float*, kQ>& a, const lattice::Layout& L) {
+  return pass<float, false>(a, L);
+}
+double PassDouble(const std::array<double*, kQ>& a, const lattice::Layout& L) {
+  return pass<double, false>(a, L);
+}
+double PassFloatPrefetch(const std::array<float*, kQ>& a, const lattice::Layout& L) {
+  return pass<float, true>(a, L);
+}
+double PassDoublePrefetch(const std::array<double*, kQ>& a, const lattice::Layout& L) {
+  return pass<double, true>(a, L);
+}
+
+}  // namespace settler::perf::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace settler::perf {
+
+HWY_EXPORT(PassFloat);
+HWY_EXPORT(PassDouble);
+HWY_EXPORT(PassFloatPrefetch);
+HWY_EXPORT(PassDoublePrefetch);
+
+template <class T, bool kPrefetch>
+double inplace19_pass(const std::array<T*, lattice::d3q19::kQ>& a, const lattice::Layout& L) {
+  if constexpr (std::is_same_v<T, float>)
+    return kPrefetch ? HWY_DYNAMIC_DISPATCH(PassFloatPrefetch)(a, L)
+                     : HWY_DYNAMIC_DISPATCH(PassFloat)(a, L);
+  else
+    return kPrefetch ? HWY_DYNAMIC_DISPATCH(PassDoublePrefetch)(a, L)
+                     : HWY_DYNAMIC_DISPATCH(PassDouble)(a, L);
+}
+
+template double inplace19_pass<float, false>(const std::array<float*, lattice::d3q19::kQ>&,
+                                             const lattice::Layout&);
+template double inplace19_pass<double, false>(const std::array<double*, lattice::d3q19::kQ>&,
                                               const lattice::Layout&);
-template double inplace19_pass<float, true>(const std::array<float*, kQ>&, const lattice::Layout&);
-template double inplace19_pass<double, true>(const std::array<double*, kQ>&,
+template double inplace19_pass<float, true>(const std::array<float*, lattice::d3q19::kQ>&,
+                                            const lattice::Layout&);
+template double inplace19_pass<double, true>(const std::array<double*, lattice::d3q19::kQ>&,
                                              const lattice::Layout&);
 
 }  // namespace settler::perf
+#endif  // HWY_ONCE

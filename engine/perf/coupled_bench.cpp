@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "lattice/stream_collide.hpp"
 #include "scene/effects.hpp"
 
 namespace settler::perf {
@@ -105,6 +106,7 @@ std::string CoupledBenchReport::to_json() const {
   j["deq"] = options.deq;
   j["precision"] = name_of(options.precision);
   j["threads"] = threads;
+  j["simd"] = {{"target", lattice::simd_target()}};
   j["cells"] = {shape.nx, shape.ny, shape.nz};
   j["fluid_step_ms"] = fluid_step_ms;
   j["coupled_step_ms"] = coupled_step_ms;
@@ -115,12 +117,12 @@ std::string CoupledBenchReport::to_json() const {
 
 std::string CoupledBenchReport::to_text() const {
   std::string s = fmt::format(
-      "paper set-up at d_eq = {}: {} x {} x {} cells, two AR 0.1 disks, {} {} threads\n"
+      "paper set-up at d_eq = {}: {} x {} x {} cells, two AR 0.1 disks, {} {} threads, {}\n"
       "  fluid-only step   {:8.2f} ms\n  coupled step      {:8.2f} ms\n  ratio             "
       "{:8.3f}\n"
       "  seconds per effect over the coupled rounds:\n",
-      options.deq, shape.nx, shape.ny, shape.nz, name_of(options.precision), threads, fluid_step_ms,
-      coupled_step_ms, ratio);
+      options.deq, shape.nx, shape.ny, shape.nz, name_of(options.precision), threads,
+      lattice::simd_target(), fluid_step_ms, coupled_step_ms, ratio);
   for (const auto& e : effects) s += fmt::format("    {:<18} {:8.3f}\n", e.name, e.seconds);
   return s;
 }

@@ -1,7 +1,6 @@
 // The lattice benchmark (see lattice_bench.hpp).
 #include "perf/lattice_bench.hpp"
 
-#include <hwy/highway.h>
 #include <omp.h>
 
 #include <algorithm>
@@ -11,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "lattice/stream_collide.hpp"
 #include "perf/bandwidth.hpp"
 
 namespace settler::perf {
@@ -96,7 +96,7 @@ LatticeBenchReport run_lattice_bench(const LatticeBenchOptions& o) {
   LatticeBenchReport r;
   r.options = o;
   r.threads = omp_get_max_threads();
-  r.simd_target = hwy::TargetName(HWY_STATIC_TARGET);
+  r.simd_target = lattice::simd_target();
   if (o.precision == lattice::Precision::single)
     bench<float>(o, r);
   else

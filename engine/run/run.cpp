@@ -17,6 +17,7 @@
 #include "io/body_series.hpp"
 #include "io/field_output.hpp"
 #include "io/trajectory.hpp"
+#include "lattice/stream_collide.hpp"
 #include "run/checkpoint.hpp"
 #include "run/classify_run.hpp"
 #include "run/flow_report.hpp"
@@ -402,7 +403,10 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
       {"message", r.message},
       {"scene", s.name},
       {"scene_hash", fnv1a64_hex(scene::to_json(s).dump())},
-      {"code", {{"version", build_version()}, {"commit", build_commit()}}},
+      {"code",
+       {{"version", build_version()},
+        {"commit", build_commit()},
+        {"simd_target", lattice::simd_target()}}},
       {"parameters", s.parameters},
       {"steps", done},
       {"steps_requested", steps},

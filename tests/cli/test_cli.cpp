@@ -27,8 +27,10 @@ struct Run {
   std::string output;
 };
 
-Run run_cli(const std::string& args) {
-  const std::string cmd = std::string(SETTLER_BINARY) + " " + args + " 2>&1";
+// `env`: assignments put before the command ("NAME=value"), for the environment switches.
+Run run_cli(const std::string& args, const std::string& env = "") {
+  const std::string cmd =
+      env + (env.empty() ? "" : " ") + std::string(SETTLER_BINARY) + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf;
@@ -324,6 +326,68 @@ TEST(Cli, AWorkerKilledAfterACheckpointResumesToTheSameTrajectory) {
     for (std::size_t i = 0; i < 200; ++i) {
       ASSERT_EQ(a.bodies()[k][i].step, b.bodies()[k][i].step);
       EXPECT_EQ(a.bodies()[k][i].pose.position, b.bodies()[k][i].pose.position) << i;
+    }
+  }
+}
+
+TEST(Cli, TheVersionNamesTheSimdTargetAndTheSwitchLimitsIt) {
+  const auto v = run_cli("--version");
+  ASSERT_EQ(v.code, 0) << v.output;
+  EXPECT_TRUE(contains(v.output, "SIMD target ")) << v.output;
+  EXPECT_TRUE(contains(v.output, "SCALAR")) << v.output;  // the fallback is always built
+  const auto scalar = run_cli("--version", "SETTLER_SIMD_TARGET=scalar");
+  ASSERT_EQ(scalar.code, 0) << scalar.output;
+  EXPECT_TRUE(contains(scalar.output, "SIMD target SCALAR (")) << scalar.output;
+  const auto bad = run_cli("--version", "SETTLER_SIMD_TARGET=avx9000");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_TRUE(contains(bad.output, "SETTLER_SIMD_TARGET: 'avx9000'")) << bad.output;
+}
+
+TEST(Cli, ARunWithTheWidestTargetDisabledGivesTheSameTrajectory) {
+  // The best target here and the next one (AVX3 and AVX2 on this machine's CPUs): a coupled
+  // two-disk run on each, the same trajectory to the bit and the target in result.json.
+  const auto v = run_cli("--version");
+  const auto at = v.output.find("runnable here: ");
+  ASSERT_NE(at, std::string::npos) << v.output;
+  std::vector<std::string> targets;
+  std::string list = v.output.substr(at + 15, v.output.find(')', at) - at - 15);
+  for (std::size_t p = 0; p <= list.size();) {
+    const auto e = std::min(list.find(", ", p), list.size());
+    targets.push_back(list.substr(p, e - p));
+    p = e + 2;
+  }
+  // Bit for bit needs fused multiply-add on both (tests/lattice/test_dispatch.cpp).
+  if (targets.size() < 2 || (targets[1] != "AVX2" && targets[1] != "AVX3"))
+    GTEST_SKIP() << "fewer than two targets with FMA on this CPU: " << v.output;
+  const fs::path dir = fs::temp_directory_path() / "settler-test-cli-targets";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  ASSERT_EQ(run_cli("scene two-disk --istar 2.86e-2 --re 30 --theta0 60 --d2 1.5 --deq 4 "
+                    "--steps 120 --trajectory-every 10 --settle-cap 0 > " +
+                    (dir / "scene.json").string())
+                .code,
+            0);
+  std::vector<settler::io::Trajectory> runs;
+  for (std::size_t k = 0; k < 2; ++k) {
+    std::string name = targets[k];
+    for (auto& c : name) c = char(std::tolower(static_cast<unsigned char>(c)));
+    const fs::path out = dir / name;
+    const auto r = run_cli(
+        "run " + (dir / "scene.json").string() + " --out " + out.string() + " --quiet --threads 2",
+        "SETTLER_SIMD_TARGET=" + name);
+    ASSERT_EQ(r.code, 0) << r.output;
+    std::ifstream in(out / "result.json");
+    EXPECT_EQ(nlohmann::json::parse(in)["code"]["simd_target"], targets[k]);
+    runs.push_back(settler::io::Trajectory::read(out / "trajectory.h5"));
+  }
+  const auto& a = runs[0].bodies();
+  const auto& b = runs[1].bodies();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].size(), b[i].size());
+    for (std::size_t r = 0; r < a[i].size(); ++r) {
+      EXPECT_EQ(a[i][r].pose.position, b[i][r].pose.position) << i << " row " << r;
+      EXPECT_EQ(a[i][r].hydro.force, b[i][r].hydro.force) << i << " row " << r;
     }
   }
 }
