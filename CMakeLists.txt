@@ -47,7 +47,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # perf/bandwidth.cpp) go through hwy/foreach_target.h: in the default build they are compiled
 # for AVX3 (AVX-512), AVX2, SSE4 and the scalar fallback (SSSE3 left out: no CPU worth
 # dispatching to lacks SSE4) and the best the CPU runs is chosen at run time; a native build
-# compiles only its static target.
+# compiles only its static target (so does the fuzzing build, which scripts/fuzz.sh makes
+# native: it fuzzes readers and the server, not the kernels).
 find_path(HWY_INCLUDE_DIR hwy/highway.h REQUIRED)
 find_library(HWY_LIBRARY hwy REQUIRED)
 add_library(hwy_static INTERFACE)

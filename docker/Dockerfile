@@ -22,8 +22,9 @@ RUN cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DSETTLER_WERROR=ON 
     && cmake --build build -j"$(nproc)" >> build.log \
     && build/cli/settler --version
 # Every test but the Slurm cluster's and the browser's (neither is in this image).
-RUN ctest --test-dir build -j"$(nproc)" --output-on-failure --timeout 900 -E 'test_slurm|^Browser\.' \
-    > ctest.log 2>&1 || (tail -80 ctest.log; exit 1); tail -3 ctest.log
+RUN if ctest --test-dir build -j"$(nproc)" --output-on-failure --timeout 900 \
+         -E 'test_slurm|^Browser\.' > ctest.log 2>&1; then tail -3 ctest.log; \
+    else tail -80 ctest.log; exit 1; fi
 RUN mkdir -p /out && cp build/cli/settler /out/ && bash docker/runtime-packages.sh /out/settler > /out/packages
 
 FROM debian:12 AS runtime

@@ -12,7 +12,7 @@
 # cgroups. Debian's runc takes hybrid cgroups, and limits below the current ones are allowed:
 # podman --runtime runc run --ulimit nofile=<current>:<current> --ulimit nproc=4096:4096.
 # Run as root; about 20 minutes on two cores (the build stage compiles and tests everything).
-#   bash docker/test-image.sh [IMAGE]        (log: docker-test-image.log in the current folder)
+#   bash docker/test-image.sh [IMAGE]        SKIP_BUILD=1 bash docker/test-image.sh (checks only)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 image=${1:-localhost/settler:test}
@@ -21,10 +21,12 @@ command -v podman > /dev/null && command -v runc > /dev/null && command -v deboo
   echo "podman, runc or debootstrap is missing: apt-get install podman runc debootstrap"
   exit 1
 }
-bash docker/make-debian-base.sh
-commit=$(git describe --always --dirty --abbrev=12 2> /dev/null || echo unknown)
-echo "== podman build ($commit)"
-podman build --isolation chroot -f docker/Dockerfile -t "$image" --build-arg SETTLER_COMMIT="$commit" .
+if [[ -z ${SKIP_BUILD:-} ]]; then  # SKIP_BUILD=1: check an image built before
+  bash docker/make-debian-base.sh
+  commit=$(git describe --always --dirty --abbrev=12 2> /dev/null || echo unknown)
+  echo "== podman build ($commit)"
+  podman build --isolation chroot -f docker/Dockerfile -t "$image" --build-arg SETTLER_COMMIT="$commit" .
+fi
 echo "== runtime image"
 podman image ls "$image" --format '{{.Repository}}:{{.Tag}} {{.Size}}'
 podman image inspect "$image" --format 'bytes {{.Size}}'
@@ -44,7 +46,8 @@ echo "health from outside: ${health:?no answer through the published port}"
 sleep 20
 podman "${limits[@]}" exec "$cid" settler status --state /state
 echo "== writes need the token"
-code=$(curl -s -o /dev/null -w '%{http_code}' -X POST "http://127.0.0.1:$port/api/v1/campaigns" -d '{}')
+code=$(curl -s -o /dev/null -w '%{http_code}' -X POST -H 'Content-Type: application/json' \
+  "http://127.0.0.1:$port/api/v1/campaigns" -d '{}')
 echo "POST without a token: $code"
 [[ $code == 401 ]]
 echo "image checked"

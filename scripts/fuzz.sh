@@ -12,8 +12,13 @@ seconds=${1:-45}
 shift || true
 harnesses=("$@")
 [ ${#harnesses[@]} -gt 0 ] || harnesses=(scene sweep http checkpoint)
+# Native (one SIMD target): the harnesses fuzz readers and the server, not the kernels, and the
+# dispatched kernels' four targets under ASan would add minutes of compiling to every CI run.
 CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DSETTLER_FUZZ=ON -DSETTLER_BUILD_TESTS=OFF > build-fuzz.log 2>&1 || { cat build-fuzz.log; exit 1; }
+  -DSETTLER_FUZZ=ON -DSETTLER_NATIVE=ON -DSETTLER_BUILD_TESTS=OFF > build-fuzz.log 2>&1 || {
+  cat build-fuzz.log
+  exit 1
+}
 cmake --build build-fuzz -j2 --target fuzz_scene fuzz_sweep fuzz_http fuzz_checkpoint \
   >> build-fuzz.log 2>&1 || { tail -50 build-fuzz.log; exit 1; }
 for h in "${harnesses[@]}"; do
