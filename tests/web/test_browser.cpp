@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <memory>
 
 #include "motion_view.hpp"
 #include "run/run.hpp"
@@ -46,6 +47,16 @@ std::pair<int, std::string> run_e2e(const std::string& script, std::vector<std::
           std::string((std::istreambuf_iterator<char>(in)), {})};
 }
 
+// A server on a free loopback port over `state`, started.
+std::unique_ptr<web::WebServer> serve(const fs::path& state) {
+  web::WebOptions o;
+  o.state = state;
+  o.port = 0;
+  auto server = std::make_unique<web::WebServer>(o);
+  server->start();
+  return server;
+}
+
 fs::path artifacts(const std::string& name) {
   const fs::path out = fs::path(SETTLER_ARTIFACTS_DIR) / name;
   fs::remove_all(out);
@@ -59,15 +70,11 @@ TEST(Browser, TheDiagramDrawsEveryPointAndAClickOpensTheJobWithItsPlots) {
   ASSERT_TRUE(fs::exists("/usr/bin/chromium")) << "chromium is missing (scripts/install-deps.sh)";
   ASSERT_TRUE(fs::exists("/usr/bin/node")) << "node is missing (scripts/install-deps.sh)";
   const fs::path state = test::seeded_state("browser");
-  web::WebOptions o;
-  o.state = state;
-  o.port = 0;
-  web::WebServer server(o);
-  server.start();
+  const auto server = serve(state);
   const fs::path out = artifacts("browser");
-  const std::string url = "http://127.0.0.1:" + std::to_string(server.port()) + "/";
+  const std::string url = "http://127.0.0.1:" + std::to_string(server->port()) + "/";
   const auto [status, text] = run_e2e("diagram_click.mjs", {url, out.string(), "4"}, out);
-  server.stop();
+  server->stop();
   ASSERT_EQ(status, 0) << text;
   EXPECT_NE(text.find("\"markers\":8"), std::string::npos) << text;
   EXPECT_GT(fs::file_size(out / "diagram.png"), 10000u);
@@ -95,19 +102,15 @@ TEST(Browser, AJobPageShowsTheMotionAsSnapshotsAndAnAnimationThatPlays) {
   ASSERT_TRUE(snapshots && frames);
   ASSERT_EQ(names.size(), 2u);
   ASSERT_FALSE(frames->contacts.empty()) << "the tiny run should touch";
-  web::WebOptions o;
-  o.state = state;
-  o.port = 0;
-  web::WebServer server(o);
-  server.start();
+  const auto server = serve(state);
   const fs::path out = artifacts("browser-motion");
-  const std::string url = "http://127.0.0.1:" + std::to_string(server.port()) + "/jobs/1";
+  const std::string url = "http://127.0.0.1:" + std::to_string(server->port()) + "/jobs/1";
   const auto [status, text] =
       run_e2e("job_motion.mjs",
               {url, out.string(), std::to_string(snapshots->frames.size() * 2 * 2),
                std::to_string(frames->contacts.size())},
               out);
-  server.stop();
+  server->stop();
   ASSERT_EQ(status, 0) << text;
   EXPECT_EQ(snapshots->frames.size(), 12u);
   EXPECT_GT(fs::file_size(out / "motion.png"), 10000u);
