@@ -23,10 +23,10 @@ void add_bench(CLI::App& app) {
   auto json = std::make_shared<bool>(false);
   lat->add_option("--size", o->size, "Edge of the cube in cells")->capture_default_str();
   lat->add_option("--collision", *collision, "Collision operator")
-      ->check(CLI::IsMember({"bgk", "trt", "mrt"}))
+      ->check(CLI::IsMember(enum_names(lattice::CollisionKind{}).names()))
       ->capture_default_str();
   lat->add_option("--precision", *precision, "Storage and arithmetic precision")
-      ->check(CLI::IsMember({"float", "double"}))
+      ->check(CLI::IsMember(enum_names(lattice::Precision{}).names()))
       ->capture_default_str();
   lat->add_option("--threads", o->threads, "OpenMP threads (default: all cores)");
   lat->add_option("--repeat", o->repeats, "Alternating kernel/ceiling rounds (medians)")
@@ -49,7 +49,7 @@ void add_bench(CLI::App& app) {
   auto cjson = std::make_shared<bool>(false);
   cpl->add_option("--deq", c->deq, "Equivalent diameter in cells")->capture_default_str();
   cpl->add_option("--precision", *cprec, "Storage precision")
-      ->check(CLI::IsMember({"float", "double"}))
+      ->check(CLI::IsMember(enum_names(lattice::Precision{}).names()))
       ->capture_default_str();
   cpl->add_option("--threads", c->threads, "OpenMP threads (default: all cores)");
   cpl->add_option("--repeat", c->repeats, "Alternating rounds (medians)")->capture_default_str();

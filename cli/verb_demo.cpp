@@ -24,10 +24,10 @@ void add_demo(CLI::App& app) {
   cmd->add_option("--snapshots", o->snapshots, "Field snapshots over the run")
       ->capture_default_str();
   cmd->add_option("--collision", *collision, "Collision operator")
-      ->check(CLI::IsMember({"bgk", "trt", "mrt"}))
+      ->check(CLI::IsMember(enum_names(lattice::CollisionKind{}).names()))
       ->capture_default_str();
   cmd->add_option("--precision", *precision, "Storage precision")
-      ->check(CLI::IsMember({"float", "double"}))
+      ->check(CLI::IsMember(enum_names(lattice::Precision{}).names()))
       ->capture_default_str();
   cmd->add_option("--out", *out, "Output directory")->capture_default_str();
   cmd->callback([o, collision, precision, out] {

@@ -66,11 +66,13 @@ void add_scene(CLI::App& app) {
       ->capture_default_str();
   two->add_option("--fields-every", p->fields_every, "Steps between field snapshots (0: none)")
       ->capture_default_str();
-  two->add_option("--precision", *precision, "float or double")
-      ->check(CLI::IsMember({"float", "double"}))
+  two->add_option(
+         "--precision", *precision,
+         "Storage of the populations: float, double, or 16 bits (half: IEEE FP16S; half-c: FP16C)")
+      ->check(CLI::IsMember(enum_names(lattice::Precision{}).names()))
       ->capture_default_str();
   two->add_option("--collision", *collision, "Collision operator")
-      ->check(CLI::IsMember({"bgk", "trt", "mrt"}))
+      ->check(CLI::IsMember(enum_names(lattice::CollisionKind{}).names()))
       ->capture_default_str();
   auto preset = std::make_shared<std::string>();
   const auto names = scene::fidelity_preset_names();

@@ -22,3 +22,6 @@ target_link_libraries(settler-hard-cases PRIVATE settler_validation CLI11::CLI11
 
 add_executable(settler-near-contact near_contact_main.cpp)
 target_link_libraries(settler-near-contact PRIVATE settler_validation CLI11::CLI11)
+
+add_executable(settler-verify-half verify_half.cpp)
+target_link_libraries(settler-verify-half PRIVATE settler_validation)

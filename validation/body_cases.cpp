@@ -102,8 +102,9 @@ DragResult run_drag(int n, double c, coupling::Interpolation interp, const CaseO
 
 DragResult sphere_array_drag(int n, double c, coupling::Interpolation interp, const CaseOptions& o,
                              const body::Vec3& offset) {
-  if (o.precision == lattice::Precision::single) return run_drag<float>(n, c, interp, o, offset);
-  return run_drag<double>(n, c, interp, o, offset);
+  return lattice::with_storage_type(o.precision, [&](auto storage) {
+    return run_drag<decltype(storage)>(n, c, interp, o, offset);
+  });
 }
 
 const std::vector<body::Vec3>& drag_offsets() {
@@ -271,13 +272,14 @@ SettlingResult run_settling(int n, double c, double rr, bool average, const Case
 }  // namespace
 
 SettlingResult settling_sphere(int n, double c, double rr, bool average, const CaseOptions& o) {
-  if (o.precision == lattice::Precision::single) return run_settling<float>(n, c, rr, average, o);
-  return run_settling<double>(n, c, rr, average, o);
+  return lattice::with_storage_type(o.precision, [&](auto storage) {
+    return run_settling<decltype(storage)>(n, c, rr, average, o);
+  });
 }
 
 MovingDragResult moving_sphere_drag(int n, double c, double v, const CaseOptions& o) {
-  if (o.precision == lattice::Precision::single) return run_moving<float>(n, c, v, o);
-  return run_moving<double>(n, c, v, o);
+  return lattice::with_storage_type(
+      o.precision, [&](auto storage) { return run_moving<decltype(storage)>(n, c, v, o); });
 }
 
 double drag_order(const std::vector<DragResult>& runs) {

@@ -31,12 +31,10 @@ FluidConfig base_config(const CaseOptions& o, lattice::GridShape shape) {
 // Runs f with a lattice of the requested precision.
 template <class F>
 auto with_lattice(const CaseOptions& o, const FluidConfig& c, F&& f) {
-  if (o.precision == lattice::Precision::single) {
-    FluidLattice<float> lat(c);
+  return lattice::with_storage_type(o.precision, [&](auto storage) {
+    FluidLattice<decltype(storage)> lat(c);
     return f(lat);
-  }
-  FluidLattice<double> lat(c);
-  return f(lat);
+  });
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {

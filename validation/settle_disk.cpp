@@ -34,12 +34,14 @@ struct Options {
   bool tank_bottom = false, double_precision = false, no_average = false, conventional = false;
   std::string cover = "auto";
   std::string collision = "mrt", interpolation = "quadratic";
+  std::string precision = "float";
 };
 
 template <class T>
 int run(Options o) {
   auto& [deq, nu, g, ar, theta0, rho, re, u, average, steps, every, relaxation, tank_bottom,
-         double_precision, no_average, conventional, cover, collision, interpolation] = o;
+         double_precision, no_average, conventional, cover, collision, interpolation, precision] =
+      o;
   (void)double_precision;
   try {
     const double dc = deq * std::cbrt(2.0 / (3.0 * ar)), lc = ar * dc;
@@ -127,7 +129,7 @@ int run(Options o) {
         "\"collision\": \"%s\", \"interpolation\": \"%s\", \"precision\": \"%s\"}\n",
         re, re_measured, cd, cd_clift, ut, spread, nu, g, deq, tank_bottom ? "true" : "false",
         steps, (long long)cfg.shape.cells(), secs, collision.c_str(), interpolation.c_str(),
-        sizeof(T) == 4 ? "float" : "double");
+        precision.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "settler-settle-disk: %s\n", e.what());
     return 2;
@@ -141,7 +143,8 @@ int main(int argc, char** argv) {
   CLI::App app{"A single disk settling in the paper's domain (walls in x and z, periodic y)"};
   Options o;
   auto& [deq, nu, g, ar, theta0, rho, re, u, average, steps, every, relaxation, tank_bottom,
-         double_precision, no_average, conventional, cover, collision, interpolation] = o;
+         double_precision, no_average, conventional, cover, collision, interpolation, precision] =
+      o;
   app.add_option("--deq", deq, "Equivalent diameter in cells")->capture_default_str();
   app.add_option("--nu", nu, "Kinematic viscosity, lattice units")->capture_default_str();
   app.add_option("--g", g, "Gravity, lattice units")->capture_default_str();
@@ -160,7 +163,10 @@ int main(int argc, char** argv) {
   app.add_option("--impulse-relaxation", relaxation,
                  "Steps over which cover/uncover momentum is spread")
       ->capture_default_str();
-  app.add_flag("--double", double_precision, "Double precision (default float)");
+  app.add_flag("--double", double_precision, "Double precision (the same as --precision double)");
+  app.add_option("--precision", precision, "Storage of the populations")
+      ->check(CLI::IsMember(enum_names(lattice::Precision{}).names()))
+      ->capture_default_str();
   app.add_option("--collision", o.collision, "Collision operator")
       ->check(CLI::IsMember({"bgk", "trt", "mrt"}))
       ->capture_default_str();
@@ -173,5 +179,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
-  return double_precision ? run<double>(o) : run<float>(o);
+  if (double_precision) o.precision = "double";
+  return lattice::with_storage_type(enum_from_name<lattice::Precision>(o.precision, "--precision"),
+                                    [&](auto storage) { return run<decltype(storage)>(o); });
 }

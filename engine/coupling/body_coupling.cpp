@@ -412,5 +412,7 @@ void BodyCoupler<T>::apply(const std::vector<body::RigidBody>& bodies,
 
 template class BodyCoupler<float>;
 template class BodyCoupler<double>;
+template class BodyCoupler<lattice::Fp16s>;
+template class BodyCoupler<lattice::Fp16c>;
 
 }  // namespace settler::coupling

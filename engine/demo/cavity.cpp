@@ -94,8 +94,8 @@ CavityResult run_cavity(const CavityOptions& o,
   cfg.boundaries.faces[lattice::z_hi].velocity = {o.lid_speed, 0, 0};
   const long steps =
       o.steps > 0 ? o.steps : static_cast<long>(std::ceil(10.0 * o.size / o.lid_speed));
-  if (o.precision == lattice::Precision::single) return run<float>(o, cfg, steps, progress);
-  return run<double>(o, cfg, steps, progress);
+  return lattice::with_storage_type(
+      o.precision, [&](auto storage) { return run<decltype(storage)>(o, cfg, steps, progress); });
 }
 
 }  // namespace settler::demo

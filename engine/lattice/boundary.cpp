@@ -114,7 +114,7 @@ BoundaryLinks<T> build_boundary_links(const Layout& L, const DomainBoundaries& b
           if (wrapped_inside) {
             out.copies.dst.push_back(Slot::pack(q, ghost));
             out.copies.src.push_back(Slot::pack(q, L.index(wrapped[0], wrapped[1], wrapped[2])));
-            out.copies.add.push_back(T(0));
+            out.copies.add.push_back(0);
             out.count_by_kind[static_cast<int>(FaceKind::periodic)]++;
             continue;
           }
@@ -138,13 +138,13 @@ BoundaryLinks<T> build_boundary_links(const Layout& L, const DomainBoundaries& b
               const double eu = e[0] * u[0] + e[1] * u[1] + e[2] * u[2];
               out.copies.dst.push_back(Slot::pack(q, ghost));
               out.copies.src.push_back(Slot::pack(d3q19::opposite(q), cell));
-              out.copies.add.push_back(T(6.0 * d3q19::weight(q) * eu));
+              out.copies.add.push_back(compute_t<T>(6.0 * d3q19::weight(q) * eu));
               break;
             }
             case FaceKind::outflow:  // zero normal gradient
               out.copies.dst.push_back(Slot::pack(q, ghost));
               out.copies.src.push_back(Slot::pack(q, inner_cell));
-              out.copies.add.push_back(T(0));
+              out.copies.add.push_back(0);
               break;
             case FaceKind::pressure_outlet: {
               auto [it, fresh] = pressure_by_ghost.try_emplace(ghost, out.pressure.size());
@@ -162,5 +162,7 @@ BoundaryLinks<T> build_boundary_links(const Layout& L, const DomainBoundaries& b
 
 template BoundaryLinks<float> build_boundary_links<float>(const Layout&, const DomainBoundaries&);
 template BoundaryLinks<double> build_boundary_links<double>(const Layout&, const DomainBoundaries&);
+template BoundaryLinks<Fp16s> build_boundary_links<Fp16s>(const Layout&, const DomainBoundaries&);
+template BoundaryLinks<Fp16c> build_boundary_links<Fp16c>(const Layout&, const DomainBoundaries&);
 
 }  // namespace settler::lattice

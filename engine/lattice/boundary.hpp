@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "common/enum_names.hpp"
+#include "lattice/half.hpp"
 #include "lattice/layout.hpp"
 
 namespace settler::lattice {
@@ -65,11 +66,11 @@ struct Slot {
   }
 };
 
-// ghost[dst] = current[src] + add
+// ghost[dst] = current[src] + add (the add in the arithmetic type of the storage T)
 template <class T>
 struct CopyLinks {
   std::vector<std::uint64_t> dst, src;
-  std::vector<T> add;
+  std::vector<compute_t<T>> add;
   std::size_t size() const { return dst.size(); }
 };
 

@@ -59,7 +59,7 @@ FluidLattice<T>::FluidLattice(const FluidConfig& config)
       for (int x = 0; x < shape().nx; ++x) set_fluid(x, y, z, true);
   if (config_.force_field) {
     for (int a = 0; a < 3; ++a) {
-      force_storage_[a].assign(cells + 64, T(0));
+      force_storage_[a].assign(cells + 64, C(0));
       force_[a] = align64(force_storage_[a]);
     }
   }
@@ -80,7 +80,7 @@ FluidLattice<T>::FluidLattice(const FluidConfig& config)
   args_.force_mode =
       config_.force_field ? ForceMode::field : (uniform ? ForceMode::uniform : ForceMode::none);
   for (int a = 0; a < 3; ++a) {
-    args_.uniform_force[a] = T(config_.body_force[a]);
+    args_.uniform_force[a] = C(config_.body_force[a]);
     args_.force_field[a] = force_[a];
   }
 }
@@ -95,7 +95,7 @@ std::vector<typename FluidLattice<T>::CopyRun> FluidLattice<T>::merge_copy_runs(
   struct Resolved {
     int dst_array, src_array;
     std::ptrdiff_t dst, src;
-    T add;
+    C add;
   };
   const auto resolve = [&](std::uint64_t slot, int& array, std::ptrdiff_t& element) {
     const int q = Slot::q(slot);
@@ -176,7 +176,7 @@ void FluidLattice<T>::set_force(int x, int y, int z, const Vec3& f) {
   if (!config_.force_field)
     throw std::logic_error("set_force: the lattice was built without a force field");
   const std::size_t i = cell_index(x, y, z);
-  for (int a = 0; a < 3; ++a) force_[a][i] = T(f[a]);
+  for (int a = 0; a < 3; ++a) force_[a][i] = C(f[a]);
 }
 
 template <class T>
@@ -188,7 +188,7 @@ void FluidLattice<T>::set_uniform_force(const Vec3& f) {
       throw std::invalid_argument(fmt::format(
           "set_uniform_force: component {} must be finite and below 1e-2 in lattice units", x));
   config_.body_force = f;
-  for (int a = 0; a < 3; ++a) args_.uniform_force[a] = T(f[a]);
+  for (int a = 0; a < 3; ++a) args_.uniform_force[a] = C(f[a]);
 }
 
 template <class T>
@@ -369,35 +369,55 @@ Health FluidLattice<T>::check_health(double max_speed) const {
 template <class T>
 double FluidLattice<T>::largest_population() const {
   const std::size_t n = store_.elems_per_array();
-  T largest = 0;
-  bool non_finite = false;
-#pragma omp parallel for reduction(max : largest) reduction(|| : non_finite) schedule(static)
-  for (int q = 0; q < d3q19::kQ; ++q) {
-    const T* f = store_.array(q);
-    T m = 0, sum = 0;  // a NaN or inf anywhere makes the sum non-finite
-#pragma omp simd reduction(max : m) reduction(+ : sum)
-    for (std::size_t i = 0; i < n; ++i) {
-      m = std::max(m, std::abs(f[i]));
-      sum += f[i];
+  if constexpr (is_half_v<T>) {
+    // The largest code's magnitude is the largest value; FP16S's inf and NaN codes lie above
+    // every finite one, and FP16C's saturation value (where NaN and overflow land) counts as
+    // non-finite: a population there has lost its value.
+    const std::uint16_t limit = T::kFormat == HalfFormat::ieee ? 0x7BFF : 0x7FFE;
+    std::uint16_t largest = 0;
+#pragma omp parallel for reduction(max : largest) schedule(static)
+    for (int q = 0; q < d3q19::kQ; ++q) {
+      const auto* f = reinterpret_cast<const std::uint16_t*>(store_.array(q));
+      std::uint16_t m = 0;
+#pragma omp simd reduction(max : m)
+      for (std::size_t i = 0; i < n; ++i) m = std::max<std::uint16_t>(m, f[i] & 0x7FFFu);
+      largest = std::max(largest, m);
     }
-    largest = std::max(largest, m);
-    non_finite = non_finite || !std::isfinite(sum);
+    return largest > limit ? std::numeric_limits<double>::infinity()
+                           : double(T::from_bits(largest));
+  } else {
+    T largest = 0;
+    bool non_finite = false;
+#pragma omp parallel for reduction(max : largest) reduction(|| : non_finite) schedule(static)
+    for (int q = 0; q < d3q19::kQ; ++q) {
+      const T* f = store_.array(q);
+      T m = 0, sum = 0;  // a NaN or inf anywhere makes the sum non-finite
+#pragma omp simd reduction(max : m) reduction(+ : sum)
+      for (std::size_t i = 0; i < n; ++i) {
+        m = std::max(m, std::abs(f[i]));
+        sum += f[i];
+      }
+      largest = std::max(largest, m);
+      non_finite = non_finite || !std::isfinite(sum);
+    }
+    return non_finite ? std::numeric_limits<double>::infinity() : double(largest);
   }
-  return non_finite ? std::numeric_limits<double>::infinity() : double(largest);
 }
 
 template <class T>
 double FluidLattice<T>::bytes_per_cell() const {
   const auto& c = links_.copies;
-  const double links = double(c.size()) * (2 * sizeof(std::uint64_t) + sizeof(T)) +
+  const double links = double(c.size()) * (2 * sizeof(std::uint64_t) + sizeof(C)) +
                        double(links_.pressure.size() * sizeof(PressureCell)) +
                        double((runs_[0].size() + runs_[1].size()) * sizeof(CopyRun));
   const double bytes = double(store_.bytes_reserved()) + double(fluid_bits_storage_.size()) +
-                       double(3 * force_storage_[0].size() * sizeof(T)) + links;
+                       double(3 * force_storage_[0].size() * sizeof(C)) + links;
   return bytes / double(shape().cells());
 }
 
 template class FluidLattice<float>;
 template class FluidLattice<double>;
+template class FluidLattice<Fp16s>;
+template class FluidLattice<Fp16c>;
 
 }  // namespace settler::lattice

@@ -28,10 +28,34 @@
 
 namespace settler::lattice {
 
-enum class Precision { single, double_ };
+// How populations are stored: float, double, or 16 bits with float arithmetic (half.hpp:
+// "half" is IEEE binary16, FP16S; "half-c" the custom format with one more mantissa bit, FP16C).
+enum class Precision { single, double_, half, half_c };
 inline const EnumNames<Precision>& enum_names(Precision) {
-  static const EnumNames<Precision> t{{Precision::single, "float"}, {Precision::double_, "double"}};
+  static const EnumNames<Precision> t{{Precision::single, "float"},
+                                      {Precision::double_, "double"},
+                                      {Precision::half, "half"},
+                                      {Precision::half_c, "half-c"}};
   return t;
+}
+// Bytes per stored population.
+inline std::size_t bytes_per_population(Precision p) {
+  return p == Precision::double_ ? 8 : p == Precision::single ? 4 : 2;
+}
+// Calls f with a value of the storage type of p (float, double, Fp16s, Fp16c).
+template <class F>
+decltype(auto) with_storage_type(Precision p, F&& f) {
+  switch (p) {
+    case Precision::double_:
+      return f(double{});
+    case Precision::half:
+      return f(Fp16s{});
+    case Precision::half_c:
+      return f(Fp16c{});
+    case Precision::single:
+      break;
+  }
+  return f(float{});
 }
 
 struct FluidConfig {
@@ -69,9 +93,12 @@ struct Health {
   std::string message() const;
 };
 
+// T is the storage type of the populations (float, double, Fp16s, Fp16c); C = compute_t<T> the
+// type the sweep computes in and forces are held in.
 template <class T>
 class FluidLattice {
  public:
+  using C = compute_t<T>;
   explicit FluidLattice(const FluidConfig& config);
 
   const FluidConfig& config() const { return config_; }
@@ -151,8 +178,8 @@ class FluidLattice {
   PopulationStore<T> store_;
   std::vector<std::uint8_t> fluid_bits_storage_;
   std::uint8_t* fluid_bits_ = nullptr;
-  std::array<std::vector<T>, 3> force_storage_;
-  std::array<T*, 3> force_{};
+  std::array<std::vector<C>, 3> force_storage_;
+  std::array<C*, 3> force_{};
   BoundaryLinks<T> links_;
   std::array<std::ptrdiff_t, d3q19::kQ> offset_{};
   // The copy links resolved to element addresses for each step parity and merged into runs:

@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "lattice/d3q19.hpp"
+#include "lattice/half.hpp"
 
 namespace settler::lattice {
 

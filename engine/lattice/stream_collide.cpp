@@ -7,6 +7,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstdint>
 #include <string>
@@ -21,6 +22,7 @@
 #include <hwy/highway.h>
 
 #include "lattice/collision_ops.hpp"
+#include "lattice/half_ops.hpp"
 #include "lattice/unroll.hpp"
 
 HWY_BEFORE_NAMESPACE();
@@ -52,7 +54,7 @@ constexpr std::size_t kPrefetchLines = SETTLER_PREFETCH_LINES;
 
 template <class T, bool kOdd, CollisionKind kKind, ForceMode kForce, class Coef>
 void sweep(const StreamCollideArgs<T>& a, const Coef& coef) {
-  using DT = hn::ScalableTag<T>;
+  using DT = hn::ScalableTag<compute_t<T>>;
   const DT d;
   using Vec = hn::Vec<DT>;
   const std::size_t N = hn::Lanes(d);
@@ -87,7 +89,7 @@ void sweep(const StreamCollideArgs<T>& a, const Coef& coef) {
       for (std::size_t x = 0; x < sx; x += N) {
         Vec f[d3q19::kQ];
         static_for<d3q19::kQ>([&]<int q>() {
-          f[q] = kOdd ? hn::LoadU(d, rd[q] + x) : hn::Load(d, rd[q] + x);
+          f[q] = simd::load<T, !kOdd>(d, rd[q] + x);
           if constexpr (kPrefetchLines > 0)
             hwy::Prefetch(rd[q] + x + kPrefetchLines * 64 / sizeof(T));
         });
@@ -104,10 +106,7 @@ void sweep(const StreamCollideArgs<T>& a, const Coef& coef) {
           simd::collide_trt<kHasForce>(d, f, coef, Fc);
         static_for<d3q19::kQ>([&]<int q>() {
           const auto v = hn::IfThenElseZero(fluid, f[q]);
-          if constexpr (kOdd)
-            hn::StoreU(v, d, wr[q] + x);
-          else
-            hn::Store(v, d, wr[q] + x);
+          simd::store<T, !kOdd>(d, v, wr[q] + x);
         });
       }
     }
@@ -137,19 +136,20 @@ void dispatch_parity(const StreamCollideArgs<T>& a, const Coef& coef) {
 
 template <class T>
 void stream_collide_any(const StreamCollideArgs<T>& a) {
+  using C = compute_t<T>;
   const CollisionConfig& c = a.collision;
   switch (c.kind) {
     case CollisionKind::bgk: {
       const double w = 1.0 / c.tau;
-      return dispatch_parity<T, CollisionKind::bgk>(a, simd::make_trt_coef<T>(w, w));
+      return dispatch_parity<T, CollisionKind::bgk>(a, simd::make_trt_coef<C>(w, w));
     }
     case CollisionKind::trt: {
       const TrtRates r = trt_rates(c);
-      return dispatch_parity<T, CollisionKind::trt>(a, simd::make_trt_coef<T>(r.plus, r.minus));
+      return dispatch_parity<T, CollisionKind::trt>(a, simd::make_trt_coef<C>(r.plus, r.minus));
     }
     case CollisionKind::mrt:
       return dispatch_parity<T, CollisionKind::mrt>(
-          a, simd::make_mrt_coef<T>(effective_mrt_rates(c), c.tau));
+          a, simd::make_mrt_coef<C>(effective_mrt_rates(c), c.tau));
   }
 }
 
@@ -161,8 +161,22 @@ void copy_runs_any(const std::vector<CopyRun<T>>& runs) {
     const CopyRun<T>& r = runs[k];
     T* __restrict dst = r.dst;
     const T* __restrict src = r.src;
-    const T add = r.add;
-    if (r.stride == 1)
+    const auto add = r.add;
+    if constexpr (is_half_v<T>) {
+      // Most links add nothing (bounce-back at rest, periodic wraps): a copy of the codes.
+      if (add == 0 && r.stride == 1)
+        std::copy(src, src + r.count, dst);
+      else if (add == 0)
+        for (std::size_t j = 0; j < r.count; ++j) {
+          const auto at = static_cast<std::ptrdiff_t>(j) * r.stride;
+          dst[at] = src[at];
+        }
+      else
+        for (std::size_t j = 0; j < r.count; ++j) {
+          const auto at = static_cast<std::ptrdiff_t>(j) * r.stride;
+          dst[at] = T(float(src[at]) + add);
+        }
+    } else if (r.stride == 1)
       for (std::size_t j = 0; j < r.count; ++j) dst[j] = src[j] + add;
     else
       for (std::size_t j = 0; j < r.count; ++j) {
@@ -172,7 +186,32 @@ void copy_runs_any(const std::vector<CopyRun<T>>& runs) {
   }
 }
 
+template <class S>
+void encode_any(const float* in, S* out, std::size_t n) {
+  const hn::ScalableTag<float> d;
+  for (std::size_t i = 0; i < n; i += hn::Lanes(d))
+    simd::store<S, false>(d, hn::LoadU(d, in + i), out + i);
+}
+template <class S>
+void decode_any(const S* in, float* out, std::size_t n) {
+  const hn::ScalableTag<float> d;
+  for (std::size_t i = 0; i < n; i += hn::Lanes(d))
+    hn::StoreU(simd::load<S, false>(d, in + i), d, out + i);
+}
+
 // What the dispatch table holds: plain functions, one per precision.
+void EncodeFp16s(const float* in, Fp16s* out, std::size_t n) {
+  encode_any(in, out, n);
+}
+void EncodeFp16c(const float* in, Fp16c* out, std::size_t n) {
+  encode_any(in, out, n);
+}
+void DecodeFp16s(const Fp16s* in, float* out, std::size_t n) {
+  decode_any(in, out, n);
+}
+void DecodeFp16c(const Fp16c* in, float* out, std::size_t n) {
+  decode_any(in, out, n);
+}
 void CopyRunsFloat(const std::vector<CopyRun<float>>& r) {
   copy_runs_any(r);
 }
@@ -184,6 +223,18 @@ void StreamCollideFloat(const StreamCollideArgs<float>& a) {
 }
 void StreamCollideDouble(const StreamCollideArgs<double>& a) {
   stream_collide_any(a);
+}
+void StreamCollideFp16s(const StreamCollideArgs<Fp16s>& a) {
+  stream_collide_any(a);
+}
+void StreamCollideFp16c(const StreamCollideArgs<Fp16c>& a) {
+  stream_collide_any(a);
+}
+void CopyRunsFp16s(const std::vector<CopyRun<Fp16s>>& r) {
+  copy_runs_any(r);
+}
+void CopyRunsFp16c(const std::vector<CopyRun<Fp16c>>& r) {
+  copy_runs_any(r);
 }
 std::size_t LanesFloat() {
   return hn::Lanes(hn::ScalableTag<float>());
@@ -207,27 +258,62 @@ HWY_EXPORT(CopyRunsDouble);
 HWY_EXPORT(StreamCollideDouble);
 HWY_EXPORT(LanesFloat);
 HWY_EXPORT(LanesDouble);
+HWY_EXPORT(StreamCollideFp16s);
+HWY_EXPORT(StreamCollideFp16c);
+HWY_EXPORT(CopyRunsFp16s);
+HWY_EXPORT(CopyRunsFp16c);
+HWY_EXPORT(EncodeFp16s);
+HWY_EXPORT(EncodeFp16c);
+HWY_EXPORT(DecodeFp16s);
+HWY_EXPORT(DecodeFp16c);
+
+template <class S>
+void encode_populations(const float* in, S* out, std::size_t n) {
+  if constexpr (std::is_same_v<S, Fp16s>)
+    HWY_DYNAMIC_DISPATCH(EncodeFp16s)(in, out, n);
+  else
+    HWY_DYNAMIC_DISPATCH(EncodeFp16c)(in, out, n);
+}
+template <class S>
+void decode_populations(const S* in, float* out, std::size_t n) {
+  if constexpr (std::is_same_v<S, Fp16s>)
+    HWY_DYNAMIC_DISPATCH(DecodeFp16s)(in, out, n);
+  else
+    HWY_DYNAMIC_DISPATCH(DecodeFp16c)(in, out, n);
+}
+template void encode_populations<Fp16s>(const float*, Fp16s*, std::size_t);
+template void encode_populations<Fp16c>(const float*, Fp16c*, std::size_t);
+template void decode_populations<Fp16s>(const Fp16s*, float*, std::size_t);
+template void decode_populations<Fp16c>(const Fp16c*, float*, std::size_t);
 HWY_EXPORT(TargetName);
 
 template <class T>
 void stream_collide(const StreamCollideArgs<T>& a) {
   if constexpr (std::is_same_v<T, float>)
     HWY_DYNAMIC_DISPATCH(StreamCollideFloat)(a);
-  else
+  else if constexpr (std::is_same_v<T, double>)
     HWY_DYNAMIC_DISPATCH(StreamCollideDouble)(a);
+  else if constexpr (std::is_same_v<T, Fp16s>)
+    HWY_DYNAMIC_DISPATCH(StreamCollideFp16s)(a);
+  else
+    HWY_DYNAMIC_DISPATCH(StreamCollideFp16c)(a);
 }
 
 template <class T>
 void copy_runs(const std::vector<CopyRun<T>>& runs) {
   if constexpr (std::is_same_v<T, float>)
     HWY_DYNAMIC_DISPATCH(CopyRunsFloat)(runs);
-  else
+  else if constexpr (std::is_same_v<T, double>)
     HWY_DYNAMIC_DISPATCH(CopyRunsDouble)(runs);
+  else if constexpr (std::is_same_v<T, Fp16s>)
+    HWY_DYNAMIC_DISPATCH(CopyRunsFp16s)(runs);
+  else
+    HWY_DYNAMIC_DISPATCH(CopyRunsFp16c)(runs);
 }
 
 template <class T>
 std::size_t simd_lanes() {
-  if constexpr (std::is_same_v<T, float>)
+  if constexpr (std::is_same_v<compute_t<T>, float>)
     return HWY_DYNAMIC_DISPATCH(LanesFloat)();
   else
     return HWY_DYNAMIC_DISPATCH(LanesDouble)();
@@ -288,6 +374,12 @@ template void copy_runs<float>(const std::vector<CopyRun<float>>&);
 template void copy_runs<double>(const std::vector<CopyRun<double>>&);
 template std::size_t simd_lanes<float>();
 template std::size_t simd_lanes<double>();
+template void stream_collide<Fp16s>(const StreamCollideArgs<Fp16s>&);
+template void stream_collide<Fp16c>(const StreamCollideArgs<Fp16c>&);
+template void copy_runs<Fp16s>(const std::vector<CopyRun<Fp16s>>&);
+template void copy_runs<Fp16c>(const std::vector<CopyRun<Fp16c>>&);
+template std::size_t simd_lanes<Fp16s>();
+template std::size_t simd_lanes<Fp16c>();
 
 }  // namespace settler::lattice
 #endif  // HWY_ONCE

@@ -21,11 +21,13 @@
 
 #include "lattice/collision.hpp"
 #include "lattice/d3q19.hpp"
+#include "lattice/half.hpp"
 
 namespace settler::lattice {
 
 enum class ForceMode { none, uniform, field };
 
+// T is the storage type (float, double, Fp16s, Fp16c); the arithmetic is in compute_t<T>.
 template <class T>
 struct StreamCollideArgs {
   std::array<T*, d3q19::kQ> arrays{};
@@ -36,8 +38,8 @@ struct StreamCollideArgs {
   int ny = 0, nz = 0;
   CollisionConfig collision;
   ForceMode force_mode = ForceMode::none;
-  std::array<T, 3> uniform_force{};
-  std::array<const T*, 3> force_field{};  // padded layout, used with ForceMode::field
+  std::array<compute_t<T>, 3> uniform_force{};
+  std::array<const compute_t<T>*, 3> force_field{};  // padded layout, with ForceMode::field
 };
 
 template <class T>
@@ -52,12 +54,20 @@ struct CopyRun {
   const T* src;
   std::ptrdiff_t stride;  // elements between a run's successive links, in dst and in src
   std::size_t count;
-  T add;
+  compute_t<T> add;  // 16-bit storage: decoded, added, encoded; a bit copy when zero
 };
 template <class T>
 void copy_runs(const std::vector<CopyRun<T>>& runs);
 
-// SIMD row length of the storage type on the dispatched target.
+// The sweep's own conversions of 16-bit storage (half_ops.hpp) over whole arrays, on the
+// dispatched target: n a multiple of simd_lanes<S>(). Tests hold them against half.hpp's scalar
+// functions on every target.
+template <class S>
+void encode_populations(const float* in, S* out, std::size_t n);
+template <class S>
+void decode_populations(const S* in, float* out, std::size_t n);
+
+// Cells per SIMD vector of the sweep on the dispatched target (the compute type's lanes).
 template <class T>
 std::size_t simd_lanes();
 

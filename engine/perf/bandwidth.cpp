@@ -2,6 +2,7 @@
 // same Highway target (hwy/foreach_target.h includes this file once per target).
 #include "perf/bandwidth.hpp"
 
+#include <cstdint>
 #include <type_traits>
 #include <utility>
 
@@ -29,8 +30,16 @@ double pass(const std::array<T*, kQ>& a, const lattice::Layout& L) {
   const std::size_t N = hn::Lanes(d), sx = L.row_stride();
   const std::size_t sy = static_cast<std::size_t>(L.shape().ny) + 2;
   const int ny = L.shape().ny, nz = L.shape().nz;
-  // a <- a c + b has the fixed point b / (1 - c): values stay bounded over any number of passes.
-  const auto c = hn::Set(d, T(0.5)), b = hn::Set(d, T(1e-3));
+  // a <- a c + b has the fixed point b / (1 - c): values stay bounded over any number of passes
+  // (16-bit storage: the codes as integers, a <- a / 2 + 1).
+  const auto c = hn::Set(d, T(std::is_integral_v<T> ? 1 : 0.5));
+  const auto b = hn::Set(d, T(std::is_integral_v<T> ? 1 : 1e-3));
+  auto update = [&](auto v) {
+    if constexpr (std::is_integral_v<T>)
+      return hn::Add(hn::ShiftRight<1>(v), b);
+    else
+      return hn::MulAdd(v, c, b);
+  };
 #pragma omp parallel for collapse(2) schedule(static)
   for (int z = 1; z <= nz; ++z)
     for (int y = 1; y <= ny; ++y) {
@@ -39,7 +48,7 @@ double pass(const std::array<T*, kQ>& a, const lattice::Layout& L) {
       static_for<kQ>([&]<int q>() { p[q] = a[q] + row; });
       for (std::size_t x = 0; x < sx; x += N)
         static_for<kQ>([&]<int q>() {
-          hn::Store(hn::MulAdd(hn::Load(d, p[q] + x), c, b), d, p[q] + x);
+          hn::Store(update(hn::Load(d, p[q] + x)), d, p[q] + x);
           if constexpr (kPrefetch) hwy::Prefetch(p[q] + x + 4 * 64 / sizeof(T));
         });
     }
@@ -51,6 +60,12 @@ double PassFloat(const std::array<float*, kQ>& a, const lattice::Layout& L) {
 }
 double PassDouble(const std::array<double*, kQ>& a, const lattice::Layout& L) {
   return pass<double, false>(a, L);
+}
+double PassHalf(const std::array<std::uint16_t*, kQ>& a, const lattice::Layout& L) {
+  return pass<std::uint16_t, false>(a, L);
+}
+double PassHalfPrefetch(const std::array<std::uint16_t*, kQ>& a, const lattice::Layout& L) {
+  return pass<std::uint16_t, true>(a, L);
 }
 double PassFloatPrefetch(const std::array<float*, kQ>& a, const lattice::Layout& L) {
   return pass<float, true>(a, L);
@@ -69,15 +84,23 @@ HWY_EXPORT(PassFloat);
 HWY_EXPORT(PassDouble);
 HWY_EXPORT(PassFloatPrefetch);
 HWY_EXPORT(PassDoublePrefetch);
+HWY_EXPORT(PassHalf);
+HWY_EXPORT(PassHalfPrefetch);
 
 template <class T, bool kPrefetch>
 double inplace19_pass(const std::array<T*, lattice::d3q19::kQ>& a, const lattice::Layout& L) {
   if constexpr (std::is_same_v<T, float>)
     return kPrefetch ? HWY_DYNAMIC_DISPATCH(PassFloatPrefetch)(a, L)
                      : HWY_DYNAMIC_DISPATCH(PassFloat)(a, L);
-  else
+  else if constexpr (std::is_same_v<T, double>)
     return kPrefetch ? HWY_DYNAMIC_DISPATCH(PassDoublePrefetch)(a, L)
                      : HWY_DYNAMIC_DISPATCH(PassDouble)(a, L);
+  else {
+    std::array<std::uint16_t*, lattice::d3q19::kQ> codes;
+    for (int q = 0; q < lattice::d3q19::kQ; ++q) codes[q] = reinterpret_cast<std::uint16_t*>(a[q]);
+    return kPrefetch ? HWY_DYNAMIC_DISPATCH(PassHalfPrefetch)(codes, L)
+                     : HWY_DYNAMIC_DISPATCH(PassHalf)(codes, L);
+  }
 }
 
 template double inplace19_pass<float, false>(const std::array<float*, lattice::d3q19::kQ>&,
@@ -88,6 +111,14 @@ template double inplace19_pass<float, true>(const std::array<float*, lattice::d3
                                             const lattice::Layout&);
 template double inplace19_pass<double, true>(const std::array<double*, lattice::d3q19::kQ>&,
                                              const lattice::Layout&);
+template double inplace19_pass<lattice::Fp16s, false>(
+    const std::array<lattice::Fp16s*, lattice::d3q19::kQ>&, const lattice::Layout&);
+template double inplace19_pass<lattice::Fp16s, true>(
+    const std::array<lattice::Fp16s*, lattice::d3q19::kQ>&, const lattice::Layout&);
+template double inplace19_pass<lattice::Fp16c, false>(
+    const std::array<lattice::Fp16c*, lattice::d3q19::kQ>&, const lattice::Layout&);
+template double inplace19_pass<lattice::Fp16c, true>(
+    const std::array<lattice::Fp16c*, lattice::d3q19::kQ>&, const lattice::Layout&);
 
 }  // namespace settler::perf
 #endif  // HWY_ONCE

@@ -10,6 +10,7 @@
 #include <cstddef>
 
 #include "lattice/d3q19.hpp"
+#include "lattice/half.hpp"
 #include "lattice/layout.hpp"
 
 namespace settler::perf {

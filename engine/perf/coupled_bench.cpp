@@ -94,10 +94,7 @@ CoupledBenchReport run_coupled_bench(const CoupledBenchOptions& o) {
   CoupledBenchReport r;
   r.options = o;
   r.threads = omp_get_max_threads();
-  if (o.precision == lattice::Precision::single)
-    bench<float>(o, r);
-  else
-    bench<double>(o, r);
+  lattice::with_storage_type(o.precision, [&](auto storage) { bench<decltype(storage)>(o, r); });
   return r;
 }
 

@@ -36,12 +36,20 @@ void bench(const LatticeBenchOptions& o, LatticeBenchReport& r) {
   cfg.collision.kind = o.collision;
   cfg.collision.tau = 0.6;
   lattice::FluidLattice<T> lat(cfg);
-  const double k = 2 * M_PI / o.size;
-  lat.initialize([k](int x, int y, int z) {
-    return std::array<double, 4>{0.0, 0.02 * std::sin(k * y) * std::cos(k * z),
-                                 0.02 * std::sin(k * z) * std::cos(k * x),
-                                 0.02 * std::sin(k * x) * std::cos(k * y)};
-  });
+  const auto flow = [](int n) {
+    const double k = 2 * M_PI / n;
+    return [k](int x, int y, int z) {
+      return std::array<double, 4>{0.0, 0.02 * std::sin(k * y) * std::cos(k * z),
+                                   0.02 * std::sin(k * z) * std::cos(k * x),
+                                   0.02 * std::sin(k * x) * std::cos(k * y)};
+    };
+  };
+  lat.initialize(flow(o.size));
+  lattice::FluidConfig small_cfg = cfg;
+  small_cfg.shape = kComputeShape;
+  lattice::FluidLattice<T> small(small_cfg);
+  small.initialize(flow(small_cfg.shape.ny));
+  const double small_cells = double(small_cfg.shape.cells());
   r.cells = double(cfg.shape.cells());
   r.bytes_per_cell_update = double(lattice::FluidLattice<T>::kBytesPerUpdate);
   r.memory_bytes_per_cell = lat.bytes_per_cell();
@@ -53,6 +61,11 @@ void bench(const LatticeBenchOptions& o, LatticeBenchReport& r) {
   lat.step();
   const double one = std::max(since(t0), 1e-6);
   const int steps = std::max(3, static_cast<int>(o.seconds / one));
+  for (int s = 0; s < 20; ++s) small.collide_stream();
+  t0 = Clock::now();
+  for (int s = 0; s < 20; ++s) small.collide_stream();
+  const int small_steps =
+      std::max(20, static_cast<int>(o.seconds / 2 / std::max(since(t0) / 20, 1e-7)));
 
   for (int rep = 0; rep < o.repeats; ++rep) {
     double t_bound = 0, t_sweep = 0;
@@ -80,6 +93,10 @@ void bench(const LatticeBenchOptions& o, LatticeBenchReport& r) {
       best = std::max(best, bytes / since(t0) * 1e-9);
     }
     r.inplace_samples.push_back(best);
+
+    t0 = Clock::now();
+    for (int s = 0; s < small_steps; ++s) small.collide_stream();
+    r.compute_samples.push_back(small_cells * small_steps / since(t0) * 1e-6);
   }
   if (!lat.check_health(1.0).ok) throw std::runtime_error("benchmark lattice went unstable");
 }
@@ -97,13 +114,11 @@ LatticeBenchReport run_lattice_bench(const LatticeBenchOptions& o) {
   r.options = o;
   r.threads = omp_get_max_threads();
   r.simd_target = lattice::simd_target();
-  if (o.precision == lattice::Precision::single)
-    bench<float>(o, r);
-  else
-    bench<double>(o, r);
+  lattice::with_storage_type(o.precision, [&](auto storage) { bench<decltype(storage)>(o, r); });
   r.sweep_mlups = median(r.sweep_samples);
   r.step_mlups = median(r.step_samples);
   r.inplace19_gbs = median(r.inplace_samples);
+  r.compute_mlups = median(r.compute_samples);
   r.fraction_of_inplace = r.sweep_mlups * 1e6 * r.bytes_per_cell_update / (r.inplace19_gbs * 1e9);
   return r;
 }
@@ -121,9 +136,12 @@ std::string LatticeBenchReport::to_json() const {
   j["mlups"] = {{"sweep", sweep_mlups}, {"step", step_mlups}};
   j["bandwidth_gbs"] = inplace19_gbs;
   j["fraction_of_ceiling"] = fraction_of_inplace;
+  j["compute_mlups"] = compute_mlups;
+  j["compute_cells"] = {kComputeShape.nx, kComputeShape.ny, kComputeShape.nz};
   j["samples"] = {{"sweep_mlups", sweep_samples},
                   {"step_mlups", step_samples},
-                  {"ceiling_gbs", inplace_samples}};
+                  {"ceiling_gbs", inplace_samples},
+                  {"compute_mlups", compute_samples}};
   return j.dump(2);
 }
 
@@ -134,12 +152,15 @@ std::string LatticeBenchReport::to_text() const {
       "  ceiling         {:8.1f} GB/s (19 arrays updated in place, kernel layout, same run)\n"
       "  model           {:8.0f} B per cell update -> sweep moves {:.1f} GB/s\n"
       "  fraction        {:8.3f} of the ceiling\n"
+      "  compute limit   {:8.1f} MLUPS   (the same sweep on {} x {} x {} cells, in cache: {:.2f} "
+      "of it reached)\n"
       "  memory          {:8.1f} B per cell held\n"
       "  (medians of {} alternating rounds)\n",
       options.size, name_of(options.collision), name_of(options.precision), threads, simd_target,
       simd_lanes, sweep_mlups, step_mlups, inplace19_gbs, bytes_per_cell_update,
-      sweep_mlups * bytes_per_cell_update * 1e-3, fraction_of_inplace, memory_bytes_per_cell,
-      sweep_samples.size());
+      sweep_mlups * bytes_per_cell_update * 1e-3, fraction_of_inplace, compute_mlups,
+      kComputeShape.nx, kComputeShape.ny, kComputeShape.nz, step_mlups / compute_mlups,
+      memory_bytes_per_cell, sweep_samples.size());
 }
 
 }  // namespace settler::perf

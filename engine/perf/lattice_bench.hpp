@@ -1,6 +1,13 @@
 // `settler bench lattice`: speed of the fluid sweep against the memory-bandwidth ceiling
 // measured in the same run, on the same arrays.
 //
+// The compute limit: the same sweep on a lattice small enough to stay in cache (kComputeShape:
+// 254 x 16 x 16 cells, rows of 256 with the ghosts; 1.25 MB of populations per thread in 16
+// bits, 2.5 MB in float, in L2 and L3), timed in the same rounds: what the kernel does per
+// second when memory is not the limit, so a fraction of it says how close to compute-bound the
+// big lattice is. Rows are long on purpose: with short rows (62 x 12 x 12) the per-row set-up
+// of 38 pointers, not the arithmetic, limited the rate (390 against 790 MLUPS in float).
+//
 // Bandwidth on the 2-core machine swings between levels over minutes, so kernel and ceiling
 // runs alternate and medians are reported: a fraction computed from numbers taken minutes
 // apart would measure the machine, not the kernel.
@@ -23,6 +30,8 @@ struct LatticeBenchOptions {
   double seconds = 0.6;  // target duration of each timed round
 };
 
+inline constexpr lattice::GridShape kComputeShape{254, 16, 16};
+
 struct LatticeBenchReport {
   LatticeBenchOptions options;
   int threads = 0;
@@ -34,7 +43,8 @@ struct LatticeBenchReport {
   double sweep_mlups = 0, step_mlups = 0;  // medians
   double inplace19_gbs = 0;                // median ceiling
   double fraction_of_inplace = 0;
-  std::vector<double> sweep_samples, step_samples, inplace_samples;
+  double compute_mlups = 0;  // median sweep on kComputeShape (in cache)
+  std::vector<double> sweep_samples, step_samples, inplace_samples, compute_samples;
   std::string to_json() const;
   std::string to_text() const;
 };

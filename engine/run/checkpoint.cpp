@@ -16,13 +16,23 @@ namespace h5 = io::h5;
 
 namespace {
 
+// 16-bit populations are kept as their codes (HDF5 has no type for FP16C; FP16S's codes are
+// its IEEE bits), with the format in the attribute "half_format".
 template <class T>
 hid_t native() {
+  if constexpr (lattice::is_half_v<T>) return H5T_NATIVE_UINT16;
   return sizeof(T) == 4 ? H5T_NATIVE_FLOAT : H5T_NATIVE_DOUBLE;
 }
 template <class T>
 hid_t stored() {
+  if constexpr (lattice::is_half_v<T>) return H5T_STD_U16LE;
   return sizeof(T) == 4 ? H5T_IEEE_F32LE : H5T_IEEE_F64LE;
+}
+// 0: IEEE float or double; 1: FP16S; 2: FP16C.
+template <class T>
+double half_format() {
+  if constexpr (lattice::is_half_v<T>) return T::kFormat == lattice::HalfFormat::ieee ? 1 : 2;
+  return 0;
 }
 
 double read_attribute(hid_t obj, const fs::path& path, const char* name) {
@@ -68,6 +78,7 @@ void write_checkpoint(const fs::path& path, scene::Simulation<T>& sim, std::int6
       h5::write_attribute(file.id, "step", double(step));
       h5::write_attribute(file.id, "lattice_steps", double(fluid.steps()));
       h5::write_attribute(file.id, "precision_bytes", double(sizeof(T)));
+      h5::write_attribute(file.id, "half_format", half_format<T>());
       const std::vector<hsize_t> dims{hsize_t(fluid.raw_elements())};
       for (int q = 0; q < lattice::d3q19::kQ; ++q)
         h5::write_dataset(file.id, tmp, fmt::format("/fluid/f{:02d}", q), dims, fluid.raw_array(q),
@@ -110,7 +121,10 @@ std::int64_t read_checkpoint(const fs::path& path, scene::Simulation<T>& sim) {
   h5::Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
   if (file.id < 0)
     throw std::runtime_error(fmt::format("cannot open {} as a checkpoint", path.string()));
-  if (read_attribute(file.id, path, "precision_bytes") != double(sizeof(T)))
+  const double format =
+      H5Aexists(file.id, "half_format") > 0 ? read_attribute(file.id, path, "half_format") : 0;
+  if (read_attribute(file.id, path, "precision_bytes") != double(sizeof(T)) ||
+      format != half_format<T>())
     throw std::runtime_error(
         fmt::format("{}: written in another precision than the scene's", path.string()));
   const auto step = std::int64_t(read_attribute(file.id, path, "step"));
@@ -139,5 +153,13 @@ template void write_checkpoint<float>(const fs::path&, scene::Simulation<float>&
 template void write_checkpoint<double>(const fs::path&, scene::Simulation<double>&, std::int64_t);
 template std::int64_t read_checkpoint<float>(const fs::path&, scene::Simulation<float>&);
 template std::int64_t read_checkpoint<double>(const fs::path&, scene::Simulation<double>&);
+template void write_checkpoint<lattice::Fp16s>(const fs::path&, scene::Simulation<lattice::Fp16s>&,
+                                               std::int64_t);
+template void write_checkpoint<lattice::Fp16c>(const fs::path&, scene::Simulation<lattice::Fp16c>&,
+                                               std::int64_t);
+template std::int64_t read_checkpoint<lattice::Fp16s>(const fs::path&,
+                                                      scene::Simulation<lattice::Fp16s>&);
+template std::int64_t read_checkpoint<lattice::Fp16c>(const fs::path&,
+                                                      scene::Simulation<lattice::Fp16c>&);
 
 }  // namespace settler::run

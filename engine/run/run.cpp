@@ -452,8 +452,8 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
 }  // namespace
 
 RunResult run_scene(const scene::Scene& s, const RunOptions& o) {
-  if (s.fidelity.precision == lattice::Precision::single) return run_typed<float>(s, o);
-  return run_typed<double>(s, o);
+  return lattice::with_storage_type(
+      s.fidelity.precision, [&](auto storage) { return run_typed<decltype(storage)>(s, o); });
 }
 
 }  // namespace settler::run

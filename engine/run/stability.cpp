@@ -81,5 +81,13 @@ template void StabilityMonitor::after_step(std::int64_t, const lattice::FluidLat
 template void StabilityMonitor::after_step(std::int64_t, const lattice::FluidLattice<double>&,
                                            const std::vector<body::RigidBody>&,
                                            const std::vector<body::Wrench>&, bool);
+template void StabilityMonitor::after_step(std::int64_t,
+                                           const lattice::FluidLattice<lattice::Fp16s>&,
+                                           const std::vector<body::RigidBody>&,
+                                           const std::vector<body::Wrench>&, bool);
+template void StabilityMonitor::after_step(std::int64_t,
+                                           const lattice::FluidLattice<lattice::Fp16c>&,
+                                           const std::vector<body::RigidBody>&,
+                                           const std::vector<body::Wrench>&, bool);
 
 }  // namespace settler::run

@@ -401,6 +401,8 @@ std::vector<contact::Wall> domain_walls(const lattice::FluidConfig& cfg) {
       bool, double, std::shared_ptr<contact::ContactModel>);
 SETTLER_INSTANTIATE(float)
 SETTLER_INSTANTIATE(double)
+SETTLER_INSTANTIATE(lattice::Fp16s)
+SETTLER_INSTANTIATE(lattice::Fp16c)
 #undef SETTLER_INSTANTIATE
 
 }  // namespace settler::scene

@@ -180,9 +180,11 @@ std::vector<Finding> check_validity(const Scene& s, double memory, const Validit
                                                                   lim.min_thickness / thinnest
                                                             : 0.0),
                    built ? "fidelity.deq" : body_field(thinnest_body, "shape.length")});
-  const double bytes = double(s.shape.cells()) * (s.fidelity.precision == lattice::Precision::single
-                                                      ? lim.bytes_per_cell_float
-                                                      : lim.bytes_per_cell_double);
+  const auto p = s.fidelity.precision;
+  const double bytes =
+      double(s.shape.cells()) * (p == lattice::Precision::single    ? lim.bytes_per_cell_float
+                                 : p == lattice::Precision::double_ ? lim.bytes_per_cell_double
+                                                                    : lim.bytes_per_cell_half);
   if (memory > 0 && bytes > lim.memory_fraction * memory)
     out.push_back({true,
                    fmt::format("the lattice needs about {:.1f} GB of {:.1f} GB: lower d_eq or "

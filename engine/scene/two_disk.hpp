@@ -69,7 +69,8 @@ struct ValidityLimits {
   double mach_warn = 0.17;      // warning above: Ma^2 errors grow past ~3 %
   double grid_re_warn = 40;     // u/nu above: past the paper's own 31 (Re 1000 at d_eq 31.88)
   double min_thickness = 1.4142135623730951;  // cells: diagonal links pass through thinner
-  double bytes_per_cell_float = 100, bytes_per_cell_double = 180;  // lattice + bodies + output
+  // lattice + bodies + output
+  double bytes_per_cell_float = 100, bytes_per_cell_double = 180, bytes_per_cell_half = 62;
   double memory_fraction = 0.8;   // of the machine's memory a lattice may take
   double near_gap = 1;            // cells: bodies this close at release are in contact at once
   double domain_margin = 2;       // cells the domain must exceed the largest body by

@@ -78,7 +78,7 @@ TEST(Cli, BadInputIsRefusedByName) {
       {"demo --size 4", "--size"},
       {"demo --re 100000 --size 16", "raise --size"},
       {"demo --collision lbgk", "--collision"},
-      {"demo --precision half", "--precision"},
+      {"demo --precision half16", "--precision"},
       {"bench lattice --size 0", "--size"},
       {"bench lattice --repeat 0", "--repeat"},
       {"frobnicate", "frobnicate"},

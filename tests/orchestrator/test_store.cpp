@@ -143,7 +143,7 @@ TEST(Sweep, EveryErrorNamesTheField) {
   EXPECT_NE(error_of(with("window", {{"start", "25:00"}, {"end", "06:00"}})).find("window.start"),
             std::string::npos);
   EXPECT_NE(error_of(with("threads", 0)).find("sweep.threads"), std::string::npos);
-  EXPECT_NE(error_of(with("fidelity", {{"precision", "half"}})).find("fidelity.precision"),
+  EXPECT_NE(error_of(with("fidelity", {{"precision", "half16"}})).find("fidelity.precision"),
             std::string::npos);
   EXPECT_NE(error_of(with("points", {{0.03, 50}})).find("not both"), std::string::npos);
   // A point the scene builder refuses: named, with the knob to turn.

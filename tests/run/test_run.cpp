@@ -134,14 +134,19 @@ TEST(Run, AnUnwritableDirectoryIsAClearError) {
   EXPECT_THROW(run::run_scene(small_pair(), o), std::exception);
 }
 
-TEST(Run, ResumedFromACheckpointItContinuesBitForBit) {
-  const auto s = checkpointed_pair();
+namespace {
+
+// A run interrupted after 25 steps and resumed from its checkpoint at 15 gives the trajectory of
+// the run that went straight through, to the bit.
+void expect_resume_bit_for_bit(lattice::Precision precision, const std::string& name) {
+  auto s = checkpointed_pair();
+  s.fidelity.precision = precision;
   run::RunOptions o;
   o.progress = false;
-  o.out = scratch("straight");
+  o.out = scratch(("straight-" + name).c_str());
   ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
   // The interrupted run: stopped after 25 steps (its last checkpoint at 15), then resumed.
-  o.out = scratch("interrupted");
+  o.out = scratch(("interrupted-" + name).c_str());
   o.steps = 25;
   ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
   ASSERT_TRUE(fs::exists(o.out / "checkpoint.h5"));
@@ -150,7 +155,7 @@ TEST(Run, ResumedFromACheckpointItContinuesBitForBit) {
   const auto r = run::run_scene(s, o);
   ASSERT_EQ(r.status, run::RunStatus::done) << r.message;
   EXPECT_EQ(read_json(o.out / "result.json")["resumed_from"], 15);
-  const auto a = io::Trajectory::read(o.out.parent_path() / "straight" / "trajectory.h5");
+  const auto a = io::Trajectory::read(o.out.parent_path() / ("straight-" + name) / "trajectory.h5");
   const auto b = io::Trajectory::read(o.out / "trajectory.h5");
   for (std::size_t k = 0; k < 2; ++k) {
     ASSERT_EQ(a.bodies()[k].size(), 40u);
@@ -169,6 +174,37 @@ TEST(Run, ResumedFromACheckpointItContinuesBitForBit) {
     EXPECT_EQ(a.episodes()[i].first, b.episodes()[i].first);
     EXPECT_EQ(a.episodes()[i].last, b.episodes()[i].last);
     EXPECT_EQ(a.episodes()[i].min_gap, b.episodes()[i].min_gap);
+  }
+}
+
+}  // namespace
+
+TEST(Run, ResumedFromACheckpointItContinuesBitForBit) {
+  expect_resume_bit_for_bit(lattice::Precision::single, "float");
+}
+
+// Issue 16: 16-bit storage resumes to the bit as well (the codes are checkpointed as they are).
+TEST(Run, AHalfPrecisionRunResumesBitForBitInEitherFormat) {
+  expect_resume_bit_for_bit(lattice::Precision::half, "half");
+  expect_resume_bit_for_bit(lattice::Precision::half_c, "half-c");
+}
+
+// A checkpoint of one 16-bit format is not read as the other (same size, other meaning).
+TEST(Run, AHalfCheckpointIsNotResumedInTheOtherFormat) {
+  auto s = checkpointed_pair();
+  s.fidelity.precision = lattice::Precision::half;
+  run::RunOptions o;
+  o.progress = false;
+  o.out = scratch("half-then-half-c");
+  o.steps = 25;
+  ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
+  s.fidelity.precision = lattice::Precision::half_c;
+  scene::Simulation<lattice::Fp16c> sim(s);
+  try {
+    run::read_checkpoint(o.out / "checkpoint.h5", sim);
+    FAIL() << "an FP16S checkpoint was read as FP16C";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("another precision"), std::string::npos) << e.what();
   }
 }
 
