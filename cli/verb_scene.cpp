@@ -105,22 +105,34 @@ void add_scene(CLI::App& app) {
   auto* list = scene->add_subcommand(
       "presets", "The fidelity presets: what each is for and what a job costs at it here");
   auto mlups = std::make_shared<double>(orchestrator::kFallbackMlupsPerThread);
-  list->add_option("--mlups", *mlups, "MLUPS per thread to cost them at (default: measured here)")
+  list->add_option("--mlups", *mlups,
+                   "MLUPS per thread of a coupled two-disk step to cost them at (default: "
+                   "measured here, docs/PERFORMANCE.md)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  list->callback([mlups] {
-    std::printf("%-9s %6s %10s %7s %10s  %s\n", "preset", "d_eq", "cells", "steps", "s/job/thr",
-                "purpose");
+  auto threads = std::make_shared<int>(2);
+  list->add_option("--threads", *threads, "Threads per job for the minutes")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  list->callback([mlups, threads] {
+    std::printf("%-9s %6s %10s %7s %9s %10s %8s  %s\n", "preset", "d_eq", "cells", "steps",
+                "updates", "s/job/thr", "min/job", "purpose");
     for (const auto& q : scene::fidelity_presets()) {
       // The Figure 12 point as the yardstick: cells x steps of one two-disk job.
       scene::TwoDiskParameters t;
       t.istar = 5.97e-3, t.re = 100, t.deq = q.deq, t.u_ref = q.u_ref;
       const auto s = scene::two_disk_scene(t);
       const double updates = double(s.shape.cells()) * double(s.steps);
-      std::printf("%-9s %6g %10lld %7lld %10.0f  %s\n", q.name.c_str(), q.deq,
-                  (long long)s.shape.cells(), (long long)s.steps, updates / (*mlups * 1e6),
-                  q.purpose.c_str());
+      const double per_thread = updates / (*mlups * 1e6);
+      std::printf("%-9s %6g %10lld %7lld %9.2e %10.0f %8.1f  %s\n", q.name.c_str(), q.deq,
+                  (long long)s.shape.cells(), (long long)s.steps, updates, per_thread,
+                  per_thread / *threads / 60, q.purpose.c_str());
     }
+    std::printf(
+        "\nA job runs at least its steps (three domain heights at u_ref) and, until its labels "
+        "settle, at most %.1f x them; min/job: its least length on %d threads at %.0f MLUPS per "
+        "thread.\n",
+        scene::kDefaultUntilSettled.cap, *threads, *mlups);
   });
 
   // The JSON Schemas, from the readers' own tables (schema/*.schema.json are these; a test

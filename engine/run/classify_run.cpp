@@ -79,7 +79,7 @@ void withhold_unless_done(json& c, std::optional<RunStatus> s) {
                 "): only a finished run is labelled; the decisions show where it stood";
 }
 
-json classify_directory(const std::filesystem::path& dir) {
+json classify_directory(const std::filesystem::path& dir, std::int64_t until_step) {
   const auto scene_path = dir / "scene.json", trajectory_path = dir / "trajectory.h5";
   if (!std::filesystem::is_directory(dir))
     throw std::runtime_error(dir.string() + ": not a run directory");
@@ -109,7 +109,10 @@ json classify_directory(const std::filesystem::path& dir) {
     } catch (const json::exception&) {
     }
   }
-  json c = classify_trajectory(s, io::Trajectory::read(trajectory_path), gravity_scale);
+  auto trajectory = io::Trajectory::read(trajectory_path);
+  if (until_step > 0) trajectory.truncate_after(until_step);
+  json c = classify_trajectory(s, trajectory, gravity_scale);
+  if (until_step > 0) c["until_step"] = until_step;
   // A run still going (no result yet) or of unknown state is described, not labelled.
   withhold_unless_done(c, status);
   return c;

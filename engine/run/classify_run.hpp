@@ -6,6 +6,7 @@
 // decisions), the features it was made from and the thresholds used.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -39,6 +40,8 @@ void withhold_unless_done(nlohmann::json& classification, std::optional<RunStatu
 
 // Throws std::runtime_error naming the file when DIR lacks a readable scene or trajectory.
 // The run's status and the gravity it used are read from DIR/result.json where there is one.
-nlohmann::json classify_directory(const std::filesystem::path& dir);
+// until_step > 0: the trajectory as it stood after that step (what a shorter run would have
+// been labelled; the run-length study of issue 16); rows past it are dropped.
+nlohmann::json classify_directory(const std::filesystem::path& dir, std::int64_t until_step = 0);
 
 }  // namespace settler::run

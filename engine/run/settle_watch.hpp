@@ -39,12 +39,15 @@ class SettleWatch {
     std::int64_t step;
     std::string pattern, contact_regime;
     bool settled;
+    double confidence;  // the smaller of the two labels' confidences
   };
   Check check(std::int64_t k, const io::Trajectory& t) const;
 
   Labeller labeller_;
-  std::int64_t steps_, every_, first_, cap_;
-  std::string off_why_;  // why the run has a fixed length (empty: it is watched)
+  std::int64_t steps_, least_, every_, first_, cap_;
+  double confidence_;          // needed at two checks for an end before steps_
+  std::int64_t ended_at_ = 0;  // the check that ended the run
+  std::string off_why_;        // why the run has a fixed length (empty: it is watched)
   std::vector<Check> checks_;
   bool ended_settled_ = false;
 };

@@ -38,13 +38,18 @@ io::Trajectory rows_up_to(std::int64_t last) {
   return t;
 }
 
-// Labels by the last step recorded: {pattern, settled} from the script's entry at or before it.
-run::SettleWatch::Labeller script(std::map<std::int64_t, std::pair<int, bool>> at) {
-  return [at](const io::Trajectory& t) {
+// Labels by the last step recorded: {pattern, settled} from the script's entry at or before it,
+// with both labels' confidence `confidence` (the classifier's scale, 0..1).
+run::SettleWatch::Labeller script(std::map<std::int64_t, std::pair<int, bool>> at,
+                                  double confidence = 0.5) {
+  return [at, confidence](const io::Trajectory& t) {
     const std::int64_t k = t.bodies()[0].empty() ? 0 : t.bodies()[0].back().step;
     auto it = at.upper_bound(k);
     const auto [pattern, settled] = it == at.begin() ? std::pair{0, false} : std::prev(it)->second;
-    return json{{"pattern", pattern}, {"contact_regime", "single"}, {"settled", settled}};
+    return json{{"pattern", pattern},
+                {"contact_regime", "single"},
+                {"settled", settled},
+                {"confidence", {{"pattern", confidence}, {"contact_regime", confidence + 0.1}}}};
   };
 }
 
@@ -127,6 +132,54 @@ TEST(UntilSettled, AWatchOfAScenesThatCannotBeLabelledKeepsItsLength) {
   EXPECT_NE(r["watch"].get<std::string>().find("two free disks"), std::string::npos) << r;
 }
 
+// Early ends (issue 16): with least 0.5 the checks start at 40 (one before 50, on the grid
+// through steps); confident settled labels at 40 and 50 end the run at 50.
+TEST(UntilSettled, ConfidentSettledLabelsEndARunEarly) {
+  const auto s = watched(100, {2.5, 0.1, 0.5, 0.6});
+  run::SettleWatch w(s, 100, script({{1, {4, true}}}, 0.8));
+  EXPECT_TRUE(w.due(40));
+  EXPECT_FALSE(w.due(30));
+  EXPECT_EQ(run_watch(w), 50);
+  const auto r = w.report(50, run::RunStatus::done);
+  EXPECT_EQ(r["ended_by"], "settled early");
+  EXPECT_EQ(r["least_steps"], 50);
+  EXPECT_EQ(r["steps_requested"], 100);
+  EXPECT_DOUBLE_EQ(r["checks"][1]["confidence"].get<double>(), 0.8);  // the smaller label's
+}
+
+TEST(UntilSettled, LabelsBelowTheConfidenceRunTheirStepsAndEndThereAsSettled) {
+  const auto s = watched(100, {2.5, 0.1, 0.5, 0.6});
+  run::SettleWatch w(s, 100, script({{1, {4, true}}}, 0.55));
+  EXPECT_EQ(run_watch(w), 100);  // past steps the confidence is not asked for
+  EXPECT_EQ(w.report(100, run::RunStatus::done)["ended_by"], "settled");
+}
+
+TEST(UntilSettled, AnEarlyEndNeedsTwoAgreeingChecksAtOrPastTheLeastSteps) {
+  const auto s = watched(100, {2.5, 0.1, 0.5, 0.6});
+  // Settled on 2 at 40, on 3 from 50: the two checks disagree at 50, agree at 60.
+  run::SettleWatch a(s, 100, script({{1, {2, true}}, {50, {3, true}}}, 0.9));
+  EXPECT_EQ(run_watch(a), 60);
+  // Unsettled until 70: the first agreeing pair is 70, 80.
+  run::SettleWatch b(s, 100, script({{1, {3, false}}, {70, {3, true}}}, 0.9));
+  EXPECT_EQ(run_watch(b), 80);
+  // Confident but never settled: to the cap.
+  run::SettleWatch c(s, 100, script({{1, {3, false}}}, 0.9));
+  EXPECT_EQ(run_watch(c), 250);
+  EXPECT_EQ(c.report(250, run::RunStatus::done)["ended_by"], "cap");
+}
+
+TEST(UntilSettled, LeastStepsAreClampedToTwoChecksAndTheGridGoesThroughSteps) {
+  EXPECT_EQ(scene::least_steps({2.5, 0.1, 0.2, 0.6}, 100), 20);
+  EXPECT_EQ(scene::least_steps({2.5, 0.3, 0.2, 0.6}, 100), 60);  // two checks of 30
+  EXPECT_EQ(scene::least_steps({0, 0.1, 0.2, 0.6}, 100), 100);   // off: exactly steps
+  const auto s = watched(95, {2.5, 0.1, 0.5, 0.6});              // every 10 (9.5 rounded)
+  run::SettleWatch w(s, 95, script({{1, {4, true}}}, 0.8));
+  EXPECT_TRUE(w.due(95));
+  EXPECT_TRUE(w.due(45));
+  EXPECT_FALSE(w.due(50));
+  EXPECT_EQ(run_watch(w), 55);  // checks 45, 55: the first at or past 48
+}
+
 // A real run: tiny, so its labels never settle; it goes to its cap, records the checks, and a
 // run stopped past its steps resumes to the same end, bit for bit.
 TEST(UntilSettled, ARealRunPastItsStepsResumesToTheSameEnd) {
@@ -165,6 +218,42 @@ TEST(UntilSettled, ARealRunPastItsStepsResumesToTheSameEnd) {
   EXPECT_EQ(b2.json["until_settled"]["checks"], a.json["until_settled"]["checks"]);
   const auto ta = io::Trajectory::read(root / "straight" / "trajectory.h5");
   const auto tb = io::Trajectory::read(o.out / "trajectory.h5");
+  ASSERT_EQ(ta.bodies()[1].size(), tb.bodies()[1].size());
+  EXPECT_EQ(ta.bodies()[1].back().pose.position, tb.bodies()[1].back().pose.position);
+}
+
+// The same tiny real run allowed to end early: its labels are not settled, so it does not; the
+// checks start earlier (from 10: one before 20 on the grid through 40) and, because checks only
+// read, its trajectory is the one of the run without early ends, to the bit.
+TEST(UntilSettled, ARealRunAllowedToEndEarlyOnlyChecksEarlier) {
+  scene::TwoDiskParameters p;
+  p.deq = 4;
+  p.steps = 40;
+  p.trajectory_every = 1;
+  p.checkpoint_every = 1000;
+  p.until_settled = {2, 0.25, 0.5, 0.0};
+  auto s = scene::two_disk_scene(p);
+  s.shape = {20, 40, 20};
+  for (auto& b : s.bodies) b.initial.position = body::Vec3(10, b.initial.position.y() - 100, 10);
+  const fs::path root = fs::temp_directory_path() / "settler-test-early-end";
+  fs::remove_all(root);
+  run::RunOptions o;
+  o.progress = false;
+  o.out = root / "early";
+  const auto a = run::run_scene(s, o);
+  ASSERT_EQ(a.status, run::RunStatus::done) << a.message;
+  const auto& u = a.json["until_settled"];
+  EXPECT_EQ(u["least_steps"], 20);
+  EXPECT_EQ(u["checks"][0]["step"], 10);
+  ASSERT_FALSE(u["checks"][0]["settled"].get<bool>()) << "a deq 4 run settled: pick another";
+  EXPECT_EQ(u["ended_by"], "cap");
+  s.until_settled.least = 1;
+  o.out = root / "fixed";
+  const auto b = run::run_scene(s, o);
+  ASSERT_EQ(b.status, run::RunStatus::done) << b.message;
+  EXPECT_EQ(b.steps, a.steps);
+  const auto ta = io::Trajectory::read(root / "early" / "trajectory.h5");
+  const auto tb = io::Trajectory::read(root / "fixed" / "trajectory.h5");
   ASSERT_EQ(ta.bodies()[1].size(), tb.bodies()[1].size());
   EXPECT_EQ(ta.bodies()[1].back().pose.position, tb.bodies()[1].back().pose.position);
 }

@@ -1,0 +1,102 @@
+#!/usr/bin/env python3
+"""Tables of bench/step-budget.sh's runs (docs/ACCURACY.md "Fewer steps per job").
+
+  /usr/bin/python3 bench/step_budget.py OUT_DIR [SETTLER_BINARY]
+
+u_ref: the settling disk's C_D and the pair's drag against the u_ref 0.04 run. The pair's drag of
+a disk is its mean vertical hydrodynamic force over the second half of the run, made
+dimensionless with its own mean fall speed there: F / (rho U^2 d_eq^2).
+Run length: each highlighted point labelled whole and as it stood at half its requested steps
+(settler classify --until), with the features the labels come from.
+"""
+import glob
+import json
+import os
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+
+
+def pair_drag(run, deq):
+    f = h5py.File(os.path.join(run, "trajectory.h5"), "r")
+    out = []
+    for name in ("leading", "trailing"):
+        g = f["bodies"][name]
+        fy = np.asarray(g["hydro_force"])[:, 1]
+        vy = np.asarray(g["velocity"])[:, 1]
+        h = len(fy) // 2
+        out.append(np.mean(fy[h:]) / (np.mean(vy[h:]) ** 2 * deq * deq))
+    return out
+
+
+def uref_tables(out):
+    path = os.path.join(out, "disk.jsonl")
+    if os.path.exists(path):
+        rows = [json.loads(l) for l in open(path) if l.strip()]
+        print("\n| d_eq | Re_dc target | u_ref | Re_dc | C_D | C_D vs u_ref 0.04 | steps | seconds |")
+        print("|---|---|---|---|---|---|---|---|")
+        for r in sorted(rows, key=lambda r: (r["re_target"], r["u_ref"])):
+            ref = [x for x in rows if x["re_target"] == r["re_target"] and x["u_ref"] == 0.04]
+            rel = r["cd"] / ref[0]["cd"] - 1 if ref else float("nan")
+            print(f"| {r['deq']:g} | {r['re_target']:g} | {r['u_ref']:g} | {r['re']:.2f} | "
+                  f"{r['cd']:.4f} | {rel:+.2%} | {r['steps']} | {r['seconds']:.0f} |")
+    runs = sorted(glob.glob(os.path.join(out, "pair-u*/result.json")))
+    if not runs:
+        return
+    base = os.path.join(out, "pair-u0.04")
+    print("\n| u_ref | Re | pattern | contacts | steps | ended by | drag leading / trailing | "
+          "vs u_ref 0.04 | seconds |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for path in runs:
+        run = os.path.dirname(path)
+        r = json.load(open(path))
+        deq = r["parameters"]["deq"]
+        d = pair_drag(run, deq)
+        vs = "-"
+        if os.path.exists(os.path.join(base, "trajectory.h5")):
+            b = pair_drag(base, deq)
+            vs = f"{d[0] / b[0] - 1:+.2%} / {d[1] / b[1] - 1:+.2%}"
+        print(f"| {r['parameters']['u_ref']:g} | {r['re_measured']:.1f} | {r['pattern']} | "
+              f"{r['contact_regime']} | {r['steps']} | {r['until_settled']['ended_by']} | "
+              f"{d[0]:.3f} / {d[1]:.3f} | {vs} | {r['seconds']:.0f} |")
+
+
+def brief(c):
+    conf = c.get("confidence", {})
+    bodies = c.get("features", {}).get("bodies", [])
+    amps = " / ".join(f"{b.get('theta_amplitude_deg', 0):.1f}" for b in bodies)
+    contacts = len(c.get("features", {}).get("contact", {}).get("contacts", []))
+    return (f"{c['pattern']} ({conf.get('pattern', 0):.2f}), {c['contact_regime']} "
+            f"({conf.get('contact_regime', 0):.2f}), swing {amps} deg, {contacts} contacts")
+
+
+def length_table(out, binary):
+    runs = sorted(glob.glob(os.path.join(out, "length-*/result.json")))
+    if not runs:
+        return
+    print("\n| point | Re | steps run (requested) | ended by | whole run | at half the requested steps |")
+    print("|---|---|---|---|---|---|")
+    for path in runs:
+        run = os.path.dirname(path)
+        r = json.load(open(path))
+        half = r["steps_requested"] // 2
+        whole = json.loads(subprocess.run([binary, "classify", run], capture_output=True,
+                                          text=True, check=True).stdout)
+        part = json.loads(subprocess.run([binary, "classify", run, "--until", str(half)],
+                                         capture_output=True, text=True, check=True).stdout)
+        print(f"| {os.path.basename(run)[7:]} | {r['re_measured']:.1f} | {r['steps']} "
+              f"({r['steps_requested']}) | {r['until_settled']['ended_by']} | {brief(whole)} | "
+              f"{brief(part)} |")
+
+
+def main():
+    out = sys.argv[1]
+    binary = sys.argv[2] if len(sys.argv) > 2 else "build/cli/settler"
+    uref_tables(out)
+    length_table(out, binary)
+
+
+if __name__ == "__main__":
+    main()
