@@ -65,15 +65,20 @@ void bench(const CoupledBenchOptions& o, CoupledBenchReport& r) {
   coupled.add(scene::make_integrate_bodies<T>(false));
 
   for (int s = 0; s < 3; ++s) coupled.step();  // warm-up, bodies in place
-  std::vector<double> fl, cp;
+  std::vector<double> fl, cp, sw;
   for (int rep = 0; rep < o.repeats; ++rep) {
+    // The sweep alone on the same box (the walls' pass left out), the floor of the fluid step.
     auto t0 = Clock::now();
+    for (int s = 0; s < o.steps; ++s) fluid.collide_stream();
+    sw.push_back(std::chrono::duration<double>(Clock::now() - t0).count() / o.steps * 1e3);
+    t0 = Clock::now();
     for (int s = 0; s < o.steps; ++s) fluid_only.step();
     fl.push_back(std::chrono::duration<double>(Clock::now() - t0).count() / o.steps * 1e3);
     t0 = Clock::now();
     for (int s = 0; s < o.steps; ++s) coupled.step();
     cp.push_back(std::chrono::duration<double>(Clock::now() - t0).count() / o.steps * 1e3);
   }
+  r.sweep_only_ms = median(sw);
   r.fluid_step_ms = median(fl);
   r.coupled_step_ms = median(cp);
   r.ratio = r.coupled_step_ms / r.fluid_step_ms;
@@ -105,7 +110,10 @@ std::string CoupledBenchReport::to_json() const {
   j["threads"] = threads;
   j["simd"] = {{"target", lattice::simd_target()}};
   j["cells"] = {shape.nx, shape.ny, shape.nz};
+  j["sweep_only_ms"] = sweep_only_ms;
   j["fluid_step_ms"] = fluid_step_ms;
+  j["fluid_over_sweep"] = fluid_step_ms / sweep_only_ms;
+  j["bodies_ms"] = coupled_step_ms - fluid_step_ms;
   j["coupled_step_ms"] = coupled_step_ms;
   j["ratio"] = ratio;
   for (const auto& e : effects) j["effects"][e.name] = e.seconds;
@@ -115,11 +123,14 @@ std::string CoupledBenchReport::to_json() const {
 std::string CoupledBenchReport::to_text() const {
   std::string s = fmt::format(
       "paper set-up at d_eq = {}: {} x {} x {} cells, two AR 0.1 disks, {} {} threads, {}\n"
-      "  fluid-only step   {:8.2f} ms\n  coupled step      {:8.2f} ms\n  ratio             "
+      "  sweep alone       {:8.2f} ms\n"
+      "  fluid-only step   {:8.2f} ms   ({:.3f} x the sweep: the walls' pass)\n"
+      "  coupled step      {:8.2f} ms   (the disks' own work {:.2f} ms)\n  ratio             "
       "{:8.3f}\n"
       "  seconds per effect over the coupled rounds:\n",
       options.deq, shape.nx, shape.ny, shape.nz, name_of(options.precision), threads,
-      lattice::simd_target(), fluid_step_ms, coupled_step_ms, ratio);
+      lattice::simd_target(), sweep_only_ms, fluid_step_ms, fluid_step_ms / sweep_only_ms,
+      coupled_step_ms, coupled_step_ms - fluid_step_ms, ratio);
   for (const auto& e : effects) s += fmt::format("    {:<18} {:8.3f}\n", e.name, e.seconds);
   return s;
 }

@@ -28,7 +28,8 @@ struct CoupledBenchReport {
   lattice::GridShape shape;
   int threads = 0;
   double fluid_step_ms = 0, coupled_step_ms = 0, ratio = 0;  // medians
-  std::vector<scene::EffectTiming> effects;                  // coupled rounds, summed
+  double sweep_only_ms = 0;  // median of the sweep alone on the same box (no walls pass)
+  std::vector<scene::EffectTiming> effects;  // coupled rounds, summed
   std::size_t links = 0, solid_cells = 0;
   std::string to_json() const;
   std::string to_text() const;
