@@ -302,9 +302,14 @@ std::string JobSpec::params() const {
     j["perturbation"] = {{"tilt", normalised(perturbation.tilt)},
                          {"offset", normalised(perturbation.offset)},
                          {"seed", perturbation.seed}};
-  if (until_settled.on())
+  if (until_settled.on()) {
     j["until_settled"] = {{"cap", normalised(until_settled.cap)},
                           {"check_every", normalised(until_settled.check_every)}};
+    if (until_settled.least < 1) {  // early ends (older jobs' keys stay as they were)
+      j["until_settled"]["least"] = normalised(until_settled.least);
+      j["until_settled"]["confidence"] = normalised(until_settled.confidence);
+    }
+  }
   return j.dump();  // object keys sorted: canonical
 }
 

@@ -75,9 +75,8 @@ int run(Options o) {
         "grid %d x %d x %d, nu %.5f, tau %.4f, g %.3e, d_c %.2f, l_c %.2f, %s, MRT%s, relaxation "
         "%d, cover impulses %s%s%s\n\n",
         cfg.shape.nx, cfg.shape.ny, cfg.shape.nz, nu, cfg.collision.tau, g, dc, lc,
-        sizeof(T) == 4 ? "float" : "double", tank_bottom ? ", tank bottom" : "", relaxation,
-        cover.c_str(), no_average ? ", no force averaging" : "",
-        conventional ? ", conventional exchange" : "");
+        precision.c_str(), tank_bottom ? ", tank bottom" : "", relaxation, cover.c_str(),
+        no_average ? ", no force averaging" : "", conventional ? ", conventional exchange" : "");
     std::printf(
         "| step | y | z - z0 | x - x0 | u_y | Re (d_c) | theta (deg) |\n"
         "|---|---|---|---|---|---|---|\n");

@@ -7,8 +7,9 @@
 //   FP16C  sign, 4 exponent bits, 11 mantissa bits, bias 15: normal numbers from 2^-14 up to
 //          just below 2, subnormals down to 2^-25; one more bit than FP16S everywhere below 2,
 //          where every delta-population of a healthy flow lies (|f - w| < 1). No inf or NaN:
-//          anything at or above 2 (or NaN) saturates to the largest value, which the lattice's
-//          health check reports as a blow-up.
+//          anything at or above 2 (or NaN) saturates to the largest value, which
+//          largest_population() reports as infinite and the run's stability monitor as a
+//          divergence.
 // Both round to nearest, ties to even, and share one construction (normal numbers are the
 // float's bits shifted, subnormals a scaled integer), so one scalar and one SIMD path
 // (half_ops.hpp) serve both, bit for bit.

@@ -334,7 +334,7 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
   const std::int64_t last = watch.last_step();
   RunOutputs<T> out(s, o, sim, steps, last);
   const std::int64_t first = start.resume ? out.resume() : 1;
-  if (start.resume) watch.replay(out.trajectory(), first - 1);
+  const bool ended = start.resume && watch.replay(out.trajectory(), first - 1);
   const double mass0 = sim.fluid().total_mass();  // (of this leg, on a resume)
   StabilityLimits limits;
   limits.fluid_every = std::max(1, o.health_every);
@@ -345,7 +345,7 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
   r.status = RunStatus::done;
   std::int64_t done = first - 1;
   try {
-    for (std::int64_t k = first; k <= last; ++k) {
+    for (std::int64_t k = first; !ended && k <= last; ++k) {
       sim.step();
       done = k;
       // Before anything of this step is recorded: no non-finite value reaches the outputs (a

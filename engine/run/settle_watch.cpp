@@ -12,7 +12,7 @@ namespace {
 // The checks lie on a grid through `steps` itself, so a run settled by then ends exactly there;
 // the first one falls one check before the least steps.
 std::int64_t first_check(std::int64_t steps, std::int64_t least, std::int64_t every) {
-  const std::int64_t before = (steps - least + every - 1) / every;  // checks in [least, steps)
+  const std::int64_t before = (steps - least) / every;  // grid points in [least, steps)
   return std::max<std::int64_t>(every, steps - (before + 1) * every);
 }
 
@@ -59,6 +59,11 @@ SettleWatch::Check SettleWatch::check(std::int64_t k, const io::Trajectory& t) c
 bool SettleWatch::settled_at(std::int64_t k, const io::Trajectory& t) {
   if (!due(k)) return false;
   checks_.push_back(check(k, t));
+  return ends_at_last_check();
+}
+
+bool SettleWatch::ends_at_last_check() {
+  const std::int64_t k = checks_.empty() ? 0 : checks_.back().step;
   if (k < least_ || checks_.size() < 2) return false;
   const auto &now = checks_.back(), &before = checks_[checks_.size() - 2];
   ended_settled_ = now.settled && before.settled && now.pattern == before.pattern &&
@@ -70,13 +75,16 @@ bool SettleWatch::settled_at(std::int64_t k, const io::Trajectory& t) {
   return ended_settled_;
 }
 
-void SettleWatch::replay(const io::Trajectory& t, std::int64_t done) {
+bool SettleWatch::replay(const io::Trajectory& t, std::int64_t done) {
   checks_.clear();
   for (std::int64_t k = first_; off_why_.empty() && k <= done; k += every_) {
     io::Trajectory then = t;
     then.truncate_after(k);
     checks_.push_back(check(k, then));
   }
+  // A run stopped at a check step drained before that check's end test: apply it now.
+  ended_settled_ = false;
+  return !checks_.empty() && checks_.back().step == done && ends_at_last_check();
 }
 
 json SettleWatch::report(std::int64_t done, RunStatus status) const {

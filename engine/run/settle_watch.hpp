@@ -29,7 +29,9 @@ class SettleWatch {
   // After step k: true when a check falls on k and finds the labels settled and unchanged.
   bool settled_at(std::int64_t k, const io::Trajectory& t);
   // On a resume after step `done`: the checks up to it, from the trajectory as it was then.
-  void replay(const io::Trajectory& t, std::int64_t done);
+  // True when the run ends at `done` (a check fell on it and its end test holds: the run was
+  // stopped just before that test).
+  bool replay(const io::Trajectory& t, std::int64_t done);
   // result.json's "until_settled": what ended the run, and the checks.
   nlohmann::json report(std::int64_t done, RunStatus status) const;
   bool due(std::int64_t k) const;  // a check falls on step k
@@ -42,6 +44,7 @@ class SettleWatch {
     double confidence;  // the smaller of the two labels' confidences
   };
   Check check(std::int64_t k, const io::Trajectory& t) const;
+  bool ends_at_last_check();  // the end rule on the last two checks; records the end
 
   Labeller labeller_;
   std::int64_t steps_, least_, every_, first_, cap_;

@@ -49,6 +49,13 @@ void StabilityMonitor::after_step(std::int64_t step, const lattice::FluidLattice
   if (step % l_.fluid_every != 0 && !last) return;
   const double largest = fluid.largest_population();
   if (std::isfinite(largest)) max_population_ = std::max(max_population_, largest);
+  // In 16 bits an overflow is itself the blow-up: FP16C saturates (its health check would see
+  // a finite 2), FP16S keeps inf, and either way the value is gone. (Float and double keep the
+  // health check's judgement, unchanged.)
+  if constexpr (lattice::is_half_v<T>)
+    if (!std::isfinite(largest))
+      throw Diverged(step, "fluid", "population", largest,
+                     "a population overflowed its 16-bit storage (inf, NaN or saturated)");
   if (largest <= l_.population_alarm && step % l_.health_every != 0 && !last) return;
   const auto h = fluid.check_health(l_.max_fluid_speed);
   ++checks_;

@@ -32,8 +32,9 @@ std::int64_t check_interval(const UntilSettled& u, std::int64_t steps) {
 
 std::int64_t least_steps(const UntilSettled& u, std::int64_t steps) {
   if (!u.on() || u.least >= 1) return steps;
-  return std::clamp<std::int64_t>(std::llround(u.least * double(steps)),
-                                  2 * check_interval(u, steps), steps);
+  // At least two checks' worth (never more than steps itself).
+  const std::int64_t floor = std::min(2 * check_interval(u, steps), steps);
+  return std::clamp<std::int64_t>(std::llround(u.least * double(steps)), floor, steps);
 }
 
 std::int64_t step_cap(const UntilSettled& u, std::int64_t steps) {

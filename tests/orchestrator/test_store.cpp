@@ -243,6 +243,29 @@ TEST(Sweep, ThePerturbationIsPartOfTheIdentityAndReadsBack) {
   }
 }
 
+// Early ends (issue 16): least and confidence reach the job (the daemon rebuilds each job from
+// its stored parameters) and its identity; a sweep without them keeps its old keys.
+TEST(Sweep, EarlyEndsArePartOfTheIdentityAndReachTheJob) {
+  const auto base = sweep_from_json(tiny_sweep("e", {50})).jobs().at(0);
+  EXPECT_EQ(json::parse(base.params())["until_settled"].count("least"), 0u);
+  json d = tiny_sweep("e", {50});
+  d["until_settled"] = {{"cap", 2.5}, {"least", 0.5}, {"confidence", 0.7}};
+  const auto early = sweep_from_json(d).jobs().at(0);
+  EXPECT_NE(base.key(), early.key());
+  const auto back = job_from_params(early.params());
+  EXPECT_DOUBLE_EQ(back.until_settled.least, 0.5);
+  EXPECT_DOUBLE_EQ(back.until_settled.confidence, 0.7);
+  EXPECT_DOUBLE_EQ(back.scene_parameters(0).until_settled.least, 0.5);
+  EXPECT_EQ(back.key(), early.key());
+  d["until_settled"] = {{"cap", 2.5}, {"least", 0.1}};
+  try {
+    sweep_from_json(d);
+    ADD_FAILURE() << "least 0.1 was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("until_settled.least"), std::string::npos) << e.what();
+  }
+}
+
 // Issue 20: run.steps 1.5 ran as 1 step although the schema says integer.
 TEST(Sweep, IntegersAreIntegersNeverTruncated) {
   for (const char* field : {"steps", "checkpoint_every", "trajectory_every"}) {

@@ -43,8 +43,8 @@ const validation::HardCase& find(const std::vector<validation::HardCase>& all,
 
 // Steps of a quiet lattice, each seen by the monitor; from `spoil_at` on, `spoil` damages it
 // after every step (an instability that persists); returns the step it was caught at.
-template <class F>
-std::int64_t first_alarm(lattice::FluidLattice<float>& fluid, std::int64_t spoil_at, F spoil,
+template <class T, class F>
+std::int64_t first_alarm(lattice::FluidLattice<T>& fluid, std::int64_t spoil_at, F spoil,
                          std::string& part, std::string& quantity) {
   run::StabilityMonitor m;
   std::vector<body::RigidBody> none;
@@ -75,6 +75,23 @@ TEST(StabilityMonitor, ANonFiniteValueInTheFluidIsCaughtAtTheNextScan) {
   EXPECT_LE(at, 40);  // the next scan (every 20 steps)
   EXPECT_EQ(part, "fluid");
   EXPECT_EQ(quantity, "non-finite value");
+}
+
+// Review of issue 16: FP16C has no inf or NaN, a blow-up saturates and decodes as a finite 2;
+// the monitor takes the saturated code itself as the divergence (in a solid cell too, where
+// the health check does not look).
+TEST(StabilityMonitor, ASaturated16BitPopulationIsADivergence) {
+  lattice::FluidLattice<lattice::Fp16c> fluid(box(12));
+  fluid.initialize([](int, int, int) { return std::array<double, 4>{0, 0, 0, 0}; });
+  fluid.set_fluid(5, 6, 7, false);
+  std::string part, quantity;
+  const auto at = first_alarm(
+      fluid, 37, [](auto& f) { f.set_post_collision(5, 6, 7, 3, lattice::Fp16c(1e30f)); }, part,
+      quantity);
+  EXPECT_GE(at, 37);
+  EXPECT_LE(at, 40);
+  EXPECT_EQ(part, "fluid");
+  EXPECT_EQ(quantity, "population");
 }
 
 TEST(StabilityMonitor, AFluidSpeedPastTheLimitIsCaughtAtTheNextScan) {

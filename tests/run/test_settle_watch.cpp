@@ -122,6 +122,20 @@ TEST(UntilSettled, AResumedWatchReplaysItsChecksAndEndsWhereTheUninterruptedOneD
   EXPECT_EQ(resumed.report(end, run::RunStatus::done), straight.report(end, run::RunStatus::done));
 }
 
+// Review of issue 16: a run stopped at a check step drains before that check's end test; its
+// resume must apply it, not run on past where the uninterrupted run ended.
+TEST(UntilSettled, AResumeAtTheCheckThatEndsTheRunEndsThere) {
+  const auto s = watched(100, {2.5, 0.1});
+  const auto labels = script({{1, {2, false}}, {170, {5, true}}});
+  run::SettleWatch straight(s, 100, labels);
+  ASSERT_EQ(run_watch(straight), 180);
+  run::SettleWatch resumed(s, 100, labels);
+  EXPECT_TRUE(resumed.replay(rows_up_to(180), 180));
+  EXPECT_EQ(resumed.report(180, run::RunStatus::done), straight.report(180, run::RunStatus::done));
+  run::SettleWatch earlier(s, 100, labels);
+  EXPECT_FALSE(earlier.replay(rows_up_to(175), 175));  // not a check step: the run goes on
+}
+
 TEST(UntilSettled, AWatchOfAScenesThatCannotBeLabelledKeepsItsLength) {
   auto s = watched(100, {2.5, 0.1});
   s.bodies.pop_back();
@@ -178,6 +192,15 @@ TEST(UntilSettled, LeastStepsAreClampedToTwoChecksAndTheGridGoesThroughSteps) {
   EXPECT_TRUE(w.due(45));
   EXPECT_FALSE(w.due(50));
   EXPECT_EQ(run_watch(w), 55);  // checks 45, 55: the first at or past 48
+  // Checks of 30 with the least at 60: 40, 70, 100 (the grid through steps, not 30, 60, 90).
+  const auto t = watched(100, {2.5, 0.3, 0.2, 0.6});
+  run::SettleWatch v(t, 100, script({{1, {4, true}}}, 0.1));
+  EXPECT_TRUE(v.due(40));
+  EXPECT_TRUE(v.due(100));
+  EXPECT_FALSE(v.due(90));
+  EXPECT_EQ(run_watch(v), 100);  // unconfident: settled at its steps, as with least 1
+  // check_every above a half: the least is the steps, never more.
+  EXPECT_EQ(scene::least_steps({2.5, 0.8, 0.5, 0.6}, 100), 100);
 }
 
 // A real run: tiny, so its labels never settle; it goes to its cap, records the checks, and a
