@@ -45,6 +45,12 @@ for part in $parts; do
           --deq "$deq" --precision "$prec" > "$dir.json"
         "$build/cli/settler" run "$dir.json" --out "$dir" --quiet --threads 1 || true
       done
+      # Float again from another seed of the release tilt: how far chaos alone moves the pair.
+      log "Figure 12 pair d_eq $deq float, seed 2"
+      dir="$out/pair-deq$deq-float-seed2"
+      "$build/cli/settler" scene two-disk --istar 5.97e-3 --re 100 --theta0 60 --d2 2.82 \
+        --deq "$deq" --precision float --seed 2 > "$dir.json"
+      "$build/cli/settler" run "$dir.json" --out "$dir" --quiet --threads 1 || true
     done ;;
   *) echo "unknown part $part" >&2; exit 2 ;;
   esac

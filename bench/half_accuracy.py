@@ -43,6 +43,8 @@ def heights(run):
 
 
 def pair_table(out):
+    # pair-deqD-PREC, and pair-deqD-float-seed2: float again with another seed of the release
+    # perturbation, the spread that chaos alone gives (the yardstick for half's differences).
     runs = sorted(glob.glob(os.path.join(out, "pair-deq*-*/result.json")))
     if not runs:
         return
@@ -53,7 +55,7 @@ def pair_table(out):
         run = os.path.dirname(path)
         r = json.load(open(path))
         deq = r["parameters"]["deq"]
-        prec = r["precision"] if isinstance(r.get("precision"), str) else run.rsplit("-", 1)[-1]
+        prec = os.path.basename(run).split("-", 2)[2]
         base = os.path.join(out, f"pair-deq{int(deq) if deq == int(deq) else deq}-float")
         dy = drag = "-"
         if os.path.exists(os.path.join(base, "trajectory.h5")) and not run.endswith("-float"):
@@ -68,8 +70,8 @@ def pair_table(out):
                 drags.append(np.mean(fb[h:n]) / np.mean(fa[h:n]) - 1)
             dy = f"{dys[0]:.3f} / {dys[1]:.3f}"
             drag = f"{drags[0]:+.2%} / {drags[1]:+.2%}"
-        conf = r.get("classification", {}).get("confidence", "-")
-        conf = f"{conf:.2f}" if isinstance(conf, (int, float)) else conf
+        conf = r.get("classification", {}).get("confidence", {})
+        conf = f"{min(conf.values()):.2f}" if conf else "-"
         ended = r.get("until_settled", {}).get("ended_by", "-")
         print(f"| {deq:g} | {prec} | {r['re_measured']:.1f} | {r['pattern']} | "
               f"{r['contact_regime']} | {conf} | {r['steps']} | {ended} | {dy} | {drag} | "

@@ -30,7 +30,9 @@ pair() {  # pair NAME ISTAR RE DEQ [scene options...]
     log "$name refused: $(cat "$dir.err")"
     return 0
   fi
-  "$build/cli/settler" run "$dir.json" --out "$dir" --quiet --threads 1 || true
+  local resume=()
+  [ -f "$dir/checkpoint.h5" ] && resume=(--resume)  # an interrupted study goes on
+  "$build/cli/settler" run "$dir.json" --out "$dir" --quiet --threads 1 "${resume[@]}" || true
 }
 
 for part in $parts; do

@@ -72,23 +72,51 @@ def brief(c):
             f"({conf.get('contact_regime', 0):.2f}), swing {amps} deg, {contacts} contacts")
 
 
-def length_table(out, binary):
+def classify(binary, run, until=0):
+    args = [binary, "classify", run] + (["--until", str(until)] if until else [])
+    return json.loads(subprocess.run(args, capture_output=True, text=True, check=True).stdout)
+
+
+def labels(c):
+    return (str(c["pattern"]), c["contact_regime"])
+
+
+def length_table(out, binary, confidence=0.6):
     runs = sorted(glob.glob(os.path.join(out, "length-*/result.json")))
     if not runs:
         return
-    print("\n| point | Re | steps run (requested) | ended by | whole run | at half the requested steps |")
-    print("|---|---|---|---|---|---|")
+    print("\n| point | Re | steps run (requested) | ended by | whole run | at half the requested "
+          "steps | labels final from | an early end (least 0.5, confidence 0.6) at |")
+    print("|---|---|---|---|---|---|---|---|")
     for path in runs:
         run = os.path.dirname(path)
         r = json.load(open(path))
-        half = r["steps_requested"] // 2
-        whole = json.loads(subprocess.run([binary, "classify", run], capture_output=True,
-                                          text=True, check=True).stdout)
-        part = json.loads(subprocess.run([binary, "classify", run, "--until", str(half)],
-                                         capture_output=True, text=True, check=True).stdout)
-        print(f"| {os.path.basename(run)[7:]} | {r['re_measured']:.1f} | {r['steps']} "
-              f"({r['steps_requested']}) | {r['until_settled']['ended_by']} | {brief(whole)} | "
-              f"{brief(part)} |")
+        steps, done = r["steps_requested"], r["steps"]
+        whole = classify(binary, run)
+        part = classify(binary, run, steps // 2)
+        # The checks an early-ending run would make: every 0.1 of the steps from 0.4 on.
+        grid = [k for k in range(round(0.4 * steps), done + 1, max(1, round(0.1 * steps)))]
+        checks = [(k, classify(binary, run, k)) for k in grid]
+        final = labels(whole)
+        stable_from = None
+        for k, c in reversed(checks):
+            if labels(c) != final:
+                break
+            stable_from = k
+        early = None
+        for (k0, c0), (k1, c1) in zip(checks, checks[1:]):
+            if k1 < 0.5 * steps:
+                continue
+            if k1 >= steps:  # past its steps a run ends by the ordinary rule
+                break
+            conf = lambda c: min(c.get("confidence", {}).values() or [0])
+            if (c0.get("settled") and c1.get("settled") and labels(c0) == labels(c1)
+                    and conf(c0) >= confidence and conf(c1) >= confidence):
+                early = f"{k1} ({k1 / steps:.1f} x steps): {labels(c1)[0]}, {labels(c1)[1]}"
+                break
+        print(f"| {os.path.basename(run)[7:]} | {r['re_measured']:.1f} | {done} ({steps}) | "
+              f"{r['until_settled']['ended_by']} | {brief(whole)} | {brief(part)} | "
+              f"{stable_from if stable_from else '-'} | {early or 'none before its steps'} |")
 
 
 def main():
