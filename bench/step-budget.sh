@@ -56,7 +56,7 @@ r = json.loads(sys.stdin.read()); r['u_ref'] = $u; print(json.dumps(r))" >> "$ou
     # The paper's highlighted points (examples/paper-diagram-verify.json), u_ref raised where
     # Re / d_eq would put tau too close to 1/2 at u_ref 0.04 (the builder's warning).
     for point in "fig12 5.97e-3 100 0.04" "fig14 5.97e-3 255 0.07" "fig15 2.86e-2 320 0.07" \
-                 "fig21 1.37e-1 1000 0.1"; do
+                 "fig16 1.37e-1 1000 0.1"; do
       read -r name istar re u <<< "$point"
       log "$name (I* $istar, Re $re, u_ref $u) d_eq $d"
       pair "length-$name" "$istar" "$re" "$d" --u-ref "$u"
