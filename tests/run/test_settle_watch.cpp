@@ -203,18 +203,28 @@ TEST(UntilSettled, LeastStepsAreClampedToTwoChecksAndTheGridGoesThroughSteps) {
   EXPECT_EQ(scene::least_steps({2.5, 0.8, 0.5, 0.6}, 100), 100);
 }
 
-// A real run: tiny, so its labels never settle; it goes to its cap, records the checks, and a
-// run stopped past its steps resumes to the same end, bit for bit.
-TEST(UntilSettled, ARealRunPastItsStepsResumesToTheSameEnd) {
+namespace {
+
+// A real two-disk run of 40 steps in a 20 x 40 x 20 box (d_eq 4): too small to settle.
+scene::Scene tiny_real_pair(scene::UntilSettled u) {
   scene::TwoDiskParameters p;
   p.deq = 4;
   p.steps = 40;
   p.trajectory_every = 1;
   p.checkpoint_every = 1000;
-  p.until_settled = {2, 0.25};
+  p.until_settled = u;
   auto s = scene::two_disk_scene(p);
   s.shape = {20, 40, 20};
   for (auto& b : s.bodies) b.initial.position = body::Vec3(10, b.initial.position.y() - 100, 10);
+  return s;
+}
+
+}  // namespace
+
+// A real run: tiny, so its labels never settle; it goes to its cap, records the checks, and a
+// run stopped past its steps resumes to the same end, bit for bit.
+TEST(UntilSettled, ARealRunPastItsStepsResumesToTheSameEnd) {
+  auto s = tiny_real_pair({2, 0.25});
   const fs::path root = fs::temp_directory_path() / "settler-test-until-settled";
   fs::remove_all(root);
   run::RunOptions o;
@@ -249,15 +259,7 @@ TEST(UntilSettled, ARealRunPastItsStepsResumesToTheSameEnd) {
 // checks start earlier (from 10: one before 20 on the grid through 40) and, because checks only
 // read, its trajectory is the one of the run without early ends, to the bit.
 TEST(UntilSettled, ARealRunAllowedToEndEarlyOnlyChecksEarlier) {
-  scene::TwoDiskParameters p;
-  p.deq = 4;
-  p.steps = 40;
-  p.trajectory_every = 1;
-  p.checkpoint_every = 1000;
-  p.until_settled = {2, 0.25, 0.5, 0.0};
-  auto s = scene::two_disk_scene(p);
-  s.shape = {20, 40, 20};
-  for (auto& b : s.bodies) b.initial.position = body::Vec3(10, b.initial.position.y() - 100, 10);
+  auto s = tiny_real_pair({2, 0.25, 0.5, 0.0});
   const fs::path root = fs::temp_directory_path() / "settler-test-early-end";
   fs::remove_all(root);
   run::RunOptions o;
