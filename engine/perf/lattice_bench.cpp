@@ -152,8 +152,9 @@ std::string LatticeBenchReport::to_text() const {
       "  ceiling         {:8.1f} GB/s (19 arrays updated in place, kernel layout, same run)\n"
       "  model           {:8.0f} B per cell update -> sweep moves {:.1f} GB/s\n"
       "  fraction        {:8.3f} of the ceiling\n"
-      "  compute limit   {:8.1f} MLUPS   (the same sweep on {} x {} x {} cells, in cache: {:.2f} "
-      "of it reached)\n"
+      "  compute limit   {:8.1f} MLUPS   (the same sweep on {} x {} x {} cells, in cache; the step "
+      "is at {:.2f} "
+      "of it)\n"
       "  memory          {:8.1f} B per cell held\n"
       "  (medians of {} alternating rounds)\n",
       options.size, name_of(options.collision), name_of(options.precision), threads, simd_target,
