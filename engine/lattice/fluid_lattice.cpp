@@ -67,11 +67,17 @@ FluidLattice<T>::FluidLattice(const FluidConfig& config)
   first_touch();
 
   for (int q = 0; q < d3q19::kQ; ++q) offset_[q] = layout_.offset(q);
-  for (std::uint64_t parity = 0; parity < 2; ++parity) runs_[parity] = merge_copy_runs(parity);
+  const std::vector<std::uint8_t> in_sweep = build_wall_patches();
+  const std::vector<std::uint8_t> none(in_sweep.size(), 0);
+  for (std::uint64_t parity = 0; parity < 2; ++parity) {
+    runs_[0][parity] = merge_copy_runs(parity, none);
+    runs_[1][parity] = merge_copy_runs(parity, in_sweep);
+  }
   args_.arrays = store_.arrays();
   args_.offset = offset_;
   args_.fluid_bits = fluid_bits_;
   args_.row_stride = layout_.row_stride();
+  args_.nx = shape().nx;
   args_.ny = shape().ny;
   args_.nz = shape().nz;
   args_.collision = config_.collision;
@@ -91,7 +97,7 @@ FluidLattice<T>::FluidLattice(const FluidConfig& config)
 // the added constant is equal.
 template <class T>
 std::vector<typename FluidLattice<T>::CopyRun> FluidLattice<T>::merge_copy_runs(
-    std::uint64_t parity) const {
+    std::uint64_t parity, const std::vector<std::uint8_t>& skip) const {
   struct Resolved {
     int dst_array, src_array;
     std::ptrdiff_t dst, src;
@@ -104,11 +110,15 @@ std::vector<typename FluidLattice<T>::CopyRun> FluidLattice<T>::merge_copy_runs(
     element = static_cast<std::ptrdiff_t>(i) + (parity == 0 ? offset_[q] : 0);
   };
   const auto& c = links_.copies;
-  std::vector<Resolved> links(c.size());
+  std::vector<Resolved> links;
+  links.reserve(c.size());
   for (std::size_t k = 0; k < c.size(); ++k) {
-    resolve(c.dst[k], links[k].dst_array, links[k].dst);
-    resolve(c.src[k], links[k].src_array, links[k].src);
-    links[k].add = c.add[k];
+    if (skip[k]) continue;
+    Resolved r;
+    resolve(c.dst[k], r.dst_array, r.dst);
+    resolve(c.src[k], r.src_array, r.src);
+    r.add = c.add[k];
+    links.push_back(r);
   }
   std::sort(links.begin(), links.end(), [](const Resolved& a, const Resolved& b) {
     return a.dst_array != b.dst_array ? a.dst_array < b.dst_array : a.dst < b.dst;
@@ -137,6 +147,52 @@ std::vector<typename FluidLattice<T>::CopyRun> FluidLattice<T>::merge_copy_runs(
     k = end;
   }
   return runs;
+}
+
+// The copy links the sweep applies (see WallPatch), as patches per parity; returns which links
+// they are. A link qualifies when it feeds a cell at x = 1 (x = nx) through the x_lo (x_hi) face
+// and no lane writes its source during the sweep: the source slot's owner, the cell that slot
+// streams into, is not interior (bounce-back: the ghost itself; a periodic wrap: the ghost on
+// the far side). Open faces that copy from the cell next door stay in the pass.
+template <class T>
+std::vector<std::uint8_t> FluidLattice<T>::build_wall_patches() {
+  const auto& c = links_.copies;
+  std::vector<std::uint8_t> in_sweep(c.size(), 0);
+  const GridShape& s = shape();
+  const std::size_t rows = static_cast<std::size_t>(s.ny) * static_cast<std::size_t>(s.nz);
+  const std::size_t sx = layout_.row_stride(), sy = static_cast<std::size_t>(s.ny) + 2;
+  const auto coords = [&](std::size_t i) {
+    return std::array<int, 3>{int(i % sx), int(i / sx % sy), int(i / (sx * sy))};
+  };
+  const auto at_parity = [&](std::uint64_t parity, std::uint64_t slot) {
+    const int q = Slot::q(slot);
+    return &slot_at_parity(parity, q, Slot::i(slot));
+  };
+  bool any = false;
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    const int q = Slot::q(c.dst[k]);
+    const int ex = d3q19::kE[q][0];
+    if (ex == 0) continue;
+    const auto ghost = coords(Slot::i(c.dst[k]));
+    if (ghost[0] != (ex > 0 ? 0 : s.nx + 1)) continue;  // enters through a y or z face only
+    const int qs = Slot::q(c.src[k]);
+    const auto owner = coords(static_cast<std::size_t>(
+        static_cast<std::ptrdiff_t>(Slot::i(c.src[k])) + layout_.offset(qs)));
+    if (layout_.interior(owner[0], owner[1], owner[2])) continue;
+    if (!any) {
+      for (auto& p : patches_) p.assign(rows * kWallPatches, WallPatch<T>{});
+      any = true;
+    }
+    const int y = ghost[1] + d3q19::kE[q][1], z = ghost[2] + d3q19::kE[q][2];
+    const std::size_t row = static_cast<std::size_t>(y - 1) +
+                            static_cast<std::size_t>(s.ny) * static_cast<std::size_t>(z - 1);
+    for (std::uint64_t parity = 0; parity < 2; ++parity)
+      patches_[parity][row * kWallPatches + static_cast<std::size_t>(wall_patch_index(q))] = {
+          at_parity(parity, c.src[k]), c.add[k]};
+    in_sweep[k] = 1;
+    ++in_sweep_links_;
+  }
+  return in_sweep;
 }
 
 // Fault the pages in with the sweep's own thread decomposition.
@@ -221,7 +277,7 @@ template <class T>
 void FluidLattice<T>::apply_domain_boundaries() {
   // The links are logical slots resolved for this parity. Destinations are ghost slots and
   // sources interior ones, so no link reads what another writes.
-  copy_runs(runs_[steps_ % 2]);
+  copy_runs(runs_[walls_in_sweep_][steps_ % 2]);
 
   // Pressure outlet by non-equilibrium extrapolation: the ghost takes the boundary cell's
   // populations with the density shifted so that drho, extrapolated linearly, equals the
@@ -245,6 +301,8 @@ void FluidLattice<T>::apply_domain_boundaries() {
 template <class T>
 void FluidLattice<T>::collide_stream() {
   args_.odd = steps_ % 2 == 1;
+  const auto& patches = patches_[steps_ % 2];
+  args_.wall_patches = walls_in_sweep_ && !patches.empty() ? patches.data() : nullptr;
   stream_collide<T>(args_);
   ++steps_;
 }
@@ -409,7 +467,8 @@ double FluidLattice<T>::bytes_per_cell() const {
   const auto& c = links_.copies;
   const double links = double(c.size()) * (2 * sizeof(std::uint64_t) + sizeof(C)) +
                        double(links_.pressure.size() * sizeof(PressureCell)) +
-                       double((runs_[0].size() + runs_[1].size()) * sizeof(CopyRun));
+                       double((runs_[1][0].size() + runs_[1][1].size()) * sizeof(CopyRun)) +
+                       double((patches_[0].size() + patches_[1].size()) * sizeof(WallPatch<T>));
   const double bytes = double(store_.bytes_reserved()) + double(fluid_bits_storage_.size()) +
                        double(3 * force_storage_[0].size() * sizeof(C)) + links;
   return bytes / double(shape().cells());

@@ -162,8 +162,15 @@ class FluidLattice {
   Health check_health(double max_speed = 0.35) const;
 
   const BoundaryLinks<T>& boundary_links() const { return links_; }
-  // Runs the copy links were merged into for the current parity (see CopyRun).
-  std::size_t boundary_runs() const { return runs_[steps_ % 2].size(); }
+  // Runs the copy links left to the boundary pass were merged into for the current parity (see
+  // CopyRun).
+  std::size_t boundary_runs() const { return runs_[walls_in_sweep_][steps_ % 2].size(); }
+  // The links of the x faces that the sweep applies itself (WallPatch): bounce-back walls and
+  // periodic wraps. On by default; off, the boundary pass applies them as before (bit for bit
+  // the same populations: a benchmark's and a test's switch).
+  std::size_t links_in_sweep() const { return walls_in_sweep_ ? in_sweep_links_ : 0; }
+  void set_walls_in_sweep(bool on) { walls_in_sweep_ = on; }
+  bool walls_in_sweep() const { return walls_in_sweep_; }
   // Bytes held per interior cell (populations, fluid bits, force field, boundary links).
   double bytes_per_cell() const;
   // Bytes moved per cell update by the sweep: 19 reads and 19 writes, in place.
@@ -186,9 +193,17 @@ class FluidLattice {
   // sorted by destination, the links of a face in one array form rows of equal stride (1 along
   // a y or z face, the row stride along an x face) and the same added constant, so the boundary
   // pass is a strided copy-add per run with a few bytes of table per row, not 20 per link.
+  // runs_[in_sweep][parity]: in_sweep 1 leaves out the links the sweep applies.
   using CopyRun = lattice::CopyRun<T>;
-  std::array<std::vector<CopyRun>, 2> runs_;
-  std::vector<CopyRun> merge_copy_runs(std::uint64_t parity) const;
+  std::array<std::array<std::vector<CopyRun>, 2>, 2> runs_;
+  std::vector<CopyRun> merge_copy_runs(std::uint64_t parity,
+                                       const std::vector<std::uint8_t>& skip) const;
+  // The sweep's patches for each parity (kWallPatches per interior row) and which links they
+  // stand for.
+  std::array<std::vector<WallPatch<T>>, 2> patches_;
+  std::vector<std::uint8_t> build_wall_patches();
+  std::size_t in_sweep_links_ = 0;
+  bool walls_in_sweep_ = true;
   StreamCollideArgs<T> args_;
   std::uint64_t steps_ = 0;
 };

@@ -78,19 +78,36 @@ HWY_INLINE auto encode(DF df, hn::Vec<DF> v) {
   return hn::DemoteTo(du16, hn::Or(m, hn::BitCast(di, sign)));
 }
 
+// 16-bit codes of storage S (u16 lanes, one per lane of DC) -> floats, and back.
+template <class S, class DC, class VU16>
+HWY_INLINE hn::Vec<DC> from_codes(DC dc, VU16 codes) {
+  if constexpr (S::kFormat == HalfFormat::ieee && kHardwareF16) {
+    const hn::Rebind<hwy::float16_t, DC> dh;
+    return hn::PromoteTo(dc, hn::BitCast(dh, codes));
+  } else {
+    return decode<S::kFormat>(dc, codes);
+  }
+}
+template <class S, class DC>
+HWY_INLINE auto to_codes(DC dc, hn::Vec<DC> v) {
+  if constexpr (S::kFormat == HalfFormat::ieee && kHardwareF16) {
+    const hn::Rebind<hwy::float16_t, DC> dh;
+    const hn::Rebind<std::uint16_t, DC> du16;
+    return hn::BitCast(du16, hn::DemoteTo(dh, v));
+  } else {
+    return encode<S::kFormat>(dc, v);
+  }
+}
+
 // The vector of populations at p (kAligned: p is aligned to the vector of storage).
 template <class S, bool kAligned, class DC>
 HWY_INLINE hn::Vec<DC> load(DC dc, const S* HWY_RESTRICT p) {
   if constexpr (!is_half_v<S>) {
     return kAligned ? hn::Load(dc, p) : hn::LoadU(dc, p);
-  } else if constexpr (S::kFormat == HalfFormat::ieee && kHardwareF16) {
-    const hn::Rebind<hwy::float16_t, DC> dh;
-    const auto* q = reinterpret_cast<const hwy::float16_t*>(p);
-    return hn::PromoteTo(dc, kAligned ? hn::Load(dh, q) : hn::LoadU(dh, q));
   } else {
     const hn::Rebind<std::uint16_t, DC> du16;
     const auto* q = reinterpret_cast<const std::uint16_t*>(p);
-    return decode<S::kFormat>(dc, kAligned ? hn::Load(du16, q) : hn::LoadU(du16, q));
+    return from_codes<S>(dc, kAligned ? hn::Load(du16, q) : hn::LoadU(du16, q));
   }
 }
 
@@ -101,20 +118,38 @@ HWY_INLINE void store(DC dc, hn::Vec<DC> v, S* HWY_RESTRICT p) {
       hn::Store(v, dc, p);
     else
       hn::StoreU(v, dc, p);
-  } else if constexpr (S::kFormat == HalfFormat::ieee && kHardwareF16) {
-    const hn::Rebind<hwy::float16_t, DC> dh;
-    auto* q = reinterpret_cast<hwy::float16_t*>(p);
-    if constexpr (kAligned)
-      hn::Store(hn::DemoteTo(dh, v), dh, q);
-    else
-      hn::StoreU(hn::DemoteTo(dh, v), dh, q);
   } else {
     const hn::Rebind<std::uint16_t, DC> du16;
     auto* q = reinterpret_cast<std::uint16_t*>(p);
     if constexpr (kAligned)
-      hn::Store(encode<S::kFormat>(dc, v), du16, q);
+      hn::Store(to_codes<S>(dc, v), du16, q);
     else
-      hn::StoreU(encode<S::kFormat>(dc, v), du16, q);
+      hn::StoreU(to_codes<S>(dc, v), du16, q);
+  }
+}
+
+// The mask of lanes [lo, hi) for a masked store of storage S from a vector of DC: on DC itself
+// for float and double, on the 16-bit codes' vector for the half formats.
+template <class S, class DC>
+HWY_INLINE auto lane_range(DC dc, std::size_t lo, std::size_t hi) {
+  if constexpr (!is_half_v<S>) {
+    return hn::AndNot(hn::FirstN(dc, lo), hn::FirstN(dc, hi));
+  } else {
+    const hn::Rebind<std::uint16_t, DC> du16;
+    return hn::AndNot(hn::FirstN(du16, lo), hn::FirstN(du16, hi));
+  }
+}
+
+// Stores the lanes of `lanes` (from lane_range) of v at p and leaves the others untouched in
+// memory: a masked store where the target has one, else Highway's lane-by-lane store, so no
+// other thread's slot is ever written (not even with its own value).
+template <class S, class DC, class M>
+HWY_INLINE void store_lanes(DC dc, hn::Vec<DC> v, M lanes, S* HWY_RESTRICT p) {
+  if constexpr (!is_half_v<S>) {
+    hn::BlendedStore(v, lanes, dc, p);
+  } else {
+    const hn::Rebind<std::uint16_t, DC> du16;
+    hn::BlendedStore(to_codes<S>(dc, v), lanes, du16, reinterpret_cast<std::uint16_t*>(p));
   }
 }
 

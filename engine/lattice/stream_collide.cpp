@@ -51,6 +51,40 @@ HWY_INLINE auto fluid_mask(D d, const std::uint8_t* bits, std::size_t i) {
 #define SETTLER_PREFETCH_LINES 4
 #endif
 constexpr std::size_t kPrefetchLines = SETTLER_PREFETCH_LINES;
+// Rows ahead whose wall patches' sources are prefetched. Measured at d_eq 16 (150 x 602 x 150):
+// without, the patches cost the float sweep 15-70 %; one row ahead, 0-10 %; four, 25-35 %.
+#ifndef SETTLER_PATCH_ROWS_AHEAD
+#define SETTLER_PATCH_ROWS_AHEAD 1
+#endif
+constexpr std::size_t kPatchRowsAhead = SETTLER_PATCH_ROWS_AHEAD;
+
+// The value a wall patch gives its lane, in every lane: what the link pass would have written
+// into the slot and the sweep then loaded from it (16-bit storage: the code broadcast and put
+// through the sweep's own conversions, so the bits are those of the pass on every target).
+template <class T, class D>
+HWY_INLINE hn::Vec<D> patch_value(D d, const WallPatch<T>& p) {
+  if constexpr (!is_half_v<T>) {
+    return hn::Set(d, *p.src + p.add);
+  } else {
+    const hn::Rebind<std::uint16_t, D> du16;
+    auto v = simd::from_codes<T>(d, hn::Set(du16, p.src->bits));
+    if (p.add != 0) v = simd::from_codes<T>(d, simd::to_codes<T>(d, hn::Add(v, hn::Set(d, p.add))));
+    return v;
+  }
+}
+
+// Replaces, in the lanes of `lane`, the incoming populations of the directions that enter from
+// one x face (kSide 0: e_x = +1, from x_lo; 1: e_x = -1, from x_hi) by the row's patches
+// (indexed by wall_patch_index, both faces').
+template <int kSide, class T, class D, class M>
+HWY_INLINE void patch_lanes(D d, hn::Vec<D>* f, const WallPatch<T>* row_patches, M lane) {
+  static_for<d3q19::kQ>([&]<int q>() {
+    if constexpr (d3q19::kE[q][0] == (kSide == 0 ? 1 : -1)) {
+      const WallPatch<T>& p = row_patches[wall_patch_index(q)];
+      if (p.src != nullptr) f[q] = hn::IfThenElse(lane, patch_value(d, p), f[q]);
+    }
+  });
+}
 
 template <class T, bool kOdd, CollisionKind kKind, ForceMode kForce, class Coef>
 void sweep(const StreamCollideArgs<T>& a, const Coef& coef) {
@@ -61,6 +95,18 @@ void sweep(const StreamCollideArgs<T>& a, const Coef& coef) {
   const std::size_t sx = a.row_stride;
   const std::size_t sy = static_cast<std::size_t>(a.ny) + 2;
   const int ny = a.ny, nz = a.nz;
+  const auto nx = static_cast<std::size_t>(a.nx);
+  const std::size_t rows = static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz);
+  // The vectors that hold interior cells: from the one of x = 1 to the one of x = nx. Their
+  // ghost and padding lanes (x = 0, x > nx) do not store; vectors of padding alone are skipped.
+  const std::size_t x_first = 1 / N * N, x_last = nx / N * N;
+  const std::size_t lo_lane = 1 - x_first, hi_lane = nx - x_last;
+  const hn::RebindToSigned<DT> di;
+  using TI = hn::TFromD<decltype(di)>;
+  const auto lo_patch = hn::RebindMask(d, hn::Eq(hn::Iota(di, 0), hn::Set(di, TI(lo_lane))));
+  const auto hi_patch = hn::RebindMask(d, hn::Eq(hn::Iota(di, 0), hn::Set(di, TI(hi_lane))));
+  const auto first_lanes = simd::lane_range<T>(d, lo_lane, x_first == x_last ? hi_lane + 1 : N);
+  const auto last_lanes = simd::lane_range<T>(d, 0, hi_lane + 1);
   constexpr bool kHasForce = kForce != ForceMode::none;
   simd::Force<DT> F{hn::Zero(d), hn::Zero(d), hn::Zero(d)};
   if constexpr (kForce == ForceMode::uniform) {
@@ -73,6 +119,25 @@ void sweep(const StreamCollideArgs<T>& a, const Coef& coef) {
   for (int z = 1; z <= nz; ++z)
     for (int y = 1; y <= ny; ++y) {
       const std::size_t row = sx * (static_cast<std::size_t>(y) + sy * static_cast<std::size_t>(z));
+      const WallPatch<T>* patches =
+          a.wall_patches == nullptr
+              ? nullptr
+              : a.wall_patches +
+                    kWallPatches * (static_cast<std::size_t>(y - 1) +
+                                    static_cast<std::size_t>(ny) * static_cast<std::size_t>(z - 1));
+      // The patches' sources lie in other rows, up to a plane away and long out of cache:
+      // fetched a row ahead (a row is thousands of instructions), or each would stall the
+      // row's first and last vectors for a memory latency.
+      if (patches != nullptr) {
+        const std::size_t ahead = std::min<std::size_t>(
+            kPatchRowsAhead, rows -
+                                 (static_cast<std::size_t>(y - 1) +
+                                  static_cast<std::size_t>(ny) * static_cast<std::size_t>(z - 1)) -
+                                 1);
+        if (ahead > 0)
+          for (int k = 0; k < kWallPatches; ++k)
+            hwy::Prefetch(patches[ahead * kWallPatches + k].src);
+      }
       // Row base pointers of the slot each direction is read from and written to.
       T* HWY_RESTRICT rd[d3q19::kQ];
       T* HWY_RESTRICT wr[d3q19::kQ];
@@ -86,13 +151,18 @@ void sweep(const StreamCollideArgs<T>& a, const Coef& coef) {
           wr[q] = a.arrays[qb] + row;
         }
       });
-      for (std::size_t x = 0; x < sx; x += N) {
+      for (std::size_t x = x_first; x <= x_last; x += N) {
         Vec f[d3q19::kQ];
         static_for<d3q19::kQ>([&]<int q>() {
           f[q] = simd::load<T, !kOdd>(d, rd[q] + x);
           if constexpr (kPrefetchLines > 0)
             hwy::Prefetch(rd[q] + x + kPrefetchLines * 64 / sizeof(T));
         });
+        const bool edge = x == x_first || x == x_last;
+        if (patches != nullptr && edge) {
+          if (x == x_first) patch_lanes<0>(d, f, patches, lo_patch);
+          if (x == x_last) patch_lanes<1>(d, f, patches, hi_patch);
+        }
         const auto fluid = fluid_mask(d, a.fluid_bits, row + x);
         simd::Force<DT> Fc = F;
         if constexpr (kForce == ForceMode::field) {
@@ -104,10 +174,16 @@ void sweep(const StreamCollideArgs<T>& a, const Coef& coef) {
           simd::collide_mrt<kHasForce>(d, f, coef, Fc);
         else
           simd::collide_trt<kHasForce>(d, f, coef, Fc);
-        static_for<d3q19::kQ>([&]<int q>() {
-          const auto v = hn::IfThenElseZero(fluid, f[q]);
-          simd::store<T, !kOdd>(d, v, wr[q] + x);
-        });
+        if (edge) {
+          const auto lanes = x == x_first ? first_lanes : last_lanes;
+          static_for<d3q19::kQ>([&]<int q>() {
+            simd::store_lanes<T>(d, hn::IfThenElseZero(fluid, f[q]), lanes, wr[q] + x);
+          });
+        } else {
+          static_for<d3q19::kQ>([&]<int q>() {
+            simd::store<T, !kOdd>(d, hn::IfThenElseZero(fluid, f[q]), wr[q] + x);
+          });
+        }
       }
     }
 }

@@ -8,9 +8,12 @@
 //               touch one slot and the sweep is race-free. Unaligned.
 // Either way a cell update moves 2 x 19 x sizeof(T) bytes with no write-allocate and half the
 // memory of a two-grid scheme. Rows are processed as whole SIMD vectors from their 64-byte
-// aligned start (ghosts and padding included: no scalar edge cells); lanes whose fluid bit is
-// clear write zeros, and every slot a fluid cell reads from a non-fluid neighbour is rewritten by
-// the boundary pass before the next sweep.
+// aligned start: no scalar edge cells. Lanes whose fluid bit is clear write zeros, except the
+// ghost and padding lanes of a row's first and last vector, which write nothing (masked stores):
+// so the slots a ghost cell owns keep what the cells next to it wrote, and the links of the
+// x faces (WallPatch) are applied inside the sweep, from those slots, on the lanes that read
+// them. Every other slot a fluid cell reads from a non-fluid neighbour is rewritten by the
+// boundary pass before the sweep.
 #pragma once
 
 #include <array>
@@ -27,6 +30,31 @@ namespace settler::lattice {
 
 enum class ForceMode { none, uniform, field };
 
+// A boundary link of an x face applied by the sweep: the lane of x = 1 (or x = nx) reads, for
+// direction q, *src + add instead of the slot the link would have written. Only links whose
+// source slot no lane writes during the sweep (its owner is a ghost: bounce-back walls, periodic
+// wraps) qualify. Per interior row (y, z) there are kWallPatches entries: the five directions
+// with e_x = +1 (from the x_lo face) in the order of d3q19::kE, then the five with e_x = -1;
+// src == nullptr where the sweep has nothing to patch. The values are those of the link pass
+// bit for bit (16-bit storage: decoded, added, encoded and decoded again when add != 0).
+template <class T>
+struct WallPatch {
+  const T* src = nullptr;
+  compute_t<T> add = 0;
+};
+inline constexpr int kWallPatches = 10;
+// Index of direction q among a row's patches, or -1 if e_x(q) = 0.
+constexpr int wall_patch_index(int q) {
+  int k = 0;
+  for (int side = 0; side < 2; ++side)
+    for (int p = 1; p < d3q19::kQ; ++p) {
+      if (d3q19::kE[p][0] != (side == 0 ? 1 : -1)) continue;
+      if (p == q) return k;
+      ++k;
+    }
+  return -1;
+}
+
 // T is the storage type (float, double, Fp16s, Fp16c); the arithmetic is in compute_t<T>.
 template <class T>
 struct StreamCollideArgs {
@@ -35,7 +63,9 @@ struct StreamCollideArgs {
   bool odd = false;                          // which of the two AA sweeps
   const std::uint8_t* fluid_bits = nullptr;  // one bit per padded cell, LSB first
   std::size_t row_stride = 0;
-  int ny = 0, nz = 0;
+  int nx = 0, ny = 0, nz = 0;
+  // kWallPatches per interior row, rows in the order (y - 1) + ny (z - 1); nullptr: none.
+  const WallPatch<T>* wall_patches = nullptr;
   CollisionConfig collision;
   ForceMode force_mode = ForceMode::none;
   std::array<compute_t<T>, 3> uniform_force{};

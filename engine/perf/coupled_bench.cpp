@@ -65,20 +65,26 @@ void bench(const CoupledBenchOptions& o, CoupledBenchReport& r) {
   coupled.add(scene::make_integrate_bodies<T>(false));
 
   for (int s = 0; s < 3; ++s) coupled.step();  // warm-up, bodies in place
-  std::vector<double> fl, cp, sw;
+  std::vector<double> fl, fl_pass, cp, sw;
+  const auto time_ms = [&](auto&& one_step) {
+    const auto t0 = Clock::now();
+    for (int s = 0; s < o.steps; ++s) one_step();
+    return std::chrono::duration<double>(Clock::now() - t0).count() / o.steps * 1e3;
+  };
   for (int rep = 0; rep < o.repeats; ++rep) {
-    // The sweep alone on the same box (the walls' pass left out), the floor of the fluid step.
-    auto t0 = Clock::now();
-    for (int s = 0; s < o.steps; ++s) fluid.collide_stream();
-    sw.push_back(std::chrono::duration<double>(Clock::now() - t0).count() / o.steps * 1e3);
-    t0 = Clock::now();
-    for (int s = 0; s < o.steps; ++s) fluid_only.step();
-    fl.push_back(std::chrono::duration<double>(Clock::now() - t0).count() / o.steps * 1e3);
-    t0 = Clock::now();
-    for (int s = 0; s < o.steps; ++s) coupled.step();
-    cp.push_back(std::chrono::duration<double>(Clock::now() - t0).count() / o.steps * 1e3);
+    // The sweep alone on the same box, with no wall work at all (neither the pass nor the
+    // sweep's patches): the floor of the fluid step. Then the fluid-only step with the x walls
+    // in the boundary pass (as before issue 16) and in the sweep, and the coupled step.
+    fluid.set_walls_in_sweep(false);
+    sw.push_back(time_ms([&] { fluid.collide_stream(); }));
+    fl_pass.push_back(time_ms([&] { fluid_only.step(); }));
+    fluid.set_walls_in_sweep(true);
+    fl.push_back(time_ms([&] { fluid_only.step(); }));
+    cp.push_back(time_ms([&] { coupled.step(); }));
   }
   r.sweep_only_ms = median(sw);
+  r.fluid_step_pass_ms = median(fl_pass);
+  r.links_in_sweep = fluid.links_in_sweep();
   r.fluid_step_ms = median(fl);
   r.coupled_step_ms = median(cp);
   r.ratio = r.coupled_step_ms / r.fluid_step_ms;
@@ -113,6 +119,9 @@ std::string CoupledBenchReport::to_json() const {
   j["sweep_only_ms"] = sweep_only_ms;
   j["fluid_step_ms"] = fluid_step_ms;
   j["fluid_over_sweep"] = fluid_step_ms / sweep_only_ms;
+  j["fluid_step_pass_ms"] = fluid_step_pass_ms;
+  j["walls_factor"] = fluid_step_pass_ms / fluid_step_ms;
+  j["links_in_sweep"] = links_in_sweep;
   j["bodies_ms"] = coupled_step_ms - fluid_step_ms;
   j["coupled_step_ms"] = coupled_step_ms;
   j["ratio"] = ratio;
@@ -123,14 +132,16 @@ std::string CoupledBenchReport::to_json() const {
 std::string CoupledBenchReport::to_text() const {
   std::string s = fmt::format(
       "paper set-up at d_eq = {}: {} x {} x {} cells, two AR 0.1 disks, {} {} threads, {}\n"
-      "  sweep alone       {:8.2f} ms\n"
-      "  fluid-only step   {:8.2f} ms   ({:.3f} x the sweep: the walls' pass)\n"
+      "  sweep alone       {:8.2f} ms   (no wall work)\n"
+      "  fluid-only step   {:8.2f} ms   ({:.3f} x the sweep: x walls in the sweep, {} links)\n"
+      "  the same, x walls in the pass {:8.2f} ms ({:.3f} x)\n"
       "  coupled step      {:8.2f} ms   (the disks' own work {:.2f} ms)\n  ratio             "
       "{:8.3f}\n"
       "  seconds per effect over the coupled rounds:\n",
       options.deq, shape.nx, shape.ny, shape.nz, name_of(options.precision), threads,
       lattice::simd_target(), sweep_only_ms, fluid_step_ms, fluid_step_ms / sweep_only_ms,
-      coupled_step_ms, coupled_step_ms - fluid_step_ms, ratio);
+      links_in_sweep, fluid_step_pass_ms, fluid_step_pass_ms / sweep_only_ms, coupled_step_ms,
+      coupled_step_ms - fluid_step_ms, ratio);
   for (const auto& e : effects) s += fmt::format("    {:<18} {:8.3f}\n", e.name, e.seconds);
   return s;
 }

@@ -4,7 +4,8 @@
 // AR = 0.1 disks at theta0 = 60 deg, d2 = 2.82 d_eq apart, free and falling. Rounds of
 // fluid-only steps (walls + sweep) alternate with rounds of full coupled steps on the same
 // lattice; the report gives both, their ratio (the bar of issue 3 is 1.15 at d_eq = 16) and the
-// seconds of every effect.
+// seconds of every effect. Rounds of the sweep alone (no wall work) and of the fluid step with
+// the x walls in the boundary pass instead of the sweep give issue 16's floor and its before.
 #pragma once
 
 #include <string>
@@ -28,7 +29,9 @@ struct CoupledBenchReport {
   lattice::GridShape shape;
   int threads = 0;
   double fluid_step_ms = 0, coupled_step_ms = 0, ratio = 0;  // medians
-  double sweep_only_ms = 0;  // median of the sweep alone on the same box (no walls pass)
+  double sweep_only_ms = 0;  // median of the sweep alone on the same box (no wall work)
+  double fluid_step_pass_ms = 0;  // the fluid-only step with the x walls in the pass
+  std::size_t links_in_sweep = 0;
   std::vector<scene::EffectTiming> effects;  // coupled rounds, summed
   std::size_t links = 0, solid_cells = 0;
   std::string to_json() const;

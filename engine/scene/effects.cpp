@@ -120,12 +120,13 @@ class Walls final : public Effect<T> {
     w.fluid.apply_domain_boundaries();
     fluid_ = &w.fluid;
   }
-  // The work the pass does: links (ghost slots written per step), the runs they were merged
-  // into and the cells of the pressure outlets.
+  // The work the pass does: links (ghost slots written per step), those of them the sweep
+  // applies instead, the runs the others were merged into and the cells of the pressure outlets.
   nlohmann::json report() const override {
     if (!fluid_) return nullptr;
     const auto& l = fluid_->boundary_links();
     return {{"links", l.copies.size()},
+            {"links_in_sweep", fluid_->links_in_sweep()},
             {"runs", fluid_->boundary_runs()},
             {"pressure_cells", l.pressure.size()}};
   }

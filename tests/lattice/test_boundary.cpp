@@ -92,7 +92,8 @@ TEST(BoundaryLinks, OneLinkPerMissingPopulationWallsWinAtEdges) {
 // The boundary pass runs over the links merged into runs (rows of a face in one array); it must
 // write exactly what the link table says, link by link, at both step parities, for every kind
 // of face including a velocity profile that varies along the face (no two links of a row share
-// the added constant there).
+// the added constant there). With the x faces' links left to the pass: test_walls_in_sweep.cpp
+// holds the sweep's own application of them to this pass.
 TEST(BoundaryLinks, ThePassWritesEveryLinkOfTheTableAtBothParities) {
   FluidConfig c;
   c.shape = {9, 7, 5};
@@ -103,6 +104,7 @@ TEST(BoundaryLinks, ThePassWritesEveryLinkOfTheTableAtBothParities) {
   c.boundaries.faces[y_lo].profile = [](const Vec3& p) { return Vec3{0.001 * p[0], 0.03, 0}; };
   c.boundaries.faces[y_hi].kind = FaceKind::outflow;
   FluidLattice<double> lat(c);
+  lat.set_walls_in_sweep(false);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-0.1, 0.1);
   const auto& table = lat.boundary_links().copies;
