@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Half against float in alternating runs on the same machine (issue 16): the periodic 200^3
 # lattice (MRT, 2 threads: sweep, step, ceiling, compute limit) and the paper's box at d_eq 16
-# (sweep alone, fluid-only step, coupled step). Writes one JSON object per run to OUT (default
-# docs/results/half-speed.json) and prints a table; ~4 min. Run it with the machine otherwise idle.
+# (sweep alone with no wall work, fluid-only step with the x walls in the sweep and in the pass,
+# coupled step). Writes one JSON object per run to OUT (default docs/results/half-speed.json) and
+# prints a table; ~4 min. Run it with the machine otherwise idle.
 #   bench/half-speed.sh [OUT] [ROUNDS]
 set -euo pipefail
 out=${1:-docs/results/half-speed.json}
@@ -10,7 +11,7 @@ rounds=${2:-2}
 bin=${SETTLER_BUILD:-build}/cli/settler
 tmp=$(mktemp)
 for r in $(seq "$rounds"); do
-  for p in float half half-c; do
+  for p in float half; do
     echo "round $r: lattice $p" >&2
     "$bin" bench lattice --size 200 --collision mrt --precision "$p" --threads 2 --repeat 5 --json \
       | /usr/bin/python3 -c "import json,sys; j=json.load(sys.stdin); j['kind']='lattice'; j['round']=$r; print(json.dumps(j))" >> "$tmp"
@@ -33,11 +34,12 @@ for r in rows:
         print(f"| {r['round']} | {r['precision']} | {m['sweep']:.0f} | {m['step']:.0f} | "
               f"{r['fraction_of_ceiling']:.3f} | {r['bandwidth_gbs']:.1f} | {r['compute_mlups']:.0f} | "
               f"{m['step'] / r['compute_mlups']:.2f} |")
-print("\n| round | precision | sweep alone ms | fluid step ms | fluid / sweep | coupled ms | disks' own ms |")
-print("|---|---|---|---|---|---|---|")
+print("\n| round | precision | sweep alone ms | fluid step ms | fluid / sweep | walls in the pass ms | pass / sweep | coupled ms | disks' own ms |")
+print("|---|---|---|---|---|---|---|---|---|")
 for r in rows:
     if r["kind"] == "coupled":
         print(f"| {r['round']} | {r['precision']} | {r['sweep_only_ms']:.2f} | {r['fluid_step_ms']:.2f} | "
-              f"{r['fluid_over_sweep']:.3f} | {r['coupled_step_ms']:.2f} | {r['bodies_ms']:.2f} |")
+              f"{r['fluid_over_sweep']:.3f} | {r['fluid_step_pass_ms']:.2f} | "
+              f"{r['fluid_step_pass_ms'] / r['sweep_only_ms']:.3f} | {r['coupled_step_ms']:.2f} | {r['bodies_ms']:.2f} |")
 EOF
 rm -f "$tmp"

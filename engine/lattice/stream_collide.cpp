@@ -51,39 +51,23 @@ HWY_INLINE auto fluid_mask(D d, const std::uint8_t* bits, std::size_t i) {
 #define SETTLER_PREFETCH_LINES 4
 #endif
 constexpr std::size_t kPrefetchLines = SETTLER_PREFETCH_LINES;
-// Rows ahead whose wall patches' sources are prefetched. Measured at d_eq 16 (150 x 602 x 150):
-// without, the patches cost the float sweep 15-70 %; one row ahead, 0-10 %; four, 25-35 %.
+// Rows ahead whose wall patches' sources are prefetched (see the sweep).
 #ifndef SETTLER_PATCH_ROWS_AHEAD
 #define SETTLER_PATCH_ROWS_AHEAD 1
 #endif
 constexpr std::size_t kPatchRowsAhead = SETTLER_PATCH_ROWS_AHEAD;
 
-// The value a wall patch gives its lane, in every lane: what the link pass would have written
-// into the slot and the sweep then loaded from it (16-bit storage: the code broadcast and put
-// through the sweep's own conversions, so the bits are those of the pass on every target).
-template <class T, class D>
-HWY_INLINE hn::Vec<D> patch_value(D d, const WallPatch<T>& p) {
-  if constexpr (!is_half_v<T>) {
-    return hn::Set(d, *p.src + p.add);
-  } else {
-    const hn::Rebind<std::uint16_t, D> du16;
-    auto v = simd::from_codes<T>(d, hn::Set(du16, p.src->bits));
-    if (p.add != 0) v = simd::from_codes<T>(d, simd::to_codes<T>(d, hn::Add(v, hn::Set(d, p.add))));
-    return v;
-  }
-}
-
-// Replaces, in the lanes of `lane`, the incoming populations of the directions that enter from
-// one x face (kSide 0: e_x = +1, from x_lo; 1: e_x = -1, from x_hi) by the row's patches
-// (indexed by wall_patch_index, both faces').
-template <int kSide, class T, class D, class M>
-HWY_INLINE void patch_lanes(D d, hn::Vec<D>* f, const WallPatch<T>* row_patches, M lane) {
-  static_for<d3q19::kQ>([&]<int q>() {
-    if constexpr (d3q19::kE[q][0] == (kSide == 0 ? 1 : -1)) {
-      const WallPatch<T>& p = row_patches[wall_patch_index(q)];
-      if (p.src != nullptr) f[q] = hn::IfThenElse(lane, patch_value(d, p), f[q]);
-    }
-  });
+// A wall patch applied: the link's destination, the slot the row's lane of x = 1 (x = nx) is
+// about to load, gets what the boundary pass would have written (the same arithmetic: a bit
+// copy, or decoded, added and encoded for 16-bit storage). The slot is that lane's own in this
+// sweep and the source is owned by a ghost, so the row's thread writes it race-free just before
+// the row, with its line about to be loaded anyway.
+template <class T>
+HWY_INLINE void apply_patch(const WallPatch<T>& p, T* HWY_RESTRICT dst) {
+  if constexpr (is_half_v<T>)
+    *dst = p.add == 0 ? *p.src : T(float(*p.src) + p.add);
+  else
+    *dst = *p.src + p.add;
 }
 
 template <class T, bool kOdd, CollisionKind kKind, ForceMode kForce, class Coef>
@@ -101,10 +85,6 @@ void sweep(const StreamCollideArgs<T>& a, const Coef& coef) {
   // ghost and padding lanes (x = 0, x > nx) do not store; vectors of padding alone are skipped.
   const std::size_t x_first = 1 / N * N, x_last = nx / N * N;
   const std::size_t lo_lane = 1 - x_first, hi_lane = nx - x_last;
-  const hn::RebindToSigned<DT> di;
-  using TI = hn::TFromD<decltype(di)>;
-  const auto lo_patch = hn::RebindMask(d, hn::Eq(hn::Iota(di, 0), hn::Set(di, TI(lo_lane))));
-  const auto hi_patch = hn::RebindMask(d, hn::Eq(hn::Iota(di, 0), hn::Set(di, TI(hi_lane))));
   const auto first_lanes = simd::lane_range<T>(d, lo_lane, x_first == x_last ? hi_lane + 1 : N);
   const auto last_lanes = simd::lane_range<T>(d, 0, hi_lane + 1);
   constexpr bool kHasForce = kForce != ForceMode::none;
@@ -115,28 +95,44 @@ void sweep(const StreamCollideArgs<T>& a, const Coef& coef) {
     F.z = hn::Set(d, a.uniform_force[2]);
   }
 
-#pragma omp parallel for collapse(2) schedule(static)
-  for (int z = 1; z <= nz; ++z)
-    for (int y = 1; y <= ny; ++y) {
-      const std::size_t row = sx * (static_cast<std::size_t>(y) + sy * static_cast<std::size_t>(z));
-      const WallPatch<T>* patches =
-          a.wall_patches == nullptr
-              ? nullptr
-              : a.wall_patches +
-                    kWallPatches * (static_cast<std::size_t>(y - 1) +
-                                    static_cast<std::size_t>(ny) * static_cast<std::size_t>(z - 1));
-      // The patches' sources lie in other rows, up to a plane away and long out of cache:
-      // fetched a row ahead (a row is thousands of instructions), or each would stall the
-      // row's first and last vectors for a memory latency.
-      if (patches != nullptr) {
-        const std::size_t ahead = std::min<std::size_t>(
-            kPatchRowsAhead, rows -
-                                 (static_cast<std::size_t>(y - 1) +
-                                  static_cast<std::size_t>(ny) * static_cast<std::size_t>(z - 1)) -
-                                 1);
-        if (ahead > 0)
+  // Where row r (0-based, y fastest) starts, and its wall patches.
+  const auto row_start = [&](std::size_t r) {
+    return sx *
+           (r % static_cast<std::size_t>(ny) + 1 + sy * (r / static_cast<std::size_t>(ny) + 1));
+  };
+  const auto patches_of = [&](std::size_t r) { return a.wall_patches + kWallPatches * r; };
+  // A row's patches go into the slots its lanes of x = 1 and x = nx load: the read pointer of
+  // direction q (as below) at that x.
+  const auto apply_patches = [&](std::size_t r) {
+    const WallPatch<T>* p = patches_of(r);
+    const std::size_t start = row_start(r);
+    static_for<d3q19::kQ>([&]<int q>() {
+      constexpr int ex = d3q19::kE[q][0];
+      if constexpr (ex != 0) {
+        const WallPatch<T>& w = p[wall_patch_index(q)];
+        T* base = kOdd ? a.arrays[d3q19::opposite(q)] + (start - a.offset[q]) : a.arrays[q] + start;
+        if (w.src != nullptr) apply_patch(w, base + (ex > 0 ? 1 : nx));
+      }
+    });
+  };
+
+  // Each thread sweeps a contiguous block of rows and writes a row's wall patches just before
+  // it. Their sources lie up to a plane away, long out of cache: they are prefetched a row
+  // ahead, without which the patches cost the float sweep 15-70 % at d_eq 16 (writing the patches
+  // a row ahead, or prefetching further, measured worse; docs/PERFORMANCE.md).
+#pragma omp parallel
+  {
+    const auto threads = static_cast<std::size_t>(omp_get_num_threads());
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t begin = rows * t / threads, end = rows * (t + 1) / threads;
+    const bool patched = a.wall_patches != nullptr;
+    for (std::size_t r = begin; r < end; ++r) {
+      const std::size_t row = row_start(r);
+      if (patched) {
+        if (r + kPatchRowsAhead < end)
           for (int k = 0; k < kWallPatches; ++k)
-            hwy::Prefetch(patches[ahead * kWallPatches + k].src);
+            hwy::Prefetch(patches_of(r + kPatchRowsAhead)[k].src);
+        apply_patches(r);
       }
       // Row base pointers of the slot each direction is read from and written to.
       T* HWY_RESTRICT rd[d3q19::kQ];
@@ -159,10 +155,6 @@ void sweep(const StreamCollideArgs<T>& a, const Coef& coef) {
             hwy::Prefetch(rd[q] + x + kPrefetchLines * 64 / sizeof(T));
         });
         const bool edge = x == x_first || x == x_last;
-        if (patches != nullptr && edge) {
-          if (x == x_first) patch_lanes<0>(d, f, patches, lo_patch);
-          if (x == x_last) patch_lanes<1>(d, f, patches, hi_patch);
-        }
         const auto fluid = fluid_mask(d, a.fluid_bits, row + x);
         simd::Force<DT> Fc = F;
         if constexpr (kForce == ForceMode::field) {
@@ -186,6 +178,7 @@ void sweep(const StreamCollideArgs<T>& a, const Coef& coef) {
         }
       }
     }
+  }
 }
 
 template <class T, bool kOdd, CollisionKind kKind, class Coef>

@@ -11,9 +11,9 @@
 // aligned start: no scalar edge cells. Lanes whose fluid bit is clear write zeros, except the
 // ghost and padding lanes of a row's first and last vector, which write nothing (masked stores):
 // so the slots a ghost cell owns keep what the cells next to it wrote, and the links of the
-// x faces (WallPatch) are applied inside the sweep, from those slots, on the lanes that read
-// them. Every other slot a fluid cell reads from a non-fluid neighbour is rewritten by the
-// boundary pass before the sweep.
+// x faces that copy from those slots (WallPatch) are applied by the sweep, row by row. Every
+// other slot a fluid cell reads from a non-fluid neighbour is rewritten by the boundary pass
+// before the sweep.
 #pragma once
 
 #include <array>
@@ -30,13 +30,15 @@ namespace settler::lattice {
 
 enum class ForceMode { none, uniform, field };
 
-// A boundary link of an x face applied by the sweep: the lane of x = 1 (or x = nx) reads, for
-// direction q, *src + add instead of the slot the link would have written. Only links whose
-// source slot no lane writes during the sweep (its owner is a ghost: bounce-back walls, periodic
-// wraps) qualify. Per interior row (y, z) there are kWallPatches entries: the five directions
-// with e_x = +1 (from the x_lo face) in the order of d3q19::kE, then the five with e_x = -1;
-// src == nullptr where the sweep has nothing to patch. The values are those of the link pass
-// bit for bit (16-bit storage: decoded, added, encoded and decoded again when add != 0).
+// A boundary link of an x face applied by the sweep: just before a row, its thread writes
+// *src + add into the slot the row's lane of x = 1 (or x = nx) loads for direction q, exactly as
+// the boundary pass would have, but with the slot's cache line about to be loaded anyway: the
+// pass's strided links cost a line each. The slot is that lane's own in the sweep, and only
+// links whose source slot no lane writes during the sweep (its owner is a ghost: bounce-back
+// walls, periodic wraps, inlets) qualify, so rows may go in any order on any thread. Per
+// interior row (y, z) there are kWallPatches entries: the five directions with e_x = +1 (from
+// the x_lo face) in the order of d3q19::kE, then the five with e_x = -1; src == nullptr where
+// the row has no such link.
 template <class T>
 struct WallPatch {
   const T* src = nullptr;
