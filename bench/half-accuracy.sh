@@ -5,13 +5,13 @@
 # pair (Y*-trajectories and labels). One thread per run; ~15 min for "verify disk pair" at
 # d_eq 8, about 1 h more with DISK_DEQ="8 12".
 #   bench/half-accuracy.sh OUT_DIR [verify] [disk] [pair]
-# Environment: SETTLER_BUILD (build), DISK_DEQ (8), PAIR_DEQ (8), PRECISIONS (float half half-c).
+# Environment: SETTLER_BUILD (build), DISK_DEQ (8), PAIR_DEQ (8), PRECISIONS (float half).
 set -euo pipefail
 out=${1:?usage: bench/half-accuracy.sh OUT_DIR [verify] [disk] [pair]}
 shift
 parts=${*:-verify disk pair}
 build=${SETTLER_BUILD:-build}
-precisions=${PRECISIONS:-float half half-c}
+precisions=${PRECISIONS:-float half}
 py=/usr/bin/python3
 mkdir -p "$out"
 export OMP_NUM_THREADS=1

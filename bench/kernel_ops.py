@@ -8,7 +8,8 @@ For each storage type, the AVX3 target's MRT sweep without forcing (both paritie
 instructions of its OpenMP body that touch a vector register (zmm/ymm/xmm) and, of those,
 the loads/stores and conversions. The body holds one iteration of the x loop (one vector of 16
 cells in float arithmetic, 8 in double) plus a few set-up instructions, so the count is per
-vector of cells to within those.
+vector of cells to within those, and the second store sequence of a row's edge vectors (masked
+stores, since issue 16's walls inside the sweep): ~90 instructions above the loop's own count.
 """
 import re
 import subprocess
@@ -30,8 +31,7 @@ for line in dump.splitlines():
         functions[name].append(line.split("\t", 1)[1].strip())
 
 storage = {"float": "float,", "double": "double,",
-           "FP16S": "settler::lattice::Half<(settler::lattice::HalfFormat)0>,",
-           "FP16C": "settler::lattice::Half<(settler::lattice::HalfFormat)1>,"}
+           "FP16S": "settler::lattice::Half<(settler::lattice::HalfFormat)0>,"}
 print("| storage | parity | vector instructions | with a memory operand | conversions | "
       "cells per vector |")
 print("|---|---|---|---|---|---|")

@@ -66,9 +66,8 @@ void add_scene(CLI::App& app) {
       ->capture_default_str();
   two->add_option("--fields-every", p->fields_every, "Steps between field snapshots (0: none)")
       ->capture_default_str();
-  two->add_option(
-         "--precision", *precision,
-         "Storage of the populations: float, double, or 16 bits (half: IEEE FP16S; half-c: FP16C)")
+  two->add_option("--precision", *precision,
+                  "Storage of the populations: float, double, or half (16 bits, IEEE FP16S)")
       ->check(CLI::IsMember(enum_names(lattice::Precision{}).names()))
       ->capture_default_str();
   two->add_option("--collision", *collision, "Collision operator")

@@ -18,8 +18,7 @@ using namespace settler::validation;
 
 namespace {
 
-const lattice::Precision kPrecisions[] = {lattice::Precision::single, lattice::Precision::half,
-                                          lattice::Precision::half_c};
+const lattice::Precision kPrecisions[] = {lattice::Precision::single, lattice::Precision::half};
 
 CaseOptions mrt(lattice::Precision p) {
   CaseOptions o;

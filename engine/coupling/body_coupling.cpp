@@ -413,6 +413,5 @@ void BodyCoupler<T>::apply(const std::vector<body::RigidBody>& bodies,
 template class BodyCoupler<float>;
 template class BodyCoupler<double>;
 template class BodyCoupler<lattice::Fp16s>;
-template class BodyCoupler<lattice::Fp16c>;
 
 }  // namespace settler::coupling

@@ -163,6 +163,5 @@ BoundaryLinks<T> build_boundary_links(const Layout& L, const DomainBoundaries& b
 template BoundaryLinks<float> build_boundary_links<float>(const Layout&, const DomainBoundaries&);
 template BoundaryLinks<double> build_boundary_links<double>(const Layout&, const DomainBoundaries&);
 template BoundaryLinks<Fp16s> build_boundary_links<Fp16s>(const Layout&, const DomainBoundaries&);
-template BoundaryLinks<Fp16c> build_boundary_links<Fp16c>(const Layout&, const DomainBoundaries&);
 
 }  // namespace settler::lattice

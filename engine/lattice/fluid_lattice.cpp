@@ -429,9 +429,8 @@ double FluidLattice<T>::largest_population() const {
   const std::size_t n = store_.elems_per_array();
   if constexpr (is_half_v<T>) {
     // The largest code's magnitude is the largest value; FP16S's inf and NaN codes lie above
-    // every finite one, and FP16C's saturation value (where NaN and overflow land) counts as
-    // non-finite: a population there has lost its value.
-    const std::uint16_t limit = T::kFormat == HalfFormat::ieee ? 0x7BFF : 0x7FFE;
+    // every finite one.
+    const std::uint16_t limit = 0x7BFF;
     std::uint16_t largest = 0;
 #pragma omp parallel for reduction(max : largest) schedule(static)
     for (int q = 0; q < d3q19::kQ; ++q) {
@@ -477,6 +476,5 @@ double FluidLattice<T>::bytes_per_cell() const {
 template class FluidLattice<float>;
 template class FluidLattice<double>;
 template class FluidLattice<Fp16s>;
-template class FluidLattice<Fp16c>;
 
 }  // namespace settler::lattice

@@ -29,20 +29,18 @@
 namespace settler::lattice {
 
 // How populations are stored: float, double, or 16 bits with float arithmetic (half.hpp:
-// "half" is IEEE binary16, FP16S; "half-c" the custom format with one more mantissa bit, FP16C).
-enum class Precision { single, double_, half, half_c };
+// "half" is IEEE binary16, FP16S).
+enum class Precision { single, double_, half };
 inline const EnumNames<Precision>& enum_names(Precision) {
-  static const EnumNames<Precision> t{{Precision::single, "float"},
-                                      {Precision::double_, "double"},
-                                      {Precision::half, "half"},
-                                      {Precision::half_c, "half-c"}};
+  static const EnumNames<Precision> t{
+      {Precision::single, "float"}, {Precision::double_, "double"}, {Precision::half, "half"}};
   return t;
 }
 // Bytes per stored population.
 inline std::size_t bytes_per_population(Precision p) {
   return p == Precision::double_ ? 8 : p == Precision::single ? 4 : 2;
 }
-// Calls f with a value of the storage type of p (float, double, Fp16s, Fp16c).
+// Calls f with a value of the storage type of p (float, double, Fp16s).
 template <class F>
 decltype(auto) with_storage_type(Precision p, F&& f) {
   switch (p) {
@@ -50,8 +48,6 @@ decltype(auto) with_storage_type(Precision p, F&& f) {
       return f(double{});
     case Precision::half:
       return f(Fp16s{});
-    case Precision::half_c:
-      return f(Fp16c{});
     case Precision::single:
       break;
   }
@@ -93,7 +89,7 @@ struct Health {
   std::string message() const;
 };
 
-// T is the storage type of the populations (float, double, Fp16s, Fp16c); C = compute_t<T> the
+// T is the storage type of the populations (float, double, Fp16s); C = compute_t<T> the
 // type the sweep computes in and forces are held in.
 template <class T>
 class FluidLattice {

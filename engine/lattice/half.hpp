@@ -1,18 +1,14 @@
 // Populations stored in 16 bits, arithmetic in float (issue 16; Lehmann et al. 2022).
 //
-// Two formats, both holding the density-shifted populations f_q - w_q the lattice stores anyway
-// (a fluid at rest is all zeros, so the bits go to the flow and not to the weights):
-//   FP16S  IEEE binary16: sign, 5 exponent bits, 10 mantissa bits; inf and NaN kept, so a
-//          blow-up stays visible. Converted by the CPU's F16C instructions where they exist.
-//   FP16C  sign, 4 exponent bits, 11 mantissa bits, bias 15: normal numbers from 2^-14 up to
-//          just below 2, subnormals down to 2^-25; one more bit than FP16S everywhere below 2,
-//          where every delta-population of a healthy flow lies (|f - w| < 1). No inf or NaN:
-//          anything at or above 2 (or NaN) saturates to the largest value, which
-//          largest_population() reports as infinite and the run's stability monitor as a
-//          divergence.
-// Both round to nearest, ties to even, and share one construction (normal numbers are the
-// float's bits shifted, subnormals a scaled integer), so one scalar and one SIMD path
-// (half_ops.hpp) serve both, bit for bit.
+// FP16S, IEEE binary16 (sign, 5 exponent bits, 10 mantissa bits), holding the density-shifted
+// populations f_q - w_q the lattice stores anyway (a fluid at rest is all zeros, so the bits go
+// to the flow and not to the weights); inf and NaN are kept, so a blow-up stays visible.
+// Converted by the CPU's F16C instructions where they exist, else by the integer construction
+// below (normal numbers are the float's bits shifted, subnormals a scaled integer), which the
+// scalar and the SIMD path (half_ops.hpp) share, bit for bit; both round to nearest, ties even.
+// The format is a parameter: FP16C (4 exponent bits, 11 mantissa bits) was built on the same
+// construction and measured (commit a97ae4a, docs/ACCURACY.md): no more accurate here and 2.3x
+// slower, so it was removed.
 #pragma once
 
 #include <cstdint>
@@ -21,21 +17,21 @@
 
 namespace settler::lattice {
 
-enum class HalfFormat { ieee, custom };
+enum class HalfFormat { ieee };
 
 template <HalfFormat F>
 struct HalfTraits {
-  static constexpr int kMantissa = F == HalfFormat::ieee ? 10 : 11;
+  static constexpr int kMantissa = 10;
   static constexpr int kShift = 23 - kMantissa;                 // float mantissa bits dropped
   static constexpr std::uint32_t kRebias = 112u << 23;          // float bias 127 - half bias 15
   static constexpr std::uint32_t kSmallestNormal = 0x38800000;  // 2^-14 as float bits
   static constexpr std::uint32_t kSubnormalLimit = 1u << kMantissa;  // first normal code
-  static constexpr float kSubnormalStep = F == HalfFormat::ieee ? 0x1p-24f : 0x1p-25f;
+  static constexpr float kSubnormalStep = 0x1p-24f;
   // A float whose last mantissa bit is worth kSubnormalStep: adding it rounds a subnormal to its
   // code (the FPU's own round-to-nearest-even, the same on every SIMD target).
-  static constexpr float kSubnormalMagic = F == HalfFormat::ieee ? 0.5f : 0.25f;
-  static constexpr std::uint32_t kMaxCode = F == HalfFormat::ieee ? 0x7C00 : 0x7FFF;  // inf / max
-  static constexpr const char* kName = F == HalfFormat::ieee ? "FP16S" : "FP16C";
+  static constexpr float kSubnormalMagic = 0.5f;
+  static constexpr std::uint32_t kMaxCode = 0x7C00;  // inf
+  static constexpr const char* kName = "FP16S";
 };
 
 inline std::uint32_t float_bits(float x) {
@@ -60,7 +56,7 @@ inline std::uint16_t encode_half(float x) {
   if (a < H::kSmallestNormal) {
     m = float_bits(bits_float(a) + H::kSubnormalMagic) - float_bits(H::kSubnormalMagic);
   } else if (a > 0x7F800000u) {
-    m = F == HalfFormat::ieee ? 0x7E00u : H::kMaxCode;  // NaN: quiet NaN, or saturated
+    m = 0x7E00u;  // NaN: a quiet NaN
   } else {
     const std::uint32_t round = (1u << (H::kShift - 1)) - 1 + ((a >> H::kShift) & 1u);
     // a < 2^32 - 2^31: the sum cannot wrap; infinities and overflows land above kMaxCode.
@@ -79,7 +75,7 @@ inline float decode_half(std::uint16_t h) {
   std::uint32_t bits;
   if (m < H::kSubnormalLimit)
     bits = float_bits(float(m) * H::kSubnormalStep);
-  else if (F == HalfFormat::ieee && m >= 0x7C00u)
+  else if (m >= 0x7C00u)
     bits = 0x7F800000u | ((m & 0x3FFu) << 13);  // inf, NaN
   else
     bits = (m << H::kShift) + H::kRebias;
@@ -101,15 +97,12 @@ struct Half {
     h.bits = b;
     return h;
   }
-  // The largest magnitude: FP16S's largest finite number (65504), FP16C's saturation value.
-  static float largest() {
-    return decode_half<F>(F == HalfFormat::ieee ? 0x7BFF : HalfTraits<F>::kMaxCode);
-  }
+  // The largest finite magnitude (65504).
+  static float largest() { return decode_half<F>(0x7BFF); }
   friend bool operator==(Half a, Half b) { return a.bits == b.bits; }
 };
 using Fp16s = Half<HalfFormat::ieee>;
-using Fp16c = Half<HalfFormat::custom>;
-static_assert(sizeof(Fp16s) == 2 && sizeof(Fp16c) == 2);
+static_assert(sizeof(Fp16s) == 2);
 
 template <class T>
 inline constexpr bool is_half_v = false;

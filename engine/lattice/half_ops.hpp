@@ -2,7 +2,7 @@
 // from float lanes in registers; float and double storage load as they are.
 //
 // FP16S uses the F16C conversions (vcvtph2ps / vcvtps2ph, round to nearest even) on targets that
-// have them; elsewhere, and for FP16C always, the conversion is integer and float arithmetic
+// have them; elsewhere the conversion is integer and float arithmetic
 // that gives the same bits as half.hpp's scalar functions (tests/lattice/test_half.cpp checks
 // every code and the float ranges on every target). Highway's own emulation of the F16C
 // conversion truncates instead of rounding, so it is not used.

@@ -62,6 +62,5 @@ PopulationStore<T>::PopulationStore(std::size_t elems_per_array) : elems_(elems_
 template class PopulationStore<float>;
 template class PopulationStore<double>;
 template class PopulationStore<Fp16s>;
-template class PopulationStore<Fp16c>;
 
 }  // namespace settler::lattice

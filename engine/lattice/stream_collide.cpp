@@ -272,13 +272,7 @@ void decode_any(const S* in, float* out, std::size_t n) {
 void EncodeFp16s(const float* in, Fp16s* out, std::size_t n) {
   encode_any(in, out, n);
 }
-void EncodeFp16c(const float* in, Fp16c* out, std::size_t n) {
-  encode_any(in, out, n);
-}
 void DecodeFp16s(const Fp16s* in, float* out, std::size_t n) {
-  decode_any(in, out, n);
-}
-void DecodeFp16c(const Fp16c* in, float* out, std::size_t n) {
   decode_any(in, out, n);
 }
 void CopyRunsFloat(const std::vector<CopyRun<float>>& r) {
@@ -296,13 +290,7 @@ void StreamCollideDouble(const StreamCollideArgs<double>& a) {
 void StreamCollideFp16s(const StreamCollideArgs<Fp16s>& a) {
   stream_collide_any(a);
 }
-void StreamCollideFp16c(const StreamCollideArgs<Fp16c>& a) {
-  stream_collide_any(a);
-}
 void CopyRunsFp16s(const std::vector<CopyRun<Fp16s>>& r) {
-  copy_runs_any(r);
-}
-void CopyRunsFp16c(const std::vector<CopyRun<Fp16c>>& r) {
   copy_runs_any(r);
 }
 std::size_t LanesFloat() {
@@ -328,32 +316,22 @@ HWY_EXPORT(StreamCollideDouble);
 HWY_EXPORT(LanesFloat);
 HWY_EXPORT(LanesDouble);
 HWY_EXPORT(StreamCollideFp16s);
-HWY_EXPORT(StreamCollideFp16c);
 HWY_EXPORT(CopyRunsFp16s);
-HWY_EXPORT(CopyRunsFp16c);
 HWY_EXPORT(EncodeFp16s);
-HWY_EXPORT(EncodeFp16c);
 HWY_EXPORT(DecodeFp16s);
-HWY_EXPORT(DecodeFp16c);
 
 template <class S>
 void encode_populations(const float* in, S* out, std::size_t n) {
-  if constexpr (std::is_same_v<S, Fp16s>)
-    HWY_DYNAMIC_DISPATCH(EncodeFp16s)(in, out, n);
-  else
-    HWY_DYNAMIC_DISPATCH(EncodeFp16c)(in, out, n);
+  static_assert(std::is_same_v<S, Fp16s>);
+  HWY_DYNAMIC_DISPATCH(EncodeFp16s)(in, out, n);
 }
 template <class S>
 void decode_populations(const S* in, float* out, std::size_t n) {
-  if constexpr (std::is_same_v<S, Fp16s>)
-    HWY_DYNAMIC_DISPATCH(DecodeFp16s)(in, out, n);
-  else
-    HWY_DYNAMIC_DISPATCH(DecodeFp16c)(in, out, n);
+  static_assert(std::is_same_v<S, Fp16s>);
+  HWY_DYNAMIC_DISPATCH(DecodeFp16s)(in, out, n);
 }
 template void encode_populations<Fp16s>(const float*, Fp16s*, std::size_t);
-template void encode_populations<Fp16c>(const float*, Fp16c*, std::size_t);
 template void decode_populations<Fp16s>(const Fp16s*, float*, std::size_t);
-template void decode_populations<Fp16c>(const Fp16c*, float*, std::size_t);
 HWY_EXPORT(TargetName);
 
 template <class T>
@@ -362,10 +340,8 @@ void stream_collide(const StreamCollideArgs<T>& a) {
     HWY_DYNAMIC_DISPATCH(StreamCollideFloat)(a);
   else if constexpr (std::is_same_v<T, double>)
     HWY_DYNAMIC_DISPATCH(StreamCollideDouble)(a);
-  else if constexpr (std::is_same_v<T, Fp16s>)
-    HWY_DYNAMIC_DISPATCH(StreamCollideFp16s)(a);
   else
-    HWY_DYNAMIC_DISPATCH(StreamCollideFp16c)(a);
+    HWY_DYNAMIC_DISPATCH(StreamCollideFp16s)(a);
 }
 
 template <class T>
@@ -374,10 +350,8 @@ void copy_runs(const std::vector<CopyRun<T>>& runs) {
     HWY_DYNAMIC_DISPATCH(CopyRunsFloat)(runs);
   else if constexpr (std::is_same_v<T, double>)
     HWY_DYNAMIC_DISPATCH(CopyRunsDouble)(runs);
-  else if constexpr (std::is_same_v<T, Fp16s>)
-    HWY_DYNAMIC_DISPATCH(CopyRunsFp16s)(runs);
   else
-    HWY_DYNAMIC_DISPATCH(CopyRunsFp16c)(runs);
+    HWY_DYNAMIC_DISPATCH(CopyRunsFp16s)(runs);
 }
 
 template <class T>
@@ -444,11 +418,8 @@ template void copy_runs<double>(const std::vector<CopyRun<double>>&);
 template std::size_t simd_lanes<float>();
 template std::size_t simd_lanes<double>();
 template void stream_collide<Fp16s>(const StreamCollideArgs<Fp16s>&);
-template void stream_collide<Fp16c>(const StreamCollideArgs<Fp16c>&);
 template void copy_runs<Fp16s>(const std::vector<CopyRun<Fp16s>>&);
-template void copy_runs<Fp16c>(const std::vector<CopyRun<Fp16c>>&);
 template std::size_t simd_lanes<Fp16s>();
-template std::size_t simd_lanes<Fp16c>();
 
 }  // namespace settler::lattice
 #endif  // HWY_ONCE

@@ -57,7 +57,7 @@ constexpr int wall_patch_index(int q) {
   return -1;
 }
 
-// T is the storage type (float, double, Fp16s, Fp16c); the arithmetic is in compute_t<T>.
+// T is the storage type (float, double, Fp16s); the arithmetic is in compute_t<T>.
 template <class T>
 struct StreamCollideArgs {
   std::array<T*, d3q19::kQ> arrays{};

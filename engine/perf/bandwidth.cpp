@@ -115,10 +115,6 @@ template double inplace19_pass<lattice::Fp16s, false>(
     const std::array<lattice::Fp16s*, lattice::d3q19::kQ>&, const lattice::Layout&);
 template double inplace19_pass<lattice::Fp16s, true>(
     const std::array<lattice::Fp16s*, lattice::d3q19::kQ>&, const lattice::Layout&);
-template double inplace19_pass<lattice::Fp16c, false>(
-    const std::array<lattice::Fp16c*, lattice::d3q19::kQ>&, const lattice::Layout&);
-template double inplace19_pass<lattice::Fp16c, true>(
-    const std::array<lattice::Fp16c*, lattice::d3q19::kQ>&, const lattice::Layout&);
 
 }  // namespace settler::perf
 #endif  // HWY_ONCE

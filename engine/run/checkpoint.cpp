@@ -16,8 +16,8 @@ namespace h5 = io::h5;
 
 namespace {
 
-// 16-bit populations are kept as their codes (HDF5 has no type for FP16C; FP16S's codes are
-// its IEEE bits), with the format in the attribute "half_format".
+// 16-bit populations are kept as their codes (FP16S's codes are its IEEE bits), with the format in
+// the attribute "half_format".
 template <class T>
 hid_t native() {
   if constexpr (lattice::is_half_v<T>) return H5T_NATIVE_UINT16;
@@ -28,10 +28,10 @@ hid_t stored() {
   if constexpr (lattice::is_half_v<T>) return H5T_STD_U16LE;
   return sizeof(T) == 4 ? H5T_IEEE_F32LE : H5T_IEEE_F64LE;
 }
-// 0: IEEE float or double; 1: FP16S; 2: FP16C.
+// 0: IEEE float or double; 1: FP16S (2 was FP16C, removed: such a checkpoint is refused).
 template <class T>
 double half_format() {
-  if constexpr (lattice::is_half_v<T>) return T::kFormat == lattice::HalfFormat::ieee ? 1 : 2;
+  if constexpr (lattice::is_half_v<T>) return 1;
   return 0;
 }
 
@@ -155,11 +155,7 @@ template std::int64_t read_checkpoint<float>(const fs::path&, scene::Simulation<
 template std::int64_t read_checkpoint<double>(const fs::path&, scene::Simulation<double>&);
 template void write_checkpoint<lattice::Fp16s>(const fs::path&, scene::Simulation<lattice::Fp16s>&,
                                                std::int64_t);
-template void write_checkpoint<lattice::Fp16c>(const fs::path&, scene::Simulation<lattice::Fp16c>&,
-                                               std::int64_t);
 template std::int64_t read_checkpoint<lattice::Fp16s>(const fs::path&,
                                                       scene::Simulation<lattice::Fp16s>&);
-template std::int64_t read_checkpoint<lattice::Fp16c>(const fs::path&,
-                                                      scene::Simulation<lattice::Fp16c>&);
 
 }  // namespace settler::run

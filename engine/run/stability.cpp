@@ -49,13 +49,12 @@ void StabilityMonitor::after_step(std::int64_t step, const lattice::FluidLattice
   if (step % l_.fluid_every != 0 && !last) return;
   const double largest = fluid.largest_population();
   if (std::isfinite(largest)) max_population_ = std::max(max_population_, largest);
-  // In 16 bits an overflow is itself the blow-up: FP16C saturates (its health check would see
-  // a finite 2), FP16S keeps inf, and either way the value is gone. (Float and double keep the
-  // health check's judgement, unchanged.)
+  // In 16 bits an overflow is itself the blow-up: FP16S keeps inf, and the value is gone.
+  // (Float and double keep the health check's judgement, unchanged.)
   if constexpr (lattice::is_half_v<T>)
     if (!std::isfinite(largest))
       throw Diverged(step, "fluid", "population", largest,
-                     "a population overflowed its 16-bit storage (inf, NaN or saturated)");
+                     "a population overflowed its 16-bit storage (inf or NaN)");
   if (largest <= l_.population_alarm && step % l_.health_every != 0 && !last) return;
   const auto h = fluid.check_health(l_.max_fluid_speed);
   ++checks_;
@@ -90,10 +89,6 @@ template void StabilityMonitor::after_step(std::int64_t, const lattice::FluidLat
                                            const std::vector<body::Wrench>&, bool);
 template void StabilityMonitor::after_step(std::int64_t,
                                            const lattice::FluidLattice<lattice::Fp16s>&,
-                                           const std::vector<body::RigidBody>&,
-                                           const std::vector<body::Wrench>&, bool);
-template void StabilityMonitor::after_step(std::int64_t,
-                                           const lattice::FluidLattice<lattice::Fp16c>&,
                                            const std::vector<body::RigidBody>&,
                                            const std::vector<body::Wrench>&, bool);
 

@@ -111,6 +111,5 @@ void check_effect_list(const std::vector<EffectTiming>& effects, bool moving) {
 template const std::vector<EffectRegistration<float>>& effect_registry<float>();
 template const std::vector<EffectRegistration<double>>& effect_registry<double>();
 template const std::vector<EffectRegistration<lattice::Fp16s>>& effect_registry<lattice::Fp16s>();
-template const std::vector<EffectRegistration<lattice::Fp16c>>& effect_registry<lattice::Fp16c>();
 
 }  // namespace settler::scene

@@ -403,7 +403,6 @@ std::vector<contact::Wall> domain_walls(const lattice::FluidConfig& cfg) {
 SETTLER_INSTANTIATE(float)
 SETTLER_INSTANTIATE(double)
 SETTLER_INSTANTIATE(lattice::Fp16s)
-SETTLER_INSTANTIATE(lattice::Fp16c)
 #undef SETTLER_INSTANTIATE
 
 }  // namespace settler::scene

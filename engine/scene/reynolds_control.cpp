@@ -194,7 +194,5 @@ template std::unique_ptr<Effect<float>> make_reynolds_control<float>(const Scene
 template std::unique_ptr<Effect<double>> make_reynolds_control<double>(const Scene&);
 template std::unique_ptr<Effect<lattice::Fp16s>> make_reynolds_control<lattice::Fp16s>(
     const Scene&);
-template std::unique_ptr<Effect<lattice::Fp16c>> make_reynolds_control<lattice::Fp16c>(
-    const Scene&);
 
 }  // namespace settler::scene

@@ -136,6 +136,5 @@ Simulation<T>::Simulation(const Scene& scene)
 template class Simulation<float>;
 template class Simulation<double>;
 template class Simulation<lattice::Fp16s>;
-template class Simulation<lattice::Fp16c>;
 
 }  // namespace settler::scene

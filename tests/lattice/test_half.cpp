@@ -1,7 +1,6 @@
 // 16-bit population storage (half.hpp, half_ops.hpp; issue 16). The conversions are held
-// against independent references: FP16S against the compiler's IEEE binary16 (_Float16, which
-// GCC converts with correct rounding), FP16C against a brute-force nearest-code search over its
-// decoded values. Every code is decoded, every code's value and every midpoint between two
+// against an independent reference, the compiler's IEEE binary16 (_Float16, which GCC converts
+// with correct rounding). Every code is decoded, every code's value and every midpoint between two
 // neighbouring codes are encoded, and the sweep's SIMD conversions give the same bits as the
 // scalar ones on every SIMD target this build has and this CPU runs. Then whole lattices: a half
 // lattice stays within the format's rounding of a float one over a few steps, each target steps
@@ -22,28 +21,6 @@
 using namespace settler::lattice;
 
 namespace {
-
-// FP16C's value by its definition: sign, 4 exponent bits (bias 15), 11 mantissa bits.
-double fp16c_reference(std::uint16_t h) {
-  const int e = (h >> 11) & 0xF, m = h & 0x7FF;
-  const double mag = e == 0 ? std::ldexp(m, -25) : std::ldexp(1.0 + m / 2048.0, e - 15);
-  return h & 0x8000 ? -mag : mag;
-}
-
-// The FP16C code nearest to x (ties to the even code), by search over the positive codes.
-std::uint16_t fp16c_nearest(double x) {
-  const std::uint16_t sign = std::signbit(x) ? 0x8000 : 0;
-  const double a = std::abs(x);
-  if (!(a < fp16c_reference(0x7FFF))) return sign | 0x7FFF;  // saturates (NaN too)
-  std::uint16_t lo = 0, hi = 0x7FFF;                         // value(lo) <= a < value(hi)
-  while (hi - lo > 1) {
-    const auto mid = static_cast<std::uint16_t>((lo + hi) / 2);
-    (fp16c_reference(mid) <= a ? lo : hi) = mid;
-  }
-  const double dl = a - fp16c_reference(lo), dh = fp16c_reference(hi) - a;
-  const std::uint16_t best = dl < dh ? lo : dh < dl ? hi : (lo % 2 == 0 ? lo : hi);
-  return sign | best;
-}
 
 std::uint16_t fp16s_reference_code(float x) {
   const _Float16 h = static_cast<_Float16>(x);
@@ -112,14 +89,7 @@ TEST(Half, EveryFp16sCodeDecodesAsIeeeBinary16AndBack) {
   }
 }
 
-TEST(Half, EveryFp16cCodeDecodesToItsDefinitionAndBack) {
-  for (std::uint32_t h = 0; h < 0x10000; ++h) {
-    const auto code = std::uint16_t(h);
-    const float x = decode_half<HalfFormat::custom>(code);
-    ASSERT_EQ(double(x), fp16c_reference(code)) << "code " << h;
-    ASSERT_EQ(encode_half<HalfFormat::custom>(x), code) << "round trip of code " << h;
-  }
-  EXPECT_EQ(Fp16c::largest(), 2.f - 1.f / 2048);
+TEST(Half, TheLargestFiniteValueIs65504) {
   EXPECT_EQ(Fp16s::largest(), 65504.f);
 }
 
@@ -132,46 +102,34 @@ TEST(Half, EncodingRoundsToTheNearestCodeTiesToEven) {
     }
     ASSERT_EQ(got, want) << "FP16S of " << x;
   }
-  for (const float x : probes<HalfFormat::custom>())
-    ASSERT_EQ(encode_half<HalfFormat::custom>(x), fp16c_nearest(x)) << "FP16C of " << x;
 }
 
-// The error bound the formats promise: half a unit in the last place, relative for normal
-// numbers (2^-11 for FP16S, 2^-12 for FP16C), absolute half a subnormal step below 2^-14.
+// The error bound the format promises: half a unit in the last place, relative for normal
+// numbers (2^-11), absolute half a subnormal step below 2^-14.
 TEST(Half, TheRoundingErrorIsHalfAUnitInTheLastPlace) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> expo(-28, 0.9), unit(-1, 1);
-  double worst_s = 0, worst_c = 0;
+  double worst = 0;
   for (int i = 0; i < 500000; ++i) {
     const float x = float(unit(rng) * std::exp2(expo(rng)));
     const double a = std::abs(double(x));
-    const double es = std::abs(double(Fp16s(x)) - x), ec = std::abs(double(Fp16c(x)) - x);
-    if (a >= 0x1p-14) {
-      worst_s = std::max(worst_s, es / a);
-      worst_c = std::max(worst_c, ec / a);
-    } else {
-      ASSERT_LE(es, 0x1p-25) << x;
-      ASSERT_LE(ec, 0x1p-26) << x;
-    }
+    const double e = std::abs(double(Fp16s(x)) - x);
+    if (a >= 0x1p-14)
+      worst = std::max(worst, e / a);
+    else
+      ASSERT_LE(e, 0x1p-25) << x;
   }
-  std::printf("largest relative rounding error: FP16S %.3g (bound %.3g), FP16C %.3g (%.3g)\n",
-              worst_s, 0x1p-11, worst_c, 0x1p-12);
-  EXPECT_LE(worst_s, 0x1p-11);
-  EXPECT_LE(worst_c, 0x1p-12);
-  EXPECT_GT(worst_s, 0.9 * 0x1p-11);  // the bound is reached: the test sees the rounding
-  EXPECT_GT(worst_c, 0.9 * 0x1p-12);
+  std::printf("largest relative rounding error: %.3g (bound %.3g)\n", worst, 0x1p-11);
+  EXPECT_LE(worst, 0x1p-11);
+  EXPECT_GT(worst, 0.9 * 0x1p-11);  // the bound is reached: the test sees the rounding
 }
 
-TEST(Half, OverflowAndNanAreKeptByFp16sAndSaturateInFp16c) {
+TEST(Half, OverflowAndNanAreKept) {
   const float inf = std::numeric_limits<float>::infinity();
   EXPECT_EQ(Fp16s(70000.f).bits, 0x7C00);
   EXPECT_EQ(Fp16s(-inf).bits, 0xFC00);
   EXPECT_TRUE(std::isnan(float(Fp16s(std::nanf("")))));
-  EXPECT_EQ(Fp16c(2.f).bits, 0x7FFF);
-  EXPECT_EQ(Fp16c(-inf).bits, 0xFFFF);
-  EXPECT_EQ(Fp16c(std::nanf("")).bits, 0x7FFF);
-  EXPECT_EQ(float(Fp16c(-0.f)), 0.f);
-  EXPECT_TRUE(std::signbit(float(Fp16c(-0.f))));
+  EXPECT_TRUE(std::signbit(float(Fp16s(-0.f))));
 }
 
 TEST(Half, TheSweepsConversionsGiveTheScalarBitsOnEveryTarget) {
@@ -208,7 +166,6 @@ TEST(Half, TheSweepsConversionsGiveTheScalarBitsOnEveryTarget) {
       }
     };
     check(Fp16s{});
-    check(Fp16c{});
   }
 }
 
@@ -248,62 +205,46 @@ std::vector<double> shear_wave(int steps, std::uint64_t* hash = nullptr) {
 }  // namespace
 
 // Within a few steps a half lattice's moments follow the float lattice's to the format's
-// rounding: the velocity error is a few 1e-5 (populations ~0.05 carry ~2.4e-5 of rounding in
-// FP16S), FP16C's about half of FP16S's.
+// rounding: the velocity error is a few 1e-5 (populations ~0.05 carry ~2.4e-5 of rounding).
 TEST(Half, AHalfLatticeFollowsAFloatOneWithinTheFormatsRounding) {
-  const auto f = shear_wave<float>(30), s = shear_wave<Fp16s>(30), c = shear_wave<Fp16c>(30);
-  double es = 0, ec = 0;
-  for (std::size_t i = 0; i < f.size(); ++i) {
-    es = std::max(es, std::abs(s[i] - f[i]));
-    ec = std::max(ec, std::abs(c[i] - f[i]));
-  }
-  std::printf("largest moment difference from float after 30 steps: FP16S %.3g, FP16C %.3g\n", es,
-              ec);
+  const auto f = shear_wave<float>(30), s = shear_wave<Fp16s>(30);
+  double es = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) es = std::max(es, std::abs(s[i] - f[i]));
+  std::printf("largest moment difference from float after 30 steps: %.3g\n", es);
   EXPECT_LT(es, 2e-4);
-  EXPECT_LT(ec, 1e-4);
-  EXPECT_LT(ec, es);
   EXPECT_GT(es, 1e-7);  // and the storage really is 16 bits
 }
 
 TEST(Half, EveryTargetStepsAHalfLatticeToTheSameBits) {
   LiftLimit lift;
-  std::uint64_t first_s = 0, first_c = 0;
+  std::uint64_t first_s = 0;
   bool first = true;
   for (const auto& name : simd_targets_built()) {
     std::string lower = name;
     for (auto& ch : lower) ch = char(std::tolower(static_cast<unsigned char>(ch)));
     ASSERT_EQ(limit_simd_target(lower), "");
-    std::uint64_t hs = 0, hc = 0;
+    std::uint64_t hs = 0;
     shear_wave<Fp16s>(25, &hs);
-    shear_wave<Fp16c>(25, &hc);
     if (first) {
       first_s = hs;
-      first_c = hc;
       first = false;
       continue;
     }
     // Targets without FMA round the collision differently; with FMA (AVX2 = AVX3) the bits agree.
     if (name == "AVX2") {
       EXPECT_EQ(hs, first_s) << name;
-      EXPECT_EQ(hc, first_c) << name;
     }
   }
 }
 
-TEST(Half, ABlowUpIsSeenInBothFormats) {
+TEST(Half, ABlowUpIsSeen) {
   FluidConfig c;
   c.shape = {16, 8, 8};
   FluidLattice<Fp16s> s(c);
-  FluidLattice<Fp16c> k(c);
   s.initialize([](int, int, int) -> std::array<double, 4> { return {0, 0.01, 0, 0}; });
-  k.initialize([](int, int, int) -> std::array<double, 4> { return {0, 0.01, 0, 0}; });
   EXPECT_TRUE(std::isfinite(s.largest_population()));
-  EXPECT_TRUE(std::isfinite(k.largest_population()));
   // The largest delta-population of a uniform flow at u = 0.01 is w_1 (3 u + 3 u^2) = 1.7e-3.
   EXPECT_NEAR(s.largest_population(), (3 * 0.01 + 3 * 1e-4) / 18, 1e-6);
-  EXPECT_NEAR(k.largest_population(), (3 * 0.01 + 3 * 1e-4) / 18, 1e-6);
   s.set_post_collision(3, 4, 5, 7, Fp16s(1e9f));
-  k.set_post_collision(3, 4, 5, 7, Fp16c(3.f));
   EXPECT_TRUE(std::isinf(s.largest_population()));
-  EXPECT_TRUE(std::isinf(k.largest_population()));
 }

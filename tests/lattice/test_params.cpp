@@ -87,14 +87,15 @@ TEST(Params, UnknownNamesAreRefused) {
   expect_refused([] { settler::enum_from_name<CollisionKind>("lbgk", "collision"); },
                  "bgk, trt, mrt");
   expect_refused([] { settler::enum_from_name<Precision>("float16", "precision"); },
-                 "float, double, half, half-c");
+                 "float, double, half");
   EXPECT_EQ(settler::enum_from_name<Precision>("half", "precision"), Precision::half);
-  EXPECT_EQ(settler::enum_from_name<Precision>("half-c", "precision"), Precision::half_c);
+  expect_refused([] { settler::enum_from_name<Precision>("half-c", "precision"); },
+                 "float, double, half");  // FP16C was measured and removed (issue 16)
   expect_refused([] { settler::enum_from_name<FaceKind>("slip", "x_lo"); }, "periodic, wall");
   EXPECT_EQ(settler::enum_from_name<CollisionKind>("trt", "collision"), CollisionKind::trt);
   // One name per value, the same the documents use: "single" was accepted here only.
   expect_refused([] { settler::enum_from_name<Precision>("single", "precision"); },
-                 "float, double, half, half-c");
+                 "float, double, half");
   EXPECT_EQ(settler::name_of(Precision::single), "float");
   for (auto k : {CollisionKind::bgk, CollisionKind::trt, CollisionKind::mrt})
     EXPECT_EQ(settler::enum_from_name<CollisionKind>(settler::name_of(k), "collision"), k);

@@ -110,9 +110,8 @@ TEST(WallsInSweep, BounceBackWallsGiveThePassBitsInFloat) {
 TEST(WallsInSweep, BounceBackWallsGiveThePassBitsInDouble) {
   for_every_target_and_row_length<double>(Box::paper);
 }
-TEST(WallsInSweep, BounceBackWallsGiveThePassBitsInBothHalfFormats) {
+TEST(WallsInSweep, BounceBackWallsGiveThePassBitsInHalf) {
   for_every_target_and_row_length<Fp16s>(Box::paper);
-  for_every_target_and_row_length<Fp16c>(Box::paper);
 }
 TEST(WallsInSweep, PeriodicWrapsGiveThePassBits) {
   for_every_target_and_row_length<float>(Box::periodic);

@@ -77,16 +77,15 @@ TEST(StabilityMonitor, ANonFiniteValueInTheFluidIsCaughtAtTheNextScan) {
   EXPECT_EQ(quantity, "non-finite value");
 }
 
-// Review of issue 16: FP16C has no inf or NaN, a blow-up saturates and decodes as a finite 2;
-// the monitor takes the saturated code itself as the divergence (in a solid cell too, where
-// the health check does not look).
-TEST(StabilityMonitor, ASaturated16BitPopulationIsADivergence) {
-  lattice::FluidLattice<lattice::Fp16c> fluid(box(12));
+// Review of issue 16: a 16-bit population that overflowed is the divergence itself, seen by the
+// store's scan in a solid cell too, where the health check does not look.
+TEST(StabilityMonitor, AnOverflowed16BitPopulationIsADivergence) {
+  lattice::FluidLattice<lattice::Fp16s> fluid(box(12));
   fluid.initialize([](int, int, int) { return std::array<double, 4>{0, 0, 0, 0}; });
   fluid.set_fluid(5, 6, 7, false);
   std::string part, quantity;
   const auto at = first_alarm(
-      fluid, 37, [](auto& f) { f.set_post_collision(5, 6, 7, 3, lattice::Fp16c(1e30f)); }, part,
+      fluid, 37, [](auto& f) { f.set_post_collision(5, 6, 7, 3, lattice::Fp16s(1e30f)); }, part,
       quantity);
   EXPECT_GE(at, 37);
   EXPECT_LE(at, 40);

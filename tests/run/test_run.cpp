@@ -184,25 +184,24 @@ TEST(Run, ResumedFromACheckpointItContinuesBitForBit) {
 }
 
 // Issue 16: 16-bit storage resumes to the bit as well (the codes are checkpointed as they are).
-TEST(Run, AHalfPrecisionRunResumesBitForBitInEitherFormat) {
+TEST(Run, AHalfPrecisionRunResumesBitForBit) {
   expect_resume_bit_for_bit(lattice::Precision::half, "half");
-  expect_resume_bit_for_bit(lattice::Precision::half_c, "half-c");
 }
 
-// A checkpoint of one 16-bit format is not read as the other (same size, other meaning).
-TEST(Run, AHalfCheckpointIsNotResumedInTheOtherFormat) {
+// A checkpoint of 16-bit codes is not read as another precision.
+TEST(Run, AHalfCheckpointIsNotResumedInAnotherPrecision) {
   auto s = checkpointed_pair();
   s.fidelity.precision = lattice::Precision::half;
   run::RunOptions o;
   o.progress = false;
-  o.out = scratch("half-then-half-c");
+  o.out = scratch("half-then-float");
   o.steps = 25;
   ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
-  s.fidelity.precision = lattice::Precision::half_c;
-  scene::Simulation<lattice::Fp16c> sim(s);
+  s.fidelity.precision = lattice::Precision::single;
+  scene::Simulation<float> sim(s);
   try {
     run::read_checkpoint(o.out / "checkpoint.h5", sim);
-    FAIL() << "an FP16S checkpoint was read as FP16C";
+    FAIL() << "an FP16S checkpoint was read as float";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("another precision"), std::string::npos) << e.what();
   }
