@@ -29,7 +29,7 @@ struct CoupledBenchReport {
   lattice::GridShape shape;
   int threads = 0;
   double fluid_step_ms = 0, coupled_step_ms = 0, ratio = 0;  // medians
-  double sweep_only_ms = 0;  // median of the sweep alone on the same box (no wall work)
+  double sweep_only_ms = 0;       // median of the sweep alone on the same box (no wall work)
   double fluid_step_pass_ms = 0;  // the fluid-only step with the x walls in the pass
   std::size_t links_in_sweep = 0;
   std::vector<scene::EffectTiming> effects;  // coupled rounds, summed
