@@ -152,8 +152,9 @@ std::vector<typename FluidLattice<T>::CopyRun> FluidLattice<T>::merge_copy_runs(
 // The copy links the sweep applies (see WallPatch), as patches per parity; returns which links
 // they are. A link qualifies when it feeds a cell at x = 1 (x = nx) through the x_lo (x_hi) face
 // and no lane writes its source during the sweep: the source slot's owner, the cell that slot
-// streams into, is not interior (bounce-back: the ghost itself; a periodic wrap: the ghost on
-// the far side). Open faces that copy from the cell next door stay in the pass.
+// streams into, is not interior (bounce-back and inlets: the ghost itself; a periodic wrap: the
+// ghost on the far side). An outflow copies from the cell next door, which a lane rewrites, so
+// its links stay in the pass, except where that cell streams into a ghost (edges, nx = 1).
 template <class T>
 std::vector<std::uint8_t> FluidLattice<T>::build_wall_patches() {
   const auto& c = links_.copies;

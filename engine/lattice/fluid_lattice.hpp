@@ -8,8 +8,13 @@
 // the sweep (boundaries, output, bodies) goes through it and never sees the parity. A fluid cell
 // pulls f*_q(x - e_q) as its incoming population q, so a boundary sets the value of a ghost
 // (or solid) source slot. A step has two stages, exposed so that bodies can add links:
-//   apply_domain_boundaries()  write the ghost slots of the box faces
+//   apply_domain_boundaries()  write the ghost slots of the box faces, except the x faces' links
+//                              the sweep applies itself (links_in_sweep(), WallPatch)
 //   collide_stream()           the fused in-place sweep; advances the step count
+// The sweep reads those links' sources when it reaches their row, so whatever changes
+// post-collision populations (bodies covering and refilling cells, their links) must run before
+// it, as before the pass; and a ghost slot an x-face link feeds holds nothing meaningful between
+// steps.
 // Public coordinates are 0-based interior cells; a cell's centre is at (x+0.5, y+0.5, z+0.5).
 #pragma once
 
@@ -162,8 +167,10 @@ class FluidLattice {
   // CopyRun).
   std::size_t boundary_runs() const { return runs_[walls_in_sweep_][steps_ % 2].size(); }
   // The links of the x faces that the sweep applies itself (WallPatch): bounce-back walls and
-  // periodic wraps. On by default; off, the boundary pass applies them as before (bit for bit
-  // the same populations: a benchmark's and a test's switch).
+  // inlets, periodic wraps, and an outflow's links where the cell it copies from streams into a
+  // ghost. On by default; off, the boundary pass applies them as before (bit for bit the same
+  // populations: a benchmark's and a test's switch). Switch only between whole steps: between
+  // apply_domain_boundaries() and collide_stream() a switch would drop or repeat them.
   std::size_t links_in_sweep() const { return walls_in_sweep_ ? in_sweep_links_ : 0; }
   void set_walls_in_sweep(bool on) { walls_in_sweep_ = on; }
   bool walls_in_sweep() const { return walls_in_sweep_; }

@@ -21,7 +21,7 @@ struct LiftLimit {
   ~LiftLimit() { limit_simd_target(""); }
 };
 
-enum class Box { paper, periodic, open };
+enum class Box { paper, periodic, open, x_periodic };
 
 FluidConfig config(int nx, Box box) {
   FluidConfig c;
@@ -34,6 +34,11 @@ FluidConfig config(int nx, Box box) {
     for (int face : {x_lo, x_hi, z_lo, z_hi}) f[std::size_t(face)].kind = FaceKind::wall;
     f[x_lo].velocity = {0, 0.01, -0.02};  // tangential: a moving wall adds to its links
     f[x_hi].profile = [](const Vec3& p) { return Vec3{0, 0.003 * p[2], 0.001 * p[1]}; };
+  } else if (box == Box::x_periodic) {
+    // Walls on y and z around a periodic x: at the edges a wall wins over the wrap, so some
+    // links on an x ghost bounce back while the others wrap.
+    for (int face : {y_lo, y_hi, z_lo, z_hi}) f[std::size_t(face)].kind = FaceKind::wall;
+    f[y_hi].velocity = {0.02, 0, 0.01};
   } else if (box == Box::open) {
     f[x_lo].kind = FaceKind::velocity_inlet;
     f[x_lo].velocity = {0.02, 0, 0};
@@ -119,6 +124,11 @@ TEST(WallsInSweep, PeriodicWrapsGiveThePassBits) {
 }
 TEST(WallsInSweep, OpenFacesGiveThePassBits) {
   for_every_target_and_row_length<float>(Box::open);
+  for_every_target_and_row_length<Fp16s>(Box::open);
+}
+TEST(WallsInSweep, APeriodicXBetweenWallsGivesThePassBits) {
+  for_every_target_and_row_length<float>(Box::x_periodic);
+  for_every_target_and_row_length<double>(Box::x_periodic);
 }
 
 // Which links move: on the paper's box all five entering directions of both x faces for every
