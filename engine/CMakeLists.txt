@@ -68,3 +68,9 @@ target_link_libraries(settler_engine
   PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json Eigen3::Eigen
   PRIVATE hwy_static ${HDF5_C_LIBRARIES} PkgConfig::XXHASH)
 target_compile_definitions(settler_engine PRIVATE SETTLER_PREFETCH_LINES=${SETTLER_PREFETCH_LINES})
+if(SETTLER_FUZZ)
+  # No fuzz input reaches the SIMD kernels (a harness at most steps a fixed tiny scene once, at
+  # start), and instrumented they took 220 s of one core, half the sanitizer build's time.
+  set_source_files_properties(lattice/stream_collide.cpp perf/bandwidth.cpp PROPERTIES
+    COMPILE_OPTIONS "-fno-sanitize=all;-g0")
+endif()

@@ -21,7 +21,9 @@ CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=
 }
 cmake --build build-fuzz -j2 --target fuzz_scene fuzz_sweep fuzz_http fuzz_checkpoint \
   >> build-fuzz.log 2>&1 || { tail -50 build-fuzz.log; exit 1; }
-for h in "${harnesses[@]}"; do
+# One harness: its own corpus copy, log and artifact prefix, so harnesses can run side by side.
+fuzz_one() {
+  local h=$1 work log started runs corpus
   if [ -n "${SETTLER_FUZZ_CORPUS:-}" ]; then
     work="$SETTLER_FUZZ_CORPUS/$h"
     mkdir -p "$work"
@@ -31,17 +33,34 @@ for h in "${harnesses[@]}"; do
   cp -rn "tests/fuzz/corpus/$h/." "$work/"
   log="build-fuzz/fuzz_$h.log"
   started=$SECONDS
-  runs_limit=()
+  local runs_limit=()
   [ -z "${SETTLER_FUZZ_RUNS:-}" ] || runs_limit=(-runs="$SETTLER_FUZZ_RUNS")
   if ! "build-fuzz/tests/fuzz/fuzz_$h" -max_total_time="$seconds" "${runs_limit[@]}" -max_len=65536 -timeout=20 \
        -rss_limit_mb=4096 -print_final_stats=1 -artifact_prefix="build-fuzz/crash-$h-" "$work" \
        > "$log" 2>&1; then
     tail -80 "$log"
     echo "fuzz_$h: FAILED (input kept as build-fuzz/crash-$h-*)"
-    exit 1
+    return 1
   fi
   runs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | awk '{print $2}')
   corpus=$(ls "$work" | wc -l)
   echo "fuzz_$h: ${runs:-?} executions in $((SECONDS - started)) s (limit $seconds s), corpus $corpus inputs, no finding"
   [ -n "${SETTLER_FUZZ_CORPUS:-}" ] || rm -rf "$work"
+}
+
+# Each harness is one process on one core: SETTLER_FUZZ_JOBS of them (default: one per core)
+# run side by side, each for the full SECONDS.
+jobs=${SETTLER_FUZZ_JOBS:-$(nproc)}
+status=0
+for ((i = 0; i < ${#harnesses[@]}; i += jobs)); do
+  pids=()
+  for h in "${harnesses[@]:i:jobs}"; do
+    fuzz_one "$h" > "build-fuzz/fuzz_$h.result" 2>&1 &
+    pids+=($!)
+  done
+  for k in "${!pids[@]}"; do
+    wait "${pids[$k]}" || status=1
+  done
+  for h in "${harnesses[@]:i:jobs}"; do cat "build-fuzz/fuzz_$h.result"; done
+  [ $status -eq 0 ] || exit 1
 done

@@ -80,7 +80,9 @@ target_compile_definitions(test_browser PRIVATE
 add_executable(test_slurm orchestrator/test_slurm.cpp)
 target_link_libraries(test_slurm PRIVATE settler_orchestrator settler_engine GTest::gtest_main)
 add_test(NAME test_slurm COMMAND test_slurm)
-set_tests_properties(test_slurm PROPERTIES TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1")
+# COST: it runs ~90 s, mostly waiting on the cluster, so ctest starts it first (a fresh build
+# has no timings of its own to order by) instead of leaving it as the suite's tail.
+set_tests_properties(test_slurm PROPERTIES TIMEOUT 900 COST 1000 ENVIRONMENT "OMP_NUM_THREADS=1")
 target_compile_definitions(test_slurm PRIVATE SETTLER_BINARY="$<TARGET_FILE:settler>"
   SETTLER_SLURM_CLUSTER="${CMAKE_CURRENT_SOURCE_DIR}/orchestrator/slurm_cluster.sh")
 add_dependencies(test_slurm settler)
