@@ -5,7 +5,9 @@
 # pair (Y*-trajectories and labels). One thread per run; ~15 min for "verify disk pair" at
 # d_eq 8, about 1 h more with DISK_DEQ="8 12".
 #   bench/half-accuracy.sh OUT_DIR [verify] [disk] [pair]
-# Environment: SETTLER_BUILD (build), DISK_DEQ (8), PAIR_DEQ (8), PRECISIONS (float half).
+# Environment: SETTLER_BUILD (build), DISK_DEQ (8), PAIR_DEQ (8), PRECISIONS (float half),
+# DISK_POINTS ("Re_dc u_ref" pairs, comma-separated; "50 0.04,250 0.06"). The d_eq 16 check of
+# the finer preset: DISK_DEQ=16 DISK_POINTS="50 0.06" OMP_NUM_THREADS=2 (~35 min, machine idle).
 set -euo pipefail
 out=${1:?usage: bench/half-accuracy.sh OUT_DIR [verify] [disk] [pair]}
 shift
@@ -14,7 +16,7 @@ build=${SETTLER_BUILD:-build}
 precisions=${PRECISIONS:-float half}
 py=/usr/bin/python3
 mkdir -p "$out"
-export OMP_NUM_THREADS=1
+export OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
 log() { echo "$(date +%H:%M:%S) $*" >&2; }
 
 for part in $parts; do
@@ -25,7 +27,8 @@ for part in $parts; do
   disk)
     # Re_dc and the speed budget as bench/disk-drag.sh: 0.06 at Re_dc 250 keeps tau > 0.506.
     for deq in ${DISK_DEQ:-8}; do
-      for point in "50 0.04" "250 0.06"; do
+      IFS=, read -ra points <<< "${DISK_POINTS:-50 0.04,250 0.06}"
+      for point in "${points[@]}"; do
         read -r re u <<< "$point"
         steps=$($py -c "print(round(4 * round(37.6 * $deq) / $u))")
         for prec in $precisions; do

@@ -165,6 +165,18 @@ std::vector<Finding> check_validity(const Scene& s, double memory, const Validit
                                "u_ref below 0.1 keeps them under 1 %",
                                mach),
                    built ? "fidelity.u_ref" : body_field(fastest, "velocity")});
+  // 16-bit populations lose increments smaller than their last place: the settling disk was
+  // measured within 0.2 % of float down to Re_dc 50 (26.6 on d_eq), while Stokes flow (the
+  // sphere array) never moves in half (docs/ACCURACY.md "Populations in 16 bits").
+  const double re =
+      built ? s.parameters.value("re", 0.0) : (s.viscosity > 0 ? u * largest / s.viscosity : 0.0);
+  if (s.fidelity.precision == lattice::Precision::half && re > 0 && re < lim.half_re_warn)
+    out.push_back({false,
+                   fmt::format("Re {:.3g} with half storage: 16-bit populations were measured "
+                               "within 0.2 % of float only down to Re {:g}, and slow flows "
+                               "round their increments away (docs/ACCURACY.md): use float",
+                               re, lim.half_re_warn),
+                   "fidelity.precision"});
   if (u > 0 && u / s.viscosity > lim.grid_re_warn)
     out.push_back({false,
                    fmt::format("grid Reynolds number u/nu = {:.0f} (Re / d_eq) is above "

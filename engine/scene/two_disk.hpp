@@ -68,6 +68,7 @@ struct ValidityLimits {
   double mach_max = 0.3;        // error above: compressible flow
   double mach_warn = 0.17;      // warning above: Ma^2 errors grow past ~3 %
   double grid_re_warn = 40;     // u/nu above: past the paper's own 31 (Re 1000 at d_eq 31.88)
+  double half_re_warn = 26;     // Re below, with half storage: measured down to Re_dc 50 only
   double min_thickness = 1.4142135623730951;  // cells: diagonal links pass through thinner
   // lattice + bodies + output
   double bytes_per_cell_float = 100, bytes_per_cell_double = 180, bytes_per_cell_half = 62;

@@ -77,6 +77,26 @@ TEST(TwoDisk, ValidityFindingsNameTheirJsonPath) {
   EXPECT_EQ(field_of(scene::check_validity(s), "enlarge the domain"), "domain.cells");
 }
 
+// Issue 16: half storage is measured down to Re_dc 50 only; slower flows are warned about.
+TEST(TwoDisk, HalfStorageAtLowReIsWarnedAboutNamingThePrecision) {
+  const auto half_finding = [](double re, lattice::Precision precision) {
+    scene::TwoDiskParameters p;
+    p.re = re;
+    p.deq = 12;
+    p.istar = 2.86e-2;
+    auto s = scene::two_disk_scene(p);
+    s.fidelity.precision = precision;
+    for (const auto& f : scene::check_validity(s))
+      if (f.message.find("half storage") != std::string::npos) return f;
+    return scene::Finding{false, "", "(none)"};
+  };
+  const auto slow = half_finding(20, lattice::Precision::half);
+  EXPECT_EQ(slow.field, "fidelity.precision") << slow.message;
+  EXPECT_FALSE(slow.error);
+  EXPECT_EQ(half_finding(100, lattice::Precision::half).field, "(none)");
+  EXPECT_EQ(half_finding(20, lattice::Precision::single).field, "(none)");
+}
+
 TEST(TwoDisk, ValidityLimitsNameTheKnob) {
   auto has = [](const std::vector<scene::Finding>& f, bool error, const std::string& text) {
     for (const auto& x : f)
