@@ -19,16 +19,40 @@ import h5py
 import numpy as np
 
 
-def pair_drag(run, deq):
+def vertical_series(run):
+    """Each disk's vertical hydrodynamic force and velocity over the run, leading first."""
     f = h5py.File(os.path.join(run, "trajectory.h5"), "r")
-    out = []
     for name in ("leading", "trailing"):
         g = f["bodies"][name]
-        fy = np.asarray(g["hydro_force"])[:, 1]
-        vy = np.asarray(g["velocity"])[:, 1]
-        h = len(fy) // 2
-        out.append(np.mean(fy[h:]) / (np.mean(vy[h:]) ** 2 * deq * deq))
+        yield np.asarray(g["hydro_force"])[:, 1], np.asarray(g["velocity"])[:, 1]
+
+
+def drag(fy, vy, deq, steps):
+    return np.mean(fy[steps]) / (np.mean(vy[steps]) ** 2 * deq * deq)
+
+
+def pair_drag(run, deq):
+    return [drag(fy, vy, deq, slice(len(fy) // 2, None)) for fy, vy in vertical_series(run)]
+
+
+def pair_drag_error(run, deq):
+    """Each disk's drag's standard error, relative: the spread of the four quarters of the
+    second half (a within-run error; chaos between runs is larger)."""
+    out = []
+    for fy, vy in vertical_series(run):
+        q = [drag(fy, vy, deq, i) for i in np.array_split(np.arange(len(fy) // 2, len(fy)), 4)]
+        out.append(np.std(q) / np.sqrt(len(q)) / np.mean(q))
     return out
+
+
+def surface_speed(r):
+    """An upper bound of the fastest surface speed, cells per step: the largest body speed plus
+    the largest spin times the disk's radius (d_c / 2, d_c = d_eq (2 / (3 AR))^(1/3))."""
+    s = r["stability"]
+    p = r["parameters"]
+    ar = p.get("aspect_ratio", 0.1)
+    radius = p["deq"] * (2 / (3 * ar)) ** (1 / 3) / 2
+    return s["max_body_speed"] + s["max_body_spin"] * radius
 
 
 def uref_tables(out):
@@ -47,20 +71,22 @@ def uref_tables(out):
         return
     base = os.path.join(out, "pair-u0.04")
     print("\n| u_ref | Re | pattern | contacts | steps | ended by | drag leading / trailing | "
-          "vs u_ref 0.04 | seconds |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "+- (within run) | vs u_ref 0.04 | surface | seconds |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for path in runs:
         run = os.path.dirname(path)
         r = json.load(open(path))
         deq = r["parameters"]["deq"]
         d = pair_drag(run, deq)
+        e = pair_drag_error(run, deq)
         vs = "-"
         if os.path.exists(os.path.join(base, "trajectory.h5")):
             b = pair_drag(base, deq)
             vs = f"{d[0] / b[0] - 1:+.2%} / {d[1] / b[1] - 1:+.2%}"
         print(f"| {r['parameters']['u_ref']:g} | {r['re_measured']:.1f} | {r['pattern']} | "
               f"{r['contact_regime']} | {r['steps']} | {r['until_settled']['ended_by']} | "
-              f"{d[0]:.3f} / {d[1]:.3f} | {vs} | {r['seconds']:.0f} |")
+              f"{d[0]:.3f} / {d[1]:.3f} | {e[0]:.1%} / {e[1]:.1%} | {vs} | "
+              f"{surface_speed(r):.2f} | {r['seconds']:.0f} |")
 
 
 def brief(c):
