@@ -114,24 +114,27 @@ void add_scene(CLI::App& app) {
       ->check(CLI::Range(1, 1024))
       ->capture_default_str();
   list->callback([mlups, threads] {
-    std::printf("%-9s %6s %10s %7s %9s %10s %8s  %s\n", "preset", "d_eq", "cells", "steps",
-                "updates", "s/job/thr", "min/job", "purpose");
+    std::printf("%-9s %6s %6s %-6s %10s %7s %9s %10s %8s  %s\n", "preset", "d_eq", "u_ref", "store",
+                "cells", "steps", "updates", "s/job/thr", "min/job", "purpose");
     for (const auto& q : scene::fidelity_presets()) {
       // The Figure 12 point as the yardstick: cells x steps of one two-disk job.
       scene::TwoDiskParameters t;
       t.istar = 5.97e-3, t.re = 100, t.deq = q.deq, t.u_ref = q.u_ref;
       const auto s = scene::two_disk_scene(t);
       const double updates = double(s.shape.cells()) * double(s.steps);
-      const double per_thread = updates / (*mlups * 1e6);
-      std::printf("%-9s %6g %10lld %7lld %9.2e %10.0f %8.1f  %s\n", q.name.c_str(), q.deq,
-                  (long long)s.shape.cells(), (long long)s.steps, updates, per_thread,
-                  per_thread / *threads / 60, q.purpose.c_str());
+      const double speedup =
+          q.precision == lattice::Precision::half ? orchestrator::kHalfSpeedup : 1.0;
+      const double per_thread = updates / (*mlups * speedup * 1e6);
+      std::printf("%-9s %6g %6g %-6s %10lld %7lld %9.2e %10.0f %8.1f  %s\n", q.name.c_str(), q.deq,
+                  q.u_ref, name_of(q.precision).c_str(), (long long)s.shape.cells(),
+                  (long long)s.steps, updates, per_thread, per_thread / *threads / 60,
+                  q.purpose.c_str());
     }
     std::printf(
         "\nA job runs at least its steps (three domain heights at u_ref) and, until its labels "
         "settle, at most %.1f x them; min/job: its least length on %d threads at %.0f MLUPS per "
-        "thread.\n",
-        scene::kDefaultUntilSettled.cap, *threads, *mlups);
+        "thread (x %.1f with 16-bit storage).\n",
+        scene::kDefaultUntilSettled.cap, *threads, *mlups, orchestrator::kHalfSpeedup);
   });
 
   // The JSON Schemas, from the readers' own tables (schema/*.schema.json are these; a test

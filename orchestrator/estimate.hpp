@@ -17,6 +17,9 @@ namespace settler::orchestrator {
 // (settler serve on examples/default-campaign.json, d_eq 6: 223-235 per job, mean 227; it was
 // 186-190 while the fluid's full health check ran every 100 steps, see docs/ACCURACY.md).
 inline constexpr double kFallbackMlupsPerThread = 227;
+// How much faster a coupled d_eq 16 step is with populations in 16 bits than in float, same run
+// (bench/half-speed.sh, docs/PERFORMANCE.md: 1.23-1.38, 2 threads).
+inline constexpr double kHalfSpeedup = 1.3;
 
 struct SweepEstimate {
   std::size_t jobs = 0;

@@ -14,6 +14,7 @@
 #include <fstream>
 
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "io/trajectory.hpp"
@@ -134,7 +135,39 @@ TEST(Cli, SceneTwoDiskPrintsAReadableSceneOrNamesTheKnob) {
   const auto unknown =
       run_cli("scene two-disk --istar 2.86e-2 --re 30 --theta0 60 --d2 2.82 --preset x");
   EXPECT_NE(unknown.code, 0);
-  EXPECT_TRUE(contains(unknown.output, "survey,standard,fine,paper")) << unknown.output;
+  EXPECT_TRUE(contains(unknown.output, "survey,standard,fine,finer,paper")) << unknown.output;
+}
+
+// Issue 16: `settler scene presets` costs each preset's job from the builder's own scene: its
+// updates are its cells x steps, and its minutes the updates at the MLUPS and threads asked for.
+TEST(Cli, ScenePresetsCostEachJobFromItsCellsStepsAndSpeed) {
+  const auto r = run_cli("scene presets --mlups 100 --threads 4");
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::istringstream in(r.output);
+  std::string line;
+  std::getline(in, line);  // the header
+  int rows = 0;
+  while (std::getline(in, line) && !line.empty()) {
+    std::istringstream row(line);
+    std::string name, store;
+    double deq = 0, u_ref = 0, cells = 0, steps = 0, updates = 0, per_thread = 0, minutes = 0;
+    row >> name >> deq >> u_ref >> store >> cells >> steps >> updates >> per_thread >> minutes;
+    ASSERT_FALSE(row.fail()) << line;
+    EXPECT_NEAR(updates, cells * steps, 0.006 * updates) << line;  // printed to 3 digits
+    // 16-bit storage is costed at the measured speed-up the footer states.
+    double speedup = 1;
+    if (store == "half") {
+      const auto at = r.output.find("(x ");
+      ASSERT_NE(at, std::string::npos) << r.output;
+      speedup = std::stod(r.output.substr(at + 3));
+      EXPECT_GT(speedup, 1);
+    }
+    EXPECT_NEAR(per_thread, updates / (100e6 * speedup), 0.5 + 0.006 * per_thread) << line;
+    EXPECT_NEAR(minutes, per_thread / 4 / 60, 0.05 + 0.006 * minutes) << line;
+    EXPECT_TRUE(store == "float" || store == "half" || store == "double") << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 5) << r.output;
 }
 
 TEST(Cli, RunTakesASceneFromTheBuilderToItsResults) {

@@ -630,7 +630,7 @@ TEST(Sweep, FidelityPresetsSetTheKnobsAndKeysBesideThemWin) {
   d["fidelity"] = {{"preset", "sloppy"}};
   const std::string e = error_of(d);
   EXPECT_NE(e.find("fidelity.preset"), std::string::npos) << e;
-  EXPECT_NE(e.find("survey, standard, fine, paper"), std::string::npos) << e;
+  EXPECT_NE(e.find("survey, standard, fine, finer, paper"), std::string::npos) << e;
   // The thinnest disks cannot be surveyed at d_eq 6: refused before anything is queued.
   d = tiny_sweep("thin", {100});
   d["istar"] = {5.97e-3};
