@@ -52,7 +52,7 @@ settler_test(test_run run/test_run.cpp run/test_reynolds_control.cpp run/test_se
 settler_test(test_hard_cases run/test_hard_cases.cpp)
 set_source_files_properties(run/test_run.cpp run/test_reynolds_control.cpp run/test_settle_watch.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 settler_test(test_analysis analysis/test_observables.cpp analysis/test_classifier.cpp
-             analysis/test_motion.cpp)
+             analysis/test_motion.cpp analysis/test_signal.cpp)
 set_source_files_properties(analysis/test_observables.cpp analysis/test_classifier.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 settler_test(test_orchestrator orchestrator/test_store.cpp orchestrator/test_reference.cpp
   orchestrator/test_compare.cpp)

@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "analysis/signal.hpp"
 #include "body/drag_correlation.hpp"
 #include "paper_setup.hpp"
 #include "scene/effects.hpp"
@@ -83,6 +84,7 @@ int run(Options o) {
     const int first_averaged = steps - int(std::lround(average * steps));
     double sum_uy = 0, sum_uy2 = 0, min_uy = 1e300, max_uy = -1e300;
     int n_avg = 0;
+    std::vector<double> fall_speed;  // over the averaged window, for its whole-cycle mean
     const auto t0 = std::chrono::steady_clock::now();
     for (int s = 1; s <= steps; ++s) {
       loop.step();
@@ -93,6 +95,7 @@ int run(Options o) {
         sum_uy2 += uy * uy;
         min_uy = std::min(min_uy, uy);
         max_uy = std::max(max_uy, uy);
+        fall_speed.push_back(uy);
         ++n_avg;
       }
       if (s % every) continue;
@@ -114,6 +117,13 @@ int run(Options o) {
     const double re_measured = ut * dc / nu;
     const double cd = weight / (0.5 * ut * ut * 0.25 * std::numbers::pi * dc * dc);
     const double cd_clift = body::clift_disk_drag(re_measured);
+    // A fluttering disk's speed swings by 10-20 % at Re_dc 250: the window's plain mean depends
+    // on where in a cycle it ends, so C_D is also taken over its whole cycles, with the standard
+    // error of the cycles' C_D (or of four blocks' when it does not oscillate).
+    const auto cyc = analysis::whole_cycle_mean(fall_speed);
+    const double cd_cycles =
+        weight / (0.5 * cyc.mean * cyc.mean * 0.25 * std::numbers::pi * dc * dc);
+    const double cd_sem = 2 * cd_cycles * cyc.sem / cyc.mean;
     std::printf(
         "terminal (last %.0f%% of the run): u_t %.5f (rms spread %.2f%%, range %.5f..%.5f), "
         "Re_dc %.1f\n"
@@ -121,13 +131,18 @@ int run(Options o) {
         100 * average, ut, 100 * spread, min_uy, max_uy, re_measured, cd, cd_clift, cd / cd_clift,
         body::drag_on_equivalent_area(cd, dc, deq),
         body::drag_on_equivalent_area(cd_clift, dc, deq));
+    std::printf("over %d whole cycles of %.0f steps: C_D %.4f +- %.4f (Re_dc %.1f)\n", cyc.cycles,
+                cyc.period, cd_cycles, cd_sem, cyc.mean * dc / nu);
     std::printf(
         "RESULT {\"re_target\": %g, \"re\": %.3f, \"cd\": %.5f, \"cd_clift\": %.5f, "
+        "\"cd_cycles\": %.5f, \"cd_sem\": %.5f, \"cycles\": %d, \"period\": %.1f, "
+        "\"re_cycles\": %.3f, "
         "\"u_t\": %.6f, \"spread\": %.5f, \"nu\": %.6f, \"g\": %.6e, \"deq\": %g, "
         "\"tank_bottom\": %s, \"steps\": %d, \"cells\": %lld, \"seconds\": %.2f, "
         "\"collision\": \"%s\", \"interpolation\": \"%s\", \"precision\": \"%s\"}\n",
-        re, re_measured, cd, cd_clift, ut, spread, nu, g, deq, tank_bottom ? "true" : "false",
-        steps, (long long)cfg.shape.cells(), secs, collision.c_str(), interpolation.c_str(),
+        re, re_measured, cd, cd_clift, cd_cycles, cd_sem, cyc.cycles, cyc.period,
+        cyc.mean * dc / nu, ut, spread, nu, g, deq, tank_bottom ? "true" : "false", steps,
+        (long long)cfg.shape.cells(), secs, collision.c_str(), interpolation.c_str(),
         precision.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "settler-settle-disk: %s\n", e.what());

@@ -76,4 +76,60 @@ double settled_amplitude(const std::vector<double>& y) {
   return amplitude(detrend({y.begin() + h, y.end()}));
 }
 
+namespace {
+double mean_of(const std::vector<double>& y, std::size_t b, std::size_t e) {
+  double s = 0;
+  for (std::size_t i = b; i < e; ++i) s += y[i];
+  return e > b ? s / double(e - b) : 0.0;
+}
+// Standard error of the mean of a set of (roughly independent) values.
+double standard_error(const std::vector<double>& v) {
+  const std::size_t n = v.size();
+  if (n < 2) return 0;
+  const double m = mean_of(v, 0, n);
+  double ss = 0;
+  for (double x : v) ss += (x - m) * (x - m);
+  return std::sqrt(ss / double(n - 1) / double(n));
+}
+}  // namespace
+
+CycleMean whole_cycle_mean(const std::vector<double>& y, double hysteresis) {
+  CycleMean r;
+  const std::size_t n = y.size();
+  r.end = n;
+  if (n == 0) return r;
+  const double m = mean_of(y, 0, n);
+  double ss = 0;
+  for (double v : y) ss += (v - m) * (v - m);
+  const double sd = std::sqrt(ss / double(n));
+  std::vector<std::size_t> up;  // sample indices of the upward crossings
+  bool low = false;
+  for (std::size_t i = 1; i < n && sd > 0; ++i) {
+    if (y[i] < m - hysteresis * sd) low = true;
+    if (low && y[i - 1] < m && y[i] >= m) {
+      up.push_back(i);
+      low = false;
+    }
+  }
+  if (up.size() >= 2) {
+    r.begin = up.front();
+    r.end = up.back();
+    r.cycles = int(up.size()) - 1;
+    r.period = double(r.end - r.begin) / r.cycles;
+    r.mean = mean_of(y, r.begin, r.end);
+    for (std::size_t k = 0; k + 1 < up.size(); ++k)
+      r.cycle_means.push_back(mean_of(y, up[k], up[k + 1]));
+  } else {
+    r.mean = m;
+  }
+  if (r.cycles >= 2) {
+    r.sem = standard_error(r.cycle_means);
+  } else {
+    std::vector<double> blocks;
+    for (int b = 0; b < 4; ++b) blocks.push_back(mean_of(y, n * b / 4, n * (b + 1) / 4));
+    r.sem = standard_error(blocks);
+  }
+  return r;
+}
+
 }  // namespace settler::analysis
