@@ -16,19 +16,18 @@ const std::vector<FidelityPreset>& fidelity_presets() {
        coupling::Interpolation::quadratic,
        "the service's default: a settling disk's drag within 1.3 % of d_eq 12; AR 0.1 disks are "
        "1.5 cells thick, the thinnest the validation accepts"},
-      // u_ref stays 0.04 at d_eq 12: 0.06 moves the Re_dc 250 disk's drag by 1.2 % there, past
-      // the 1 % the presets allow (ACCURACY.md "Fewer steps per job").
-      {"fine", 12, 0.04, lattice::CollisionKind::mrt, lattice::Precision::single,
+      // fine and finer store their populations in half: the settling disk's drag moves by at most
+      // 0.24 % from float's at d_eq 8-16 (Re_dc 50 and 250), and a job is ~1.3x faster. u_ref stays
+      // 0.04: at Re_dc 250, 0.06 moves the drag over whole flutter cycles by +1.2 % (d_eq 12) and
+      // -2.4 % (d_eq 16), past the 1 % the presets allow (ACCURACY.md "Fewer steps per job").
+      {"fine", 12, 0.04, lattice::CollisionKind::mrt, lattice::Precision::half,
        coupling::Interpolation::quadratic,
        "checking a point: the study's reference resolution; a settling disk at Re_dc 249 within "
-       "1 % of Clift; 5 x standard's cost"},
-      // Float and u_ref 0.04, as fine: at d_eq 16 the Re_dc 250 disk in half moved 2.7 % from
-      // u_ref 0.04 to 0.06, and its 0.04 run sits 3.8 % above Clift, so half at 0.04 is in question
-      // until a float run at 0.04 separates the two (ACCURACY.md "Fewer steps per job").
-      {"finer", 16, 0.04, lattice::CollisionKind::mrt, lattice::Precision::single,
+       "2 % of Clift; 5 x standard's updates, in 16-bit storage"},
+      {"finer", 16, 0.04, lattice::CollisionKind::mrt, lattice::Precision::half,
        coupling::Interpolation::quadratic,
        "the resolution check of a fine campaign (its \"verify\"): AR 0.1 disks 3 cells thick; "
-       "16 x standard's updates"},
+       "16 x standard's updates, in 16-bit storage"},
       {"paper", 31.88, 0.04, lattice::CollisionKind::mrt, lattice::Precision::single,
        coupling::Interpolation::quadratic,
        "the paper's own resolution (section 3): for a cluster, about 250 x standard's cost"},

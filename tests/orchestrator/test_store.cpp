@@ -623,6 +623,9 @@ TEST(Sweep, FidelityPresetsSetTheKnobsAndKeysBesideThemWin) {
   auto s = sweep_from_json(d);
   EXPECT_DOUBLE_EQ(s.fidelity.deq, 12);
   EXPECT_EQ(s.fidelity.collision, settler::lattice::CollisionKind::mrt);
+  // fine stores in 16 bits (ACCURACY.md: within 0.24 % of float's drag at d_eq 8-16).
+  EXPECT_EQ(s.fidelity.precision, settler::lattice::Precision::half);
+  EXPECT_DOUBLE_EQ(s.fidelity.u_ref, 0.04);
   d["fidelity"] = {{"preset", "fine"}, {"deq", 10}, {"precision", "double"}};
   s = sweep_from_json(d);
   EXPECT_DOUBLE_EQ(s.fidelity.deq, 10);
