@@ -30,7 +30,7 @@ double plain_mean(const std::vector<double>& y) {
 }  // namespace
 
 TEST(WholeCycleMean, RemovesThePartCycleBiasOfAWindow) {
-  // 5.4 cycles starting at a trough: the plain mean is off by ~a / (pi x 5.4) x |sin| terms.
+  // 5.4 cycles starting at a trough: the last 0.4 cycle puts the plain mean 1.7e-3 low.
   const auto y = sine(5400, 1000, 0.1, -std::numbers::pi / 2);
   const auto r = whole_cycle_mean(y);
   EXPECT_EQ(r.cycles, 5);  // upward crossings a quarter cycle in and every cycle after
