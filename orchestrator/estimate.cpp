@@ -23,9 +23,13 @@ json SweepEstimate::to_json() const {
 
 SweepEstimate estimate(const Sweep& sweep, Store& store, int cores) {
   SweepEstimate e;
+  double float_updates = 0;  // the cell updates at float's speed: 16-bit storage's go faster
   for (const auto& j : sweep.jobs()) {
     const auto s = scene::two_disk_scene(j.scene_parameters(sweep.checkpoint_every));
-    e.cell_updates += double(s.shape.cells()) * double(s.steps);
+    const double updates = double(s.shape.cells()) * double(s.steps);
+    e.cell_updates += updates;
+    float_updates +=
+        updates / (s.fidelity.precision == lattice::Precision::half ? kHalfSpeedup : 1.0);
     ++e.jobs;
   }
   // This machine's speed from the runs it finished: result.json's MLUPS over the job's threads.
@@ -42,7 +46,7 @@ SweepEstimate estimate(const Sweep& sweep, Store& store, int cores) {
   }
   e.concurrent_jobs = std::max(1, cores / std::max(1, sweep.threads));
   const double per_job_rate = e.mlups_per_thread * 1e6 * sweep.threads;  // cell updates / s
-  e.seconds = e.cell_updates / per_job_rate /
+  e.seconds = float_updates / per_job_rate /
               double(std::min<std::size_t>(e.jobs, std::size_t(e.concurrent_jobs)));
   return e;
 }

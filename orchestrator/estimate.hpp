@@ -18,7 +18,8 @@ namespace settler::orchestrator {
 // 186-190 while the fluid's full health check ran every 100 steps, see docs/ACCURACY.md).
 inline constexpr double kFallbackMlupsPerThread = 227;
 // How much faster a coupled d_eq 16 step is with populations in 16 bits than in float, same run
-// (bench/half-speed.sh, docs/PERFORMANCE.md: 1.23-1.38, 2 threads).
+// (bench/half-speed.sh, docs/PERFORMANCE.md: 1.23-1.38, 2 threads). The store's measured speed
+// is taken as float's: a half job's updates are costed at that speed times this.
 inline constexpr double kHalfSpeedup = 1.3;
 
 struct SweepEstimate {

@@ -655,6 +655,16 @@ TEST(Estimate, APresetCostsItsCellUpdatesAtTheMeasuredSpeed) {
   }
   // Cells grow as d_eq^3 and the steps of a fall three domain heights long as d_eq: (8/6)^4.
   EXPECT_NEAR(seconds[1] / seconds[0], std::pow(8.0 / 6.0, 4), 0.05);
+  // A preset in 16-bit storage (fine) does the same updates at kHalfSpeedup x the speed, as
+  // `settler scene presets` costs it.
+  json d = tiny_sweep("fine", {30});
+  d.erase("run");
+  d["fidelity"] = {{"preset", "fine"}};
+  const auto half = estimate(sweep_from_json(d), store, 2);
+  d["fidelity"] = {{"preset", "fine"}, {"precision", "float"}};
+  const auto single = estimate(sweep_from_json(d), store, 2);
+  EXPECT_DOUBLE_EQ(half.cell_updates, single.cell_updates);
+  EXPECT_NEAR(half.seconds, single.seconds / kHalfSpeedup, 1e-9 * single.seconds);
 }
 
 TEST(Sweep, TheSchemaDocumentsExactlyTheFieldsTheReaderTakesAndTheExamplesRead) {
