@@ -68,23 +68,38 @@ json compare_with_reference(const json& reference, const json& results, const Co
   Tally patterns, contacts;
   std::map<std::string, std::pair<Tally, Tally>> by_deq;
   json entries = json::array();
-  int matched_entries = 0;
+  int matched_entries = 0, unfinished_only = 0;
   for (const auto& e : reference.at("entries")) {
     const double istar = e.at("istar");
     const auto theta = e.at("theta0");
     const bool point = e.at("kind") == "point";
-    json matches = json::array();
+    json matches = json::array(), unfinished = json::array();
+    const auto inside = [&](double re) {
+      return point ? std::abs(re / e.at("re").get<double>() - 1) <= o.point_tolerance
+                   : re >= e.at("re_from").get<double>() && re <= e.at("re_to").get<double>();
+    };
     for (const auto& r : results) {
-      if (r.value("status", "") != name_of(JobState::done) || !r.contains("re_measured") ||
-          !r["re_measured"].is_number())
-        continue;
-      const double re = r["re_measured"], ri = r.at("istar"), th = number_or(r["theta0"], 60);
-      if (std::abs(ri / istar - 1) > o.istar_tolerance) continue;
+      const double ri = number_or(r.value("istar", json()), -1),
+                   th = number_or(r.value("theta0", json()), 60);
+      if (ri <= 0 || std::abs(ri / istar - 1) > o.istar_tolerance) continue;
       if (th < theta.at(0).get<double>() - 1e-9 || th > theta.at(1).get<double>() + 1e-9) continue;
-      const bool inside =
-          point ? std::abs(re / e.at("re").get<double>() - 1) <= o.point_tolerance
-                : re >= e.at("re_from").get<double>() && re <= e.at("re_to").get<double>();
-      if (!inside) continue;
+      const std::string status = r.value("status", "");
+      if (status != name_of(JobState::done)) {
+        // Not compared, but listed by its target Re, so that an entry whose runs all diverged
+        // does not read as one nobody tried.
+        const double target = number_or(r.value("re", json()), -1);
+        if (target > 0 && inside(target))
+          unfinished.push_back({{"job", r.value("job", json())},
+                                {"key", r.value("key", json())},
+                                {"deq", deq_of(r)},
+                                {"status", status},
+                                {"steps", r.value("steps", json())},
+                                {"re_target", target}});
+        continue;
+      }
+      if (!r.contains("re_measured") || !r["re_measured"].is_number()) continue;
+      const double re = r["re_measured"];
+      if (!inside(re)) continue;
       const json pattern = r.value("pattern", json("unclassified"));
       const json regime = r.value("contact_regime", json("unclassified"));
       const double pc = number_or(r.value("pattern_confidence", json()), 0);
@@ -116,6 +131,7 @@ json compare_with_reference(const json& reference, const json& results, const Co
       matches.push_back(m);
     }
     matched_entries += !matches.empty();
+    unfinished_only += matches.empty() && !unfinished.empty();
     json out = {{"id", e["id"]},
                 {"kind", e["kind"]},
                 {"istar", istar},
@@ -123,7 +139,8 @@ json compare_with_reference(const json& reference, const json& results, const Co
                 {"contact_regimes", e["contact_regimes"]},
                 {"certainty", e["certainty"]},
                 {"source", e["source"]},
-                {"matches", matches}};
+                {"matches", matches},
+                {"not_finished", unfinished}};
     if (point)
       out["re"] = e["re"];
     else
@@ -143,7 +160,8 @@ json compare_with_reference(const json& reference, const json& results, const Co
            {{"patterns", patterns.to_json()},
             {"contact_regimes", contacts.to_json()},
             {"entries", entries.size()},
-            {"entries_matched", matched_entries}}},
+            {"entries_matched", matched_entries},
+            {"entries_not_finished_only", unfinished_only}}},
           {"by_deq", deqs}};
 }
 
@@ -151,7 +169,7 @@ std::string comparison_text(const json& c, bool matched_only) {
   std::string out = fmt::format("{}\n", c.value("reference", "the paper's diagram"));
   int left_out = 0;
   for (const auto& e : c["entries"]) {
-    if (matched_only && e["matches"].empty()) {
+    if (matched_only && e["matches"].empty() && e.value("not_finished", json::array()).empty()) {
       ++left_out;
       continue;
     }
@@ -164,6 +182,14 @@ std::string comparison_text(const json& c, bool matched_only) {
                        set_text(e["patterns"]), set_text(e["contact_regimes"]),
                        e["certainty"].get<std::string>());
     if (e["matches"].empty()) out += "    no finished job matches\n";
+    for (const auto& u : e.value("not_finished", json::array())) {
+      const std::string at =
+          u["steps"].is_number() ? fmt::format(" at step {}", u["steps"].get<long>()) : "";
+      out += fmt::format("    job {} (d_eq {}, target Re {:g}): {}{}, not compared\n",
+                         u["job"].is_null() ? std::string("?") : u["job"].dump(),
+                         u["deq"].get<std::string>(), u["re_target"].get<double>(),
+                         u["status"].get<std::string>(), at);
+    }
     for (const auto& m : e["matches"]) {
       auto mark = [](const json& v) {
         return v.is_null() ? std::string("")
@@ -198,9 +224,14 @@ std::string comparison_text(const json& c, bool matched_only) {
         "paper lists them)\n",
         left_out);
   const auto& t = c["totals"];
-  out += fmt::format("\n{}\n{}\nentries with a matching job: {} of {}\n",
-                     line("patterns", t["patterns"]), line("contact regimes", t["contact_regimes"]),
-                     t["entries_matched"].get<int>(), t["entries"].get<int>());
+  const int not_finished_only = t.value("entries_not_finished_only", 0);
+  out += fmt::format(
+      "\n{}\n{}\nentries with a matching job: {} of {}{}\n", line("patterns", t["patterns"]),
+      line("contact regimes", t["contact_regimes"]), t["entries_matched"].get<int>(),
+      t["entries"].get<int>(),
+      not_finished_only > 0
+          ? fmt::format(" ({} more with only runs that did not finish)", not_finished_only)
+          : "");
   for (const auto& [deq, d] : c["by_deq"].items())
     out += fmt::format("  d_eq {}: {}; {}\n", deq, line("patterns", d["patterns"]),
                        line("contact regimes", d["contact_regimes"]));

@@ -7,8 +7,10 @@
 // A label agrees when it is in the entry's allowed set; an entry with an empty set does not
 // compare that label. `unclassified` is compared and disagrees (the service gave no label);
 // labels of confidence below 0.5 count and are also totalled apart. Jobs that did not finish
-// (status other than done) or have no measured Re are not compared. A job may match several
-// entries (a point inside a range): each pair is counted.
+// (status other than done) or have no measured Re are not compared; those that did not finish
+// are listed under the entry their target Re falls in (`not_finished`), so an entry whose runs
+// all diverged reads as such. A job may match several entries (a point inside a range): each
+// pair is counted.
 #pragma once
 
 #include <filesystem>
@@ -33,7 +35,8 @@ struct CompareOptions {
 nlohmann::json compare_with_reference(const nlohmann::json& reference,
                                       const nlohmann::json& results,
                                       const CompareOptions& options = {});
-// matched_only: leave out the entries no finished job matches (counted in one line instead).
+// matched_only: leave out the entries no job matches, finished or not (counted in one line
+// instead).
 std::string comparison_text(const nlohmann::json& comparison, bool matched_only = false);
 
 // Result rows from an export: a JSON file (settler export --format json), a CSV file (settler

@@ -119,6 +119,44 @@ TEST(Compare, AgreeingDisagreeingAndUnmatchedWithTheEdgesOfCloseEnough) {
   EXPECT_NE(text.find("[low confidence]"), std::string::npos) << text;
 }
 
+TEST(Compare, RunsThatDidNotFinishAreListedUnderTheirTargetAndNotCounted) {
+  json diverged = row(11, 1.37e-1, 994, "unclassified", "unclassified", 0, 60, "diverged");
+  diverged["re"] = 1000;
+  diverged["steps"] = 4600;
+  json elsewhere = row(12, 1.37e-1, 700, "unclassified", "unclassified", 0, 60, "diverged");
+  elsewhere["re"] = 700;  // 30 % from the point: not listed
+  json failed = row(13, 5.97e-3, 0, "unclassified", "unclassified", 0, 60, "failed");
+  failed["re"] = 105;  // inside the point p's 10 %, beside a finished job
+  const json rows = {diverged, elsewhere, failed, row(1, 5.97e-3, 101, 1, "enduring")};
+  const json c = compare_with_reference(reference(), rows);
+  for (const auto& e : c["entries"]) {
+    if (e["id"] == "lonely") {
+      ASSERT_EQ(e["not_finished"].size(), 1u) << e.dump();
+      EXPECT_EQ(e["not_finished"][0]["job"], 11);
+      EXPECT_EQ(e["not_finished"][0]["status"], "diverged");
+      EXPECT_TRUE(e["matches"].empty());
+    } else if (e["id"] == "p") {
+      ASSERT_EQ(e["not_finished"].size(), 1u) << e.dump();
+      EXPECT_EQ(e["not_finished"][0]["job"], 13);
+      EXPECT_EQ(e["matches"].size(), 1u);
+    } else {
+      EXPECT_TRUE(e["not_finished"].empty()) << e.dump();
+    }
+  }
+  // Only the finished job counts; one entry has nothing but a run that diverged.
+  EXPECT_EQ(c["totals"]["patterns"]["compared"], 1);
+  EXPECT_EQ(c["totals"]["entries_matched"], 1);
+  EXPECT_EQ(c["totals"]["entries_not_finished_only"], 1);
+  const std::string text = comparison_text(c);
+  EXPECT_NE(text.find("job 11 (d_eq 12, target Re 1000): diverged at step 4600, not compared"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("entries with a matching job: 1 of 3 (1 more with only runs that did not "
+                      "finish)"),
+            std::string::npos)
+      << text;
+}
+
 TEST(Compare, AStoresResultsAndItsExportsScoreAlike) {
   const fs::path dir = fs::temp_directory_path() / "settler-test-compare";
   fs::remove_all(dir);
