@@ -120,8 +120,10 @@ const params::Section<Fidelity>& fidelity_table() {
         [](const Fidelity&) {
           return json{{"enum", scene::fidelity_preset_names()},
                       {"description",
-                       "A fidelity preset (docs/ACCURACY.md): d_eq 6, 8, 12, 31.88, all MRT, "
-                       "float, quadratic; keys given beside it win."}};
+                       "A fidelity preset (settler scene presets, docs/ACCURACY.md): survey "
+                       "d_eq 6, standard 8, fine 12, finer 16, paper 31.88; all MRT, quadratic, "
+                       "u_ref 0.04; fine and finer store in half, the others in float; keys "
+                       "given beside it win."}};
         }});
     f.number("deq", &Fidelity::deq, params::Range::between(4, 64), "Cells per equivalent diameter.")
         .number("u_ref", &Fidelity::u_ref, params::Range::between(1e-3, 0.15),
