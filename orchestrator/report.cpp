@@ -57,9 +57,14 @@ long daemon_pid(const fs::path& state) {
 json status(Store& store, const fs::path& state, int cores) {
   json running = json::array();
   std::map<std::int64_t, double> remaining_fraction;  // running job -> share left
+  std::map<std::int64_t, double> running_eta;         // running job -> its own ETA, seconds
   for (const auto& j : store.jobs("", JobState::running)) {
     json r = {{"job", j.id}, {"istar", j.istar},      {"re", j.re},          {"theta0", j.theta0},
               {"d2", j.d2},  {"attempt", j.attempts}, {"threads", j.threads}};
+    // The resolution tells apart a point's runs at two fidelities (a sweep's "verify").
+    const json params = json::parse(j.params, nullptr, false);
+    if (params.is_object() && params.contains("deq") && params["deq"].is_number())
+      r["deq"] = params["deq"];
     std::ifstream in(job_directory(state, j.key) / "progress.json");
     double left = 1;
     if (in) {
@@ -70,6 +75,7 @@ json status(Store& store, const fs::path& state, int cores) {
         r["mlups"] = p["mlups"];
         r["eta_seconds"] = p["eta_seconds"];
         left = 1 - p["step"].get<double>() / std::max(1.0, p["steps"].get<double>());
+        if (p["eta_seconds"].is_number()) running_eta[j.id] = p["eta_seconds"].get<double>();
       } catch (const std::exception&) {  // being replaced this instant: shown without progress
       }
     }
@@ -81,20 +87,27 @@ json status(Store& store, const fs::path& state, int cores) {
   json campaigns = json::array();
   for (const auto& c : store.campaigns()) {
     double per_job = all_n ? mean_seconds : NAN, threads = 1;
-    double work = 0;  // jobs' worth of work left
+    // Jobs' worth of work left to start, and the running jobs' own ETAs: a running job's
+    // progress file knows its size and speed, where the store's mean over all jobs does not
+    // (a d_eq 24 job is ~20 times a d_eq 12 one).
+    double work = 0, running_left = 0;
     for (const auto& j : store.jobs(c.name)) {
       threads = j.threads;
       if (j.state == JobState::queued) work += 1;
-      if (j.state == JobState::running)
-        work += remaining_fraction.count(j.id) ? remaining_fraction[j.id] : 1;
+      if (j.state == JobState::running) {
+        if (running_eta.count(j.id))
+          running_left = std::max(running_left, running_eta[j.id]);
+        else
+          work += remaining_fraction.count(j.id) ? remaining_fraction[j.id] : 1;
+      }
     }
     const double slots = std::max(1.0, std::floor(cores / threads));
     const int finished = c.jobs - c.count(JobState::queued) - c.count(JobState::running);
     json row = {{"campaign", c.name}, {"state", c.state}, {"jobs", c.jobs}};
     for (const auto st : enum_names(JobState{}).values()) row[name_of(st)] = c.count(st);
     row["progress"] = c.jobs ? double(finished) / c.jobs : 1.0;
-    row["eta_seconds"] = work == 0                ? json(0.0)
-                         : std::isfinite(per_job) ? json(work * per_job / slots)
+    row["eta_seconds"] = work == 0                ? json(running_left)
+                         : std::isfinite(per_job) ? json(running_left + work * per_job / slots)
                                                   : json(nullptr);
     campaigns.push_back(row);
   }
@@ -135,11 +148,15 @@ std::string status_table(const json& s) {
   const JobState columns[] = {JobState::done,     JobState::running, JobState::queued,
                               JobState::diverged, JobState::failed,  JobState::cancelled};
   const int widths[] = {6, 7, 6, 8, 6, 9};
-  out += fmt::format("\n{:<24} {:>6}", "campaign", "jobs");
+  // As wide as the longest name: campaigns often share a long prefix (paper-diagram-verify-...).
+  std::size_t name_width = 24;
+  for (const auto& c : s["campaigns"])
+    name_width = std::max(name_width, c["campaign"].get<std::string>().size());
+  out += fmt::format("\n{:<{}} {:>6}", "campaign", name_width, "jobs");
   for (int k = 0; k < 6; ++k) out += fmt::format(" {:>{}}", name_of(columns[k]), widths[k]);
   out += fmt::format(" {:>6} {:>8}\n", "prog", "ETA");
   for (const auto& c : s["campaigns"]) {
-    out += fmt::format("{:<24} {:>6}", c["campaign"].get<std::string>().substr(0, 24),
+    out += fmt::format("{:<{}} {:>6}", c["campaign"].get<std::string>(), name_width,
                        c["jobs"].get<int>());
     for (int k = 0; k < 6; ++k)
       out += fmt::format(" {:>{}}", c[name_of(columns[k])].get<int>(), widths[k]);
@@ -148,16 +165,17 @@ std::string status_table(const json& s) {
   }
   const std::string running = name_of(JobState::running);  // the list of running jobs
   if (!s[running].empty()) {
-    out += fmt::format("\n{:>6} {:>10} {:>8} {:>7} {:>6} {:>15} {:>6} {:>8}\n", "job", "I*", "Re",
-                       "theta0", "d2", "step", "MLUPS", "ETA");
+    out += fmt::format("\n{:>6} {:>10} {:>8} {:>7} {:>6} {:>6} {:>15} {:>6} {:>8}\n", "job", "I*",
+                       "Re", "theta0", "d2", "d_eq", "step", "MLUPS", "ETA");
     for (const auto& r : s[running]) {
       const std::string step =
           r.contains("step") ? fmt::format("{}/{}", r["step"].get<long>(), r["steps"].get<long>())
                              : "starting";
       out +=
-          fmt::format("{:>6} {:>10.4g} {:>8.4g} {:>7.4g} {:>6.4g} {:>15} {:>6} {:>8}\n",
+          fmt::format("{:>6} {:>10.4g} {:>8.4g} {:>7.4g} {:>6.4g} {:>6} {:>15} {:>6} {:>8}\n",
                       r["job"].get<long>(), r["istar"].get<double>(), r["re"].get<double>(),
-                      r["theta0"].get<double>(), r["d2"].get<double>(), step,
+                      r["theta0"].get<double>(), r["d2"].get<double>(),
+                      r.contains("deq") ? fmt::format("{:g}", r["deq"].get<double>()) : "-", step,
                       r.contains("mlups") ? fmt::format("{:.0f}", r["mlups"].get<double>()) : "-",
                       r.contains("eta_seconds") ? duration(r["eta_seconds"].get<double>()) : "-");
     }
