@@ -87,28 +87,32 @@ json status(Store& store, const fs::path& state, int cores) {
   json campaigns = json::array();
   for (const auto& c : store.campaigns()) {
     double per_job = all_n ? mean_seconds : NAN, threads = 1;
-    // Jobs' worth of work left to start, and the running jobs' own ETAs: a running job's
-    // progress file knows its size and speed, where the store's mean over all jobs does not
-    // (a d_eq 24 job is ~20 times a d_eq 12 one).
-    double work = 0, running_left = 0;
+    // The campaign's jobs on its slots (cores / threads): each running job holds a slot until
+    // its own ETA (its progress file knows its size and speed, where the store's mean over all
+    // jobs does not: a d_eq 24 job is ~20 times a d_eq 12 one), or its share of the mean job if
+    // it has written none yet; each queued job of the mean length takes the slot free first.
+    std::vector<double> busy_until;
+    int queued = 0;
     for (const auto& j : store.jobs(c.name)) {
       threads = j.threads;
-      if (j.state == JobState::queued) work += 1;
-      if (j.state == JobState::running) {
-        if (running_eta.count(j.id))
-          running_left = std::max(running_left, running_eta[j.id]);
-        else
-          work += remaining_fraction.count(j.id) ? remaining_fraction[j.id] : 1;
-      }
+      if (j.state == JobState::queued) ++queued;
+      if (j.state != JobState::running) continue;
+      const double share = remaining_fraction.count(j.id) ? remaining_fraction[j.id] : 1.0;
+      busy_until.push_back(running_eta.count(j.id) ? running_eta[j.id] : share * per_job);
     }
-    const double slots = std::max(1.0, std::floor(cores / threads));
+    const auto slots = static_cast<std::size_t>(std::max(1.0, std::floor(cores / threads)));
+    if (busy_until.size() < slots) busy_until.resize(slots, 0.0);
+    std::sort(busy_until.begin(), busy_until.end());
+    for (int k = 0; k < queued; ++k) {  // the earliest free slot takes the next job
+      busy_until.front() += per_job;
+      std::sort(busy_until.begin(), busy_until.end());
+    }
+    const double eta = *std::max_element(busy_until.begin(), busy_until.end());
     const int finished = c.jobs - c.count(JobState::queued) - c.count(JobState::running);
     json row = {{"campaign", c.name}, {"state", c.state}, {"jobs", c.jobs}};
     for (const auto st : enum_names(JobState{}).values()) row[name_of(st)] = c.count(st);
     row["progress"] = c.jobs ? double(finished) / c.jobs : 1.0;
-    row["eta_seconds"] = work == 0                ? json(running_left)
-                         : std::isfinite(per_job) ? json(running_left + work * per_job / slots)
-                                                  : json(nullptr);
+    row["eta_seconds"] = std::isfinite(eta) ? json(eta) : json(nullptr);
     campaigns.push_back(row);
   }
   const long pid = daemon_pid(state);

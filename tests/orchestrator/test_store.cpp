@@ -826,30 +826,37 @@ TEST(Verify, ResultsSayWhetherAPointsLabelsAgreeAtBothResolutions) {
 TEST(Status, LongCampaignNamesAreShownWholeAndRunningJobsWithTheirResolution) {
   const fs::path dir = scratch("status-names");
   Store store(dir / "settler.db");
+  // One finished job of 100 s: the mean job length for the queued ones.
+  store.submit(sweep_from_json(tiny_sweep("finished", {45})));
+  const auto first = store.claim(1, 0);
+  ASSERT_TRUE(first);
+  store.finish(first->id, done_with({{"status", "done"}, {"seconds", 100.0}}));
   // Two names that share their first 24 characters, which the table used to cut them to.
-  store.submit(sweep_from_json(tiny_sweep("paper-diagram-verify-fig12", {30})));
-  store.submit(sweep_from_json(tiny_sweep("paper-diagram-verify-fig14-u06", {60})));
+  store.submit(sweep_from_json(tiny_sweep("paper-diagram-verify-fig12", {30, 40, 50, 60})));
+  store.submit(sweep_from_json(tiny_sweep("paper-diagram-verify-fig14-u06", {70})));
   const auto job = store.claim(1, 0);
   ASSERT_TRUE(job);
-  // The running job's own progress file gives its campaign's ETA (the store's mean over the
-  // finished jobs knows nothing of this job's size).
+  // The running job's own progress file gives its remaining time (the store's mean knows
+  // nothing of this job's size): 150 s.
   fs::create_directories(job_directory(dir, job->key));
   std::ofstream(job_directory(dir, job->key) / "progress.json")
-      << json{{"step", 100}, {"steps", 450}, {"mlups", 10.0}, {"eta_seconds", 3600.0}}.dump();
+      << json{{"step", 100}, {"steps", 450}, {"mlups", 10.0}, {"eta_seconds", 150.0}}.dump();
   const json s = status(store, dir, 2);
-  for (const auto& c : s["campaigns"]) {
-    if (c["campaign"] == "paper-diagram-verify-fig12") {
-      EXPECT_GE(c["eta_seconds"].get<double>(), 3600.0) << c.dump();
-    }
-  }
+  std::map<std::string, json> eta;
+  for (const auto& c : s["campaigns"]) eta[c["campaign"]] = c["eta_seconds"];
+  // Two slots: the running job holds one to 150 s; the three queued ones of 100 s take the
+  // slot free first: 0-100, 100-200, 150-250.
+  EXPECT_DOUBLE_EQ(eta["paper-diagram-verify-fig12"].get<double>(), 250.0);
+  EXPECT_DOUBLE_EQ(eta["paper-diagram-verify-fig14-u06"].get<double>(), 100.0);
+  EXPECT_DOUBLE_EQ(eta["finished"].get<double>(), 0.0);
   ASSERT_EQ(s["running"].size(), 1u);
   EXPECT_EQ(s["running"][0]["deq"], 4);
   const std::string table = status_table(s);
   EXPECT_NE(table.find("paper-diagram-verify-fig12 "), std::string::npos) << table;
   EXPECT_NE(table.find("paper-diagram-verify-fig14-u06 "), std::string::npos) << table;
   EXPECT_NE(table.find("d_eq"), std::string::npos) << table;
-  // The running row: job 1, I* 0.0286, Re 30, theta0, d2, then d_eq 4.
-  const auto row = table.rfind("\n     1 ");
+  // The running row: job 2, I* 0.0286, Re 30, theta0, d2, then d_eq 4.
+  const auto row = table.rfind("\n     2 ");
   ASSERT_NE(row, std::string::npos) << table;
   EXPECT_NE(table.substr(row).find("0.0286"), std::string::npos) << table;
   EXPECT_NE(table.substr(row).find("      4 "), std::string::npos) << table;
