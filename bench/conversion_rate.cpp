@@ -8,20 +8,30 @@
 //   g++ -O2 -march=native bench/conversion_rate.cpp -o /tmp/conversion_rate && /tmp/conversion_rate
 #include <immintrin.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
 
 namespace {
 
-alignas(64) std::uint16_t codes[64 * 1024];
-alignas(64) float floats[32 * 1024];
+// 16 kB each: in L1, so the stores time the store path and not a write-back to L2.
+alignas(64) std::uint16_t codes[8 * 1024];
+alignas(64) float floats[4 * 1024];
 
+// The best of five timed runs, after one untimed (the clock ramps up, the lines come in).
 template <class F>
 double ns_per_instruction(F body, long n) {
-  const auto t0 = std::chrono::steady_clock::now();
-  body(n);
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / n * 1e9;
+  body(n / 4);
+  double best = 1e30;
+  for (int k = 0; k < 5; ++k) {
+    const auto t0 = std::chrono::steady_clock::now();
+    body(n);
+    best = std::min(
+        best,
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / n * 1e9);
+  }
+  return best;
 }
 
 // Eight vectors, kept in registers and opaque to the optimiser.
@@ -32,7 +42,7 @@ double ns_per_instruction(F body, long n) {
 }  // namespace
 
 int main() {
-  const long n = 400'000'000;
+  const long n = 100'000'000;
 #define DECLARE(k) __m512 a##k = _mm512_set1_ps(1);
 #define OPAQUE SETTLER_OPAQUE8(a0, a1, a2, a3, a4, a5, a6, a7)
   const double add = ns_per_instruction(
@@ -61,7 +71,7 @@ int main() {
       [](long m) {
         SETTLER_EACH8(DECLARE)
         for (long i = 0; i < m; i += 8) {
-          const std::uint16_t* p = codes + (i * 16 & 0xFFFF);
+          const std::uint16_t* p = codes + (i * 16 & 0x1FFF);
 #define LOAD(k) \
   a##k = _mm512_cvtph_ps(_mm256_load_si256(reinterpret_cast<const __m256i*>(p + 16 * k)));
           SETTLER_EACH8(LOAD)
@@ -73,7 +83,7 @@ int main() {
       [](long m) {
         SETTLER_EACH8(DECLARE)
         for (long i = 0; i < m; i += 8) {
-          std::uint16_t* p = codes + (i * 16 & 0xFFFF);
+          std::uint16_t* p = codes + (i * 16 & 0x1FFF);
           OPAQUE;
 #define STORE(k) \
   _mm256_store_si256(reinterpret_cast<__m256i*>(p + 16 * k), _mm512_cvtps_ph(a##k, 8));
@@ -85,14 +95,15 @@ int main() {
       [](long m) {
         SETTLER_EACH8(DECLARE)
         for (long i = 0; i < m; i += 8) {
-          float* p = floats + (i * 16 & 0x7FFF);
+          float* p = floats + (i * 16 & 0xFFF);
           OPAQUE;
 #define PLAIN(k) _mm512_store_ps(p + 16 * k, a##k);
           SETTLER_EACH8(PLAIN)
         }
       },
       n);
-  // Two FP add pipes: a vaddps issues every half cycle, which gives the clock.
+  // Assumed, not measured: two 512-bit FP add pipes (Zen 4/5), so a vaddps issues every half
+  // cycle, which gives the clock (where perf counters exist, perf stat -e cycles checks it).
   const double cycle = 2 * add;
   std::printf(
       "ns per instruction (zmm, 16 floats): vaddps %.3f, vfmadd %.3f, vcvtph2ps from memory %.3f, "

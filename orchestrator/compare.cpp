@@ -64,7 +64,24 @@ std::string deq_of(const json& row) {
 
 }  // namespace
 
-json compare_with_reference(const json& reference, const json& results, const CompareOptions& o) {
+json compare_with_reference(const json& reference, const json& all_results,
+                            const CompareOptions& o) {
+  // A job key (the same scene and fidelity) run more than once, in one store or in several
+  // exports, counts once: its last row, so a point rerun after a fix is scored on the rerun.
+  std::map<std::string, std::size_t> last_of_key;
+  for (std::size_t i = 0; i < all_results.size(); ++i)
+    if (all_results[i].value("key", json()).is_string())
+      last_of_key[all_results[i]["key"].get<std::string>()] = i;
+  json results = json::array();
+  int superseded = 0;
+  for (std::size_t i = 0; i < all_results.size(); ++i) {
+    const json& r = all_results[i];
+    if (r.value("key", json()).is_string() && last_of_key[r["key"].get<std::string>()] != i) {
+      ++superseded;
+      continue;
+    }
+    results.push_back(r);
+  }
   Tally patterns, contacts;
   std::map<std::string, std::pair<Tally, Tally>> by_deq;
   json entries = json::array();
@@ -85,6 +102,9 @@ json compare_with_reference(const json& reference, const json& results, const Co
       if (th < theta.at(0).get<double>() - 1e-9 || th > theta.at(1).get<double>() + 1e-9) continue;
       const std::string status = r.value("status", "");
       if (status != name_of(JobState::done)) {
+        if (status != name_of(JobState::diverged) && status != name_of(JobState::failed) &&
+            status != name_of(JobState::cancelled))
+          continue;  // queued or running: neither a result nor a failure yet
         // Not compared, but listed by its target Re, so that an entry whose runs all diverged
         // does not read as one nobody tried.
         const double target = number_or(r.value("re", json()), -1);
@@ -161,6 +181,7 @@ json compare_with_reference(const json& reference, const json& results, const Co
             {"contact_regimes", contacts.to_json()},
             {"entries", entries.size()},
             {"entries_matched", matched_entries},
+            {"rows_superseded", superseded},
             {"entries_not_finished_only", unfinished_only}}},
           {"by_deq", deqs}};
 }
@@ -224,6 +245,9 @@ std::string comparison_text(const json& c, bool matched_only) {
         "paper lists them)\n",
         left_out);
   const auto& t = c["totals"];
+  if (t.value("rows_superseded", 0) > 0)
+    out += fmt::format("({} rows of a job key run again later left out: each key counts once)\n",
+                       t["rows_superseded"].get<int>());
   const int not_finished_only = t.value("entries_not_finished_only", 0);
   out += fmt::format(
       "\n{}\n{}\nentries with a matching job: {} of {}{}\n", line("patterns", t["patterns"]),

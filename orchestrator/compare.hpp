@@ -7,10 +7,11 @@
 // A label agrees when it is in the entry's allowed set; an entry with an empty set does not
 // compare that label. `unclassified` is compared and disagrees (the service gave no label);
 // labels of confidence below 0.5 count and are also totalled apart. Jobs that did not finish
-// (status other than done) or have no measured Re are not compared; those that did not finish
-// are listed under the entry their target Re falls in (`not_finished`), so an entry whose runs
-// all diverged reads as such. A job may match several entries (a point inside a range): each
-// pair is counted.
+// (status other than done) or have no measured Re are not compared; those that ended without a
+// result (diverged, failed, cancelled) are listed under the entry their target Re falls in
+// (`not_finished`), so an entry whose runs all diverged reads as such. A job may match several
+// entries (a point inside a range): each pair is counted. A job key that occurs in several rows
+// (run again, or exported twice) counts once, by its last row in the order given.
 #pragma once
 
 #include <filesystem>

@@ -127,20 +127,28 @@ TEST(Compare, RunsThatDidNotFinishAreListedUnderTheirTargetAndNotCounted) {
   elsewhere["re"] = 700;  // 30 % from the point: not listed
   json failed = row(13, 5.97e-3, 0, "unclassified", "unclassified", 0, 60, "failed");
   failed["re"] = 105;  // inside the point p's 10 %, beside a finished job
-  const json rows = {diverged, elsewhere, failed, row(1, 5.97e-3, 101, 1, "enduring")};
+  json running = row(14, 1.37e-1, 0, "unclassified", "unclassified", 0, 60, "running");
+  running["re"] = 1000;  // no result and no failure yet: not listed
+  json no_istar = diverged;
+  no_istar.erase("istar");  // an export row of another builder: skipped, not an error
+  json no_re = row(15, 5.97e-3, 100, 1, "enduring");
+  no_re.erase("re_measured");  // finished without a measured Re: not compared
+  const json rows = {
+      diverged, elsewhere, failed, running, no_istar, no_re, row(1, 5.97e-3, 101, 1, "enduring")};
   const json c = compare_with_reference(reference(), rows);
-  for (const auto& e : c["entries"]) {
+  for (const auto& e : c.at("entries")) {
+    const json& unfinished = e.at("not_finished");
     if (e["id"] == "lonely") {
-      ASSERT_EQ(e["not_finished"].size(), 1u) << e.dump();
-      EXPECT_EQ(e["not_finished"][0]["job"], 11);
-      EXPECT_EQ(e["not_finished"][0]["status"], "diverged");
-      EXPECT_TRUE(e["matches"].empty());
+      ASSERT_EQ(unfinished.size(), 1u) << e.dump();
+      EXPECT_EQ(unfinished[0]["job"], 11);
+      EXPECT_EQ(unfinished[0]["status"], "diverged");
+      EXPECT_TRUE(e.at("matches").empty());
     } else if (e["id"] == "p") {
-      ASSERT_EQ(e["not_finished"].size(), 1u) << e.dump();
-      EXPECT_EQ(e["not_finished"][0]["job"], 13);
-      EXPECT_EQ(e["matches"].size(), 1u);
+      ASSERT_EQ(unfinished.size(), 1u) << e.dump();
+      EXPECT_EQ(unfinished[0]["job"], 13);
+      EXPECT_EQ(e.at("matches").size(), 1u);
     } else {
-      EXPECT_TRUE(e["not_finished"].empty()) << e.dump();
+      EXPECT_TRUE(unfinished.empty()) << e.dump();
     }
   }
   // Only the finished job counts; one entry has nothing but a run that diverged.
@@ -155,6 +163,29 @@ TEST(Compare, RunsThatDidNotFinishAreListedUnderTheirTargetAndNotCounted) {
                       "finish)"),
             std::string::npos)
       << text;
+  // The short form (the daemon's, at the end of a campaign) leaves out only the entries no job
+  // matches at all: the one with a diverged run stays, the range nobody ran goes.
+  const std::string short_text = comparison_text(c, true);
+  EXPECT_NE(short_text.find("\nlonely "), std::string::npos) << short_text;
+  EXPECT_EQ(short_text.find("\nr "), std::string::npos) << short_text;
+  EXPECT_NE(short_text.find("(1 entries without a matching job left out"), std::string::npos)
+      << short_text;
+}
+
+TEST(Compare, AJobKeyRunAgainCountsOnceByItsLastRow) {
+  json before = row(1, 5.97e-3, 100, 1, "enduring");  // agrees, from before a fix
+  json after = row(7, 5.97e-3, 102, 3, "multiple");   // the same key run again: differs
+  json other = row(2, 5.97e-3, 98, 1, "enduring");    // another key at the point
+  before["key"] = after["key"] = "k1";
+  other["key"] = "k2";
+  const json c = compare_with_reference(reference(), json{before, other, after});
+  EXPECT_EQ(c["totals"]["patterns"]["compared"], 2);
+  EXPECT_EQ(c["totals"]["patterns"]["agree"], 1);
+  EXPECT_EQ(c["totals"]["rows_superseded"], 1);
+  EXPECT_FALSE(match(c, "p", 1));
+  EXPECT_TRUE(match(c, "p", 7));
+  EXPECT_NE(comparison_text(c).find("1 rows of a job key run again later left out"),
+            std::string::npos);
 }
 
 TEST(Compare, AStoresResultsAndItsExportsScoreAlike) {
