@@ -390,7 +390,13 @@ std::optional<json> Store::result(std::int64_t job) {
 }
 
 std::pair<double, int> Store::mean_seconds() {
-  Statement s(db_, "SELECT IFNULL(AVG(seconds), 0), COUNT(seconds) FROM results");
+  // A resumed run's `seconds` is its last attempt's only; its cell updates over its speed are
+  // the whole job's (job 13 of the paper campaign: 847 s stored for ~1.7 h).
+  Statement s(db_,
+              "SELECT IFNULL(AVG(CASE WHEN json_extract(result, '$.mlups') > 0 AND "
+              "json_extract(result, '$.cells') > 0 AND steps > 0 THEN steps * "
+              "json_extract(result, '$.cells') / (json_extract(result, '$.mlups') * 1e6) "
+              "ELSE seconds END), 0), COUNT(seconds) FROM results");
   s.step();
   return {s.real(0), int(s.integer(1))};
 }

@@ -99,7 +99,8 @@ class Store {
   // Results with their parameters and labels (for export, refine and the diagram).
   nlohmann::json results(const std::string& campaign = "");
   std::optional<nlohmann::json> result(std::int64_t job);  // one row of results(), if stored
-  // Mean wall seconds of the stored results and how many there are (for ETAs).
+  // Mean wall seconds of the stored results and how many there are (for ETAs): a result's cell
+  // updates over its speed where it has both, so a resumed run counts whole, else its seconds.
   std::pair<double, int> mean_seconds();
   // MLUPS per thread of each finished run that reported its speed (for estimates).
   std::vector<double> finished_mlups_per_thread();

@@ -830,7 +830,13 @@ TEST(Status, LongCampaignNamesAreShownWholeAndRunningJobsWithTheirResolution) {
   store.submit(sweep_from_json(tiny_sweep("finished", {45})));
   const auto first = store.claim(1, 0);
   ASSERT_TRUE(first);
-  store.finish(first->id, done_with({{"status", "done"}, {"seconds", 100.0}}));
+  // Resumed: its last attempt took 10 s, the whole job 1e4 steps x 1e3 cells at 0.1 MLUPS.
+  store.finish(first->id, done_with({{"status", "done"},
+                                     {"seconds", 10.0},
+                                     {"steps", 10000},
+                                     {"cells", 1000},
+                                     {"mlups", 0.1}}));
+  EXPECT_DOUBLE_EQ(store.mean_seconds().first, 100.0);
   // Two names that share their first 24 characters, which the table used to cut them to.
   store.submit(sweep_from_json(tiny_sweep("paper-diagram-verify-fig12", {30, 40, 50, 60})));
   store.submit(sweep_from_json(tiny_sweep("paper-diagram-verify-fig14-u06", {70})));
