@@ -76,6 +76,12 @@ json status(Store& store, const fs::path& state, int cores) {
         r["eta_seconds"] = p["eta_seconds"];
         left = 1 - p["step"].get<double>() / std::max(1.0, p["steps"].get<double>());
         if (p["eta_seconds"].is_number()) running_eta[j.id] = p["eta_seconds"].get<double>();
+        // A run until settled goes on past its least length, up to its cap: the ETA above is
+        // to the steps it is heading for now, this one to the cap at the same speed.
+        const double step = p["step"].get<double>(), steps = p["steps"].get<double>();
+        if (p.contains("cap_steps") && p["eta_seconds"].is_number() && steps > step)
+          r["eta_cap_seconds"] = p["eta_seconds"].get<double>() *
+                                 (p["cap_steps"].get<double>() - step) / (steps - step);
       } catch (const std::exception&) {  // being replaced this instant: shown without progress
       }
     }
@@ -169,19 +175,20 @@ std::string status_table(const json& s) {
   }
   const std::string running = name_of(JobState::running);  // the list of running jobs
   if (!s[running].empty()) {
-    out += fmt::format("\n{:>6} {:>10} {:>8} {:>7} {:>6} {:>6} {:>15} {:>6} {:>8}\n", "job", "I*",
-                       "Re", "theta0", "d2", "d_eq", "step", "MLUPS", "ETA");
+    out += fmt::format("\n{:>6} {:>10} {:>8} {:>7} {:>6} {:>6} {:>15} {:>6} {:>8} {:>8}\n", "job",
+                       "I*", "Re", "theta0", "d2", "d_eq", "step", "MLUPS", "ETA", "at most");
     for (const auto& r : s[running]) {
       const std::string step =
           r.contains("step") ? fmt::format("{}/{}", r["step"].get<long>(), r["steps"].get<long>())
                              : "starting";
-      out +=
-          fmt::format("{:>6} {:>10.4g} {:>8.4g} {:>7.4g} {:>6.4g} {:>6} {:>15} {:>6} {:>8}\n",
-                      r["job"].get<long>(), r["istar"].get<double>(), r["re"].get<double>(),
-                      r["theta0"].get<double>(), r["d2"].get<double>(),
-                      r.contains("deq") ? fmt::format("{:g}", r["deq"].get<double>()) : "-", step,
-                      r.contains("mlups") ? fmt::format("{:.0f}", r["mlups"].get<double>()) : "-",
-                      r.contains("eta_seconds") ? duration(r["eta_seconds"].get<double>()) : "-");
+      out += fmt::format(
+          "{:>6} {:>10.4g} {:>8.4g} {:>7.4g} {:>6.4g} {:>6} {:>15} {:>6} {:>8} {:>8}\n",
+          r["job"].get<long>(), r["istar"].get<double>(), r["re"].get<double>(),
+          r["theta0"].get<double>(), r["d2"].get<double>(),
+          r.contains("deq") ? fmt::format("{:g}", r["deq"].get<double>()) : "-", step,
+          r.contains("mlups") ? fmt::format("{:.0f}", r["mlups"].get<double>()) : "-",
+          r.contains("eta_seconds") ? duration(r["eta_seconds"].get<double>()) : "-",
+          r.contains("eta_cap_seconds") ? duration(r["eta_cap_seconds"].get<double>()) : "-");
     }
   }
   return out;

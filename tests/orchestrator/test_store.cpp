@@ -845,8 +845,9 @@ TEST(Status, LongCampaignNamesAreShownWholeAndRunningJobsWithTheirResolution) {
   // The running job's own progress file gives its remaining time (the store's mean knows
   // nothing of this job's size): 150 s.
   fs::create_directories(job_directory(dir, job->key));
-  std::ofstream(job_directory(dir, job->key) / "progress.json")
-      << json{{"step", 100}, {"steps", 450}, {"mlups", 10.0}, {"eta_seconds", 150.0}}.dump();
+  std::ofstream(job_directory(dir, job->key) / "progress.json") << json{
+      {"step", 100},       {"steps", 450},  {"least_steps", 450},
+      {"cap_steps", 1150}, {"mlups", 10.0}, {"eta_seconds", 150.0}}.dump();
   const json s = status(store, dir, 2);
   std::map<std::string, json> eta;
   for (const auto& c : s["campaigns"]) eta[c["campaign"]] = c["eta_seconds"];
@@ -857,10 +858,13 @@ TEST(Status, LongCampaignNamesAreShownWholeAndRunningJobsWithTheirResolution) {
   EXPECT_DOUBLE_EQ(eta["finished"].get<double>(), 0.0);
   ASSERT_EQ(s["running"].size(), 1u);
   EXPECT_EQ(s["running"][0]["deq"], 4);
+  // Until settled, at most its cap: 1 050 steps left at 350 steps per 150 s.
+  EXPECT_DOUBLE_EQ(s["running"][0]["eta_cap_seconds"].get<double>(), 450.0);
   const std::string table = status_table(s);
   EXPECT_NE(table.find("paper-diagram-verify-fig12 "), std::string::npos) << table;
   EXPECT_NE(table.find("paper-diagram-verify-fig14-u06 "), std::string::npos) << table;
   EXPECT_NE(table.find("d_eq"), std::string::npos) << table;
+  EXPECT_NE(table.find("at most"), std::string::npos) << table;
   // The running row: job 2, I* 0.0286, Re 30, theta0, d2, then d_eq 4.
   const auto row = table.rfind("\n     2 ");
   ASSERT_NE(row, std::string::npos) << table;
