@@ -21,12 +21,29 @@ start_slurmctld() {
   slurmctld -D -f "$dir/slurm.conf" >> "$dir/log/slurmctld.out" 2>&1 &
   echo $! > "$dir/slurmctld.pid"
 }
-wait_for() {  # a command, up to 20 s
-  for _ in $(seq 100); do
+wait_for() {  # a command, up to 40 s (a loaded CI machine is slow to schedule the daemons)
+  for _ in $(seq 200); do
     if "$@"; then return 0; fi
     sleep 0.2
   done
   echo "slurm_cluster.sh $cmd: no answer; logs in $dir/log" >&2
+  for f in "$dir"/log/{munged.out,slurmctld.log,slurmd.log,slurmd.out}; do
+    [ -f "$f" ] && { echo "--- tail of $f" >&2; tail -n 15 "$f" >&2; }
+  done
+  return 1
+}
+# A port nothing listens on, below the kernel's ephemeral range (where the other tests' client
+# sockets land: a slurmd port drawn inside it could be taken by one of them).
+free_port() {  # lo hi
+  local lo=$1 hi=$2 p
+  local eph_lo
+  eph_lo=$(cut -f1 /proc/sys/net/ipv4/ip_local_port_range)
+  [ "$hi" -lt "$eph_lo" ] || hi=$((eph_lo - 1))
+  for _ in $(seq 50); do
+    p=$((lo + RANDOM % (hi - lo)))
+    if ! (exec 3<> "/dev/tcp/127.0.0.1/$p") 2>/dev/null; then echo "$p"; return 0; fi
+  done
+  echo "slurm_cluster.sh: no free port in $lo-$hi" >&2
   return 1
 }
 node_up() { sinfo -h -o %T 2>/dev/null | grep -qE '^(idle|mixed|allocated)'; }
@@ -57,20 +74,9 @@ stop() {
 }
 if [ "$cmd" = stop ]; then stop; exit 0; fi
 [ "$(id -u)" = 0 ] || { echo "slurm_cluster.sh: needs root (SlurmUser=root)" >&2; exit 2; }
-stop
-rm -rf "$dir"
-mkdir -p "$dir"/{munge,state,spool,log}
-chmod 0755 "$dir/munge"
-mkdir -p "$dir/key" && chmod 0700 "$dir/key"
-dd if=/dev/urandom of="$dir/key/munge.key" bs=1024 count=1 status=none
-chmod 0400 "$dir/key/munge.key"
-munged -F --key-file="$dir/key/munge.key" --socket="$dir/munge/munge.socket" \
-  --pid-file="$dir/munge/munged.pid" --log-file="$dir/log/munged.log" \
-  --seed-file="$dir/munge/seed" -f > "$dir/log/munged.out" 2>&1 &
-echo $! > "$dir/munged.pid"
-mem=$(awk '/MemTotal/ {printf "%d", $2 / 1024 * 0.9}' /proc/meminfo)
-cpus=$(nproc)
-cat > "$dir/slurm.conf" <<CONF
+munge_up() { [ -S "$dir/munge/munge.socket" ]; }
+write_conf() {  # mem cpus ctld_port slurmd_port
+  cat > "$dir/slurm.conf" <<CONF
 ClusterName=settler-test
 SlurmctldHost=$host(127.0.0.1)
 SlurmUser=root
@@ -84,8 +90,8 @@ SlurmctldPidFile=$dir/slurmctld.pid.slurm
 SlurmdPidFile=$dir/slurmd.pid.slurm
 SlurmctldLogFile=$dir/log/slurmctld.log
 SlurmdLogFile=$dir/log/slurmd.log
-SlurmctldPort=$((20000 + RANDOM % 10000))
-SlurmdPort=$((30000 + RANDOM % 10000))
+SlurmctldPort=$3
+SlurmdPort=$4
 ProctrackType=proctrack/linuxproc
 TaskPlugin=task/none
 SelectType=select/cons_tres
@@ -99,10 +105,38 @@ ReturnToService=2
 MinJobAge=30
 # A dead node is noticed within ~20-30 s (the controller pings at a fraction of this).
 SlurmdTimeout=5
-NodeName=$host NodeAddr=127.0.0.1 CPUs=$cpus RealMemory=$mem State=UNKNOWN
+NodeName=$host NodeAddr=127.0.0.1 CPUs=$2 RealMemory=$1 State=UNKNOWN
 PartitionName=debug Nodes=$host Default=YES MaxTime=INFINITE State=UP
 CONF
-start_slurmctld
-start_slurmd
-wait_for node_up
+}
+start_cluster() {
+  stop
+  rm -rf "$dir"
+  mkdir -p "$dir"/{munge,state,spool,log}
+  chmod 0755 "$dir/munge"
+  mkdir -p "$dir/key" && chmod 0700 "$dir/key"
+  dd if=/dev/urandom of="$dir/key/munge.key" bs=1024 count=1 status=none
+  chmod 0400 "$dir/key/munge.key"
+  munged -F --key-file="$dir/key/munge.key" --socket="$dir/munge/munge.socket" \
+    --pid-file="$dir/munge/munged.pid" --log-file="$dir/log/munged.log" \
+    --seed-file="$dir/munge/seed" -f > "$dir/log/munged.out" 2>&1 &
+  echo $! > "$dir/munged.pid"
+  # The daemons authenticate through munge from their first message: it must answer first.
+  wait_for munge_up || return 1
+  local mem cpus ctld_port slurmd_port
+  mem=$(awk '/MemTotal/ {printf "%d", $2 / 1024 * 0.9}' /proc/meminfo)
+  cpus=$(nproc)
+  ctld_port=$(free_port 20000 26000) || return 1
+  slurmd_port=$(free_port 26001 32000) || return 1
+  write_conf "$mem" "$cpus" "$ctld_port" "$slurmd_port"
+  start_slurmctld
+  start_slurmd
+  wait_for node_up
+}
+# One more try on fresh ports and a fresh directory: a port can be taken between the check and
+# the daemon's bind.
+if ! start_cluster; then
+  echo "slurm_cluster.sh start: trying once more" >&2
+  start_cluster
+fi
 echo "export SLURM_CONF=$dir/slurm.conf"
