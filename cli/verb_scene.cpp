@@ -33,6 +33,7 @@ void add_scene(CLI::App& app) {
   auto p = std::make_shared<scene::TwoDiskParameters>();
   auto precision = std::make_shared<std::string>("float");
   auto collision = std::make_shared<std::string>("mrt");
+  auto interpolation = std::make_shared<std::string>("quadratic");
   two->add_option("--istar", p->istar, "Dimensionless moment of inertia I* (eq 1.1)")->required();
   two->add_option("--re", p->re, "Reynolds number on d_eq (eq 5.2)")->required();
   two->add_option("--theta0", p->theta0, "Initial pitch, degrees")->required();
@@ -73,23 +74,29 @@ void add_scene(CLI::App& app) {
   two->add_option("--collision", *collision, "Collision operator")
       ->check(CLI::IsMember(enum_names(lattice::CollisionKind{}).names()))
       ->capture_default_str();
+  two->add_option("--interpolation", *interpolation,
+                  "The bodies' interpolated bounce-back: quadratic (the paper's), linear or simple")
+      ->check(CLI::IsMember(enum_names(coupling::Interpolation{}).names()))
+      ->capture_default_str();
   auto preset = std::make_shared<std::string>();
   const auto names = scene::fidelity_preset_names();
   two->add_option("--preset,--fidelity", *preset,
-                  "A fidelity preset (settler scene presets); --deq, --u-ref, --precision and "
-                  "--collision given beside it win")
+                  "A fidelity preset (settler scene presets); --deq, --u-ref, --precision, "
+                  "--collision and --interpolation given beside it win")
       ->check(CLI::IsMember(names));
-  two->callback([two, p, precision, collision, preset] {
+  two->callback([two, p, precision, collision, interpolation, preset] {
     if (!preset->empty()) {
       const auto& q = scene::fidelity_preset(*preset);
       if (two->count("--deq") == 0) p->deq = q.deq;  // DESIGN.md's CLI contract: --preset P
       if (two->count("--u-ref") == 0) p->u_ref = q.u_ref;
       if (two->count("--precision") == 0) *precision = name_of(q.precision);
       if (two->count("--collision") == 0) *collision = name_of(q.collision);
-      p->fidelity.interpolation = q.interpolation;
+      if (two->count("--interpolation") == 0) *interpolation = name_of(q.interpolation);
     }
     p->fidelity.precision = enum_from_name<lattice::Precision>(*precision, "--precision");
     p->fidelity.collision = enum_from_name<lattice::CollisionKind>(*collision, "--collision");
+    p->fidelity.interpolation =
+        enum_from_name<coupling::Interpolation>(*interpolation, "--interpolation");
     const auto s = scene::two_disk_scene(*p);
     bool stop = false;
     for (const auto& f : scene::check_validity(s, physical_memory())) {

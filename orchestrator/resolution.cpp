@@ -15,7 +15,8 @@ namespace {
 
 // The point a job's parameters name, its fidelity left out.
 std::string point_of(json params) {
-  for (const char* k : {"deq", "u_ref", "precision", "collision", "steps", "trajectory_every"})
+  for (const char* k :
+       {"deq", "u_ref", "precision", "collision", "interpolation", "steps", "trajectory_every"})
     params.erase(k);
   return params.dump();
 }

@@ -115,6 +115,7 @@ const params::Section<Fidelity>& fidelity_table() {
           const auto& p = scene::fidelity_preset(params::read_text(v, path, names));
           fid.deq = p.deq, fid.u_ref = p.u_ref;
           fid.precision = p.precision, fid.collision = p.collision;
+          fid.interpolation = p.interpolation;
         },
         nullptr,
         [](const Fidelity&) {
@@ -128,7 +129,8 @@ const params::Section<Fidelity>& fidelity_table() {
     f.number("deq", &Fidelity::deq, params::Range::between(4, 64), "Cells per equivalent diameter.")
         .number("u_ref", &Fidelity::u_ref, params::Range::between(1e-3, 0.15),
                 "Lattice velocity budget (expected fall speed).");
-    scene::declare_lattice_keys(f, &Fidelity::collision, &Fidelity::precision);
+    scene::declare_lattice_keys(f, &Fidelity::collision, &Fidelity::precision,
+                                &Fidelity::interpolation);
     return f;
   }();
   return t;
@@ -299,6 +301,8 @@ std::string JobSpec::params() const {
             {"trajectory_every", fidelity.trajectory_every}};
   // Present only when on, so a job stored before they existed keeps its identity.
   if (re_control) j["re_control"] = true;
+  if (fidelity.interpolation != coupling::Interpolation::quadratic)
+    j["interpolation"] = name_of(fidelity.interpolation);
   if (tank_bottom) j["tank_bottom"] = true;
   if (perturbation.any())
     j["perturbation"] = {{"tilt", normalised(perturbation.tilt)},
@@ -332,6 +336,7 @@ scene::TwoDiskParameters JobSpec::scene_parameters(int checkpoint_every) const {
   p.checkpoint_every = checkpoint_every;
   p.fidelity.precision = fidelity.precision;
   p.fidelity.collision = fidelity.collision;
+  p.fidelity.interpolation = fidelity.interpolation;
   p.re_control = re_control;
   p.tank_bottom = tank_bottom;
   p.perturbation = perturbation;
@@ -352,6 +357,8 @@ JobSpec job_from_params(const std::string& params) {
       enum_from_name<lattice::Precision>(j.at("precision").get<std::string>(), "precision");
   s.fidelity.collision =
       enum_from_name<lattice::CollisionKind>(j.at("collision").get<std::string>(), "collision");
+  s.fidelity.interpolation = enum_from_name<coupling::Interpolation>(
+      j.value("interpolation", std::string("quadratic")), "interpolation");
   s.fidelity.steps = j.at("steps");
   s.fidelity.trajectory_every = j.at("trajectory_every");
   s.re_control = j.value("re_control", false);

@@ -22,6 +22,9 @@ struct Fidelity {
   double deq = 8, u_ref = 0.04;
   lattice::Precision precision = lattice::Precision::single;
   lattice::CollisionKind collision = lattice::CollisionKind::mrt;
+  // The paper's quadratic rule by default; in a job's params only when another (older keys
+  // stay as they were).
+  coupling::Interpolation interpolation = coupling::Interpolation::quadratic;
   std::int64_t steps = 0;  // 0: the builder's (three domain heights at u_ref)
   int trajectory_every = 50;
 };

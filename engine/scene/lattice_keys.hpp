@@ -1,5 +1,5 @@
 // The fluid-lattice keys that scene documents and sweep documents share ("fidelity": collision,
-// precision), declared once and bound to each document's own struct.
+// precision, interpolation), declared once and bound to each document's own struct.
 #pragma once
 
 #include "common/param_table.hpp"
@@ -7,12 +7,17 @@
 
 namespace settler::scene {
 
-template <class T, class Collision, class Precision>
-void declare_lattice_keys(params::Section<T>& s, Collision collision, Precision precision) {
+template <class T, class Collision, class Precision, class Interpolation>
+void declare_lattice_keys(params::Section<T>& s, Collision collision, Precision precision,
+                          Interpolation interpolation) {
   s.choice("collision", collision,
            "the collision operator: single (bgk), two (trt) or multiple (mrt) relaxation times")
       .choice("precision", precision,
-              "the number format the populations are stored and computed in");
+              "the number format the populations are stored and computed in")
+      .choice("interpolation", interpolation,
+              "the bodies' interpolated bounce-back: quadratic (the paper's eqs 2.9 and 2.11), "
+              "linear (eqs 2.8 and 2.10: stable nearer tau 1/2 beside thin disks, "
+              "docs/VALIDATION.md) or simple (half-way)");
 }
 
 }  // namespace settler::scene

@@ -133,10 +133,9 @@ const Section<Fidelity>& fidelity_table() {
                                             "of collision, precision and interpolation; keys "
                                             "given beside it win."}};
                              }});
-    declare_lattice_keys(s, &Fidelity::collision, &Fidelity::precision);
+    declare_lattice_keys(s, &Fidelity::collision, &Fidelity::precision, &Fidelity::interpolation);
     s.boolean("mrt_magic_q", &Fidelity::mrt_magic_q,
               "MRT: tie s_q to tau (Lambda = 3/16) so that walls sit mid-link at any tau")
-        .choice("interpolation", &Fidelity::interpolation, "")
         .choice("momentum_exchange", &Fidelity::exchange, "")
         .boolean("force_averaging", &Fidelity::force_averaging, "")
         .integer("impulse_relaxation", &Fidelity::impulse_relaxation, 1, 1000, "")

@@ -243,6 +243,41 @@ TEST(Sweep, ThePerturbationIsPartOfTheIdentityAndReadsBack) {
   }
 }
 
+// The bodies' interpolation is a sweep key (the thin pair at Re 255 runs at d_eq 16 only with
+// the linear rule): it reaches the job's scene and its identity, and the default, the paper's
+// quadratic rule, leaves a job's params, and so every stored key, as they were.
+TEST(Sweep, TheInterpolationIsPartOfTheIdentityAndReachesTheScene) {
+  const auto base = sweep_from_json(tiny_sweep("i", {50})).jobs().at(0);
+  EXPECT_EQ(json::parse(base.params()).count("interpolation"), 0u);
+  EXPECT_EQ(base.scene_parameters(0).fidelity.interpolation,
+            settler::coupling::Interpolation::quadratic);
+  json d = tiny_sweep("i", {50});
+  d["fidelity"]["interpolation"] = "linear";
+  const auto lin = sweep_from_json(d).jobs().at(0);
+  EXPECT_NE(base.key(), lin.key());
+  EXPECT_EQ(json::parse(lin.params()).at("interpolation"), "linear");
+  const auto back = job_from_params(lin.params());
+  EXPECT_EQ(back.key(), lin.key());
+  const auto scene = settler::scene::two_disk_scene(back.scene_parameters(0));
+  EXPECT_EQ(scene.fidelity.interpolation, settler::coupling::Interpolation::linear);
+  // The verify fidelity inherits it unless it names its own.
+  d["verify"] = {{"deq", 6}};
+  const auto two = sweep_from_json(d).jobs();
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_EQ(two[1].fidelity.interpolation, settler::coupling::Interpolation::linear);
+  d["verify"] = {{"deq", 6}, {"interpolation", "quadratic"}};
+  EXPECT_EQ(sweep_from_json(d).jobs()[1].fidelity.interpolation,
+            settler::coupling::Interpolation::quadratic);
+  d["fidelity"]["interpolation"] = "cubic";
+  try {
+    sweep_from_json(d);
+    ADD_FAILURE() << "interpolation cubic was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("sweep.fidelity.interpolation"), std::string::npos)
+        << e.what();
+  }
+}
+
 // Early ends (issue 16): least and confidence reach the job (the daemon rebuilds each job from
 // its stored parameters) and its identity; a sweep without them keeps its old keys.
 TEST(Sweep, EarlyEndsArePartOfTheIdentityAndReachTheJob) {
