@@ -136,6 +136,16 @@ TEST(Cli, SceneTwoDiskPrintsAReadableSceneOrNamesTheKnob) {
       run_cli("scene two-disk --istar 2.86e-2 --re 30 --theta0 60 --d2 2.82 --preset x");
   EXPECT_NE(unknown.code, 0);
   EXPECT_TRUE(contains(unknown.output, "survey,standard,fine,finer,paper")) << unknown.output;
+  // The bounce-back rule: the paper's quadratic unless asked, a wrong name refused.
+  EXPECT_TRUE(contains(r.output, "\"interpolation\": \"quadratic\"")) << r.output.substr(0, 2000);
+  const auto linear = run_cli(
+      "scene two-disk --istar 2.86e-2 --re 30 --theta0 60 --d2 2.82 --interpolation linear");
+  ASSERT_EQ(linear.code, 0) << linear.output;
+  EXPECT_TRUE(contains(linear.output, "\"interpolation\": \"linear\"")) << linear.output;
+  EXPECT_NE(run_cli("scene two-disk --istar 2.86e-2 --re 30 --theta0 60 --d2 2.82 "
+                    "--interpolation cubic")
+                .code,
+            0);
 }
 
 // Issue 16: `settler scene presets` costs each preset's job from the builder's own scene: its
