@@ -1,7 +1,7 @@
 // The resolution check (issue 17): a point run at two fidelities (a sweep's `verify`) is
 // "resolution-stable" where the two labels agree. Two jobs are the same point when their
-// parameters are equal but for the fidelity (d_eq, u_ref, precision, collision, steps,
-// trajectory_every); the coarsest is the point's label, the finest its check.
+// parameters are equal but for the fidelity (d_eq, u_ref, precision, collision, interpolation,
+// steps, trajectory_every); the coarsest is the point's label, the finest its check.
 #pragma once
 
 #include <vector>

@@ -26,8 +26,8 @@ wait_for() {  # a command, up to 40 s (a loaded CI machine is slow to schedule t
     if "$@"; then return 0; fi
     sleep 0.2
   done
-  echo "slurm_cluster.sh $cmd: no answer; logs in $dir/log" >&2
-  for f in "$dir"/log/{munged.out,slurmctld.log,slurmd.log,slurmd.out}; do
+  echo "slurm_cluster.sh $cmd: no answer from $1; logs in $dir/log" >&2
+  for f in "$dir"/log/{munged.out,munged.log,slurmctld.out,slurmctld.log,slurmd.out,slurmd.log}; do
     [ -f "$f" ] && { echo "--- tail of $f" >&2; tail -n 15 "$f" >&2; }
   done
   return 1
@@ -37,11 +37,15 @@ wait_for() {  # a command, up to 40 s (a loaded CI machine is slow to schedule t
 free_port() {  # lo hi
   local lo=$1 hi=$2 p
   local eph_lo
-  eph_lo=$(cut -f1 /proc/sys/net/ipv4/ip_local_port_range)
-  [ "$hi" -lt "$eph_lo" ] || hi=$((eph_lo - 1))
+  eph_lo=$(cut -f1 /proc/sys/net/ipv4/ip_local_port_range 2>/dev/null || echo 32768)
+  # An ephemeral range that starts below this one leaves the range as asked.
+  if [ "$hi" -ge "$eph_lo" ] && [ "$((eph_lo - 1))" -gt "$((lo + 100))" ]; then hi=$((eph_lo - 1)); fi
   for _ in $(seq 50); do
     p=$((lo + RANDOM % (hi - lo)))
-    if ! (exec 3<> "/dev/tcp/127.0.0.1/$p") 2>/dev/null; then echo "$p"; return 0; fi
+    if ! timeout 1 bash -c "exec 3<> /dev/tcp/127.0.0.1/$p" 2>/dev/null; then
+      echo "$p"
+      return 0
+    fi
   done
   echo "slurm_cluster.sh: no free port in $lo-$hi" >&2
   return 1
@@ -137,6 +141,6 @@ start_cluster() {
 # the daemon's bind.
 if ! start_cluster; then
   echo "slurm_cluster.sh start: trying once more" >&2
-  start_cluster
+  start_cluster || { stop; exit 1; }
 fi
 echo "export SLURM_CONF=$dir/slurm.conf"

@@ -268,6 +268,13 @@ TEST(Sweep, TheInterpolationIsPartOfTheIdentityAndReachesTheScene) {
   d["verify"] = {{"deq", 6}, {"interpolation", "quadratic"}};
   EXPECT_EQ(sweep_from_json(d).jobs()[1].fidelity.interpolation,
             settler::coupling::Interpolation::quadratic);
+  // A preset sets the paper's rule, as it sets collision and precision; a key beside it wins.
+  d["verify"] = {{"preset", "finer"}};
+  EXPECT_EQ(sweep_from_json(d).jobs()[1].fidelity.interpolation,
+            settler::coupling::Interpolation::quadratic);
+  d["verify"] = {{"preset", "finer"}, {"interpolation", "linear"}};
+  EXPECT_EQ(sweep_from_json(d).jobs()[1].fidelity.interpolation,
+            settler::coupling::Interpolation::linear);
   d["fidelity"]["interpolation"] = "cubic";
   try {
     sweep_from_json(d);
