@@ -3,12 +3,15 @@
 //        headers; a Content-Length that is not plain digits; Content-Length together with
 //        Transfer-Encoding; a Transfer-Encoding other than chunked
 //   413  a body over the limit (by its Content-Length, or as it arrives)
+//   414  a path longer than max_path_bytes
 //   415  a request body that is not JSON
 //   405  a method the path has no route for (with Allow), 404 a path no route matches
 // and what it guards against: a request head must arrive within header_timeout_ms of the
 // connection (or of the previous response), else the socket is shut down by the pump thread
 // (unless the head's bytes are there, unread by a loop thread that is busy).
 #include "http.hpp"
+
+#include "route_pattern.hpp"
 
 #include <arpa/inet.h>
 #include <microhttpd.h>
@@ -24,7 +27,6 @@
 #include <map>
 #include <mutex>
 #include <optional>
-#include <regex>
 #include <set>
 #include <thread>
 
@@ -119,7 +121,7 @@ namespace {
 
 struct Route {
   std::string method;
-  std::regex pattern;
+  RoutePattern pattern;
   HttpHandler handler;
 };
 
@@ -305,13 +307,18 @@ MHD_Result handle_request(void* cls, MHD_Connection* c, const char* url, const c
     MHD_get_connection_values_n(c, MHD_HEADER_KIND, collect, &r.headers);
     for (auto& [k, v] : r.headers) k = lower(k);
     try {
+      if (r.path.size() > impl.limits.max_path_bytes)
+        throw HttpError(414, fmt::format("the path is longer than the {} bytes this server reads",
+                                         impl.limits.max_path_bytes));
       const std::string& m = r.method == "HEAD" ? std::string("GET") : r.method;
       std::set<std::string> methods;
       for (const auto& route : impl.routes) {
         if (!valid_utf8(r.path)) break;
-        if (!std::regex_match(r.path, route.pattern)) continue;
+        auto captures = route.pattern.match(r.path);
+        if (!captures) continue;
         if (route.method == m) {
           p->route = &route;
+          r.matches = std::move(*captures);
           break;
         }
         methods.insert(route.method);
@@ -352,9 +359,6 @@ MHD_Result handle_request(void* cls, MHD_Connection* c, const char* url, const c
       res.status = 404;
       impl.not_found(p->request, res);
     } else {
-      std::smatch m;
-      std::regex_match(p->request.path, m, p->route->pattern);
-      for (const auto& g : m) p->request.matches.push_back(g.str());
       p->route->handler(p->request, res);
     }
   } catch (const HttpError& e) {
@@ -530,7 +534,7 @@ HttpServer::~HttpServer() {
 }
 
 void HttpServer::route(const std::string& method, const std::string& pattern, HttpHandler handler) {
-  impl_->routes.push_back({method, std::regex(pattern), std::move(handler)});
+  impl_->routes.push_back({method, RoutePattern(pattern), std::move(handler)});
 }
 
 void HttpServer::set_not_found(HttpHandler handler) {

@@ -20,6 +20,7 @@ namespace settler::web {
 
 struct HttpLimits {
   std::size_t max_body_bytes = 1 << 20;
+  std::size_t max_path_bytes = 4096;         // longer (decoded) paths get 414
   unsigned max_connections = 256;            // in total; past it a new connection is closed
   unsigned max_connections_per_client = 32;  // per remote address, the same way
   unsigned max_streams = 64;                 // event streams open at once; 503 past it
@@ -34,7 +35,7 @@ struct HttpRequest {
   std::string method, path;          // path percent-decoded, without the query
   Fields query, headers;             // decoded; header names lower-case
   std::string body, client;          // client: the remote address
-  std::vector<std::string> matches;  // the route pattern's groups, [0] the whole path
+  std::vector<std::string> matches;  // the pattern's placeholders, [0] the whole path
 
   bool has_header(std::string_view name) const;
   std::string header(std::string_view name) const;  // "" if absent
@@ -79,9 +80,10 @@ class HttpServer {
   HttpServer(const HttpServer&) = delete;
   HttpServer& operator=(const HttpServer&) = delete;
 
-  // A handler for METHOD (GET also answers HEAD) on paths matching `pattern` whole (ECMAScript
-  // regex). Routes are tried in the order added. A path that matches a route of another method
-  // gets 405 with Allow; one that matches none gets the not-found handler or a JSON 404.
+  // A handler for METHOD (GET also answers HEAD) on paths matching `pattern` whole (see
+  // route_pattern.hpp: `{name}` one segment, `{name...}` the rest). Routes are tried in the order
+  // added. A path that matches a route of another method gets 405 with Allow; one that matches none
+  // gets the not-found handler or a JSON 404.
   void route(const std::string& method, const std::string& pattern, HttpHandler handler);
   void set_not_found(HttpHandler handler);
 

@@ -271,7 +271,7 @@ void add_campaign_routes(HttpServer& s, const Context& ctx) {
   s.route("GET", "/api/v1/campaigns", [ctx](const HttpRequest&, HttpResponse& res) {
     reply(res, orch::status(store_for(ctx.state), ctx.state, orch::service_cores(ctx.state)));
   });
-  s.route("GET", "/api/v1/campaigns/([^/]+)", [ctx](const HttpRequest& req, HttpResponse& res) {
+  s.route("GET", "/api/v1/campaigns/{name}", [ctx](const HttpRequest& req, HttpResponse& res) {
     auto& store = store_for(ctx.state);
     const std::string name = req.matches[1];
     const auto st = orch::status(store, ctx.state, orch::service_cores(ctx.state));
@@ -285,7 +285,7 @@ void add_campaign_routes(HttpServer& s, const Context& ctx) {
       }
     throw HttpError(404, "no campaign named '" + name + "'");
   });
-  s.route("POST", "/api/v1/campaigns/([^/]+)/cancel",
+  s.route("POST", "/api/v1/campaigns/{name}/cancel",
           [ctx](const HttpRequest& req, HttpResponse& res) {
             require_token(ctx, req);
             try {
@@ -310,7 +310,7 @@ void add_job_routes(HttpServer& s, const Context& ctx) {
       out.push_back(job_json(j));
     reply(res, out);
   });
-  s.route("GET", "/api/v1/jobs/([^/]+)", [ctx](const HttpRequest& req, HttpResponse& res) {
+  s.route("GET", "/api/v1/jobs/{id}", [ctx](const HttpRequest& req, HttpResponse& res) {
     const auto j = with_job(ctx, req);
     auto& store = store_for(ctx.state);
     json out = job_json(j);
@@ -329,39 +329,37 @@ void add_job_routes(HttpServer& s, const Context& ctx) {
     reply(res, out);
   });
   for (const std::string act : {"cancel", "retry"}) {
-    s.route("POST", "/api/v1/jobs/([^/]+)/" + act,
-            [ctx, act](const HttpRequest& req, HttpResponse& res) {
-              require_token(ctx, req);
-              const auto j = with_job(ctx, req);
-              auto& store = store_for(ctx.state);
-              const bool ok = act == "cancel" ? store.request_cancel(j.id) : store.retry(j.id);
-              if (!ok)
-                throw HttpError(
-                    409,
-                    fmt::format("job {} is {}: it cannot be {}", j.id, name_of(j.state),
-                                act == "cancel" ? name_of(orch::JobState::cancelled) : "retried"));
-              reply(res, job_json(*store.job(j.id)));
-            });
+    s.route(
+        "POST", "/api/v1/jobs/{id}/" + act, [ctx, act](const HttpRequest& req, HttpResponse& res) {
+          require_token(ctx, req);
+          const auto j = with_job(ctx, req);
+          auto& store = store_for(ctx.state);
+          const bool ok = act == "cancel" ? store.request_cancel(j.id) : store.retry(j.id);
+          if (!ok)
+            throw HttpError(
+                409, fmt::format("job {} is {}: it cannot be {}", j.id, name_of(j.state),
+                                 act == "cancel" ? name_of(orch::JobState::cancelled) : "retried"));
+          reply(res, job_json(*store.job(j.id)));
+        });
   }
-  s.route("GET", "/api/v1/jobs/([^/]+)/artifacts",
-          [ctx](const HttpRequest& req, HttpResponse& res) {
-            const auto j = with_job(ctx, req);
-            const fs::path dir = orch::job_directory(ctx.state, j.key);
-            json files = json::array();
-            std::error_code ec;
-            if (fs::is_directory(dir, ec))
-              for (auto it = fs::recursive_directory_iterator(dir, ec);
-                   it != fs::recursive_directory_iterator(); it.increment(ec)) {
-                struct stat st {};
-                if (::lstat(it->path().c_str(), &st) != 0 || !own_file(st) ||
-                    it->path().extension() == ".tmp")
-                  continue;
-                files.push_back({{"path", fs::relative(it->path(), dir).string()},
-                                 {"bytes", std::int64_t(st.st_size)}});
-              }
-            reply(res, files);
-          });
-  s.route("GET", "/api/v1/jobs/([^/]+)/artifacts/(.+)",
+  s.route("GET", "/api/v1/jobs/{id}/artifacts", [ctx](const HttpRequest& req, HttpResponse& res) {
+    const auto j = with_job(ctx, req);
+    const fs::path dir = orch::job_directory(ctx.state, j.key);
+    json files = json::array();
+    std::error_code ec;
+    if (fs::is_directory(dir, ec))
+      for (auto it = fs::recursive_directory_iterator(dir, ec);
+           it != fs::recursive_directory_iterator(); it.increment(ec)) {
+        struct stat st {};
+        if (::lstat(it->path().c_str(), &st) != 0 || !own_file(st) ||
+            it->path().extension() == ".tmp")
+          continue;
+        files.push_back({{"path", fs::relative(it->path(), dir).string()},
+                         {"bytes", std::int64_t(st.st_size)}});
+      }
+    reply(res, files);
+  });
+  s.route("GET", "/api/v1/jobs/{id}/artifacts/{file...}",
           [ctx](const HttpRequest& req, HttpResponse& res) {
             const auto j = with_job(ctx, req);
             const std::string rel = req.matches[2];
@@ -378,7 +376,7 @@ void add_job_routes(HttpServer& s, const Context& ctx) {
             res.content_type = content_type(*file);
           });
   // The motion as the job page draws it: frames for the animation, and the snapshot figure.
-  s.route("GET", "/api/v1/jobs/([^/]+)/motion", [ctx](const HttpRequest& req, HttpResponse& res) {
+  s.route("GET", "/api/v1/jobs/{id}/motion", [ctx](const HttpRequest& req, HttpResponse& res) {
     const auto j = with_job(ctx, req);
     const std::size_t frames = count_param(req, "frames", 120, 2, 400);
     std::vector<std::string> names;
@@ -386,24 +384,21 @@ void add_job_routes(HttpServer& s, const Context& ctx) {
     if (!m) throw HttpError(404, fmt::format("job {} has no trajectory yet", j.id));
     reply(res, motion_json(*m, names));
   });
-  s.route("GET", "/api/v1/jobs/([^/]+)/motion.svg",
-          [ctx](const HttpRequest& req, HttpResponse& res) {
-            const auto j = with_job(ctx, req);
-            const std::size_t n = count_param(req, "snapshots", 12, 2, 40);
-            std::vector<std::string> names;
-            const auto m = job_motion(orch::job_directory(ctx.state, j.key), n, &names);
-            if (!m) throw HttpError(404, fmt::format("job {} has no trajectory yet", j.id));
-            res.content_type = "image/svg+xml";
-            res.body = motion_svg(*m, names);
-          });
-  s.route("GET", "/api/v1/jobs/([^/]+)/observables",
-          [ctx](const HttpRequest& req, HttpResponse& res) {
-            const auto j = with_job(ctx, req);
-            const auto csv =
-                observables_columns(orch::job_directory(ctx.state, j.key) / "observables.csv");
-            if (!csv) throw HttpError(404, fmt::format("job {} has no observables yet", j.id));
-            reply(res, *csv);
-          });
+  s.route("GET", "/api/v1/jobs/{id}/motion.svg", [ctx](const HttpRequest& req, HttpResponse& res) {
+    const auto j = with_job(ctx, req);
+    const std::size_t n = count_param(req, "snapshots", 12, 2, 40);
+    std::vector<std::string> names;
+    const auto m = job_motion(orch::job_directory(ctx.state, j.key), n, &names);
+    if (!m) throw HttpError(404, fmt::format("job {} has no trajectory yet", j.id));
+    res.content_type = "image/svg+xml";
+    res.body = motion_svg(*m, names);
+  });
+  s.route("GET", "/api/v1/jobs/{id}/observables", [ctx](const HttpRequest& req, HttpResponse& res) {
+    const auto j = with_job(ctx, req);
+    const auto csv = observables_columns(orch::job_directory(ctx.state, j.key) / "observables.csv");
+    if (!csv) throw HttpError(404, fmt::format("job {} has no observables yet", j.id));
+    reply(res, *csv);
+  });
 }
 
 // The paper's diagram beneath the points, unless ?reference=none.
@@ -483,7 +478,7 @@ void add_page_routes(HttpServer& s, const Context& ctx) {
                                              reference_overlay(req)),
                                  store.campaigns(), c, long(store.last_event_id())));
   });
-  s.route("GET", "/jobs/([^/]+)", [ctx](const HttpRequest& req, HttpResponse& res) {
+  s.route("GET", "/jobs/{id}", [ctx](const HttpRequest& req, HttpResponse& res) {
     const auto id = job_id(req.matches[1]);
     auto& store = store_for(ctx.state);
     const auto j = id ? store.job(*id) : std::nullopt;
@@ -491,7 +486,7 @@ void add_page_routes(HttpServer& s, const Context& ctx) {
     const json result = store.result(*id).value_or(json());
     reply_html(res, job_page(*j, result, orch::job_directory(ctx.state, j->key)));
   });
-  s.route("GET", "/campaigns/([^/]+)", [ctx](const HttpRequest& req, HttpResponse& res) {
+  s.route("GET", "/campaigns/{name}", [ctx](const HttpRequest& req, HttpResponse& res) {
     auto& store = store_for(ctx.state);
     const std::string name = req.matches[1];
     const auto st = orch::status(store, ctx.state, orch::service_cores(ctx.state));
