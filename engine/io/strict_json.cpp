@@ -46,6 +46,17 @@ void member_done(std::vector<Frame>& stack) {
     stack.back().key.clear();
 }
 
+// Refuses one more level past the limit, naming the outermost member it is inside (the whole
+// path would be as long as the nesting).
+void check_depth(const std::vector<Frame>& stack) {
+  if (stack.size() < kMaxJsonDepth) return;
+  const std::vector<Frame> outer(stack.begin(), stack.begin() + 1);
+  const std::string at = path_of(outer);
+  throw JsonDocumentError((at.empty() ? std::string("the document") : at) +
+                              ": nested deeper than " + std::to_string(kMaxJsonDepth) + " levels",
+                          at);
+}
+
 }  // namespace
 
 json parse_strict_json(std::string_view text) {
@@ -53,9 +64,11 @@ json parse_strict_json(std::string_view text) {
   const json::parser_callback_t cb = [&](int, json::parse_event_t e, json& v) {
     switch (e) {
       case json::parse_event_t::object_start:
+        check_depth(stack);
         stack.push_back({});
         break;
       case json::parse_event_t::array_start:
+        check_depth(stack);
         stack.emplace_back().array = true;
         break;
       case json::parse_event_t::key: {
