@@ -33,9 +33,14 @@ fuzz_one() {
   cp -rn "tests/fuzz/corpus/$h/." "$work/"
   log="build-fuzz/fuzz_$h.log"
   started=$SECONDS
-  local runs_limit=()
+  local runs_limit=() dict=()
   [ -z "${SETTLER_FUZZ_RUNS:-}" ] || runs_limit=(-runs="$SETTLER_FUZZ_RUNS")
-  if ! "build-fuzz/tests/fuzz/fuzz_$h" -max_total_time="$seconds" "${runs_limit[@]}" -max_len=65536 -timeout=20 \
+  # A dictionary per harness: http's own, the JSON one for the scene and sweep readers.
+  case $h in
+    http) dict=(-dict=tests/fuzz/dict/http.dict) ;;
+    scene | sweep) dict=(-dict=tests/fuzz/dict/json.dict) ;;
+  esac
+  if ! "build-fuzz/tests/fuzz/fuzz_$h" -max_total_time="$seconds" "${runs_limit[@]}" "${dict[@]}" -max_len=65536 -timeout=20 \
        -rss_limit_mb=4096 -print_final_stats=1 -artifact_prefix="build-fuzz/crash-$h-" "$work" \
        > "$log" 2>&1; then
     tail -80 "$log"

@@ -42,3 +42,25 @@ TEST(StrictJson, AcceptedDocumentsReadAsNlohmannReadsThem) {
           "nested": [[1, [2, {"k": true}]], {}], "big": 18446744073709551615})";
   EXPECT_EQ(parse_strict_json(text), nlohmann::json::parse(text));
 }
+
+// Issue 38: a value nested 100 000 deep crashed the daemon (and `settler submit`) in a recursive
+// copy after it was read; it is refused while parsing, naming the top-level field it is in.
+TEST(StrictJson, NestingPastTheLimitIsRefusedNamingTheOutermostField) {
+  const auto nested = [](std::size_t depth) {
+    std::string s;
+    for (std::size_t i = 0; i < depth; ++i) s += "{\"a\":";
+    s += "1";
+    s += std::string(depth, '}');
+    return s;
+  };
+  EXPECT_EQ(field_of("{\"re\": " + nested(100000) + "}"), "re");
+  EXPECT_EQ(field_of("[" + std::string(100000, '[') + std::string(100001, ']')), "[0]");
+  try {
+    parse_strict_json("{\"name\": \"x\", \"re\": " + nested(settler::io::kMaxJsonDepth) + "}");
+    FAIL() << "accepted";
+  } catch (const JsonDocumentError& e) {
+    EXPECT_NE(std::string(e.what()).find("nested deeper than 64"), std::string::npos) << e.what();
+  }
+  // Up to the limit, counting the document itself, is read.
+  EXPECT_EQ(field_of("{\"re\": " + nested(settler::io::kMaxJsonDepth - 1) + "}"), "(accepted)");
+}

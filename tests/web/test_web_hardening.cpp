@@ -28,13 +28,14 @@ struct Hardening : ::testing::Test {
   fs::path state;
   std::unique_ptr<web::WebServer> server;
   int port = 0;
+  std::size_t body_limit = 64 * 1024;
 
   void start(web::HttpLimits limits = {}) {
     state = test::seeded_state(::testing::UnitTest::GetInstance()->current_test_info()->name());
     web::WebOptions o;
     o.state = state;
     o.port = 0;
-    o.max_body_bytes = 64 * 1024;
+    o.max_body_bytes = body_limit;
     o.max_sweep_jobs = 50;
     o.limits = limits;
     server = std::make_unique<web::WebServer>(o);
@@ -317,4 +318,41 @@ TEST(HttpDeadline, AClientWhoseHeadArrivedInTimeIsServedWhenTheServerIsBehind) {
   stalled.send("GET /fast HTTP/1.1\r\n");
   EXPECT_TRUE(stalled.closed_by_peer(3000));
   http.stop();
+}
+
+// Issue 38, 1: a long path segment overflowed std::regex's recursion on a server thread and
+// killed the daemon, with no token needed. Routes are matched in one pass now, and a path over
+// the limit gets 414.
+TEST_F(Hardening, LongPathsGet414AndTheServerLives) {
+  for (const std::string& target : {"/api/v1/jobs/1/artifacts/" + std::string(30000, 'a'),
+                                    "/api/v1/jobs/" + std::string(60000, 'a'),
+                                    "/api/v1/campaigns/" + std::string(5000, 'a') + "/cancel"}) {
+    std::string response;
+    EXPECT_EQ(status_of(port, get(target), &response), 414) << response.substr(0, 200);
+  }
+  EXPECT_EQ(status_of(port, get("/api/v1/health")), 200);
+  // Just under the limit: matched, and answered by the route's handler (no such job id).
+  std::string response;
+  EXPECT_EQ(status_of(port, get("/api/v1/jobs/" + std::string(4000, '9')), &response), 400)
+      << response.substr(0, 200);
+  EXPECT_EQ(response.find("longer than"), std::string::npos) << response.substr(0, 200);
+  EXPECT_EQ(status_of(port, get("/api/v1/jobs/4/artifacts/" + std::string(3000, 'a'))), 404);
+}
+
+// Issue 38, 2: a value nested 100 000 deep (a 600 kB body) killed the daemon in a recursive copy.
+TEST_F(Hardening, DeeplyNestedBodiesGet400NamingTheField) {
+  std::string nested;
+  for (int i = 0; i < 100000; ++i) nested += "{\"a\":";
+  nested += "1" + std::string(100000, '}');
+  const std::string body =
+      R"({"settler_sweep": 1, "name": "deep", "istar": [0.0286], "re": )" + nested + "}";
+  server->stop();
+  body_limit = 1 << 20;  // (the fixture's 64 KiB would refuse it for its size)
+  start();
+  std::string response;
+  EXPECT_EQ(status_of(port, post("/api/v1/campaigns", body), &response), 400)
+      << response.substr(0, 300);
+  EXPECT_EQ(body_of(response)["field"], "re") << response.substr(0, 300);
+  EXPECT_EQ(status_of(port, get("/api/v1/health")), 200);
+  EXPECT_EQ(campaigns(), 1);
 }
