@@ -131,38 +131,44 @@ std::vector<typename BodyCoupler<T>::Cell> BodyCoupler<T>::cells_inside(
 // lies furthest along the outward normal. The paper names the direction minimising
 // e_c . n / |e_c||n|; with n the outward normal that direction points into the solid, where no
 // fluid neighbour exists, so we read it as the one most aligned with the outward normal.
+// Directions equally aligned (within kTie) share the role: their non-equilibrium parts are
+// averaged. Keeping the first of them instead let the order of q decide between mirror images
+// and broke a mirror-symmetric two-disk release at 1e-6 in 50 steps, where the gap between
+// touching disks leaves a cell only off-plane neighbours (issue 35).
 template <class T>
 void BodyCoupler<T>::refill(std::size_t index, const Vec3& centre, const body::RigidBody& b,
                             const std::array<std::uint8_t, lattice::d3q19::kQ>& usable) {
+  constexpr double kTie = 1e-12;
   const Vec3 n = b.rotation() * b.shape().outward_normal(b.to_body(centre));
   const Vec3 uw = b.velocity_at(centre);
   const auto& L = fluid_.layout();
+  const auto neighbour = [&](int q) {
+    return static_cast<std::size_t>(static_cast<std::ptrdiff_t>(index) + L.offset(q));
+  };
+  std::array<double, d3q19::kQ> alignment{};
   double drho_sum = 0, best = -2;
-  int count = 0, best_q = -1;
+  int count = 0;
   for (int q = 1; q < d3q19::kQ; ++q) {
     if (!usable[q]) continue;
-    const std::size_t nb =
-        static_cast<std::size_t>(static_cast<std::ptrdiff_t>(index) + L.offset(q));
-    drho_sum += fluid_.moments(nb)[0];
+    drho_sum += fluid_.moments(neighbour(q))[0];
     ++count;
-    const double c = e_of(q).normalized().dot(n);
-    if (c > best) best = c, best_q = q;
+    alignment[q] = e_of(q).normalized().dot(n);
+    best = std::max(best, alignment[q]);
   }
   const double drho = count ? drho_sum / count : 0.0;
-  std::array<double, 4> m{0, 0, 0, 0};
-  std::size_t nb = 0;
-  if (best_q > 0) {
-    nb = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(index) + L.offset(best_q));
-    m = fluid_.moments(nb);
-  } else {
-    ++stats_.refilled_without_neighbour;
+  std::array<double, d3q19::kQ> neq{};
+  int tied = 0;
+  for (int q = 1; q < d3q19::kQ && count; ++q) {
+    if (!usable[q] || alignment[q] < best - kTie) continue;
+    const std::size_t nb = neighbour(q);
+    const auto m = fluid_.moments(nb);
+    const Vec3 unb(m[1], m[2], m[3]);
+    for (int k = 0; k < d3q19::kQ; ++k) neq[k] += double(fluid_.slot(k, nb)) - feq(k, m[0], unb);
+    ++tied;
   }
-  const Vec3 unb(m[1], m[2], m[3]);
-  for (int q = 0; q < d3q19::kQ; ++q) {
-    double f = feq(q, drho, uw);
-    if (best_q > 0) f += double(fluid_.slot(q, nb)) - feq(q, m[0], unb);
-    fluid_.slot(q, index) = T(f);
-  }
+  if (!tied) ++stats_.refilled_without_neighbour;
+  for (int q = 0; q < d3q19::kQ; ++q)
+    fluid_.slot(q, index) = T(feq(q, drho, uw) + (tied ? neq[q] / tied : 0.0));
   ++stats_.refilled_cells;
 }
 
