@@ -1,6 +1,14 @@
-// `settler bench lattice | coupled | contacts`: benchmarks that print figures.
+// `settler bench lattice | coupled | contacts | queue | instability`: benchmarks that print
+// figures.
+#include <omp.h>
+
 #include <cstdio>
 #include <memory>
+
+#include "input.hpp"
+#include "run/instability.hpp"
+#include "run/run.hpp"
+#include "scene/scene.hpp"
 
 #include "perf/contact_bench.hpp"
 #include "perf/coupled_bench.hpp"
@@ -9,6 +17,62 @@
 #include "verbs.hpp"
 
 namespace settler::cli {
+
+namespace {
+
+// The growth rate of the out-of-plane motion (issue 35): of a run directory, or of a scene run
+// first into --out through the same run_scene as `settler run`.
+void add_bench_instability(CLI::App& bench) {
+  auto* ins = bench.add_subcommand(
+      "instability",
+      "Growth rate sigma (per d_eq of fall) of the bodies' motion out of their release plane, "
+      "fitted on a run's trajectory: JSON");
+  auto o = std::make_shared<run::InstabilityOptions>();
+  auto dir = std::make_shared<std::string>();
+  auto scene_path = std::make_shared<std::string>();
+  auto threads = std::make_shared<int>(0);
+  auto plane = std::make_shared<double>(-1);
+  ins->add_option("--run", *dir, "Run directory to read (scene.json, trajectory.h5)");
+  ins->add_option("--scene", *scene_path, "Scene to run first, into --run (a new directory)");
+  ins->add_option("--threads", *threads, "OpenMP threads for --scene (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  ins->add_option("--transient", o->growth.transient, "Fall (d_eq) before a window may open")
+      ->check(CLI::Range(0.0, 1e4))
+      ->capture_default_str();
+  ins->add_option("--envelope", o->growth.envelope,
+                  "Fall (d_eq) over which the amplitude is the signal's maximum")
+      ->check(CLI::Range(0.0, 1e4))
+      ->capture_default_str();
+  ins->add_option("--start-factor", o->growth.start_factor,
+                  "Growth over the level at the transient's end that opens the window")
+      ->check(CLI::Range(1.0, 1e12))
+      ->capture_default_str();
+  ins->add_option("--ceiling", o->growth.ceiling, "Offset (cells) that closes the window")
+      ->check(CLI::Range(1e-30, 1e6))
+      ->capture_default_str();
+  ins->add_option("--yaw-ceiling", o->yaw_ceiling, "Yaw (degrees) that closes its window")
+      ->check(CLI::Range(1e-30, 90.0))
+      ->capture_default_str();
+  ins->add_option("--plane-x", *plane, "Release plane x, cells (default: the box's centre)")
+      ->check(CLI::Range(0.0, 1e6));
+  ins->callback([o, dir, scene_path, threads, plane] {
+    if (dir->empty()) throw CLI::ValidationError("--run", "is required (the run directory)");
+    if (*plane >= 0) o->plane_x = *plane;
+    if (!scene_path->empty()) {
+      const auto s = scene::scene_from_json(read_json_document(*scene_path));
+      if (*threads > 0) omp_set_num_threads(*threads);
+      run::RunOptions ro;
+      ro.out = *dir;
+      const auto r = run::run_scene(s, ro);
+      if (r.status != run::RunStatus::done)
+        std::fprintf(stderr, "the run ended %s: %s (fitted as far as it went)\n",
+                     name_of(r.status).c_str(), r.message.c_str());
+    }
+    std::puts(run::instability_of_directory(*dir, *o).dump(2).c_str());
+  });
+}
+
+}  // namespace
 
 void add_bench(CLI::App& app) {
   auto* bench = app.add_subcommand("bench", "Benchmarks that print figures");
@@ -85,6 +149,8 @@ void add_bench(CLI::App& app) {
     const auto report = orchestrator::run_queue_bench(*qo);
     std::fputs((*qjson ? report.to_json() + "\n" : report.to_text()).c_str(), stdout);
   });
+
+  add_bench_instability(*bench);
 }
 
 }  // namespace settler::cli

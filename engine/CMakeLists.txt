@@ -3,6 +3,7 @@ add_library(settler_engine
   run/checkpoint.cpp
   run/classify_run.cpp
   run/flow_report.cpp
+  run/instability.cpp
   run/run.cpp
   run/settle_watch.cpp
   run/stability.cpp
@@ -23,6 +24,7 @@ add_library(settler_engine
   analysis/classifier.cpp
   analysis/features.cpp
   analysis/flow_coefficients.cpp
+  analysis/growth_rate.cpp
   analysis/motion.cpp
   analysis/observables.cpp
   analysis/signal.cpp

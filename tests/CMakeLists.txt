@@ -50,9 +50,11 @@ set_source_files_properties(scene/test_scene.cpp scene/test_simulation.cpp
 settler_test(test_run run/test_run.cpp run/test_reynolds_control.cpp run/test_settle_watch.cpp
   run/test_flow_scenes.cpp run/test_mass_conservation.cpp)
 settler_test(test_hard_cases run/test_hard_cases.cpp)
+settler_test(test_instability run/test_instability.cpp)
+target_compile_definitions(test_instability PRIVATE SETTLER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_source_files_properties(run/test_run.cpp run/test_reynolds_control.cpp run/test_settle_watch.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 settler_test(test_analysis analysis/test_observables.cpp analysis/test_classifier.cpp
-             analysis/test_motion.cpp analysis/test_signal.cpp)
+             analysis/test_motion.cpp analysis/test_signal.cpp analysis/test_growth_rate.cpp)
 set_source_files_properties(analysis/test_observables.cpp analysis/test_classifier.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 settler_test(test_orchestrator orchestrator/test_store.cpp orchestrator/test_reference.cpp
   orchestrator/test_compare.cpp)
