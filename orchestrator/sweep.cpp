@@ -15,6 +15,17 @@
 
 namespace settler::orchestrator {
 
+bool valid_campaign_name(std::string_view name) {
+  const auto allowed = [](char c, bool first) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+           (!first && (c == '.' || c == '_' || c == '-'));
+  };
+  if (name.empty() || name.size() > 100) return false;
+  for (std::size_t i = 0; i < name.size(); ++i)
+    if (!allowed(name[i], i == 0)) return false;
+  return true;
+}
+
 using nlohmann::json;
 
 namespace {
@@ -170,17 +181,14 @@ const params::Section<Sweep>& sweep_table() {
             [](const json& v, const std::string&, Sweep& sw, const params::Units&) {
               if (!v.is_string()) bad("name", "is required (a string)");
               sw.name = v.get<std::string>();
-              if (sw.name.empty() || sw.name.size() > 100)
-                bad("name", "must have 1 to 100 characters");
-              for (unsigned char c : sw.name)
-                if (c < 0x20 || c == 0x7f) bad("name", "must not hold control characters");
+              if (!valid_campaign_name(sw.name)) bad("name", kCampaignNameRule);
             },
             nullptr,
             [](const Sweep&) {
               return json{{"type", "string"},
-                          {"minLength", 1},
-                          {"maxLength", 100},
-                          {"description", "Unique among campaigns; no control characters."}};
+                          {"pattern", "^[A-Za-z0-9][A-Za-z0-9._-]{0,99}$"},
+                          {"description",
+                           std::string("Unique among campaigns; ") + kCampaignNameRule + "."}};
             }})
         .custom(read_by_owner<Sweep>(
             "istar", axis_schema("Dimensionless moment of inertia I* (eq 1.1), in [1e-4, 1]. "

@@ -9,6 +9,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -17,6 +18,13 @@
 #include "scene/two_disk.hpp"
 
 namespace settler::orchestrator {
+
+// One rule for campaign names (issue 38): they name a page, an API path and a row, so only
+// letters, digits and . _ - (a letter or digit first), at most 100. A name such as `a/b`,
+// `../../etc`, spaces only or U+202E was accepted and could then be neither viewed nor cancelled.
+inline constexpr const char* kCampaignNameRule =
+    "a name is 1 to 100 characters of A-Z a-z 0-9 . _ -, starting with a letter or a digit";
+bool valid_campaign_name(std::string_view name);
 
 struct Fidelity {
   double deq = 8, u_ref = 0.04;

@@ -356,3 +356,24 @@ TEST_F(Hardening, DeeplyNestedBodiesGet400NamingTheField) {
   EXPECT_EQ(status_of(port, get("/api/v1/health")), 200);
   EXPECT_EQ(campaigns(), 1);
 }
+
+// Issue 38, 13: a campaign named `a/b` or `../../etc` was created and could then be neither viewed
+// nor cancelled; names of spaces only or with U+0085, U+202E, U+2028 were accepted.
+TEST_F(Hardening, CampaignNamesFollowOneRuleRefusedAtSubmit) {
+  for (const std::string& name :
+       std::vector<std::string>{"a/b", "../../etc", "   ", "x\u0085y", "\u202Eevil", "a\u2028b",
+                                ".hidden", "-flag", std::string(101, 'a'), ""}) {
+    json sweep = small_sweep("x");
+    sweep["name"] = name;
+    std::string response;
+    EXPECT_EQ(status_of(port, post("/api/v1/campaigns", sweep.dump()), &response), 400) << name;
+    EXPECT_EQ(body_of(response)["field"], "name") << response;
+    EXPECT_NE(response.find("A-Z a-z 0-9"), std::string::npos) << response;
+  }
+  EXPECT_EQ(campaigns(), 1);
+  // What the rule allows is created and can be viewed.
+  json sweep = small_sweep("x");
+  sweep["name"] = "Fig12_d-eq.16";
+  EXPECT_EQ(status_of(port, post("/api/v1/campaigns", sweep.dump())), 201);
+  EXPECT_EQ(status_of(port, get("/api/v1/campaigns/Fig12_d-eq.16")), 200);
+}
