@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "estimate.hpp"
+#include "input.hpp"
 #include "scene/presets.hpp"
 #include "scene/scene.hpp"
 #include "scene/two_disk.hpp"
@@ -41,7 +42,8 @@ void add_scene(CLI::App& app) {
   two->add_option("--deq", p->deq, "Equivalent diameter in cells")->capture_default_str();
   two->add_option("--u-ref", p->u_ref, "Lattice velocity budget (expected fall speed)")
       ->capture_default_str();
-  two->add_option("--steps", p->steps, "Steps (default: three domain heights at u_ref)");
+  two->add_option("--steps", p->steps, "Steps (default: three domain heights at u_ref)")
+      ->check(whole_number_in(1, 1'000'000'000'000));
   two->add_option("--tilt", p->perturbation.tilt,
                   "Largest turn of a disk's axis out of the release plane, degrees (seeded)")
       ->check(CLI::Range(0.0, 10.0))

@@ -38,11 +38,14 @@ Scene two_disk_scene(const TwoDiskParameters& p) {
     throw std::invalid_argument(fmt::format("--{}: {} (allowed: {})", knob, v, allowed));
   };
   if (!(p.istar > 0)) bad("istar", p.istar, "> 0");
-  if (!(p.re > 0)) bad("re", p.re, "> 0");
+  // (A Re of 1e-310 gave a viscosity of inf, written as null, and 1e-300 one of 3e299: both
+  // were built without a word. The paper's range is 10 to 1000.)
+  if (!(p.re >= 1e-2 && p.re <= 1e5)) bad("re", p.re, "0.01 to 100000");
   if (!(p.theta0 >= 0 && p.theta0 <= 90)) bad("theta0", p.theta0, "0 to 90 degrees");
   if (!(p.d2 > 0)) bad("d2", p.d2, "> 0, in d_eq");
   if (!(p.deq >= 4)) bad("deq", p.deq, ">= 4 cells");
   if (!(p.u_ref > 0 && p.u_ref < 0.3)) bad("u-ref", p.u_ref, "0 to 0.3 lattice units");
+  if (p.steps < 0) bad("steps", double(p.steps), ">= 1, or 0 for three domain heights at u_ref");
   const double ar = body::aspect_ratio_from_inertia(p.istar, p.density_ratio);
   const double dc = p.deq * std::cbrt(2.0 / (3.0 * ar)), lc = ar * dc;
   const double re_dc = p.re * dc / p.deq;

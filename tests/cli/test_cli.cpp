@@ -86,6 +86,15 @@ TEST(Cli, BadInputIsRefusedByName) {
       // Issue 20: saturated to INT64_MAX before; now refused naming the option.
       {"run /dev/null --out /tmp/x --steps 99999999999999999999", "--steps"},
       {"run /dev/null --out /tmp/x --steps 1.5", "--steps"},
+      // Issue 38, 15: `scene two-disk --steps` saturated too, and -1 or 0 became the default;
+      // an Re of 1e-310 or 1e-300 built a scene of infinite or absurd viscosity with exit 0.
+      {"scene two-disk --istar 5.97e-3 --re 100 --theta0 60 --d2 2.82 --steps "
+       "99999999999999999999",
+       "--steps"},
+      {"scene two-disk --istar 5.97e-3 --re 100 --theta0 60 --d2 2.82 --steps -1", "--steps"},
+      {"scene two-disk --istar 5.97e-3 --re 100 --theta0 60 --d2 2.82 --steps 0", "--steps"},
+      {"scene two-disk --istar 5.97e-3 --re 1e-310 --theta0 60 --d2 2.82", "--re"},
+      {"scene two-disk --istar 5.97e-3 --re 1e-300 --theta0 60 --d2 2.82", "--re"},
   };
   for (const auto& c : cases) {
     const auto r = run_cli(c.args);
