@@ -1,5 +1,6 @@
 // The HTTP layer over libmicrohttpd (see http.hpp). What it refuses before any handler runs:
-//   400  invalid UTF-8 (or a NUL) in the path, the query or a header; two Content-Length
+//   400  invalid UTF-8 (or a NUL, %00 included) in the path, the query or a header; two
+//   Content-Length
 //        headers; a Content-Length that is not plain digits; Content-Length together with
 //        Transfer-Encoding; a Transfer-Encoding other than chunked
 //   413  a body over the limit (by its Content-Length, or as it arrives)
@@ -281,6 +282,40 @@ void on_completed(void* cls, MHD_Connection* c, void** con_cls, MHD_RequestTermi
     it->second.in_request = false, it->second.since = Clock::now();
 }
 
+// Percent-decoding in place for libmicrohttpd (the path and every query key and value). Its own
+// decoder turned %00 into a NUL that ended the C string: `/api/v1/health%00x` answered 200 and
+// `result.json%00.png` served result.json (issue 38). Here %00 becomes C0 80, the overlong form
+// of NUL, which no valid UTF-8 holds, so check() refuses it by name; invalid escapes stay as
+// they are (the output is never longer than the input).
+size_t unescape(void*, MHD_Connection*, char* s) {
+  const auto hex = [](char c) {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+  };
+  char* out = s;
+  for (const char* in = s; *in;) {
+    const int hi = in[0] == '%' ? hex(in[1]) : -1, lo = hi >= 0 ? hex(in[2]) : -1;
+    if (lo < 0) {
+      *out++ = *in++;
+      continue;
+    }
+    const char c = char(hi * 16 + lo);
+    if (c == '\0')
+      *out++ = char(0xC0), *out++ = char(0x80);
+    else
+      *out++ = c;
+    in += 3;
+  }
+  *out = '\0';
+  return std::size_t(out - s);
+}
+
+bool holds_nul(std::string_view s) {
+  return s.find("\xC0\x80") != std::string_view::npos || s.find('\0') != std::string_view::npos;
+}
+
 bool all_digits(const std::string& s) {
   return !s.empty() && s.size() <= 18 &&
          std::all_of(s.begin(), s.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
@@ -386,6 +421,9 @@ MHD_Result on_request(void* cls, MHD_Connection* c, const char* url, const char*
 }  // namespace
 
 void HttpServer::Impl::check(const HttpRequest& r, const Route* route) const {
+  if (holds_nul(r.path)) throw HttpError(400, "the path holds a NUL (%00)");
+  for (const auto& [k, v] : r.query)
+    if (holds_nul(k) || holds_nul(v)) throw HttpError(400, "the query holds a NUL (%00)");
   if (!valid_utf8(r.path)) throw HttpError(400, "the path is not valid UTF-8");
   for (const auto& [k, v] : r.query)
     if (!valid_utf8(k) || !valid_utf8(v) || k.find('\0') != std::string::npos ||
@@ -568,7 +606,8 @@ void HttpServer::start(const std::string& host, int port) {
       l.limits.max_connections_per_client, MHD_OPTION_CONNECTION_TIMEOUT, l.limits.idle_timeout_s,
       MHD_OPTION_CONNECTION_MEMORY_LIMIT, std::size_t(128 * 1024), MHD_OPTION_NOTIFY_COMPLETED,
       &on_completed, impl_.get(), MHD_OPTION_NOTIFY_CONNECTION, &on_connection, impl_.get(),
-      MHD_OPTION_STRICT_FOR_CLIENT, 1, MHD_OPTION_END);
+      MHD_OPTION_STRICT_FOR_CLIENT, 1, MHD_OPTION_UNESCAPE_CALLBACK, &unescape, nullptr,
+      MHD_OPTION_END);
   if (!impl_->daemon)
     throw std::runtime_error(
         fmt::format("cannot listen on {}:{} (in use? another --port)", host, port));

@@ -377,3 +377,17 @@ TEST_F(Hardening, CampaignNamesFollowOneRuleRefusedAtSubmit) {
   EXPECT_EQ(status_of(port, post("/api/v1/campaigns", sweep.dump())), 201);
   EXPECT_EQ(status_of(port, get("/api/v1/campaigns/Fig12_d-eq.16")), 200);
 }
+
+// Issue 38, 10: %00 ended the decoded path, so `/api/v1/health%00x` answered 200 and
+// `result.json%00.png` served result.json.
+TEST_F(Hardening, ANulInThePathOrQueryGets400) {
+  for (const char* target : {"/api/v1/health%00x", "/api/v1/jobs/1/artifacts/result.json%00.png",
+                             "/api/v1/diagram?campaign=seeded%00x", "/%00", "/api/v1/jobs%00"}) {
+    std::string response;
+    EXPECT_EQ(status_of(port, get(target), &response), 400) << target;
+    EXPECT_NE(response.find("NUL"), std::string::npos) << response;
+  }
+  // Escapes still decode, and a bad escape stays as it is.
+  EXPECT_EQ(status_of(port, get("/api/v1/%68ealth")), 200);
+  EXPECT_EQ(status_of(port, get("/api/v1/health?x=%zz")), 200);
+}
