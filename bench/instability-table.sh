@@ -6,8 +6,8 @@
 # d_eq of fall) with the R^2 of each fit.
 #   bench/instability-table.sh BASE_SCENE OUTDIR [THREADS]
 #   (examples/scenes/instability-broadside.json: ~10 s a variant on one thread)
-# SETTLER_VARIANTS: "name=python statement;..." on the scene document s, its fidelity f and its
-# contacts c (default: the fluid and coupling knobs below).
+# SETTLER_VARIANTS: lines "name=python statements" run on the scene document s, its fidelity f
+# and its contacts c (default: the fluid and coupling knobs below).
 set -euo pipefail
 base=${1:?usage: bench/instability-table.sh BASE_SCENE OUTDIR [THREADS]}
 out=${2:?usage: bench/instability-table.sh BASE_SCENE OUTDIR [THREADS]}
@@ -15,14 +15,21 @@ threads=${3:-1}
 bin=${SETTLER_BUILD:-build}/cli/settler
 py=/usr/bin/python3
 mkdir -p "$out"
-default="default=pass;double=f['precision']='double';trt=f['collision']='trt';"
-default+="bgk=f['collision']='bgk';mrt_magic_q=f['mrt_magic_q']=True;"
-default+="linear=f['interpolation']='linear';simple=f['interpolation']='simple';"
-default+="conventional_exchange=f['momentum_exchange']='conventional';"
-default+="no_mass_return=f['conserve_mass']=False;no_force_averaging=f['force_averaging']=False;"
-default+="cover_impulses_on=f['cover_impulses']='on';impulse_relaxation_1=f['impulse_relaxation']=1;"
-default+="viscosity_half=s['fluid']['viscosity']*=0.5;viscosity_double=s['fluid']['viscosity']*=2"
-IFS=';' read -ra variants <<< "${SETTLER_VARIANTS:-$default}"
+default="default=pass
+double=f['precision']='double'
+trt=f['collision']='trt'
+bgk=f['collision']='bgk'
+mrt_magic_q=f['mrt_magic_q']=True
+linear=f['interpolation']='linear'
+simple=f['interpolation']='simple'
+conventional_exchange=f['momentum_exchange']='conventional'
+no_mass_return=f['conserve_mass']=False
+no_force_averaging=f['force_averaging']=False
+cover_impulses_on=f['cover_impulses']='on'
+impulse_relaxation_1=f['impulse_relaxation']=1
+viscosity_half=s['fluid']['viscosity']*=0.5
+viscosity_double=s['fluid']['viscosity']*=2"
+IFS=$'\n' read -d '' -ra variants <<< "${SETTLER_VARIANTS:-$default}" || true
 printf '%-24s %6s %9s %5s %9s %5s\n' variant fall sigma_x r2 sigma_yaw r2
 for v in "${variants[@]}"; do
   name=${v%%=*}
