@@ -19,6 +19,7 @@
 #include <netinet/in.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -455,6 +456,19 @@ void HttpServer::Impl::check(const HttpRequest& r, const Route* route) const {
 }
 
 MHD_Result HttpServer::Impl::answer(MHD_Connection* c, HttpResponse res) {
+  if (res.file_fd >= 0) {
+    // libmicrohttpd reads the file as the socket drains (sendfile where it can) and closes it.
+    MHD_Response* r = MHD_create_response_from_fd64(res.file_bytes, res.file_fd);
+    if (!r) {
+      ::close(res.file_fd);
+      return send_error(c, HttpError(500, "cannot send the file"));
+    }
+    MHD_add_response_header(r, "Content-Type", res.content_type.c_str());
+    for (const auto& [k, v] : res.headers) MHD_add_response_header(r, k.c_str(), v.c_str());
+    const MHD_Result ok = MHD_queue_response(c, unsigned(res.status), r);
+    MHD_destroy_response(r);
+    return ok;
+  }
   if (!res.stream) return send(c, res.status, res.body, res.content_type, res.headers);
   auto s = std::make_shared<Stream>();
   // The first chunk at once, before the pump can see the stream (later ones come from it).

@@ -57,6 +57,10 @@ struct HttpResponse {
   std::string body;
   Fields headers;
   StreamSource stream;  // set: a chunked stream fed by the pump, `body` unused
+  // >= 0: send this open file's `file_bytes` from its start, read by the server as the client
+  // takes it (memory bounded whatever the size); the server closes it. `body` unused.
+  int file_fd = -1;
+  std::uint64_t file_bytes = 0;
 };
 
 // Thrown by a handler (or by the request checks) to answer with a status; the body is

@@ -365,14 +365,18 @@ void add_job_routes(HttpServer& s, const Context& ctx) {
             const std::string rel = req.matches[2];
             const auto file = inside(orch::job_directory(ctx.state, j.key), rel);
             if (!file) throw HttpError(404, fmt::format("job {} has no artifact '{}'", j.id, rel));
-            const int fd = ::open(file->c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
-            if (fd < 0) throw HttpError(404, fmt::format("job {} has no artifact '{}'", j.id, rel));
-            std::string body;
-            char buf[65536];
-            for (ssize_t n; (n = ::read(fd, buf, sizeof buf)) > 0;)
-              body.append(buf, std::size_t(n));
-            ::close(fd);
-            res.body = std::move(body);
+            // Opened without following a link and without blocking (a FIFO put there would
+            // hold the thread), then checked again on the descriptor itself; streamed from it,
+            // so a checkpoint of gigabytes costs the daemon no memory (issue 38: 16 GETs of a
+            // 22 MB file had taken it from 14 to 480 MB).
+            const int fd = ::open(file->c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC | O_NONBLOCK);
+            struct stat st {};
+            if (fd < 0 || ::fstat(fd, &st) != 0 || !own_file(st)) {
+              if (fd >= 0) ::close(fd);
+              throw HttpError(404, fmt::format("job {} has no artifact '{}'", j.id, rel));
+            }
+            res.file_fd = fd;
+            res.file_bytes = std::uint64_t(st.st_size);
             res.content_type = content_type(*file);
           });
   // The motion as the job page draws it: frames for the animation, and the snapshot figure.

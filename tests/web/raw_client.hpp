@@ -10,9 +10,12 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace settler::test {
 
@@ -66,6 +69,24 @@ class RawConnection {
       if (!until.empty() && out.find(until) != std::string::npos) break;
     }
     return out;
+  }
+
+  // Reads until the peer closes or `timeout_ms` passes, keeping only the count of bytes (and the
+  // first `keep` of them): for large responses.
+  std::uint64_t drain(int timeout_ms, std::string* head = nullptr, std::size_t keep = 512) {
+    std::uint64_t total = 0;
+    const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+    std::vector<char> buf(1 << 16);
+    while (std::chrono::steady_clock::now() < end) {
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, 1000) <= 0) continue;
+      const ssize_t n = ::recv(fd_, buf.data(), buf.size(), 0);
+      if (n <= 0) break;
+      if (head && head->size() < keep)
+        head->append(buf.data(), std::min<std::size_t>(std::size_t(n), keep - head->size()));
+      total += std::uint64_t(n);
+    }
+    return total;
   }
 
   // The status code of a response read from the connection (0 if none came).

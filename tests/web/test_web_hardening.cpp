@@ -4,9 +4,13 @@
 // loopback, the malformed requests written byte by byte.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <thread>
 #include <vector>
 
@@ -390,4 +394,59 @@ TEST_F(Hardening, ANulInThePathOrQueryGets400) {
   // Escapes still decode, and a bad escape stays as it is.
   EXPECT_EQ(status_of(port, get("/api/v1/%68ealth")), 200);
   EXPECT_EQ(status_of(port, get("/api/v1/health?x=%zz")), 200);
+}
+
+namespace {
+
+// The resident memory of this process (the server runs in it), from /proc.
+long resident_kib() {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  return -1;
+}
+
+}  // namespace
+
+// Issue 38, 6: artifacts were read whole into memory and copied again into the response: 16
+// GETs of a 22 MB checkpoint took the daemon from 14 to 480 MB. They are streamed from the
+// descriptor now. Four clients each fetch a 256 MiB (sparse) file at once.
+TEST_F(Hardening, LargeArtifactsAreStreamedInBoundedMemory) {
+  orchestrator::Store s(state / "settler.db");
+  const fs::path big = orchestrator::job_directory(state, s.job(1)->key) / "checkpoint.h5";
+  const std::uint64_t bytes = 256ull << 20;
+  { std::ofstream f(big, std::ios::binary); }
+  fs::resize_file(big, bytes);
+  const long before = resident_kib();
+  long peak = before;
+  std::vector<std::thread> clients;
+  std::vector<std::uint64_t> got(4, 0);
+  std::vector<std::string> heads(4);
+  std::atomic<bool> done{false};
+  std::thread watch([&] {
+    while (!done) {
+      peak = std::max(peak, resident_kib());
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  });
+  for (int i = 0; i < 4; ++i)
+    clients.emplace_back([&, i] {
+      RawConnection c(port);
+      c.send(get("/api/v1/jobs/1/artifacts/checkpoint.h5"));
+      got[std::size_t(i)] = c.drain(60000, &heads[std::size_t(i)]);
+    });
+  for (auto& t : clients) t.join();
+  done = true;
+  watch.join();
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(heads[std::size_t(i)].rfind("HTTP/1.1 200", 0), 0u) << heads[std::size_t(i)];
+    EXPECT_GT(got[std::size_t(i)], bytes) << i;  // the file and the head
+    EXPECT_LT(got[std::size_t(i)], bytes + 1024) << i;
+  }
+  EXPECT_LT(peak - before, 50 * 1024) << "resident memory grew by " << (peak - before) << " KiB";
+  // A FIFO in its place is neither opened nor waited on.
+  fs::remove(big);
+  ASSERT_EQ(::mkfifo(big.c_str(), 0644), 0);
+  EXPECT_EQ(status_of(port, get("/api/v1/jobs/1/artifacts/checkpoint.h5")), 404);
+  EXPECT_EQ(status_of(port, get("/api/v1/health")), 200);
 }
