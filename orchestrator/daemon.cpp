@@ -25,6 +25,7 @@
 #include "report.hpp"
 #include "scene/scene.hpp"
 #include "scene/two_disk.hpp"
+#include "sqlite.hpp"
 
 namespace settler::orchestrator {
 
@@ -156,6 +157,10 @@ Daemon::Daemon(DaemonOptions o) : o_(std::move(o)) {
   }
   write_lock_file();
   store_ = std::make_unique<Store>(o_.state / "settler.db");
+  if (const std::string problem = store_->integrity_problem(); !problem.empty())
+    throw std::runtime_error(fmt::format(
+        "{}: the store is damaged (SQLite quick_check: {}); settler serve does not run on it; {}",
+        (o_.state / "settler.db").string(), problem, kRecoverStore));
   if (o_.executor == "local")
     executor_ = std::make_unique<LocalExecutor>(o_.nice);
   else if (o_.executor == "slurm")

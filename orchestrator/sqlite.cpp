@@ -18,7 +18,8 @@ std::string hint(int code) {
       return " (is the state directory read-only or missing?)";
     case SQLITE_NOTADB:
     case SQLITE_CORRUPT:
-      return " (the file is damaged or not a settler database: restore it or use another --state)";
+      return std::string(" (the file is damaged or not a settler database; ") + kRecoverStore +
+             "; or use another --state)";
     case SQLITE_BUSY:
       return " (another process holds the database for too long)";
     default:

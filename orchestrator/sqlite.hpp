@@ -13,6 +13,13 @@
 
 namespace settler::orchestrator {
 
+// What to do with a damaged store (said where it is found: at open, at the daemon's start).
+inline constexpr const char* kRecoverStore =
+    "to recover: stop every settler process on this state, copy the directory aside, then "
+    "restore settler.db from a backup, or rebuild it with `sqlite3 settler.db .recover | sqlite3 "
+    "recovered.db` (keep settler.db-wal beside settler.db: it holds the latest transactions) and "
+    "move recovered.db to settler.db; the job directories are not touched";
+
 class DbError : public std::runtime_error {
  public:
   DbError(const std::string& what, int code) : std::runtime_error(what), code_(code) {}

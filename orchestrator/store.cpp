@@ -60,6 +60,21 @@ Store::Store(const std::filesystem::path& path) : db_(path) {
   migrate(db_);
 }
 
+std::string Store::integrity_problem() {
+  std::string found;
+  try {
+    Statement s(db_, "PRAGMA quick_check(5)");
+    while (s.step()) {
+      const std::string line = s.text(0);
+      if (line == "ok") continue;
+      found += (found.empty() ? "" : "; ") + line;
+    }
+  } catch (const DbError& e) {
+    found = e.what();
+  }
+  return found;
+}
+
 void Store::event(std::int64_t job, JobState state, const std::string& detail) {
   Statement s(db_, "INSERT INTO events (job_id, state, detail) VALUES (?1, ?2, ?3)");
   s.bind(1, job).bind(2, name_of(state)).bind(3, detail).run();

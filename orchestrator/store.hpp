@@ -71,6 +71,9 @@ struct Outcome {
 class Store {
  public:
   explicit Store(const std::filesystem::path& db_path);  // opens and migrates
+  // SQLite's quick_check of the whole file: "" when it is sound, else what it found (at most
+  // a few lines). A damaged store answered every read with 500 while /health said ok (issue 38).
+  std::string integrity_problem();
 
   // A campaign and its jobs; points that exist already are linked, not run again. A campaign
   // name already taken is refused (std::invalid_argument naming sweep.name).

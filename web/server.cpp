@@ -10,6 +10,7 @@
 #include <chrono>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <random>
 #include <set>
 #include <sstream>
@@ -61,6 +62,29 @@ orch::Store& store_for(const fs::path& state) {
   auto& s = stores[state.string()];
   if (!s) s = std::make_unique<orch::Store>(state / "settler.db");
   return *s;
+}
+
+// The store's quick_check for /health, run at most once a minute per state directory (it
+// reads the whole file): "" when sound.
+std::string store_problem(const fs::path& state) {
+  static std::mutex m;
+  static std::map<std::string, std::pair<std::chrono::steady_clock::time_point, std::string>> last;
+  const auto now = std::chrono::steady_clock::now();
+  {
+    std::lock_guard lock(m);
+    const auto it = last.find(state.string());
+    if (it != last.end() && now - it->second.first < std::chrono::seconds(60))
+      return it->second.second;
+  }
+  std::string problem;
+  try {
+    problem = store_for(state).integrity_problem();
+  } catch (const std::exception& e) {
+    problem = e.what();
+  }
+  std::lock_guard lock(m);
+  last[state.string()] = {now, problem};
+  return problem;
 }
 
 std::string dump(const json& j) {
@@ -235,6 +259,9 @@ void add_service_routes(HttpServer& s, const Context& ctx) {
                                    : json{{"problem", problem}, {"since", d.value("since", "")}};
     h["claiming_jobs"] = d.value("claiming", true);
     if (!problem.empty()) h["ok"] = false;
+    const std::string damage = store_problem(ctx.state);
+    h["store"] = {{"quick_check", damage.empty() ? "ok" : damage}};
+    if (!damage.empty()) h["ok"] = false;
     reply(res, h);
   });
 }

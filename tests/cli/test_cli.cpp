@@ -443,3 +443,23 @@ TEST(Cli, ARunWithTheWidestTargetDisabledGivesTheSameTrajectory) {
     }
   }
 }
+
+// Issue 38, 14: settler serve started on a damaged store, said ok, and answered every read with
+// 500. It refuses to start now (exit 2) and says how to recover.
+TEST(Cli, ServeRefusesADamagedStoreAndSaysHowToRecover) {
+  const fs::path state = fs::temp_directory_path() / "settler-test-cli-damaged";
+  fs::remove_all(state);
+  const fs::path sweep = state.string() + ".json";
+  std::ofstream(sweep) << R"({"settler_sweep": 1, "name": "damaged", "istar": [0.0286],
+                              "re": [30, 70, 300], "fidelity": {"deq": 6}})";
+  ASSERT_EQ(run_cli("submit " + sweep.string() + " --state " + state.string()).code, 0);
+  {
+    std::fstream f(state / "settler.db", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(100);
+    for (int i = 0; i < 200; ++i) f.put(char((i * 73 + 11) & 0xff));
+  }
+  const auto r = run_cli("serve --state " + state.string() + " --port 0", "timeout 20");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "damaged")) << r.output;
+  EXPECT_TRUE(contains(r.output, ".recover")) << r.output;
+}

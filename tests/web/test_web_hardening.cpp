@@ -11,6 +11,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <thread>
 #include <vector>
 
@@ -34,8 +35,9 @@ struct Hardening : ::testing::Test {
   int port = 0;
   std::size_t body_limit = 64 * 1024;
 
-  void start(web::HttpLimits limits = {}) {
-    state = test::seeded_state(::testing::UnitTest::GetInstance()->current_test_info()->name());
+  void start(web::HttpLimits limits = {}, bool seed = true) {
+    if (seed)
+      state = test::seeded_state(::testing::UnitTest::GetInstance()->current_test_info()->name());
     web::WebOptions o;
     o.state = state;
     o.port = 0;
@@ -449,4 +451,37 @@ TEST_F(Hardening, LargeArtifactsAreStreamedInBoundedMemory) {
   ASSERT_EQ(::mkfifo(big.c_str(), 0644), 0);
   EXPECT_EQ(status_of(port, get("/api/v1/jobs/1/artifacts/checkpoint.h5")), 404);
   EXPECT_EQ(status_of(port, get("/api/v1/health")), 200);
+}
+
+// Issue 38, 14: 200 random bytes written into settler.db after its header: /health said ok while
+// every read answered 500. Damage found at start refuses the start with the way to recover (here
+// and in settler serve: test_cli); damage that comes later is in /health's store.quick_check.
+TEST_F(Hardening, ADamagedStoreIsRefusedAtStartAndReportedByHealth) {
+  // Later: a table's page damaged under the running server (read by a connection of its own).
+  {
+    std::fstream f(state / "settler.db", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(4096);  // the second page's b-tree header
+    std::mt19937 rng(7);
+    for (int i = 0; i < 200; ++i) f.put(char(rng() & 0xff));
+  }
+  std::string response;
+  ASSERT_EQ(status_of(port, get("/api/v1/health"), &response), 200) << response;
+  const json h = body_of(response);
+  EXPECT_FALSE(h["ok"].get<bool>()) << h.dump();
+  ASSERT_TRUE(h.contains("store")) << h.dump();
+  EXPECT_NE(h["store"]["quick_check"].get<std::string>(), "ok") << h.dump();
+  // At start: page 1 after the file header (the issue's damage) refuses the server.
+  server->stop();
+  {
+    std::fstream f(state / "settler.db", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(100);
+    for (int i = 0; i < 200; ++i) f.put(char((i * 73 + 11) & 0xff));
+  }
+  try {
+    start({}, false);
+    FAIL() << "started on a damaged store";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find(".recover"), std::string::npos) << e.what();
+  }
+  server.reset();
 }
