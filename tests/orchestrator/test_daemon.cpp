@@ -345,7 +345,8 @@ TEST(Daemon, ADivergingJobIsRecordedAsDivergedAndTheDaemonGoesOn) {
 // claims nothing, and when space returns resumes the job from its checkpoint, with no failure
 // counted.
 TEST(Daemon, AFullDiskDuringAJobLeavesTheDaemonUpAndItRecoversWhenSpaceReturns) {
-  const auto dir = scratch("disk-full");
+  // (Per process: a second run of the suite beside this one must not find this tmpfs mounted.)
+  const auto dir = scratch("disk-full-" + std::to_string(::getpid()));
   const auto state = dir / "state";
   fs::create_directories(state);
   if (std::system(("mount -t tmpfs -o size=120m tmpfs '" + state.string() + "'").c_str()) != 0)
