@@ -1,5 +1,9 @@
 // Checkpoint files (see checkpoint.hpp).
 #include "run/checkpoint.hpp"
+
+#include <cstring>
+
+#include "common/hash.hpp"
 #include "io/atomic_file.hpp"
 
 #include <stdexcept>
@@ -63,6 +67,24 @@ std::optional<std::string> checkpoint_problem(const fs::path& path) {
   return io::verify_sealed_file(path);
 }
 
+std::string scene_identity(const scene::Scene& s) {
+  return fnv1a64_hex(scene::to_json(s).dump());
+}
+
+std::optional<std::string> checkpoint_scene(const fs::path& path) {
+  const h5::Quiet quiet;
+  h5::Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+  if (file.id < 0 || H5Aexists(file.id, "scene_hash") <= 0) return std::nullopt;
+  h5::Handle attr{H5Aopen(file.id, "scene_hash", H5P_DEFAULT), H5Aclose};
+  h5::Handle type{H5Aget_type(attr.id), H5Tclose};
+  const std::size_t n = H5Tget_size(type.id);
+  if (attr.id < 0 || n == 0 || n > 256) return std::string("(unreadable)");
+  std::string text(n, '\0');
+  if (H5Aread(attr.id, type.id, text.data()) < 0) return std::string("(unreadable)");
+  text.resize(std::strlen(text.c_str()));
+  return text;
+}
+
 template <class T>
 void write_checkpoint(const fs::path& path, scene::Simulation<T>& sim, std::int64_t step) {
   const h5::Quiet quiet;
@@ -79,6 +101,7 @@ void write_checkpoint(const fs::path& path, scene::Simulation<T>& sim, std::int6
       h5::write_attribute(file.id, "lattice_steps", double(fluid.steps()));
       h5::write_attribute(file.id, "precision_bytes", double(sizeof(T)));
       h5::write_attribute(file.id, "half_format", half_format<T>());
+      h5::write_string_attribute(file.id, "scene_hash", scene_identity(sim.scene()));
       const std::vector<hsize_t> dims{hsize_t(fluid.raw_elements())};
       for (int q = 0; q < lattice::d3q19::kQ; ++q)
         h5::write_dataset(file.id, tmp, fmt::format("/fluid/f{:02d}", q), dims, fluid.raw_array(q),

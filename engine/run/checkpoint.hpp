@@ -24,6 +24,13 @@ struct CheckpointDamaged : std::runtime_error {
 // Nothing if the checkpoint at `path` verifies; otherwise why not.
 std::optional<std::string> checkpoint_problem(const std::filesystem::path& path);
 
+// The identity of the scene a checkpoint was written for (under the seal): the hash of its
+// canonical JSON, as result.json's scene_hash. A job's checkpoint copied into another job's
+// directory was resumed there and stored with the wrong labels (issue 38); checkpoints written
+// before it carry none (nothing).
+std::string scene_identity(const scene::Scene& s);
+std::optional<std::string> checkpoint_scene(const std::filesystem::path& path);
+
 template <class T>
 void write_checkpoint(const std::filesystem::path& path, scene::Simulation<T>& sim,
                       std::int64_t step);

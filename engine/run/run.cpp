@@ -73,8 +73,34 @@ nlohmann::json read_json(const fs::path& p) {
 // set aside and the run starts again from step 0, which result.json records.
 struct StartingPoint {
   bool resume = false;
-  json checkpoint_rejected;  // null, or {reason, set_aside_as}
+  json checkpoint_rejected;         // null, or {reason, set_aside_as}: this attempt's
+  json rejections = json::array();  // every attempt's, oldest first (kept across attempts)
 };
+
+// The rejections an earlier attempt in `dir` recorded (its result.json), so that a later
+// attempt that resumes does not drop them (it said checkpoint_rejected: null, issue 38).
+json earlier_rejections(const fs::path& dir) {
+  std::ifstream in(dir / "result.json");
+  if (!in) return json::array();
+  const json j = json::parse(in, nullptr, false);
+  if (j.is_discarded()) return json::array();
+  if (j.contains("checkpoints_rejected") && j["checkpoints_rejected"].is_array())
+    return j["checkpoints_rejected"];
+  if (j.contains("checkpoint_rejected") && j["checkpoint_rejected"].is_object())
+    return json::array({j["checkpoint_rejected"]});
+  return json::array();
+}
+
+// Why the checkpoint at `path` may not be resumed by a run of `s`: damaged, or written for
+// another scene; nothing when it may.
+std::optional<std::string> refusal_of(const fs::path& path, const scene::Scene& s) {
+  if (auto why = checkpoint_problem(path)) return why;
+  const auto written_for = checkpoint_scene(path);
+  if (written_for && *written_for != scene_identity(s))
+    return fmt::format("written for another scene (scene hash {}, this run's {})", *written_for,
+                       scene_identity(s));
+  return std::nullopt;
+}
 
 StartingPoint prepare_directory(const scene::Scene& s, const RunOptions& o) {
   const auto checkpoint_path = o.out / "checkpoint.h5";
@@ -82,25 +108,28 @@ StartingPoint prepare_directory(const scene::Scene& s, const RunOptions& o) {
   if (start.resume) {
     if (!fs::exists(checkpoint_path))
       throw std::runtime_error(fmt::format("--resume: no checkpoint in {}", o.out.string()));
-    if (const auto why = checkpoint_problem(checkpoint_path)) {
+    // Resuming another scene's directory is the caller's mistake: refused. A checkpoint in the
+    // right directory that is damaged or another scene's: set aside, the run starts again.
+    if (!scene::same_scene(read_json(o.out / "scene.json"), scene::to_json(s)))
+      throw std::runtime_error(fmt::format(
+          "--resume: the scene differs from the one {} was started with", o.out.string()));
+    start.rejections = earlier_rejections(o.out);
+    if (const auto why = refusal_of(checkpoint_path, s)) {
       const auto stamp = std::chrono::duration_cast<std::chrono::seconds>(
                              std::chrono::system_clock::now().time_since_epoch())
                              .count();
       const fs::path aside = o.out / fmt::format("checkpoint.rejected-{}.h5", stamp);
       fs::rename(checkpoint_path, aside);
       start.checkpoint_rejected = {{"reason", *why}, {"set_aside_as", aside.filename().string()}};
+      start.rejections.push_back(start.checkpoint_rejected);
       std::fprintf(stderr,
-                   "settler run: %s fails verification (%s): set aside as %s; the run starts "
+                   "settler run: %s is not resumed (%s): set aside as %s; the run starts "
                    "again from step 0\n",
                    checkpoint_path.c_str(), why->c_str(), aside.filename().c_str());
       start.resume = false;
     }
   }
-  if (start.resume) {
-    if (!scene::same_scene(read_json(o.out / "scene.json"), scene::to_json(s)))
-      throw std::runtime_error(fmt::format(
-          "--resume: the scene differs from the one {} was started with", o.out.string()));
-  } else {
+  if (!start.resume) {
     fs::create_directories(o.out);
     write_json(o.out / "scene.json", scene::to_json(s));
   }
@@ -402,7 +431,7 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
       {"status", name_of(r.status)},
       {"message", r.message},
       {"scene", s.name},
-      {"scene_hash", fnv1a64_hex(scene::to_json(s).dump())},
+      {"scene_hash", scene_identity(s)},
       {"code",
        {{"version", build_version()},
         {"commit", build_commit()},
@@ -416,6 +445,7 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
       {"mlups", secs > 0 ? double(done - first + 1) * double(s.shape.cells()) / secs * 1e-6 : 0.0},
       {"resumed_from", first > 1 ? json(first - 1) : json(nullptr)},
       {"checkpoint_rejected", start.checkpoint_rejected},
+      {"checkpoints_rejected", start.rejections},
       {"effects", effects},
       {"precision", name_of(s.fidelity.precision)},
       {"mass_drift", (sim.fluid().total_mass() - mass0) / double(s.shape.cells())},

@@ -256,6 +256,53 @@ TEST(Run, ADamagedCheckpointIsSetAsideAndTheRunStartsAgain) {
   }
 }
 
+// Issue 38, 5: job 8's intact checkpoint copied into job 2's directory was resumed there and
+// stored done with wrong labels. A checkpoint names its scene under the seal now: another scene's
+// is set aside like a damaged one, the run starts again from step 0, and the rejection is kept
+// by the later attempt that resumes (it said checkpoint_rejected: null).
+TEST(Run, AnotherScenesCheckpointIsSetAsideAndTheRejectionIsKept) {
+  const auto s = checkpointed_pair();
+  auto other = s;
+  other.viscosity *= 1.1;  // another job's scene: same box and bodies, another fluid
+  run::RunOptions o;
+  o.progress = false;
+  o.out = scratch("foreign-source");
+  o.steps = 25;
+  ASSERT_EQ(run::run_scene(other, o).status, run::RunStatus::done);
+  const fs::path foreign = o.out / "checkpoint.h5";
+  o.out = scratch("foreign-undisturbed");
+  o.steps = 0;
+  ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
+  o.out = scratch("foreign-target");
+  o.steps = 25;
+  ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
+  fs::copy_file(foreign, o.out / "checkpoint.h5", fs::copy_options::overwrite_existing);
+  o.steps = 30;  // this attempt ends at 30, its own checkpoint at 15
+  o.resume = true;
+  ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
+  auto j = read_json(o.out / "result.json");
+  EXPECT_TRUE(j["resumed_from"].is_null());
+  ASSERT_TRUE(j["checkpoint_rejected"].is_object()) << j.dump();
+  EXPECT_NE(j["checkpoint_rejected"]["reason"].get<std::string>().find("another scene"),
+            std::string::npos);
+  // The next attempt resumes its own checkpoint and keeps the first attempt's rejection.
+  o.steps = 0;
+  ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
+  j = read_json(o.out / "result.json");
+  EXPECT_EQ(j["resumed_from"], 15) << j.dump();
+  ASSERT_EQ(j["checkpoints_rejected"].size(), 1u) << j.dump();
+  EXPECT_NE(j["checkpoints_rejected"][0]["reason"].get<std::string>().find("another scene"),
+            std::string::npos);
+  const auto a =
+      io::Trajectory::read(o.out.parent_path() / "foreign-undisturbed" / "trajectory.h5");
+  const auto b = io::Trajectory::read(o.out / "trajectory.h5");
+  for (std::size_t k = 0; k < 2; ++k) {
+    ASSERT_EQ(b.bodies()[k].size(), 40u);
+    for (std::size_t i = 0; i < 40; ++i)
+      EXPECT_EQ(a.bodies()[k][i].pose.position, b.bodies()[k][i].pose.position) << i;
+  }
+}
+
 // Found by bench/soak.sh: resumed from step 1024 of this run (not from 1020 to 1023 or 1025),
 // the bodies' rotation parted from the uninterrupted run by an ulp, then more. Restoring a pose
 // normalised its orientation again, which moves a unit quaternion by an ulp at some steps; a
