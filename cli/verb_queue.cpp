@@ -96,6 +96,11 @@ void add_serve(CLI::App& app) {
                 "slurm: seconds between state listings (one scontrol call for all jobs)")
       ->check(CLI::PositiveNumber)
       ->default_str("2");
+  auto max_memory_gb = std::make_shared<double>(0);
+  c->add_option("--max-memory", *max_memory_gb,
+                "Memory jobs may use, GB: sweeps whose jobs would not fit are refused at submit "
+                "(default: this machine's)")
+      ->check(CLI::Range(0.1, 1e6));
   auto host = std::make_shared<std::string>("127.0.0.1");
   auto port = std::make_shared<int>(8080);
   c->add_option("--host", *host, "Address the HTTP API listens on")->default_str("127.0.0.1");
@@ -107,13 +112,17 @@ void add_serve(CLI::App& app) {
     o.state = *state;
     o.cores = *cores;
     o.max_jobs = *max_jobs;
+    o.max_memory_bytes = *max_memory_gb * 1e9;
     o.nice = *nice;
     o.settler_binary = self_binary();
     o.executor = *executor;
     o.slurm = *slurm;
     orch::Daemon d(o);
     if (!sweep->empty()) {
-      const auto s = orch::sweep_from_json(read_document(*sweep));
+      orch::SweepLimits limits;
+      limits.memory_bytes = orch::service_memory(*state);
+      limits.cores = o.cores > 0 ? o.cores : orch::service_cores(*state);
+      const auto s = orch::sweep_from_json(read_document(*sweep), limits);
       bool known = false;
       for (const auto& c : d.store().campaigns()) known = known || c.name == s.name;
       if (!known) {
@@ -149,7 +158,10 @@ void add_submit(CLI::App& app) {
   add_state_option(c, state);
   c->add_option("sweep", *file, "Sweep document (schema/sweep.schema.json)")->required();
   c->callback([=] {
-    const auto s = orch::sweep_from_json(read_document(*file));
+    orch::SweepLimits limits;
+    limits.memory_bytes = orch::service_memory(*state);
+    limits.cores = orch::service_cores(*state);
+    const auto s = orch::sweep_from_json(read_document(*file), limits);
     auto store = open_store(*state, true);
     const auto e = orch::estimate(s, *store, orch::service_cores(*state));
     const auto r = store->submit(s);

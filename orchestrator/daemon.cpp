@@ -391,6 +391,7 @@ DaemonHealth Daemon::health() const {
 // at start (posix_fallocate), so these writes need no new space on a full disk.
 void Daemon::write_lock_file() {
   std::string text = std::to_string(::getpid()) + "\ncores: " + std::to_string(o_.cores) + "\n";
+  if (o_.max_memory_bytes > 0) text += fmt::format("memory: {:.0f}\n", o_.max_memory_bytes);
   {
     std::lock_guard l(health_m_);
     if (!health_.storage_problem.empty())

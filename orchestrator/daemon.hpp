@@ -34,6 +34,7 @@ struct DaemonOptions {
   std::filesystem::path settler_binary;  // the worker program (settler run)
   int cores = 0;                         // 0: all of this machine's
   int max_jobs = 0;                      // cap on jobs in flight (0: only cores limit them)
+  double max_memory_bytes = 0;           // for jobs, at submit (0: this machine's memory)
   double poll_seconds = 0.2;
   int nice = 10;
   bool log = true;                     // a line on stderr per state change

@@ -139,6 +139,17 @@ int service_cores(const fs::path& state) {
   return int(std::max(1u, std::thread::hardware_concurrency()));
 }
 
+double service_memory(const fs::path& state) {
+  if (daemon_pid(state) > 0) {
+    std::ifstream in(state / "daemon.lock");
+    std::string line;
+    while (std::getline(in, line))
+      if (line.rfind("memory: ", 0) == 0) return std::atof(line.c_str() + 8);
+  }
+  const long pages = ::sysconf(_SC_PHYS_PAGES), size = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && size > 0 ? double(pages) * double(size) : 0.0;
+}
+
 std::string reported_storage_problem(const fs::path& state) {
   std::ifstream in(state / "daemon.lock");
   std::string line;

@@ -29,6 +29,9 @@ long daemon_pid(const std::filesystem::path& state);
 // The cores the running daemon uses (its --cores, from STATE/daemon.lock), or this machine's
 // when none runs: what estimates and ETAs divide by.
 int service_cores(const std::filesystem::path& state);
+// The memory jobs may use: a running daemon's (settler serve --max-memory, else this machine's),
+// or this machine's physical memory.
+double service_memory(const std::filesystem::path& state);
 // The storage problem a running daemon wrote into STATE/daemon.lock ("" if none).
 std::string reported_storage_problem(const std::filesystem::path& state);
 

@@ -34,6 +34,26 @@ namespace {
   throw FieldError(field, what, ErrorKind::invalid, "sweep");
 }
 
+// The largest job (`bytes`, described by `what`), as many at once as the cores run, against the
+// limits' memory (80 % of it, as check_validity allows one lattice).
+void check_memory(double bytes, const std::string& what, std::size_t jobs, int threads,
+                  const SweepLimits& limits) {
+  if (!(limits.memory_bytes > 0) || jobs == 0) return;
+  const int at_once = int(
+      std::min<std::size_t>(jobs, std::size_t(std::max(1, limits.cores / std::max(1, threads)))));
+  const double budget = 0.8 * limits.memory_bytes;
+  if (bytes * at_once <= budget) return;
+  throw FieldError(
+      "fidelity",
+      fmt::format("its largest job ({}) needs about {:.1f} GB; {} at once on {} cores need "
+                  "{:.1f} GB, more than 80 % of the {:.1f} GB this service has for jobs: lower "
+                  "d_eq, use half precision, raise threads per job, or start settler serve "
+                  "with --max-memory",
+                  what, bytes / 1e9, at_once, limits.cores, bytes * at_once / 1e9,
+                  limits.memory_bytes / 1e9),
+      ErrorKind::unfit, "sweep");
+}
+
 // Ten significant digits: 0.1 + 0.2 and 0.3 are the same point, and so are -0 and 0.
 double normalised(double v) {
   if (v == 0) return 0.0;
@@ -445,11 +465,17 @@ Sweep sweep_from_json(const json& doc, const SweepLimits& limits) {
   // queued: a sweep is refused whole, naming the first points and the knob to turn.
   std::vector<std::string> refused;
   std::size_t count = 0;
-  std::string knob;  // the JSON path of the first refusal's knob
-  for (const auto& j : s.jobs()) {
+  std::string knob;    // the JSON path of the first refusal's knob
+  double largest = 0;  // bytes of the largest job
+  std::string largest_job;
+  const auto jobs = s.jobs();
+  for (const auto& j : jobs) {
     std::string why;
     try {
       const auto sc = scene::two_disk_scene(j.scene_parameters(s.checkpoint_every));
+      if (const double b = scene::memory_bytes(sc); b > largest)
+        largest = b,
+        largest_job = fmt::format("d_eq {:g} in {}", j.fidelity.deq, name_of(j.fidelity.precision));
       for (const auto& f : scene::check_validity(sc))
         if (f.error) {
           why += (why.empty() ? "" : "; ") + (f.field.empty() ? "" : f.field + ": ") + f.message;
@@ -470,6 +496,7 @@ Sweep sweep_from_json(const json& doc, const SweepLimits& limits) {
     for (const auto& r : refused) list += "\n  " + r;
     bad(knob, fmt::format("{} of {} points cannot run as set:{}", count, n, list));
   }
+  check_memory(largest, largest_job, jobs.size(), s.threads, limits);
   return s;
 }
 

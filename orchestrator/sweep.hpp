@@ -89,6 +89,11 @@ class SweepTooLarge : public FieldError {
 
 struct SweepLimits {
   std::size_t max_jobs = 10000;  // the same over HTTP and on the CLI
+  // The machine's memory for jobs (0: not checked) and the cores they share: a sweep whose
+  // jobs would not fit, as many at once as the cores run, is refused (ErrorKind::unfit). A
+  // `verify: paper` job ran at 8.5 GB and d_eq 64 (~66 GB) was accepted on 24 GB (issue 38).
+  double memory_bytes = 0;
+  int cores = 1;
 };
 
 // Throws std::invalid_argument("sweep.<field>: ...") for anything out of place, including

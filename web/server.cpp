@@ -238,6 +238,8 @@ int status_of(ErrorKind k) {
       return 404;
     case ErrorKind::too_large:
       return 413;
+    case ErrorKind::unfit:
+      return 422;
   }
   return 400;
 }
@@ -277,6 +279,8 @@ void add_campaign_routes(HttpServer& s, const Context& ctx) {
     }
     orch::SweepLimits limits;
     limits.max_jobs = ctx.max_sweep_jobs;
+    limits.memory_bytes = orch::service_memory(ctx.state);
+    limits.cores = orch::service_cores(ctx.state);
     try {
       const auto sweep = orch::sweep_from_json(doc, limits);
       auto& store = store_for(ctx.state);

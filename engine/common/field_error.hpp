@@ -15,6 +15,7 @@ enum class ErrorKind {
   conflict,   // it clashes with what exists (a campaign of that name: 409)
   not_found,  // it names something there is not (404)
   too_large,  // it asks for more than a limit allows (413)
+  unfit,      // well formed, but this machine cannot run it (its memory: 422)
 };
 
 class FieldError : public std::invalid_argument {

@@ -102,6 +102,13 @@ Scene two_disk_scene(const TwoDiskParameters& p) {
   return s;
 }
 
+double memory_bytes(const Scene& s, const ValidityLimits& lim) {
+  const auto p = s.fidelity.precision;
+  return double(s.shape.cells()) * (p == lattice::Precision::single    ? lim.bytes_per_cell_float
+                                    : p == lattice::Precision::double_ ? lim.bytes_per_cell_double
+                                                                       : lim.bytes_per_cell_half);
+}
+
 std::vector<Finding> check_validity(const Scene& s, double memory, const ValidityLimits& lim) {
   std::vector<Finding> out;
   const bool built = s.parameters.value("builder", "") == "two-disk";
@@ -195,11 +202,7 @@ std::vector<Finding> check_validity(const Scene& s, double memory, const Validit
                                                                   lim.min_thickness / thinnest
                                                             : 0.0),
                    built ? "fidelity.deq" : body_field(thinnest_body, "shape.length")});
-  const auto p = s.fidelity.precision;
-  const double bytes =
-      double(s.shape.cells()) * (p == lattice::Precision::single    ? lim.bytes_per_cell_float
-                                 : p == lattice::Precision::double_ ? lim.bytes_per_cell_double
-                                                                    : lim.bytes_per_cell_half);
+  const double bytes = memory_bytes(s, lim);
   if (memory > 0 && bytes > lim.memory_fraction * memory)
     out.push_back({true,
                    fmt::format("the lattice needs about {:.1f} GB of {:.1f} GB: lower d_eq or "

@@ -78,6 +78,9 @@ struct ValidityLimits {
   double si_rounding_warn = 0.1;  // cells an SI box may grow or shrink by rounding to cells
 };
 
+// The memory a run of the scene takes, about (its lattice in the scene's precision).
+double memory_bytes(const Scene& s, const ValidityLimits& lim = {});
+
 std::vector<Finding> check_validity(const Scene& s, double memory_bytes_available = 0,
                                     const ValidityLimits& limits = {});
 

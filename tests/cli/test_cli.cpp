@@ -463,3 +463,24 @@ TEST(Cli, ServeRefusesADamagedStoreAndSaysHowToRecover) {
   EXPECT_TRUE(contains(r.output, "damaged")) << r.output;
   EXPECT_TRUE(contains(r.output, ".recover")) << r.output;
 }
+
+// Issue 38, 7: the memory guard on the CLI: settler submit exits 2 naming the memory, and
+// settler serve --max-memory lowers what its --submit accepts.
+TEST(Cli, SweepsThatWouldNotFitInMemoryAreRefusedAtSubmit) {
+  const fs::path state = fs::temp_directory_path() / "settler-test-cli-memory";
+  fs::remove_all(state);
+  const fs::path huge = state.string() + "-huge.json", small = state.string() + "-small.json";
+  std::ofstream(huge) << R"({"settler_sweep": 1, "name": "huge", "istar": [0.0286],
+                             "re": [30], "fidelity": {"deq": 64}})";
+  std::ofstream(small) << R"({"settler_sweep": 1, "name": "small", "istar": [0.0286],
+                              "re": [30, 70], "fidelity": {"deq": 12}})";
+  auto r = run_cli("submit " + huge.string() + " --state " + state.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "GB")) << r.output;
+  // d_eq 12 in float: ~0.6 GB a job, two at once on two cores: more than 80 % of 1 GB.
+  r = run_cli("serve --state " + state.string() + " --port 0 --cores 2 --max-memory 1 --submit " +
+                  small.string(),
+              "timeout 20");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "1.0 GB")) << r.output;
+}

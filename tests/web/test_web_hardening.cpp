@@ -485,3 +485,16 @@ TEST_F(Hardening, ADamagedStoreIsRefusedAtStartAndReportedByHealth) {
   }
   server.reset();
 }
+
+// Issue 38, 7: a sweep at d_eq 64 (~87 GB a job) was queued on a 24 GB machine. A sweep whose
+// jobs would not fit, as many at once as the cores run, is refused with 422 and the figures.
+TEST_F(Hardening, ASweepWhoseJobsWouldNotFitInMemoryGets422) {
+  json sweep = small_sweep("huge");
+  sweep["fidelity"] = {{"deq", 64}};
+  std::string response;
+  EXPECT_EQ(status_of(port, post("/api/v1/campaigns", sweep.dump()), &response), 422) << response;
+  const std::string error = body_of(response)["error"];
+  EXPECT_NE(error.find("GB"), std::string::npos) << error;
+  EXPECT_NE(error.find("--max-memory"), std::string::npos) << error;
+  EXPECT_EQ(campaigns(), 1);
+}
