@@ -166,6 +166,7 @@ struct HttpServer::Impl {
   HttpLimits limits;
   std::vector<Route> routes;
   HttpHandler not_found;
+  HttpServer::ErrorMapper map_error;
   MHD_Daemon* daemon = nullptr;
   int port = 0;
 
@@ -400,6 +401,8 @@ MHD_Result handle_request(void* cls, MHD_Connection* c, const char* url, const c
   } catch (const HttpError& e) {
     return send_error(c, e);
   } catch (const std::exception& e) {
+    if (impl.map_error)
+      if (const auto mapped = impl.map_error(e)) return send_error(c, *mapped);
     return send_error(c, HttpError(500, std::string("internal error: ") + e.what()));
   } catch (...) {
     return send_error(c, HttpError(500, "internal error"));
@@ -587,6 +590,10 @@ HttpServer::~HttpServer() {
 
 void HttpServer::route(const std::string& method, const std::string& pattern, HttpHandler handler) {
   impl_->routes.push_back({method, RoutePattern(pattern), std::move(handler)});
+}
+
+void HttpServer::set_error_mapper(ErrorMapper mapper) {
+  impl_->map_error = std::move(mapper);
 }
 
 void HttpServer::set_not_found(HttpHandler handler) {

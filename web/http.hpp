@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -90,6 +91,10 @@ class HttpServer {
   // gets the not-found handler or a JSON 404.
   void route(const std::string& method, const std::string& pattern, HttpHandler handler);
   void set_not_found(HttpHandler handler);
+  // Turns an exception a handler let through into an answer (a full disk into 507, say);
+  // nothing: the generic 500.
+  using ErrorMapper = std::function<std::optional<HttpError>(const std::exception&)>;
+  void set_error_mapper(ErrorMapper mapper);
 
   // Listens on host:port (port 0: any free one) and serves from background threads; throws
   // std::runtime_error naming host:port if it cannot.

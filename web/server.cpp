@@ -4,7 +4,9 @@
 #include "server.hpp"
 
 #include <fcntl.h>
+#include <sqlite3.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -30,6 +32,7 @@
 #include "openapi.hpp"
 #include "pages.hpp"
 #include "report.hpp"
+#include "sqlite.hpp"
 #include "store.hpp"
 #include "svg.hpp"
 #include "sweep.hpp"
@@ -571,6 +574,24 @@ void WebServer::routes() {
   add_diagram_routes(*http_, ctx);
   add_event_routes(*http_, ctx);
   add_page_routes(*http_, ctx);
+  // The store's own failures, said as what they are: a full disk is 507, a state directory that
+  // takes no writes 503 (issue 38: both were 500 "database or disk is full").
+  http_->set_error_mapper([state = o_.state](const std::exception& e) -> std::optional<HttpError> {
+    const auto* db = dynamic_cast<const orch::DbError*>(&e);
+    if (!db) return std::nullopt;
+    // SQLite says SQLITE_FULL, or, when the WAL's write fails for want of space, SQLITE_IOERR.
+    struct statvfs fs {};
+    const bool no_room = ::statvfs(state.c_str(), &fs) == 0 &&
+                         double(fs.f_bavail) * double(fs.f_frsize) < double(1 << 20);
+    if (db->code() == SQLITE_FULL || (db->code() == SQLITE_IOERR && no_room))
+      return HttpError(507, std::string("the state directory's disk is full: nothing was "
+                                        "changed; free space and send it again (") +
+                                e.what() + ")");
+    if (db->code() == SQLITE_READONLY || db->code() == SQLITE_IOERR ||
+        db->code() == SQLITE_CANTOPEN || db->code() == SQLITE_BUSY)
+      return HttpError(503, std::string("the store cannot take this now: ") + e.what());
+    return std::nullopt;
+  });
 }
 
 }  // namespace settler::web

@@ -498,3 +498,40 @@ TEST_F(Hardening, ASweepWhoseJobsWouldNotFitInMemoryGets422) {
   EXPECT_NE(error.find("--max-memory"), std::string::npos) << error;
   EXPECT_EQ(campaigns(), 1);
 }
+
+// Issue 38, 8 (part): on a full disk POST /campaigns and /jobs/N/cancel answered 500 "database
+// or disk is full". They answer 507 with the reason, and nothing is changed.
+TEST_F(Hardening, AFullDiskIsAnswered507) {
+  server->stop();
+  const fs::path mnt =
+      fs::temp_directory_path() / ("settler-test-web-full-" + std::to_string(::getpid()));
+  fs::create_directories(mnt);
+  if (std::system(("mount -t tmpfs -o size=4m tmpfs '" + mnt.string() + "'").c_str()) != 0)
+    GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
+  struct Unmount {
+    fs::path p;
+    ~Unmount() {
+      if (std::system(("umount -l '" + p.string() + "'").c_str()) != 0) {
+      }
+    }
+  } unmount{mnt};
+  fs::copy(state, mnt / "state", fs::copy_options::recursive);
+  state = mnt / "state";
+  start({}, false);
+  {  // fill what is left of the disk
+    std::ofstream fill(mnt / "fill", std::ios::binary);
+    const std::string block(1 << 16, 'x');
+    while (fill.write(block.data(), block.size())) {
+    }
+  }
+  std::string response;
+  EXPECT_EQ(
+      status_of(port, post("/api/v1/campaigns", small_sweep("on-a-full-disk").dump()), &response),
+      507)
+      << response;
+  EXPECT_NE(response.find("full"), std::string::npos) << response;
+  EXPECT_EQ(status_of(port, post("/api/v1/jobs/4/cancel", ""), &response), 507) << response;
+  fs::remove(mnt / "fill");
+  EXPECT_EQ(campaigns(), 1);
+  server->stop();
+}
