@@ -422,13 +422,23 @@ void Daemon::tick_once() {
     trouble_ = t;
   }
   const int minute = o_.minute_of_day();
+  std::set<std::int64_t> running;
   for (const auto& j : store_->jobs("", JobState::running)) {
-    if (j.cancel_requested) executor_->drain(j.id);
+    running.insert(j.id);
+    if (!j.cancel_requested || told_to_stop_.count(j.id)) continue;
+    log(fmt::format("job {}: cancelled; stopping its worker", j.id));
+    executor_->stop_now(j.id);  // no checkpoint: the job is cancelled, whatever its worker says
+    told_to_stop_.insert(j.id);
   }
   for (auto id : store_->out_of_window(minute)) {
+    if (told_to_stop_.count(id) || told_to_drain_.count(id)) continue;
     log(fmt::format("job {}: outside its campaign's window; draining", id));
     executor_->drain(id);
+    told_to_drain_.insert(id);
   }
+  // A job that is no longer running may be told again when it runs again.
+  std::erase_if(told_to_stop_, [&](std::int64_t id) { return !running.count(id); });
+  std::erase_if(told_to_drain_, [&](std::int64_t id) { return !running.count(id); });
   while (!stop_flag && executor_->trouble().empty() && health().storage_problem.empty() &&
          !storage_low()) {
     const int free = o_.cores - executor_->busy_cores();

@@ -20,6 +20,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -86,9 +87,12 @@ class Daemon {
   std::unique_ptr<Store> store_;
   std::unique_ptr<Executor> executor_;
   std::map<std::int64_t, bool> resumed_;  // running job -> started from a checkpoint
-  bool busy_ = false;                     // jobs ran since the queue was last idle
-  std::string trouble_;                   // the executor's last reported trouble
-  std::vector<Exit> unrecorded_;          // reaped, not yet stored (the store refused a write)
+  // Running jobs already told to stop (cancelled) or to drain (out of their window): each is
+  // told once, not at every pass (a cancelled campaign's job logged 222 lines in 45 s).
+  std::set<std::int64_t> told_to_stop_, told_to_drain_;
+  bool busy_ = false;             // jobs ran since the queue was last idle
+  std::string trouble_;           // the executor's last reported trouble
+  std::vector<Exit> unrecorded_;  // reaped, not yet stored (the store refused a write)
   std::map<std::int64_t, std::uintmax_t> log_start_;  // job -> its log's size at the start
   std::map<std::int64_t, bool> exit_storage_low_;     // job -> space was short when it exited
   mutable std::mutex health_m_;

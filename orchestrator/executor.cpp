@@ -76,6 +76,10 @@ void LocalExecutor::drain(std::int64_t job) {
   if (auto it = workers_.find(job); it != workers_.end()) ::kill(it->second.pid, SIGTERM);
 }
 
+void LocalExecutor::stop_now(std::int64_t job) {
+  if (auto it = workers_.find(job); it != workers_.end()) ::kill(it->second.pid, SIGKILL);
+}
+
 int LocalExecutor::busy_cores() const {
   int n = 0;
   for (const auto& [_, w] : workers_) n += w.threads;

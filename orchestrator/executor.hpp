@@ -41,6 +41,8 @@ class Executor {
   virtual std::int64_t start(const Launch& l) = 0;  // returns the worker's id (a pid here)
   virtual std::vector<Exit> reap() = 0;             // workers that ended since the last call
   virtual void drain(std::int64_t job) = 0;         // ask to checkpoint and stop (SIGTERM)
+  // End a cancelled job's worker now: no checkpoint is wanted (default: drain).
+  virtual void stop_now(std::int64_t job) { drain(job); }
   virtual std::size_t running() const = 0;
   virtual int busy_cores() const = 0;
   // Whether workers outlive the daemon (a cluster's jobs do; local children drain with it), and
@@ -61,6 +63,7 @@ class LocalExecutor : public Executor {
   std::int64_t start(const Launch& l) override;  // throws std::runtime_error if it cannot
   std::vector<Exit> reap() override;
   void drain(std::int64_t job) override;
+  void stop_now(std::int64_t job) override;  // SIGKILL
   std::size_t running() const override { return workers_.size(); }
   int busy_cores() const override;
 

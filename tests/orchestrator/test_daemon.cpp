@@ -243,6 +243,47 @@ TEST(Daemon, ACampaignWindowPausesItsJobsOutsideAndResumesThemInside) {
   EXPECT_EQ(count(store, "SELECT resumed FROM attempts WHERE number = 2"), 1);
 }
 
+// Issue 38, 7: cancelling the campaign of a running job took ~45 s and logged "outside its
+// campaign's window; draining" 222 times: the worker was sent SIGTERM at every pass and wrote a
+// checkpoint first (of a big lattice: the 45 s). A cancelled job's worker is stopped at once
+// (SIGKILL: no checkpoint for a job nobody resumes), and said so once.
+TEST(Daemon, CancellingACampaignEndsItsRunningJobWithinSecondsAndSaysSoOnce) {
+  const auto dir = scratch("cancel-campaign");
+  const auto state = dir / "state";
+  // No periodic checkpoint within the test: one written at the cancel is the drain's.
+  const auto slow = write_sweep(dir, "slow", {50}, 100000, 90000);
+  ASSERT_EQ(run_settler({"submit", slow.string(), "--state", state.string()}, dir / "cli.log"), 0);
+  const pid_t daemon =
+      spawn({"serve", "--state", state.string(), "--cores", "2", "--port", "0"}, dir / "serve.log");
+  Store store(state / "settler.db");
+  ASSERT_TRUE(wait_for([&] { return store.job(1)->pid.has_value(); }, 60s));
+  std::this_thread::sleep_for(1s);  // the worker is stepping
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(
+      run_settler({"cancel", "--campaign", "slow", "--state", state.string()}, dir / "cli.log"), 0)
+      << file_text(dir / "cli.log");
+  ASSERT_TRUE(wait_for(
+      [&] { return store.job(1)->state == settler::orchestrator::JobState::cancelled; }, 60s))
+      << file_text(dir / "serve.log");
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ::kill(daemon, SIGTERM);
+  exit_code(daemon);
+  EXPECT_LT(seconds, 5.0);
+  const std::string log = file_text(dir / "serve.log");
+  const auto count = [&](const std::string& phrase) {
+    std::size_t n = 0;
+    for (std::size_t at = 0; (at = log.find(phrase, at)) != std::string::npos; at += phrase.size())
+      ++n;
+    return n;
+  };
+  const std::size_t lines =
+      count("job 1: outside its campaign's window") + count("job 1: cancelled; stopping");
+  EXPECT_EQ(lines, 1u) << log;
+  // Stopped, not drained: no checkpoint was written for a job nobody will resume.
+  EXPECT_FALSE(fs::exists(job_directory(state, store.job(1)->key) / "checkpoint.h5"));
+}
+
 TEST(Daemon, CancelStopsARunningJobAndExportListsTheResults) {
   const auto dir = scratch("cancel");
   const auto state = dir / "state";
