@@ -79,7 +79,7 @@ void withhold_unless_done(json& c, std::optional<RunStatus> s) {
                 "): only a finished run is labelled; the decisions show where it stood";
 }
 
-json classify_directory(const std::filesystem::path& dir, std::int64_t until_step) {
+RunFiles read_run_directory(const std::filesystem::path& dir) {
   const auto scene_path = dir / "scene.json", trajectory_path = dir / "trajectory.h5";
   if (!std::filesystem::is_directory(dir))
     throw std::runtime_error(dir.string() + ": not a run directory");
@@ -91,9 +91,14 @@ json classify_directory(const std::filesystem::path& dir, std::int64_t until_ste
   } catch (const json::parse_error& e) {
     throw std::runtime_error(scene_path.string() + ": not valid JSON: " + e.what());
   }
-  const auto s = scene::scene_from_json(doc);
+  auto s = scene::scene_from_json(doc);
   if (!std::filesystem::exists(trajectory_path))
     throw std::runtime_error(trajectory_path.string() + ": missing (the run wrote no trajectory)");
+  return {std::move(s), io::Trajectory::read(trajectory_path)};
+}
+
+json classify_directory(const std::filesystem::path& dir, std::int64_t until_step) {
+  auto [s, trajectory] = read_run_directory(dir);
   std::optional<RunStatus> status;  // unknown: no result (yet), or one that cannot be read
   double gravity_scale = 1;
   if (std::ifstream r(dir / "result.json"); r) {
@@ -109,7 +114,6 @@ json classify_directory(const std::filesystem::path& dir, std::int64_t until_ste
     } catch (const json::exception&) {
     }
   }
-  auto trajectory = io::Trajectory::read(trajectory_path);
   if (until_step > 0) trajectory.truncate_after(until_step);
   json c = classify_trajectory(s, trajectory, gravity_scale);
   if (until_step > 0) c["until_step"] = until_step;

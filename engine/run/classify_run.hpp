@@ -38,6 +38,14 @@ nlohmann::json classify_trajectory(const scene::Scene& s, const io::Trajectory& 
 // features stay, so one can see where it stood.
 void withhold_unless_done(nlohmann::json& classification, std::optional<RunStatus> run_status);
 
+// A run directory's scene and trajectory; throws std::runtime_error naming the file when DIR
+// lacks a readable scene.json or trajectory.h5.
+struct RunFiles {
+  scene::Scene scene;
+  io::Trajectory trajectory;
+};
+RunFiles read_run_directory(const std::filesystem::path& dir);
+
 // Throws std::runtime_error naming the file when DIR lacks a readable scene or trajectory.
 // The run's status and the gravity it used are read from DIR/result.json where there is one.
 // until_step > 0: the trajectory as it stood after that step (what a shorter run would have

@@ -1,7 +1,6 @@
 // The out-of-plane growth rate of a run directory (see instability.hpp).
 #include "run/instability.hpp"
 
-#include <fstream>
 #include <stdexcept>
 
 #include "analysis/observables.hpp"
@@ -15,21 +14,9 @@ namespace settler::run {
 using nlohmann::json;
 
 json instability_of_directory(const std::filesystem::path& dir, const InstabilityOptions& o) {
-  const auto scene_path = dir / "scene.json", trajectory_path = dir / "trajectory.h5";
-  std::ifstream in(scene_path);
-  if (!in) throw std::runtime_error(scene_path.string() + ": cannot read (not a run directory?)");
-  json doc;
-  try {
-    doc = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw std::runtime_error(scene_path.string() + ": not valid JSON: " + e.what());
-  }
-  const scene::Scene s = scene::scene_from_json(doc);
-  if (!std::filesystem::exists(trajectory_path))
-    throw std::runtime_error(trajectory_path.string() + ": missing (the run wrote no trajectory)");
-  const auto t = io::Trajectory::read(trajectory_path);
+  const auto [s, t] = read_run_directory(dir);
   if (t.bodies().empty() || t.bodies()[0].size() < 2)
-    throw std::runtime_error(trajectory_path.string() + ": fewer than two rows");
+    throw std::runtime_error((dir / "trajectory.h5").string() + ": fewer than two rows");
   const double deq = equivalent_diameter(s);
   const auto obs = analysis::observables(t, deq, 1.0, s.viscosity, s.gravity);
   bool has_axis = !s.bodies.empty();
