@@ -2,7 +2,6 @@
 #include "input.hpp"
 
 #include <fstream>
-#include <sstream>
 
 #include <fmt/format.h>
 
@@ -13,10 +12,18 @@ namespace settler::cli {
 nlohmann::json read_json_document(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot read");
-  std::ostringstream text;
-  text << in.rdbuf();
+  // Read at most one byte past the limit: `settler submit /dev/zero` read until the machine ran
+  // out of memory (issue 38).
+  std::string text(kMaxDocumentBytes + 1, '\0');
+  in.read(text.data(), std::streamsize(text.size()));
+  text.resize(std::size_t(in.gcount()));
+  if (text.size() > kMaxDocumentBytes)
+    throw std::invalid_argument(
+        fmt::format("{}: larger than {} MiB, more than any scene or sweep "
+                    "document needs",
+                    path, kMaxDocumentBytes >> 20));
   try {
-    return io::parse_strict_json(text.str());
+    return io::parse_strict_json(text);
   } catch (const io::JsonDocumentError& e) {
     throw std::invalid_argument(path + ": " + e.what());
   }

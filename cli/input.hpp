@@ -11,6 +11,8 @@
 
 namespace settler::cli {
 
+// Documents over this size are refused unread (a sweep of the largest grid is ~1 MB).
+inline constexpr std::size_t kMaxDocumentBytes = 16u << 20;
 nlohmann::json read_json_document(const std::string& path);
 
 CLI::Validator whole_number_in(std::int64_t lo, std::int64_t hi);

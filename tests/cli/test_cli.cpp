@@ -95,6 +95,9 @@ TEST(Cli, BadInputIsRefusedByName) {
       {"scene two-disk --istar 5.97e-3 --re 100 --theta0 60 --d2 2.82 --steps 0", "--steps"},
       {"scene two-disk --istar 5.97e-3 --re 1e-310 --theta0 60 --d2 2.82", "--re"},
       {"scene two-disk --istar 5.97e-3 --re 1e-300 --theta0 60 --d2 2.82", "--re"},
+      // Issue 38, 15: read until the machine ran out of memory.
+      {"submit /dev/zero --state /tmp/settler-test-cli-zero", "larger than 16 MiB"},
+      {"run /dev/zero --out /tmp/settler-test-cli-zero-run", "larger than 16 MiB"},
   };
   for (const auto& c : cases) {
     const auto r = run_cli(c.args);
