@@ -1,6 +1,8 @@
 // The job page's snapshot figure and animation (see motion_view.hpp).
 #include "motion_view.hpp"
 
+#include "job_files.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -38,11 +40,13 @@ json outline_json(const analysis::Outline& o) {
 std::optional<analysis::Motion> job_motion(const fs::path& dir, std::size_t frames,
                                            std::vector<std::string>* names) {
   const fs::path scene_path = dir / "scene.json", trajectory_path = dir / "trajectory.h5";
-  if (!fs::exists(trajectory_path) || !fs::exists(scene_path)) return std::nullopt;
-  std::ifstream in(scene_path);
+  // Plain files only: HDF5 would follow a link and block on a FIFO.
+  if (!plain_file(trajectory_path) || !plain_file(scene_path)) return std::nullopt;
+  const auto text = read_plain_file(scene_path);
+  if (!text) return std::nullopt;
   json doc;
   try {
-    doc = json::parse(in);
+    doc = json::parse(*text);
   } catch (const json::exception& e) {
     throw std::runtime_error("scene.json: " + std::string(e.what()));
   }

@@ -1,6 +1,8 @@
 // HTML pages (see pages.hpp).
 #include "pages.hpp"
 
+#include "job_files.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -40,8 +42,9 @@ std::string number(const json& v, const char* fmtstr = "{:.4g}") {
 }  // namespace
 
 std::optional<json> observables_columns(const fs::path& csv) {
-  std::ifstream in(csv);
-  if (!in) return std::nullopt;
+  const auto text = read_plain_file(csv);
+  if (!text) return std::nullopt;
+  std::istringstream in(*text);
   std::string line;
   if (!std::getline(in, line)) return std::nullopt;
   std::vector<std::string> names;
@@ -117,9 +120,9 @@ std::string job_page(const orchestrator::JobRow& j, const json& result, const fs
   std::string labels = "<p>Not finished yet.</p>";
   std::string reasons;
   json full;
-  if (std::ifstream in(dir / "result.json"); in) {
+  if (const auto text = read_plain_file(dir / "result.json")) {
     try {
-      full = json::parse(in);
+      full = json::parse(*text);
     } catch (const std::exception&) {
     }
   }
@@ -192,7 +195,7 @@ std::string job_page(const orchestrator::JobRow& j, const json& result, const fs
   if (fs::is_directory(dir, ec))
     for (auto it = fs::recursive_directory_iterator(dir, ec);
          it != fs::recursive_directory_iterator(); ++it)
-      if (it->is_regular_file(ec) && it->path().extension() != ".tmp") {
+      if (plain_file(it->path()) && it->path().extension() != ".tmp") {  // links not listed
         const std::string rel = fs::relative(it->path(), dir).string();
         files += fmt::format("<li><a href=\"/api/v1/jobs/{}/artifacts/{}\">{}</a> ({} bytes)</li>",
                              j.id, xml_escape(rel), xml_escape(rel), it->file_size(ec));

@@ -28,6 +28,7 @@
 #include "http.hpp"
 #include "io/atomic_file.hpp"
 #include "io/strict_json.hpp"
+#include "job_files.hpp"
 #include "motion_view.hpp"
 #include "openapi.hpp"
 #include "pages.hpp"
@@ -142,6 +143,13 @@ std::size_t count_param(const HttpRequest& req, const std::string& name, std::si
 }
 
 // The job named by the route's first group, or the 400/404 that says why not.
+// The job's directory if it is a real one (not a symlink, under a real jobs/); else a path that
+// does not exist, so that every read finds nothing (a queued job has no directory yet).
+fs::path job_dir(const Context& ctx, const orch::JobRow& j) {
+  if (auto d = real_job_directory(ctx.state, j.key)) return *d;
+  return ctx.state / "jobs" / (j.key + ".not-a-directory");
+}
+
 orch::JobRow with_job(const Context& ctx, const HttpRequest& req, int group = 1) {
   const auto id = job_id(req.matches.at(std::size_t(group)));
   if (!id)
@@ -378,7 +386,7 @@ void add_job_routes(HttpServer& s, const Context& ctx) {
   }
   s.route("GET", "/api/v1/jobs/{id}/artifacts", [ctx](const HttpRequest& req, HttpResponse& res) {
     const auto j = with_job(ctx, req);
-    const fs::path dir = orch::job_directory(ctx.state, j.key);
+    const fs::path dir = job_dir(ctx, j);
     json files = json::array();
     std::error_code ec;
     if (fs::is_directory(dir, ec))
@@ -397,7 +405,7 @@ void add_job_routes(HttpServer& s, const Context& ctx) {
           [ctx](const HttpRequest& req, HttpResponse& res) {
             const auto j = with_job(ctx, req);
             const std::string rel = req.matches[2];
-            const auto file = inside(orch::job_directory(ctx.state, j.key), rel);
+            const auto file = inside(job_dir(ctx, j), rel);
             if (!file) throw HttpError(404, fmt::format("job {} has no artifact '{}'", j.id, rel));
             // Opened without following a link and without blocking (a FIFO put there would
             // hold the thread), then checked again on the descriptor itself; streamed from it,
@@ -418,7 +426,7 @@ void add_job_routes(HttpServer& s, const Context& ctx) {
     const auto j = with_job(ctx, req);
     const std::size_t frames = count_param(req, "frames", 120, 2, 400);
     std::vector<std::string> names;
-    const auto m = job_motion(orch::job_directory(ctx.state, j.key), frames, &names);
+    const auto m = job_motion(job_dir(ctx, j), frames, &names);
     if (!m) throw HttpError(404, fmt::format("job {} has no trajectory yet", j.id));
     reply(res, motion_json(*m, names));
   });
@@ -426,14 +434,14 @@ void add_job_routes(HttpServer& s, const Context& ctx) {
     const auto j = with_job(ctx, req);
     const std::size_t n = count_param(req, "snapshots", 12, 2, 40);
     std::vector<std::string> names;
-    const auto m = job_motion(orch::job_directory(ctx.state, j.key), n, &names);
+    const auto m = job_motion(job_dir(ctx, j), n, &names);
     if (!m) throw HttpError(404, fmt::format("job {} has no trajectory yet", j.id));
     res.content_type = "image/svg+xml";
     res.body = motion_svg(*m, names);
   });
   s.route("GET", "/api/v1/jobs/{id}/observables", [ctx](const HttpRequest& req, HttpResponse& res) {
     const auto j = with_job(ctx, req);
-    const auto csv = observables_columns(orch::job_directory(ctx.state, j.key) / "observables.csv");
+    const auto csv = observables_columns(job_dir(ctx, j) / "observables.csv");
     if (!csv) throw HttpError(404, fmt::format("job {} has no observables yet", j.id));
     reply(res, *csv);
   });
@@ -522,7 +530,7 @@ void add_page_routes(HttpServer& s, const Context& ctx) {
     const auto j = id ? store.job(*id) : std::nullopt;
     if (!j) return reply_html(res, not_found_page("no job " + req.matches[1]), 404);
     const json result = store.result(*id).value_or(json());
-    reply_html(res, job_page(*j, result, orch::job_directory(ctx.state, j->key)));
+    reply_html(res, job_page(*j, result, job_dir(ctx, *j)));
   });
   s.route("GET", "/campaigns/{name}", [ctx](const HttpRequest& req, HttpResponse& res) {
     auto& store = store_for(ctx.state);

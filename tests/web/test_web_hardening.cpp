@@ -535,3 +535,41 @@ TEST_F(Hardening, AFullDiskIsAnswered507) {
   EXPECT_EQ(campaigns(), 1);
   server->stop();
 }
+
+// Issue 38, 9: the /jobs/N page listed linked files with their resolved names and sizes; a job
+// directory that is itself a symlink was followed (jobs/<key> -> .. served api-token); a FIFO
+// named observables.csv plus four GETs held every server thread.
+TEST_F(Hardening, LinksAndFifosAreNeitherListedNorReadAnywhere) {
+  orchestrator::Store s(state / "settler.db");
+  const fs::path dir = orchestrator::job_directory(state, s.job(1)->key);
+  fs::create_symlink("../../api-token", dir / "token-link");
+  fs::create_hard_link(state / "api-token", dir / "token-hard");
+  std::string page;
+  ASSERT_EQ(status_of(port, get("/jobs/1"), &page), 200);
+  for (const char* name : {"token-link", "token-hard"})
+    EXPECT_EQ(page.find(name), std::string::npos) << name << " listed on the page";
+  // Job 2's directory replaced by a link to the state directory.
+  const fs::path dir2 = orchestrator::job_directory(state, s.job(2)->key);
+  fs::remove_all(dir2);
+  fs::create_directory_symlink("../", dir2);
+  std::string response;
+  EXPECT_EQ(status_of(port, get("/api/v1/jobs/2/artifacts/api-token"), &response), 404);
+  EXPECT_EQ(response.find(server->token()), std::string::npos);
+  ASSERT_EQ(status_of(port, get("/api/v1/jobs/2/artifacts"), &response), 200);
+  EXPECT_EQ(response.find("api-token"), std::string::npos) << response;
+  ASSERT_EQ(status_of(port, get("/jobs/2"), &page), 200);
+  EXPECT_EQ(page.find("settler.db"), std::string::npos);
+  // Job 3's observables.csv a FIFO: four readers at once, and the server still answers.
+  const fs::path dir3 = orchestrator::job_directory(state, s.job(3)->key);
+  fs::remove(dir3 / "observables.csv");
+  ASSERT_EQ(::mkfifo((dir3 / "observables.csv").c_str(), 0644), 0);
+  std::vector<std::thread> readers;
+  for (int i = 0; i < 4; ++i)
+    readers.emplace_back(
+        [&, i] { status_of(port, get(i % 2 ? "/jobs/3" : "/api/v1/jobs/3/observables")); });
+  for (auto& t : readers) t.join();
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(status_of(port, get("/api/v1/health")), 200);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(1));
+  EXPECT_EQ(status_of(port, get("/api/v1/jobs/3/observables")), 404);
+}
