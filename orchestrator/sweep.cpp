@@ -35,21 +35,22 @@ namespace {
 }
 
 // The largest job (`bytes`, described by `what`), as many at once as the cores run, against the
-// limits' memory (80 % of it, as check_validity allows one lattice).
+// limits' memory (the share of it check_validity allows one lattice).
 void check_memory(double bytes, const std::string& what, std::size_t jobs, int threads,
                   const SweepLimits& limits) {
   if (!(limits.memory_bytes > 0) || jobs == 0) return;
   const int at_once = int(
       std::min<std::size_t>(jobs, std::size_t(std::max(1, limits.cores / std::max(1, threads)))));
-  const double budget = 0.8 * limits.memory_bytes;
+  const double fraction = scene::ValidityLimits{}.memory_fraction;
+  const double budget = fraction * limits.memory_bytes;
   if (bytes * at_once <= budget) return;
   throw FieldError(
       "fidelity",
       fmt::format("its largest job ({}) needs about {:.1f} GB; {} at once on {} cores need "
-                  "{:.1f} GB, more than 80 % of the {:.1f} GB this service has for jobs: lower "
+                  "{:.1f} GB, more than {:.0f} % of the {:.1f} GB this service has for jobs: lower "
                   "d_eq, use half precision, raise threads per job, or start settler serve "
                   "with --max-memory",
-                  what, bytes / 1e9, at_once, limits.cores, bytes * at_once / 1e9,
+                  what, bytes / 1e9, at_once, limits.cores, bytes * at_once / 1e9, 100 * fraction,
                   limits.memory_bytes / 1e9),
       ErrorKind::unfit, "sweep");
 }

@@ -35,13 +35,24 @@ bool plain_file(const fs::path& p) {
   return ::lstat(p.c_str(), &st) == 0 && plain(st);
 }
 
-std::optional<std::string> read_plain_file(const fs::path& p, std::size_t max_bytes) {
+std::optional<std::pair<int, std::uint64_t>> open_plain_file(const fs::path& p) {
   const int fd = ::open(p.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) return std::nullopt;
   struct stat st {};
+  if (::fstat(fd, &st) != 0 || !plain(st)) {
+    ::close(fd);
+    return std::nullopt;
+  }
+  return std::pair{fd, std::uint64_t(st.st_size)};
+}
+
+std::optional<std::string> read_plain_file(const fs::path& p, std::size_t max_bytes) {
+  const auto file = open_plain_file(p);
+  if (!file) return std::nullopt;
+  const auto [fd, bytes] = *file;
   std::optional<std::string> out;
-  if (::fstat(fd, &st) == 0 && plain(st) && std::size_t(st.st_size) <= max_bytes) {
-    std::string text(std::size_t(st.st_size), '\0');
+  if (bytes <= max_bytes) {
+    std::string text(bytes, '\0');
     std::size_t got = 0;
     while (got < text.size()) {
       const ssize_t n = ::read(fd, text.data() + got, text.size() - got);

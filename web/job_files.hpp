@@ -5,9 +5,11 @@
 // link, in a job directory that is a real directory, opened O_NOFOLLOW | O_NONBLOCK.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 
 namespace settler::web {
 
@@ -17,6 +19,10 @@ std::optional<std::filesystem::path> real_job_directory(const std::filesystem::p
 
 // A regular file with one link, by lstat (not following a link at the last component).
 bool plain_file(const std::filesystem::path& p);
+
+// Such a file opened for reading without following a link or blocking, checked again on the
+// descriptor: the descriptor and its size, or nothing. The caller closes it.
+std::optional<std::pair<int, std::uint64_t>> open_plain_file(const std::filesystem::path& p);
 
 // The contents of such a file, opened without following a link or blocking, and checked again
 // on the descriptor; nothing if it is not one, cannot be read, or is larger than max_bytes.

@@ -17,6 +17,7 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -142,7 +143,6 @@ std::size_t count_param(const HttpRequest& req, const std::string& name, std::si
   return std::size_t(*v);
 }
 
-// The job named by the route's first group, or the 400/404 that says why not.
 // The job's directory if it is a real one (not a symlink, under a real jobs/); else a path that
 // does not exist, so that every read finds nothing (a queued job has no directory yet).
 fs::path job_dir(const Context& ctx, const orch::JobRow& j) {
@@ -150,6 +150,7 @@ fs::path job_dir(const Context& ctx, const orch::JobRow& j) {
   return ctx.state / "jobs" / (j.key + ".not-a-directory");
 }
 
+// The job named by the route's first group, or the 400/404 that says why not.
 orch::JobRow with_job(const Context& ctx, const HttpRequest& req, int group = 1) {
   const auto id = job_id(req.matches.at(std::size_t(group)));
   if (!id)
@@ -218,13 +219,9 @@ const char* content_type(const fs::path& p) {
   return "application/octet-stream";
 }
 
-// A job's own file: a regular file with one link, reached from the job directory through no
-// symbolic link (so neither a link nor a hard link placed there can expose the token or the
-// database).
-bool own_file(const struct stat& st) {
-  return S_ISREG(st.st_mode) && st.st_nlink == 1;
-}
-
+// A job's own file below its directory, reached through no symbolic link and ending in a plain
+// file (web/job_files.hpp), so that neither a link nor a hard link placed there exposes the token
+// or the database.
 std::optional<fs::path> inside(const fs::path& dir, const std::string& rel) {
   if (rel.empty() || rel[0] == '/' || rel.find('\0') != std::string::npos) return std::nullopt;
   fs::path at = dir;
@@ -234,7 +231,7 @@ std::optional<fs::path> inside(const fs::path& dir, const std::string& rel) {
     at /= part;
     if (::lstat(at.c_str(), &st) != 0 || S_ISLNK(st.st_mode)) return std::nullopt;
   }
-  if (!own_file(st)) return std::nullopt;
+  if (!plain_file(at)) return std::nullopt;
   return at;
 }
 
@@ -392,12 +389,9 @@ void add_job_routes(HttpServer& s, const Context& ctx) {
     if (fs::is_directory(dir, ec))
       for (auto it = fs::recursive_directory_iterator(dir, ec);
            it != fs::recursive_directory_iterator(); it.increment(ec)) {
-        struct stat st {};
-        if (::lstat(it->path().c_str(), &st) != 0 || !own_file(st) ||
-            it->path().extension() == ".tmp")
-          continue;
+        if (!plain_file(it->path()) || it->path().extension() == ".tmp") continue;
         files.push_back({{"path", fs::relative(it->path(), dir).string()},
-                         {"bytes", std::int64_t(st.st_size)}});
+                         {"bytes", std::int64_t(it->file_size(ec))}});
       }
     reply(res, files);
   });
@@ -411,14 +405,9 @@ void add_job_routes(HttpServer& s, const Context& ctx) {
             // hold the thread), then checked again on the descriptor itself; streamed from it,
             // so a checkpoint of gigabytes costs the daemon no memory (issue 38: 16 GETs of a
             // 22 MB file had taken it from 14 to 480 MB).
-            const int fd = ::open(file->c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC | O_NONBLOCK);
-            struct stat st {};
-            if (fd < 0 || ::fstat(fd, &st) != 0 || !own_file(st)) {
-              if (fd >= 0) ::close(fd);
-              throw HttpError(404, fmt::format("job {} has no artifact '{}'", j.id, rel));
-            }
-            res.file_fd = fd;
-            res.file_bytes = std::uint64_t(st.st_size);
+            const auto open = open_plain_file(*file);
+            if (!open) throw HttpError(404, fmt::format("job {} has no artifact '{}'", j.id, rel));
+            std::tie(res.file_fd, res.file_bytes) = *open;
             res.content_type = content_type(*file);
           });
   // The motion as the job page draws it: frames for the animation, and the snapshot figure.

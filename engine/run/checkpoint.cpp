@@ -76,9 +76,10 @@ std::optional<std::string> checkpoint_scene(const fs::path& path) {
   h5::Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
   if (file.id < 0 || H5Aexists(file.id, "scene_hash") <= 0) return std::nullopt;
   h5::Handle attr{H5Aopen(file.id, "scene_hash", H5P_DEFAULT), H5Aclose};
+  if (attr.id < 0) return std::string("(unreadable)");
   h5::Handle type{H5Aget_type(attr.id), H5Tclose};
-  const std::size_t n = H5Tget_size(type.id);
-  if (attr.id < 0 || n == 0 || n > 256) return std::string("(unreadable)");
+  const std::size_t n = type.id < 0 ? 0 : H5Tget_size(type.id);
+  if (n == 0 || n > 256) return std::string("(unreadable)");
   std::string text(n, '\0');
   if (H5Aread(attr.id, type.id, text.data()) < 0) return std::string("(unreadable)");
   text.resize(std::strlen(text.c_str()));
