@@ -3,7 +3,7 @@
 # AddressSanitizer and UBSan in build-fuzz/, runs each for SECONDS (default 45) on a copy of its
 # seed corpus (tests/fuzz/corpus/NAME), prints the executions each reached, and fails on the
 # first crash, leak, hang or sanitizer finding (the input is left as build-fuzz/crash-NAME-*).
-#   bash scripts/fuzz.sh [SECONDS] [HARNESS...]     harnesses: scene sweep http checkpoint
+#   bash scripts/fuzz.sh [SECONDS] [HARNESS...]     harnesses: scene sweep http head checkpoint
 # SETTLER_FUZZ_CORPUS=DIR keeps each harness's grown corpus in DIR/NAME (bench/fuzz.sh does).
 # SETTLER_FUZZ_RUNS=N also stops each harness after N executions (whichever comes first).
 set -euo pipefail
@@ -11,7 +11,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-45}
 shift || true
 harnesses=("$@")
-[ ${#harnesses[@]} -gt 0 ] || harnesses=(scene sweep http checkpoint)
+[ ${#harnesses[@]} -gt 0 ] || harnesses=(scene sweep http head checkpoint)
 # Native (one SIMD target): the harnesses fuzz readers and the server, not the kernels, and the
 # dispatched kernels' four targets under ASan would add minutes of compiling to every CI run.
 CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -19,7 +19,7 @@ CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=
   cat build-fuzz.log
   exit 1
 }
-cmake --build build-fuzz -j2 --target fuzz_scene fuzz_sweep fuzz_http fuzz_checkpoint \
+cmake --build build-fuzz -j2 --target fuzz_scene fuzz_sweep fuzz_http fuzz_request_head fuzz_checkpoint \
   >> build-fuzz.log 2>&1 || { tail -50 build-fuzz.log; exit 1; }
 # One harness: its own corpus copy, log and artifact prefix, so harnesses can run side by side.
 fuzz_one() {
@@ -32,15 +32,17 @@ fuzz_one() {
   fi
   cp -rn "tests/fuzz/corpus/$h/." "$work/"
   log="build-fuzz/fuzz_$h.log"
+  local bin="build-fuzz/tests/fuzz/fuzz_$h"
+  [ "$h" != head ] || bin=build-fuzz/tests/fuzz/fuzz_request_head
   started=$SECONDS
   local runs_limit=() dict=()
   [ -z "${SETTLER_FUZZ_RUNS:-}" ] || runs_limit=(-runs="$SETTLER_FUZZ_RUNS")
   # A dictionary per harness: http's own, the JSON one for the scene and sweep readers.
   case $h in
-    http) dict=(-dict=tests/fuzz/dict/http.dict) ;;
+    http | head) dict=(-dict=tests/fuzz/dict/http.dict) ;;
     scene | sweep) dict=(-dict=tests/fuzz/dict/json.dict) ;;
   esac
-  if ! "build-fuzz/tests/fuzz/fuzz_$h" -max_total_time="$seconds" "${runs_limit[@]}" "${dict[@]}" -max_len=65536 -timeout=20 \
+  if ! "$bin" -max_total_time="$seconds" "${runs_limit[@]}" "${dict[@]}" -max_len=65536 -timeout=20 \
        -rss_limit_mb=4096 -print_final_stats=1 -artifact_prefix="build-fuzz/crash-$h-" "$work" \
        > "$log" 2>&1; then
     tail -80 "$log"

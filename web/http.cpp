@@ -1,24 +1,22 @@
-// The HTTP layer over libmicrohttpd (see http.hpp). What it refuses before any handler runs:
-//   400  invalid UTF-8 (or a NUL, %00 included) in the path, the query or a header; two
-//   Content-Length
-//        headers; a Content-Length that is not plain digits; Content-Length together with
-//        Transfer-Encoding; a Transfer-Encoding other than chunked
-//   413  a body over the limit (by its Content-Length, or as it arrives)
+// The HTTP layer over libmicrohttpd (see http.hpp). The front door refuses malformed heads
+// (request_head.cpp); what the screen below refuses, from the head, before any handler runs:
+//   400  invalid UTF-8 (or a NUL, %00 included) in the path, the query or a header
+//   413  a body over the limit by its Content-Length (or, chunked, as it arrives)
 //   414  a path longer than max_path_bytes
 //   415  a request body that is not JSON
-//   405  a method the path has no route for (with Allow), 404 a path no route matches
-// and what it guards against: a request head must arrive within header_timeout_ms of the
-// connection (or of the previous response), else the socket is shut down by the pump thread
-// (unless the head's bytes are there, unread by a loop thread that is busy).
+//   405  a method the path has no route for (with Allow); 401 and the like from the head check
+// and a path no route matches goes to the not-found handler (or a JSON 404).
 #include "http.hpp"
 
+#include "front_door.hpp"
+#include "request_head.hpp"
 #include "route_pattern.hpp"
 
 #include <arpa/inet.h>
 #include <microhttpd.h>
 #include <netinet/in.h>
-#include <sys/ioctl.h>
 #include <sys/socket.h>
+#include <sys/un.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -136,28 +134,11 @@ struct Stream {
   StreamSource source;
 };
 
-// One connection, for the request-head deadline.
-struct Connection {
-  int fd = -1;
-  Clock::time_point since;
-  bool in_request = false, shut = false;
-  sockaddr_storage peer{};  // to be sure `fd` is still this connection's before shutting it
-};
-
-// The peer of `fd` as the kernel has it now.
-sockaddr_storage peer_of(int fd) {
-  sockaddr_storage a{};
-  socklen_t n = sizeof a;
-  if (::getpeername(fd, reinterpret_cast<sockaddr*>(&a), &n) != 0) a = {};
-  return a;
-}
-
 // One request while its body arrives.
 struct Pending {
   HttpRequest request;
   const Route* route = nullptr;
-  std::optional<HttpError> refused;  // answered at the last call, body discarded
-  std::string allow;                 // for a 405: the methods the path has
+  std::optional<Refusal> refused;  // answered at the last call, body discarded
 };
 
 }  // namespace
@@ -167,24 +148,32 @@ struct HttpServer::Impl {
   std::vector<Route> routes;
   HttpHandler not_found;
   HttpServer::ErrorMapper map_error;
+  HttpServer::HeadCheck head_check;
   MHD_Daemon* daemon = nullptr;
-  int port = 0;
+  std::unique_ptr<FrontDoor> door;
 
-  mutable std::mutex m;  // guards streams and connections
+  mutable std::mutex m;  // guards streams
   std::vector<std::shared_ptr<Stream>> streams;
-  std::map<void*, Connection> connections;  // key: the socket context's address
-  std::uint64_t closed_for_slow_heads = 0;
 
   std::atomic<bool> stopping{false};
   std::thread pump;
   std::condition_variable wake;
 
   void run_pump();
+  std::optional<Refusal> screen(HttpRequest& r, const Route** route) const;
   void check(const HttpRequest& r, const Route* route) const;
   MHD_Result answer(MHD_Connection* c, HttpResponse res);
 };
 
 namespace {
+
+// Every answer closes its connection, so that every request comes through the front door.
+MHD_Result queue(MHD_Connection* c, int status, MHD_Response* r) {
+  MHD_add_response_header(r, "Connection", "close");
+  const MHD_Result ok = MHD_queue_response(c, unsigned(status), r);
+  MHD_destroy_response(r);
+  return ok;
+}
 
 MHD_Result send(MHD_Connection* c, int status, const std::string& body, const std::string& type,
                 const Fields& headers = {}) {
@@ -193,13 +182,10 @@ MHD_Result send(MHD_Connection* c, int status, const std::string& body, const st
   if (!r) return MHD_NO;
   MHD_add_response_header(r, "Content-Type", type.c_str());
   for (const auto& [k, v] : headers) MHD_add_response_header(r, k.c_str(), v.c_str());
-  const MHD_Result ok = MHD_queue_response(c, unsigned(status), r);
-  MHD_destroy_response(r);
-  return ok;
+  return queue(c, status, r);
 }
 
-MHD_Result send_error(MHD_Connection* c, const HttpError& e) {
-  Fields h;
+MHD_Result send_error(MHD_Connection* c, const HttpError& e, Fields h = {}) {
   if (e.status == 401) h.push_back({"WWW-Authenticate", "Bearer"});
   if (e.status == 503) h.push_back({"Retry-After", "5"});
   return send(c, e.status, error_body(e.what(), e.field), "application/json", h);
@@ -239,79 +225,37 @@ void free_stream(void* cls) {
   delete p;
 }
 
-void* socket_context_of(MHD_Connection* c) {
-  const MHD_ConnectionInfo* i = MHD_get_connection_info(c, MHD_CONNECTION_INFO_SOCKET_CONTEXT);
-  return i ? i->socket_context : nullptr;
-}
-
 std::string client_of(MHD_Connection* c) {
   const MHD_ConnectionInfo* i = MHD_get_connection_info(c, MHD_CONNECTION_INFO_CLIENT_ADDRESS);
-  if (!i || !i->client_addr) return "";
-  char text[INET6_ADDRSTRLEN] = {};
-  const sockaddr* a = i->client_addr;
-  if (a->sa_family == AF_INET)
-    inet_ntop(AF_INET, &reinterpret_cast<const sockaddr_in*>(a)->sin_addr, text, sizeof text);
-  else if (a->sa_family == AF_INET6)
-    inet_ntop(AF_INET6, &reinterpret_cast<const sockaddr_in6*>(a)->sin6_addr, text, sizeof text);
-  return text;
+  return i ? address_text(i->client_addr) : "";
 }
 
+// The front door counts the connections it handed on per address: told here when one closes.
 void on_connection(void* cls, MHD_Connection* c, void** socket_context,
                    MHD_ConnectionNotificationCode code) {
   auto& impl = *static_cast<HttpServer::Impl*>(cls);
-  std::lock_guard lock(impl.m);
-  if (code == MHD_CONNECTION_NOTIFY_STARTED) {
-    *socket_context = socket_context;  // a unique, stable address for this connection
-    const MHD_ConnectionInfo* i = MHD_get_connection_info(c, MHD_CONNECTION_INFO_CONNECTION_FD);
-    try {  // (no exception may cross into libmicrohttpd: untracked, it only has no deadline)
-      const int fd = i ? i->connect_fd : -1;
-      impl.connections[socket_context] = {fd, Clock::now(), false, false,
-                                          fd >= 0 ? peer_of(fd) : sockaddr_storage{}};
-    } catch (...) {
+  try {  // (no exception may cross into libmicrohttpd)
+    if (code == MHD_CONNECTION_NOTIFY_STARTED) {
+      *socket_context = new std::string(client_of(c));
+    } else if (auto* client = static_cast<std::string*>(*socket_context)) {
+      if (impl.door) impl.door->served_closed(*client);
+      delete client;
+      *socket_context = nullptr;
     }
-  } else {
-    impl.connections.erase(*socket_context);
+  } catch (...) {
   }
 }
 
-void on_completed(void* cls, MHD_Connection* c, void** con_cls, MHD_RequestTerminationCode) {
-  auto& impl = *static_cast<HttpServer::Impl*>(cls);
+void on_completed(void*, MHD_Connection*, void** con_cls, MHD_RequestTerminationCode) {
   delete static_cast<Pending*>(*con_cls);
   *con_cls = nullptr;
-  void* key = socket_context_of(c);
-  std::lock_guard lock(impl.m);
-  if (const auto it = impl.connections.find(key); it != impl.connections.end())
-    it->second.in_request = false, it->second.since = Clock::now();
 }
 
-// Percent-decoding in place for libmicrohttpd (the path and every query key and value). Its own
-// decoder turned %00 into a NUL that ended the C string: `/api/v1/health%00x` answered 200 and
-// `result.json%00.png` served result.json (issue 38). Here %00 becomes C0 80, the overlong form
-// of NUL, which no valid UTF-8 holds, so check() refuses it by name; invalid escapes stay as
-// they are (the output is never longer than the input).
+// libmicrohttpd decodes the path and the query with this server's own rule (request_head.hpp):
+// its decoder turned %00 into a NUL that ended the C string, so `/api/v1/health%00x` answered
+// 200 and `result.json%00.png` served result.json (issue 38, 10).
 size_t unescape(void*, MHD_Connection*, char* s) {
-  const auto hex = [](char c) {
-    if (c >= '0' && c <= '9') return c - '0';
-    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-    return -1;
-  };
-  char* out = s;
-  for (const char* in = s; *in;) {
-    const int hi = in[0] == '%' ? hex(in[1]) : -1, lo = hi >= 0 ? hex(in[2]) : -1;
-    if (lo < 0) {
-      *out++ = *in++;
-      continue;
-    }
-    const char c = char(hi * 16 + lo);
-    if (c == '\0')
-      *out++ = char(0xC0), *out++ = char(0x80);
-    else
-      *out++ = c;
-    in += 3;
-  }
-  *out = '\0';
-  return std::size_t(out - s);
+  return percent_decode_in_place(s);
 }
 
 bool holds_nul(std::string_view s) {
@@ -323,17 +267,16 @@ bool all_digits(const std::string& s) {
          std::all_of(s.begin(), s.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
 }
 
+MHD_Result refuse(MHD_Connection* c, const Refusal& r) {
+  return send_error(c, r.error, r.headers);
+}
+
 MHD_Result handle_request(void* cls, MHD_Connection* c, const char* url, const char* method,
                           const char* upload_data, size_t* upload_data_size, void** con_cls) {
   auto& impl = *static_cast<HttpServer::Impl*>(cls);
   auto* p = static_cast<Pending*>(*con_cls);
   if (!p) {
-    // The head is here: the deadline no longer applies to this request.
-    {
-      std::lock_guard lock(impl.m);
-      if (const auto it = impl.connections.find(socket_context_of(c)); it != impl.connections.end())
-        it->second.in_request = true;
-    }
+    // The head is here (it passed the front door, which runs the same screen).
     p = new Pending;
     *con_cls = p;
     HttpRequest& r = p->request;
@@ -343,52 +286,21 @@ MHD_Result handle_request(void* cls, MHD_Connection* c, const char* url, const c
     MHD_get_connection_values_n(c, MHD_GET_ARGUMENT_KIND, collect, &r.query);
     MHD_get_connection_values_n(c, MHD_HEADER_KIND, collect, &r.headers);
     for (auto& [k, v] : r.headers) k = lower(k);
-    try {
-      if (r.path.size() > impl.limits.max_path_bytes)
-        throw HttpError(414, fmt::format("the path is longer than the {} bytes this server reads",
-                                         impl.limits.max_path_bytes));
-      const std::string& m = r.method == "HEAD" ? std::string("GET") : r.method;
-      std::set<std::string> methods;
-      for (const auto& route : impl.routes) {
-        if (!valid_utf8(r.path)) break;
-        auto captures = route.pattern.match(r.path);
-        if (!captures) continue;
-        if (route.method == m) {
-          p->route = &route;
-          r.matches = std::move(*captures);
-          break;
-        }
-        methods.insert(route.method);
-        if (route.method == "GET") methods.insert("HEAD");
-      }
-      std::string allow;
-      for (const auto& x : methods) allow += (allow.empty() ? "" : ", ") + x;
-      impl.check(r, p->route);
-      if (!p->route && !allow.empty()) {
-        p->refused = HttpError(405, fmt::format("{} is not allowed here: {}", r.method, allow));
-        p->allow = allow;
-      }
-    } catch (const HttpError& e) {
-      p->refused = e;
-    }
+    p->refused = impl.screen(r, &p->route);
     return MHD_YES;
   }
   if (*upload_data_size > 0) {
     if (!p->refused) {
       if (p->request.body.size() + *upload_data_size > impl.limits.max_body_bytes)
-        p->refused = HttpError(413, "the request body is larger than the server accepts");
+        p->refused =
+            Refusal{HttpError(413, "the request body is larger than the server accepts"), {}};
       else
         p->request.body.append(upload_data, *upload_data_size);
     }
     *upload_data_size = 0;
     return MHD_YES;
   }
-  if (p->refused) {
-    if (p->refused->status == 405)
-      return send(c, 405, error_body(p->refused->what()), "application/json",
-                  {{"Allow", p->allow}});
-    return send_error(c, *p->refused);
-  }
+  if (p->refused) return refuse(c, *p->refused);
   HttpResponse res;
   try {
     if (!p->route) {
@@ -423,6 +335,43 @@ MHD_Result on_request(void* cls, MHD_Connection* c, const char* url, const char*
 }
 
 }  // namespace
+
+// The answer to a whole head, if it is refused: the route it matches (set in *route), then the
+// checks, then the application's head check; a path no route matches is not refused here (the
+// not-found handler answers it).
+std::optional<Refusal> HttpServer::Impl::screen(HttpRequest& r, const Route** route) const {
+  *route = nullptr;
+  try {
+    if (r.path.size() > limits.max_path_bytes)
+      throw HttpError(414, fmt::format("the path is longer than the {} bytes this server reads",
+                                       limits.max_path_bytes));
+    const std::string& m = r.method == "HEAD" ? std::string("GET") : r.method;
+    std::set<std::string> methods;
+    for (const auto& candidate : routes) {
+      if (!valid_utf8(r.path)) break;
+      auto captures = candidate.pattern.match(r.path);
+      if (!captures) continue;
+      if (candidate.method == m) {
+        *route = &candidate;
+        r.matches = std::move(*captures);
+        break;
+      }
+      methods.insert(candidate.method);
+      if (candidate.method == "GET") methods.insert("HEAD");
+    }
+    check(r, *route);
+    if (!*route && !methods.empty()) {
+      std::string allow;
+      for (const auto& x : methods) allow += (allow.empty() ? "" : ", ") + x;
+      return Refusal{HttpError(405, fmt::format("{} is not allowed here: {}", r.method, allow)),
+                     {{"Allow", allow}}};
+    }
+    if (*route && head_check) head_check(r);
+  } catch (const HttpError& e) {
+    return Refusal{e, {}};
+  }
+  return std::nullopt;
+}
 
 void HttpServer::Impl::check(const HttpRequest& r, const Route* route) const {
   if (holds_nul(r.path)) throw HttpError(400, "the path holds a NUL (%00)");
@@ -468,9 +417,7 @@ MHD_Result HttpServer::Impl::answer(MHD_Connection* c, HttpResponse res) {
     }
     MHD_add_response_header(r, "Content-Type", res.content_type.c_str());
     for (const auto& [k, v] : res.headers) MHD_add_response_header(r, k.c_str(), v.c_str());
-    const MHD_Result ok = MHD_queue_response(c, unsigned(res.status), r);
-    MHD_destroy_response(r);
-    return ok;
+    return queue(c, res.status, r);
   }
   if (!res.stream) return send(c, res.status, res.body, res.content_type, res.headers);
   auto s = std::make_shared<Stream>();
@@ -510,14 +457,12 @@ MHD_Result HttpServer::Impl::answer(MHD_Connection* c, HttpResponse res) {
   if (!resp) return MHD_NO;
   MHD_add_response_header(resp, "Content-Type", res.content_type.c_str());
   for (const auto& [k, v] : res.headers) MHD_add_response_header(resp, k.c_str(), v.c_str());
-  const MHD_Result ok = MHD_queue_response(c, unsigned(res.status), resp);
-  MHD_destroy_response(resp);
+  const MHD_Result ok = queue(c, res.status, resp);
   wake.notify_all();
   return ok;
 }
 
-// Every 100 ms: feed the streams whose turn it is (every 500 ms each), and shut the sockets of
-// connections whose request head is overdue.
+// Every 500 ms: feed each stream.
 void HttpServer::Impl::run_pump() {
   auto next_feed = Clock::now();
   std::mutex wait_m;
@@ -527,23 +472,6 @@ void HttpServer::Impl::run_pump() {
       wake.wait_for(l, std::chrono::milliseconds(100));
     }
     const auto now = Clock::now();
-    {
-      std::lock_guard lock(m);
-      const auto deadline = std::chrono::milliseconds(limits.header_timeout_ms);
-      for (auto& [key, conn] : connections)
-        if (!conn.in_request && !conn.shut && conn.fd >= 0 && now - conn.since > deadline) {
-          // Bytes waiting unread in the socket mean the server is behind, not the client: its
-          // loop thread is busy in a handler. Such a connection is looked at again once read.
-          int unread = 0;
-          if (::ioctl(conn.fd, FIONREAD, &unread) == 0 && unread > 0) continue;
-          // MHD sees the end of the stream and closes it. Only if the descriptor still leads to
-          // this connection's peer: never another connection's that reused the number.
-          const sockaddr_storage now_peer = peer_of(conn.fd);
-          if (std::memcmp(&now_peer, &conn.peer, sizeof now_peer) == 0)
-            ::shutdown(conn.fd, SHUT_RDWR), ++closed_for_slow_heads;
-          conn.shut = true;
-        }
-    }
     if (now < next_feed) continue;
     next_feed = now + std::chrono::milliseconds(500);
     std::vector<std::shared_ptr<Stream>> live;
@@ -600,40 +528,83 @@ void HttpServer::set_not_found(HttpHandler handler) {
   impl_->not_found = std::move(handler);
 }
 
+void HttpServer::set_head_check(HeadCheck check) {
+  impl_->head_check = std::move(check);
+}
+
+namespace {
+
+// libmicrohttpd needs a listening socket to run its loops as a pool; connections come only from
+// the front door (MHD_add_connection), so it gets a Unix socket whose name is removed at once:
+// no one can connect to it.
+int unreachable_listen_socket() {
+  char dir[] = "/tmp/settler-http-XXXXXX";
+  if (!::mkdtemp(dir)) return -1;
+  const std::string path = std::string(dir) + "/l";
+  const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  sockaddr_un a{};
+  a.sun_family = AF_UNIX;
+  std::strncpy(a.sun_path, path.c_str(), sizeof a.sun_path - 1);
+  const bool ok =
+      fd >= 0 && ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 && ::listen(fd, 1) == 0;
+  ::unlink(path.c_str());
+  ::rmdir(dir);
+  if (!ok && fd >= 0) ::close(fd);
+  return ok ? fd : -1;
+}
+
+}  // namespace
+
 void HttpServer::start(const std::string& host, int port) {
-  sockaddr_storage addr{};
   // poll(), not epoll: libmicrohttpd 0.9.75's edge-triggered epoll mode missed a client's
   // half-close after a response and kept such connections until the idle timeout (found by
-  // fuzz_http); the connection caps keep poll's sets small.
-  unsigned flags = MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_POLL | MHD_ALLOW_SUSPEND_RESUME;
-  auto* v4 = reinterpret_cast<sockaddr_in*>(&addr);
-  auto* v6 = reinterpret_cast<sockaddr_in6*>(&addr);
-  if (inet_pton(AF_INET, host.c_str(), &v4->sin_addr) == 1) {
-    v4->sin_family = AF_INET;
-    v4->sin_port = htons(uint16_t(port));
-  } else if (inet_pton(AF_INET6, host.c_str(), &v6->sin6_addr) == 1) {
-    v6->sin6_family = AF_INET6;
-    v6->sin6_port = htons(uint16_t(port));
-    flags |= MHD_USE_IPv6;
-  } else {
-    throw std::runtime_error(fmt::format("cannot listen on {}:{} (not an IP address)", host, port));
-  }
+  // fuzz_http); the front door's caps keep poll's sets small.
+  const unsigned flags =
+      MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_POLL | MHD_ALLOW_SUSPEND_RESUME | MHD_USE_ITC;
+  const int listen_fd = unreachable_listen_socket();
+  if (listen_fd < 0)
+    throw std::runtime_error(fmt::format("cannot listen on {}:{} (no socket for the loops: {})",
+                                         host, port, std::strerror(errno)));
   const Impl& l = *impl_;
   impl_->daemon = MHD_start_daemon(
-      flags, uint16_t(port), nullptr, nullptr, &on_request, impl_.get(), MHD_OPTION_SOCK_ADDR,
-      reinterpret_cast<sockaddr*>(&addr), MHD_OPTION_THREAD_POOL_SIZE,
-      unsigned(std::max(1u, l.limits.loop_threads)), MHD_OPTION_CONNECTION_LIMIT,
-      l.limits.max_connections, MHD_OPTION_PER_IP_CONNECTION_LIMIT,
-      l.limits.max_connections_per_client, MHD_OPTION_CONNECTION_TIMEOUT, l.limits.idle_timeout_s,
-      MHD_OPTION_CONNECTION_MEMORY_LIMIT, std::size_t(128 * 1024), MHD_OPTION_NOTIFY_COMPLETED,
-      &on_completed, impl_.get(), MHD_OPTION_NOTIFY_CONNECTION, &on_connection, impl_.get(),
-      MHD_OPTION_STRICT_FOR_CLIENT, 1, MHD_OPTION_UNESCAPE_CALLBACK, &unescape, nullptr,
-      MHD_OPTION_END);
-  if (!impl_->daemon)
+      flags, 0, nullptr, nullptr, &on_request, impl_.get(), MHD_OPTION_LISTEN_SOCKET, listen_fd,
+      MHD_OPTION_THREAD_POOL_SIZE, unsigned(std::max(1u, l.limits.loop_threads)),
+      MHD_OPTION_CONNECTION_LIMIT, l.limits.max_connections + 16, MHD_OPTION_CONNECTION_TIMEOUT,
+      l.limits.idle_timeout_s, MHD_OPTION_CONNECTION_MEMORY_LIMIT, std::size_t(128 * 1024),
+      MHD_OPTION_NOTIFY_COMPLETED, &on_completed, impl_.get(), MHD_OPTION_NOTIFY_CONNECTION,
+      &on_connection, impl_.get(), MHD_OPTION_STRICT_FOR_CLIENT, 1, MHD_OPTION_UNESCAPE_CALLBACK,
+      &unescape, nullptr, MHD_OPTION_END);
+  if (!impl_->daemon) {
+    ::close(listen_fd);
     throw std::runtime_error(
-        fmt::format("cannot listen on {}:{} (in use? another --port)", host, port));
-  const MHD_DaemonInfo* info = MHD_get_daemon_info(impl_->daemon, MHD_DAEMON_INFO_BIND_PORT);
-  impl_->port = info ? info->port : port;
+        fmt::format("cannot listen on {}:{} (the HTTP loops did not start)", host, port));
+  }
+  DoorLimits d;
+  d.head = {l.limits.max_head_bytes, l.limits.max_headers, l.limits.max_query_params,
+            l.limits.max_path_bytes};
+  d.max_waiting = l.limits.max_waiting;
+  d.max_waiting_per_client = l.limits.max_waiting_per_client;
+  d.max_served = l.limits.max_connections;
+  d.max_served_per_client = l.limits.max_connections_per_client;
+  d.header_timeout_ms = l.limits.header_timeout_ms;
+  Impl* impl = impl_.get();
+  impl_->door = std::make_unique<FrontDoor>(
+      d,
+      [impl](HttpRequest& r) {
+        const Route* route = nullptr;
+        return impl->screen(r, &route);
+      },
+      [impl](int fd, const sockaddr* a, socklen_t n) {
+        return MHD_add_connection(impl->daemon, fd, a, n) == MHD_YES;
+      });
+  try {
+    impl_->door->start(host, port);
+  } catch (...) {
+    MHD_stop_daemon(impl_->daemon);
+    impl_->daemon = nullptr;
+    impl_->door.reset();
+    throw;
+  }
   impl_->stopping = false;
   impl_->pump = std::thread([this] { impl_->run_pump(); });
 }
@@ -643,6 +614,7 @@ void HttpServer::stop() {
   impl_->stopping = true;
   impl_->wake.notify_all();
   if (impl_->pump.joinable()) impl_->pump.join();
+  impl_->door->stop();  // no new connection from here on
   // No connection may stay suspended when the daemon stops: end every stream, wake it, and give
   // the loops a moment to send the last chunk.
   std::vector<MHD_Connection*> wake;
@@ -672,20 +644,26 @@ void HttpServer::stop() {
   }
   MHD_stop_daemon(impl_->daemon);
   impl_->daemon = nullptr;
+  impl_->door.reset();
   std::lock_guard lock(impl_->m);
   impl_->streams.clear();
-  impl_->connections.clear();
 }
 
 int HttpServer::port() const {
-  return impl_->port;
+  return impl_->door ? impl_->door->port() : 0;
 }
 
 HttpServer::Counts HttpServer::counts() const {
-  std::lock_guard lock(impl_->m);
   Counts c;
-  c.connections = unsigned(impl_->connections.size());
-  c.closed_for_slow_heads = impl_->closed_for_slow_heads;
+  if (impl_->door) {
+    const FrontDoor::Counts d = impl_->door->counts();
+    c.waiting = d.waiting;
+    c.connections = d.waiting + d.served;
+    c.closed_for_slow_heads = d.closed_for_slow_heads;
+    c.closed_for_room = d.closed_for_room;
+    c.refused_heads = d.refused_heads;
+  }
+  std::lock_guard lock(impl_->m);
   for (const auto& s : impl_->streams) {
     std::lock_guard l(s->m);
     c.streams += s->closed ? 0 : 1;

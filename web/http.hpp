@@ -1,10 +1,12 @@
 // A small HTTP/1.1 server for the service's API and pages, over GNU libmicrohttpd (chosen over
 // cpp-httplib, whose thread-per-connection model let 16 slow or streaming clients hold every
-// worker). One poll loop per loop thread reads every request head, so an idle or slow client
-// holds a socket and a few KiB, never a thread; connections are capped in total and per client
-// address; a request head must arrive within a deadline. Event streams are parked (suspended)
-// between writes and fed by one pump thread. Requests are parsed strictly (see http.cpp), and any
-// exception in a handler becomes a JSON error: nothing a client sends ends the process.
+// worker). A front door (front_door.hpp) accepts every connection and waits for its request
+// head on one poll loop, so an idle or slow client holds a socket and a few bytes, never a
+// thread; it reads the head strictly (request_head.hpp), answers refusals itself from the head
+// alone, and hands whole heads to libmicrohttpd's loop threads, which run the handlers. One
+// request per connection (every answer says Connection: close), so every request passes the
+// front door. Event streams are parked (suspended) between writes and fed by one pump thread.
+// Any exception in a handler becomes a JSON error: nothing a client sends ends the process.
 #pragma once
 
 #include <cstdint>
@@ -21,13 +23,19 @@ namespace settler::web {
 
 struct HttpLimits {
   std::size_t max_body_bytes = 1 << 20;
-  std::size_t max_path_bytes = 4096;         // longer (decoded) paths get 414
-  unsigned max_connections = 256;            // in total; past it a new connection is closed
-  unsigned max_connections_per_client = 32;  // per remote address, the same way
+  std::size_t max_path_bytes = 4096;         // longer paths get 414
+  std::size_t max_head_bytes = 32768;        // longer request heads get 431
+  std::size_t max_headers = 100;             // more header lines: 431
+  std::size_t max_query_params = 256;        // more: 400
+  unsigned max_waiting = 1024;               // connections waiting for their request head, in total
+  unsigned max_waiting_per_client = 32;      // ... per remote address; past either cap the oldest
+                                             // idle one is closed to make room
+  unsigned max_connections = 256;            // requests being served at once; past it 503
+  unsigned max_connections_per_client = 32;  // ... per remote address, the same way
   unsigned max_streams = 64;                 // event streams open at once; 503 past it
   unsigned loop_threads = 4;                 // event loops; handlers run on them
   unsigned idle_timeout_s = 60;              // no byte either way for this long: closed
-  unsigned header_timeout_ms = 10000;        // a request head (or the next one) within this
+  unsigned header_timeout_ms = 10000;        // a request head within this of the connection
 };
 
 using Fields = std::vector<std::pair<std::string, std::string>>;
@@ -95,6 +103,11 @@ class HttpServer {
   // nothing: the generic 500.
   using ErrorMapper = std::function<std::optional<HttpError>(const std::exception&)>;
   void set_error_mapper(ErrorMapper mapper);
+  // Run on every routed request once its head is read, before its body is (a handler's own
+  // checks run after the body): throw HttpError to answer at once (a 401 for a write without
+  // the token never waits for a 1 MiB body).
+  using HeadCheck = std::function<void(const HttpRequest&)>;
+  void set_head_check(HeadCheck check);
 
   // Listens on host:port (port 0: any free one) and serves from background threads; throws
   // std::runtime_error naming host:port if it cannot.
@@ -103,8 +116,11 @@ class HttpServer {
   int port() const;
 
   struct Counts {
-    unsigned connections = 0, streams = 0;
+    unsigned connections = 0, streams = 0;    // connections: waiting for a head or served
+    unsigned waiting = 0;                     // ... of them waiting for their head
     std::uint64_t closed_for_slow_heads = 0;  // since start: heads past the deadline
+    std::uint64_t closed_for_room = 0;        // idle connections closed for a newer one
+    std::uint64_t refused_heads = 0;          // heads answered with an error before any body
   };
   Counts counts() const;
 

@@ -562,9 +562,16 @@ void WebServer::routes() {
   ctx.health = [http] {
     const auto c = http->counts();
     return json{{"connections", c.connections},
+                {"waiting_for_head", c.waiting},
                 {"streams", c.streams},
-                {"closed_for_slow_heads", c.closed_for_slow_heads}};
+                {"closed_for_slow_heads", c.closed_for_slow_heads},
+                {"closed_for_room", c.closed_for_room},
+                {"refused_heads", c.refused_heads}};
   };
+  // Every write needs the token, decided from the head: a refused write never waits for its body.
+  http_->set_head_check([ctx](const HttpRequest& req) {
+    if (req.method != "GET" && req.method != "HEAD") require_token(ctx, req);
+  });
   add_service_routes(*http_, ctx);
   add_campaign_routes(*http_, ctx);
   add_job_routes(*http_, ctx);

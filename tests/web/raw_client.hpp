@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdint>
 #include <stdexcept>
@@ -103,6 +104,14 @@ class RawConnection {
     return closed_;
   }
 
+  // True when the server has closed the connection by now (no waiting).
+  bool closed_now() {
+    pollfd p{fd_, POLLIN, 0};
+    if (::poll(&p, 1, 0) <= 0) return false;
+    char c;
+    return ::recv(fd_, &c, 1, MSG_PEEK | MSG_DONTWAIT) <= 0;
+  }
+
   void close() {
     if (fd_ >= 0) ::close(fd_);
     fd_ = -1;
@@ -121,6 +130,32 @@ inline int status_of(int port, const std::string& request, std::string* response
   const int s = c.status();
   if (response) *response = c.last() + c.read(500);
   return s;
+}
+
+// The body of a GET (Connection: close), read to the end.
+inline std::string body_of_get(int port, const std::string& target) {
+  RawConnection c(port);
+  c.send("GET " + target + " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+  const std::string all = c.read(3000);
+  const auto at = all.find("\r\n\r\n");
+  return at == std::string::npos ? "" : all.substr(at + 4);
+}
+
+// How many status lines ("HTTP/1.x NNN") `text` holds at the start of a line.
+inline int status_lines(const std::string& text) {
+  int n = 0;
+  for (std::size_t at = 0; (at = text.find("HTTP/1.", at)) != std::string::npos; ++at)
+    if ((at == 0 || text[at - 1] == '\n') && at + 12 <= text.size() && text[at + 8] == ' ' &&
+        std::isdigit(static_cast<unsigned char>(text[at + 9])))
+      ++n;
+  return n;
+}
+
+// How often `what` occurs in `text`.
+inline int count_of(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
 }
 
 }  // namespace settler::test

@@ -127,9 +127,10 @@ TEST_F(Hardening, RequestFramingIsStrict) {
             400);
   EXPECT_EQ(body_of(response)["field"], "re") << response;
   EXPECT_EQ(campaigns(), 1);
-  // The token exactly: a trailing space or tab, or another character, is another token. (A NUL
-  // is not tested: libmicrohttpd 0.9.75 ends a header value at a NUL, see docs/WEB.md.)
-  for (const std::string& tail : {std::string(" "), std::string("\t"), std::string("x")}) {
+  // The token exactly: a trailing space or tab, another character or a NUL and more is another
+  // token (or no token at all).
+  for (const std::string& tail :
+       {std::string(" "), std::string("\t"), std::string("x"), std::string("\0junk", 5)}) {
     const std::string req =
         "POST /api/v1/jobs/4/cancel HTTP/1.1\r\nHost: x\r\nConnection: "
         "close\r\nAuthorization: Bearer " +
@@ -273,26 +274,32 @@ TEST_F(Hardening, CapsOnStreamsAndConnectionsAnswerOrCloseAtOnce) {
   fifth.send(get("/api/v1/events?seconds=60"));
   EXPECT_EQ(fifth.status(), 503);
   EXPECT_NE(fifth.last().find("Retry-After"), std::string::npos);
-  // 127.0.0.2 has 4 connections; two more reach its cap; the next one is closed unanswered,
-  // while other addresses are served.
-  RawConnection a(port, "127.0.0.2"), b(port, "127.0.0.2");
+  // 127.0.0.2 has 4 requests being served (its streams); two more reach its cap of 6, and the
+  // next one is answered 503 at once, while other addresses are served.
+  // (Two writes whose head has come and whose body has not: served, and waiting.)
+  std::vector<RawConnection> two;
+  for (int i = 0; i < 2; ++i) {
+    two.emplace_back(port, "127.0.0.2");
+    two.back().send("POST /api/v1/campaigns HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " +
+                    server->token() +
+                    "\r\nContent-Type: application/json\r\nContent-Length: 50\r\n\r\n");
+  }
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   RawConnection over(port, "127.0.0.2");
   over.send(get("/api/v1/health"));
-  EXPECT_EQ(over.status(2000), 0);
+  EXPECT_EQ(over.status(2000), 503);
+  EXPECT_NE(over.last().find("Retry-After"), std::string::npos);
   EXPECT_LT(health_p95_ms(), 100.0);
-  // The total cap: 4 streams + 2 + 34 = 40 connections from many addresses, then one more is
-  // closed; the API answers again as soon as some go.
-  std::vector<RawConnection> many;
-  for (int i = 0; many.size() < 34; ++i)
-    many.emplace_back(port, "127.0.1." + std::to_string(1 + i % 10));
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  RawConnection extra(port, "127.0.2.1");
-  extra.send(get("/api/v1/health"));
-  EXPECT_EQ(extra.status(2000), 0);
-  many.clear();
+  // Idle connections are not requests: 40 from one address and 100 from others stay open
+  // (past the per-address cap of 32 idle ones, the oldest are closed for the newer), and the
+  // API answers.
+  std::vector<RawConnection> idle;
+  for (int i = 0; i < 140; ++i)
+    idle.emplace_back(port, i < 40 ? "127.0.1.1" : "127.0.1." + std::to_string(2 + i % 10));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  EXPECT_EQ(status_of(port, get("/api/v1/health")), 200);
+  EXPECT_LT(health_p95_ms(), 100.0);
+  const json h = json::parse(test::body_of_get(port, "/api/v1/health"));
+  EXPECT_EQ(h["http"]["closed_for_room"], 8) << h.dump();
 }
 
 TEST(HttpDeadline, AClientWhoseHeadArrivedInTimeIsServedWhenTheServerIsBehind) {
@@ -572,4 +579,137 @@ TEST_F(Hardening, LinksAndFifosAreNeitherListedNorReadAnywhere) {
   EXPECT_EQ(status_of(port, get("/api/v1/health")), 200);
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(1));
   EXPECT_EQ(status_of(port, get("/api/v1/jobs/3/observables")), 404);
+}
+
+// Issue 38, 3: an obs-folded Content-Length was ignored and the body read as a second request
+// (three answers to two requests); a folded line glued onto a header name. Refused, once.
+TEST_F(Hardening, FoldedHeadersAreRefusedAndNothingIsSmuggled) {
+  const std::string inner = "GET /api/v1/health HTTP/1.1\r\nHost: x\r\n\r\n";
+  for (const std::string& fold :
+       {"Content-Length:\r\n " + std::to_string(inner.size()) + "\r\n",
+        "X-A: 1\r\n\tContent-Length: " + std::to_string(inner.size()) + "\r\n",
+        "Content-Length: " + std::to_string(inner.size()) + "\r\n Content-Type: text/plain\r\n"}) {
+    RawConnection c(port);
+    c.send(
+        "POST /api/v1/campaigns HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+        "Authorization: Bearer " +
+        server->token() + "\r\n" + fold + "\r\n" + inner + inner);
+    const std::string all = c.read(2000);
+    EXPECT_EQ(all.rfind("HTTP/1.1 400", 0), 0u) << all;
+    EXPECT_NE(all.find("folded"), std::string::npos) << all;
+    EXPECT_EQ(test::status_lines(all), 1) << all;
+  }
+  EXPECT_EQ(campaigns(), 1);
+}
+
+// Issue 38, 11: the 413 by Content-Length, the 401 and the 415 came only once the whole body had
+// arrived; `Expect: 100-continue` with 10 MiB got 100 Continue; a transfer coding other than
+// chunked hung for 60 s. Each is answered now from the head, with no byte of the body sent.
+TEST_F(Hardening, RefusalsAreAnsweredFromTheHeadWithoutWaitingForTheBody) {
+  const std::string token = "Authorization: Bearer " + server->token() + "\r\n";
+  const std::string json_type = "Content-Type: application/json\r\n";
+  struct Case {
+    std::string extra;
+    int status;
+  };
+  const std::vector<Case> cases = {
+      {token + json_type + "Content-Length: 10485760\r\n", 413},
+      {json_type + "Content-Length: 1000\r\n", 401},
+      {token + "Content-Type: text/plain\r\nContent-Length: 1000\r\n", 415},
+      {token + json_type + "Expect: 100-continue\r\nContent-Length: 10485760\r\n", 413},
+      {token + json_type +
+           "Expect: 100-continue\r\nContent-Length: 1000\r\nX: y\r\n"
+           "Expect: fancy\r\n",
+       417},
+      {token + json_type + "Transfer-Encoding: xchunked\r\n", 501},
+      {token + json_type + "Transfer-Encoding: chunked, identity\r\n", 400},
+  };
+  for (const auto& c : cases) {
+    RawConnection conn(port);
+    const auto t0 = std::chrono::steady_clock::now();
+    conn.send("POST /api/v1/campaigns HTTP/1.1\r\nHost: x\r\n" + c.extra + "\r\n");
+    EXPECT_EQ(conn.status(1000), c.status) << c.extra << conn.last();
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 0.5)
+        << c.extra;
+    EXPECT_EQ(conn.last().find("100 Continue"), std::string::npos) << c.extra;
+  }
+  // An acceptable size still gets its 100 Continue, and the request is served.
+  RawConnection ok(port);
+  const std::string body = small_sweep("continued").dump();
+  ok.send("POST /api/v1/campaigns HTTP/1.1\r\nHost: x\r\n" + token + json_type +
+          "Expect: 100-continue\r\nContent-Length: " + std::to_string(body.size()) + "\r\n\r\n");
+  EXPECT_NE(ok.read(1000, "\r\n\r\n").find("HTTP/1.1 100 Continue"), std::string::npos);
+  ok.send(body);
+  EXPECT_EQ(ok.status(3000), 201) << ok.last();
+  EXPECT_EQ(campaigns(), 2);
+}
+
+// Issue 38, 12: libmicrohttpd answered these with the status line and headers twice, closed the
+// connection without a status, or accepted them. One answer each now, and the server lives.
+TEST_F(Hardening, MalformedHeadsGetExactlyOneAnswer) {
+  const std::string post_head = "POST /api/v1/jobs/4/cancel HTTP/1.1\r\nHost: x\r\n";
+  struct Case {
+    std::string request;
+    int status;
+  };
+  std::string empties;
+  for (int i = 0; i < 2000; ++i) empties += '&';
+  const std::vector<Case> cases = {
+      {"GET /api/v1/health HTTP/1.1\r\nConnection: close\r\n\r\n", 400},
+      {"GET /api/v1/health HTTP/1.1\r\nHost : x\r\n\r\n", 400},
+      {post_head + "Content-Length: +5\r\n\r\nhello", 400},
+      {post_head + "Content-Length: 0x2\r\n\r\nhi", 400},
+      {post_head + "Content-Length: -1\r\n\r\n", 400},
+      {post_head + "Content-Length: 2, 2\r\n\r\nhi", 400},
+      {"GET /api/v1/health?" + empties + " HTTP/1.1\r\nHost: x\r\n\r\n", 400},
+      {"GET /api/v1/health HTTP/1.1\nHost: x\n\n", 400},
+      {"GET /api/v1/health HTTP/1.1\r\nHost: x\r\nX-A: a\rb\r\n\r\n", 400},
+      {"GET /api/v1/health HTTP/1.1\r\nHost: x\r\nHost: y\r\n\r\n", 400},
+      {std::string("GET /api/v1/health HTTP/1.1\r\nHost: x\r\nX-A: a\0b\r\n\r\n", 50), 400},
+      {"GET /api/v1/health HTTP/2.0\r\nHost: x\r\n\r\n", 505},
+  };
+  for (const auto& c : cases) {
+    RawConnection conn(port);
+    conn.send(c.request);
+    const std::string all = conn.read(2000);
+    EXPECT_EQ(all.substr(0, 12), "HTTP/1.1 " + std::to_string(c.status)) << c.request << all;
+    EXPECT_EQ(test::status_lines(all), 1) << c.request << all;
+  }
+  EXPECT_EQ(status_of(port, get("/api/v1/health")), 200);
+  orchestrator::Store store(state / "settler.db");
+  EXPECT_EQ(store.job(4)->state, settler::orchestrator::JobState::queued);
+}
+
+// Issue 38, 4: 32 idle sockets from the client's own address, reopened as soon as the server
+// closed them, kept every other local client out; 1 000 idle ones from 40 addresses left no
+// answer in 2 s. Idle connections are the first to go when a cap is reached now.
+TEST_F(Hardening, IdleConnectionsCannotLockOutAClient) {
+  std::atomic<bool> done{false};
+  std::atomic<int> reopened{0};
+  std::thread hog([&] {
+    std::vector<std::unique_ptr<RawConnection>> held;
+    for (int i = 0; i < 32; ++i) held.push_back(std::make_unique<RawConnection>(port));
+    while (!done) {
+      for (auto& h : held)
+        if (h->closed_now()) h = std::make_unique<RawConnection>(port), ++reopened;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const double own = health_p95_ms();
+  done = true;
+  hog.join();
+  EXPECT_LT(own, 1000.0);
+  EXPECT_GT(reopened.load(), 0);  // the hog did hold the address's every idle slot
+  std::vector<RawConnection> idle;
+  for (int i = 0; i < 1000; ++i) idle.emplace_back(port, "127.0.3." + std::to_string(1 + i % 40));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const double many = health_p95_ms();
+  EXPECT_LT(many, 1000.0);
+  const json h = json::parse(test::body_of_get(port, "/api/v1/health"));
+  EXPECT_GE(h["http"]["waiting_for_head"].get<int>(), 990) << h.dump();
+  std::printf(
+      "  /health p95 with 32 reopened idle sockets: %.1f ms (%d reopened); with 1000 "
+      "idle from 40 addresses: %.1f ms\n",
+      own, reopened.load(), many);
 }
