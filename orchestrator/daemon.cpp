@@ -344,7 +344,10 @@ void Daemon::ingest(const Exit& e) {
 // daemon itself keeps running and takes up its work again when writes succeed.
 void Daemon::tick() {
   const auto now = std::chrono::steady_clock::now();
-  if (!health().storage_problem.empty() && now < next_retry_) return;
+  if (!health().storage_problem.empty() && now < next_retry_) {
+    reap();  // (judged at once: a worker that ends while there is no room ended for want of it)
+    return;
+  }
   try {
     tick_once();
     if (!health().storage_problem.empty() && !storage_low()) {
@@ -376,6 +379,14 @@ void Daemon::set_storage_problem(const std::string& problem) {
   write_lock_file();
 }
 
+std::string Daemon::low_storage_text() const {
+  struct statvfs v {};
+  const double free_mib =
+      ::statvfs(o_.state.c_str(), &v) == 0 ? double(v.f_bavail) * double(v.f_frsize) / 1048576 : 0;
+  return fmt::format("{:.1f} MiB free in {}, under the {:.0f} MiB a job needs for its checkpoint",
+                     free_mib, o_.state.string(), double(o_.min_free_bytes) / 1048576);
+}
+
 bool Daemon::storage_low() const {
   struct statvfs v {};
   if (::statvfs(o_.state.c_str(), &v) != 0) return false;
@@ -403,16 +414,28 @@ void Daemon::write_lock_file() {
   }
 }
 
+// The workers that ended, kept to be recorded, each judged now for whether the disk had room.
+void Daemon::reap() {
+  for (const auto& e : executor_->reap()) {
+    exit_storage_low_[e.job] = storage_low() || !health().storage_problem.empty();
+    unrecorded_.push_back(e);
+  }
+}
+
 void Daemon::tick_once() {
+  // The last daemon's jobs first: recovering writes to the store, which a full disk refuses
+  // (a start after a kill -9 on a full disk exited with rc 2, issue 38); then it is retried
+  // here, behind the storage boundary, until it succeeds.
+  if (!recovered_) {
+    recover();
+    recovered_ = true;
+  }
   // Exits the store could not take before go first, in order.
   while (!unrecorded_.empty()) {
     ingest(unrecorded_.front());
     unrecorded_.erase(unrecorded_.begin());
   }
-  for (const auto& e : executor_->reap()) {
-    exit_storage_low_[e.job] = storage_low();  // judged when it exited, not when recorded
-    unrecorded_.push_back(e);
-  }
+  reap();
   while (!unrecorded_.empty()) {
     ingest(unrecorded_.front());
     unrecorded_.erase(unrecorded_.begin());
@@ -439,8 +462,10 @@ void Daemon::tick_once() {
   // A job that is no longer running may be told again when it runs again.
   std::erase_if(told_to_stop_, [&](std::int64_t id) { return !running.count(id); });
   std::erase_if(told_to_drain_, [&](std::int64_t id) { return !running.count(id); });
-  while (!stop_flag && executor_->trouble().empty() && health().storage_problem.empty() &&
-         !storage_low()) {
+  // Too little room for a job's checkpoint: said (in the log once, and in /health) instead of
+  // leaving the queue waiting in silence.
+  if (storage_low()) throw std::runtime_error(low_storage_text());
+  while (!stop_flag && executor_->trouble().empty() && health().storage_problem.empty()) {
     const int free = o_.cores - executor_->busy_cores();
     if (free <= 0) break;
     if (o_.max_jobs > 0 && int(executor_->running()) >= o_.max_jobs) break;
@@ -460,7 +485,6 @@ void Daemon::tick_once() {
 }
 
 int Daemon::run() {
-  recover();
   log(fmt::format("settler serve: state {}, {} cores", o_.state.string(), o_.cores));
   const auto pause = std::chrono::milliseconds(int(o_.poll_seconds * 1000));
   while (!stop_flag) {

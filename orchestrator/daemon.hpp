@@ -76,7 +76,9 @@ class Daemon {
   void tick();
   void tick_once();
   void set_storage_problem(const std::string& problem);
+  void reap();
   bool storage_low() const;
+  std::string low_storage_text() const;
   void write_lock_file();
   void start(const JobRow& j);
   void ingest(const Exit& e);
@@ -91,6 +93,7 @@ class Daemon {
   // told once, not at every pass (a cancelled campaign's job logged 222 lines in 45 s).
   std::set<std::int64_t> told_to_stop_, told_to_drain_;
   bool busy_ = false;             // jobs ran since the queue was last idle
+  bool recovered_ = false;        // the last daemon's running jobs are settled (recover())
   std::string trouble_;           // the executor's last reported trouble
   std::vector<Exit> unrecorded_;  // reaped, not yet stored (the store refused a write)
   std::map<std::int64_t, std::uintmax_t> log_start_;  // job -> its log's size at the start

@@ -439,6 +439,18 @@ TEST(Daemon, AFullDiskDuringAJobLeavesTheDaemonUpAndItRecoversWhenSpaceReturns) 
   EXPECT_EQ(health["ok"], false) << health.dump();
   EXPECT_TRUE(health["storage"].is_object()) << health.dump();
   EXPECT_EQ(health["claiming_jobs"], false);
+  // (The daemon says so as soon as the room is gone: the worker meets the full disk only at its
+  // next checkpoint, and its exit is recorded once there is room.)
+  const auto worker = store.job(1)->pid;
+  ASSERT_TRUE(worker);
+  ASSERT_TRUE(wait_for(
+      [&] {
+        const std::string stat = file_text("/proc/" + std::to_string(*worker) + "/stat");
+        const auto close = stat.rfind(')');
+        return stat.empty() || (close != std::string::npos && stat.substr(close + 2, 1) == "Z");
+      },
+      90s))
+      << file_text(dir / "serve.log");
   // Space returns: the job resumes and finishes, no failure counted.
   fs::remove(filler);
   ASSERT_TRUE(
@@ -503,4 +515,117 @@ TEST(Daemon, AFailedJobsMessageIsItsLastAttemptsOwn) {
   EXPECT_EQ(n, 1u) << j.message;
   const std::string log = file_text(state / "jobs" / key / "log.txt");
   EXPECT_GE(std::count(log.begin(), log.end(), '\n'), 2);  // both attempts wrote there
+}
+
+namespace {
+
+// A tmpfs of `size` mounted on `dir` for this test alone, unmounted at the end.
+struct SmallDisk {
+  fs::path dir;
+  bool mounted = false;
+  SmallDisk(fs::path d, const std::string& size) : dir(std::move(d)) {
+    fs::create_directories(dir);
+    mounted =
+        std::system(("mount -t tmpfs -o size=" + size + " tmpfs '" + dir.string() + "'").c_str()) ==
+        0;
+  }
+  ~SmallDisk() {
+    if (mounted && std::system(("umount -l '" + dir.string() + "'").c_str()) != 0) {
+    }
+  }
+};
+
+json health_of(const fs::path& serve_log, const fs::path& out) {
+  const std::string log = file_text(serve_log);
+  const auto at = log.find("http://127.0.0.1:");
+  if (at == std::string::npos) return json();
+  const std::string cmd =
+      "curl -s http://127.0.0.1:" + std::to_string(std::stoi(log.substr(at + 17))) +
+      "/api/v1/health > '" + out.string() + "'";
+  if (std::system(cmd.c_str()) != 0) return json();
+  return json::parse(file_text(out), nullptr, false);
+}
+
+}  // namespace
+
+// Issue 38, 8: `settler serve` started after a kill -9 on a full disk exited with rc 2 (settling
+// the last daemon's running job wrote to a store that had no room). It starts now, says why in
+// its log and /health, and settles the job once space returns.
+TEST(Daemon, AStartOnAFullDiskAfterAKillWaitsForSpaceAndSaysWhy) {
+  const auto dir = scratch("full-restart-" + std::to_string(::getpid()));
+  SmallDisk disk(dir / "state", "120m");
+  if (!disk.mounted) GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
+  const auto state = disk.dir;
+  const auto sweep = write_sweep(dir, "full", {40}, 20000, 2000);
+  ASSERT_EQ(run_settler({"submit", sweep.string(), "--state", state.string()}, dir / "cli.log"), 0);
+  pid_t daemon =
+      spawn({"serve", "--state", state.string(), "--cores", "1", "--port", "0"}, dir / "serve.log");
+  Store store(state / "settler.db");
+  ASSERT_TRUE(wait_for(
+      [&] {
+        const auto j = store.job(1);
+        return j && j->state == settler::orchestrator::JobState::running &&
+               fs::exists(state / "jobs" / j->key / "checkpoint.h5");
+      },
+      120s))
+      << file_text(dir / "serve.log");
+  ::kill(daemon, SIGKILL);
+  exit_code(daemon);
+  const fs::path filler = state / "filler";
+  if (std::system(
+          ("dd if=/dev/zero of='" + filler.string() + "' bs=1M count=400 2>/dev/null").c_str()) !=
+      0) {
+  }
+  daemon = spawn({"serve", "--state", state.string(), "--cores", "1", "--port", "0"},
+                 dir / "serve2.log");
+  json health;
+  ASSERT_TRUE(wait_for(
+      [&] {
+        health = health_of(dir / "serve2.log", dir / "health.json");
+        return health.is_object() && health.value("ok", true) == false;
+      },
+      60s))
+      << file_text(dir / "serve2.log");
+  EXPECT_EQ(::kill(daemon, 0), 0) << "the daemon exited: " << file_text(dir / "serve2.log");
+  EXPECT_EQ(health["claiming_jobs"], false) << health.dump();
+  EXPECT_NE(file_text(dir / "serve2.log").find("storage: "), std::string::npos);
+  fs::remove(filler);
+  ASSERT_TRUE(
+      wait_for([&] { return store.job(1)->state == settler::orchestrator::JobState::done; }, 240s))
+      << file_text(dir / "serve2.log");
+  EXPECT_EQ(store.job(1)->failures, 0);
+  ::kill(daemon, SIGTERM);
+  EXPECT_EQ(exit_code(daemon), 0);
+}
+
+// Issue 38, 8: below 64 MiB free, jobs stayed queued forever while /health said ok and the log
+// was silent. Both say why now, and the queue moves once there is room.
+TEST(Daemon, TooLittleRoomForAJobIsSaidAndTheQueueMovesOnceThereIsRoom) {
+  const auto dir = scratch("low-room-" + std::to_string(::getpid()));
+  SmallDisk disk(dir / "state", "32m");
+  if (!disk.mounted) GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
+  const auto state = disk.dir;
+  const auto sweep = write_sweep(dir, "low", {40}, 200, 100);
+  ASSERT_EQ(run_settler({"submit", sweep.string(), "--state", state.string()}, dir / "cli.log"), 0);
+  const pid_t daemon =
+      spawn({"serve", "--state", state.string(), "--cores", "1", "--port", "0"}, dir / "serve.log");
+  json health;
+  ASSERT_TRUE(wait_for(
+      [&] {
+        health = health_of(dir / "serve.log", dir / "health.json");
+        return health.is_object() && health.value("ok", true) == false;
+      },
+      60s))
+      << file_text(dir / "serve.log");
+  EXPECT_NE(health.dump().find("MiB free"), std::string::npos) << health.dump();
+  EXPECT_NE(file_text(dir / "serve.log").find("under the 64 MiB a job needs"), std::string::npos)
+      << file_text(dir / "serve.log");
+  Store store(state / "settler.db");
+  EXPECT_EQ(store.job(1)->state, settler::orchestrator::JobState::queued);
+  ASSERT_EQ(std::system(("mount -o remount,size=200m '" + state.string() + "'").c_str()), 0);
+  ASSERT_TRUE(
+      wait_for([&] { return store.job(1)->state == settler::orchestrator::JobState::done; }, 120s))
+      << file_text(dir / "serve.log");
+  ::kill(daemon, SIGTERM);
+  EXPECT_EQ(exit_code(daemon), 0);
 }
