@@ -4,7 +4,9 @@
 # the daemon or a random worker is killed with SIGKILL at random moments, KILLS times (default
 # 100), a checkpoint is damaged (64 KiB of random bytes) a third of the way, and the disk is
 # filled for 15 s half way. At the end every job must be done exactly once, and every job's
-# trajectory.h5 must equal the undisturbed run's bit for bit (h5diff).
+# trajectory.h5 must equal the undisturbed run's bit for bit (h5diff). Throughout the disturbed
+# run, 1 000 idle connections (SETTLER_SOAK_IDLE) and 32 reconnecting ones hold the daemon's
+# port (bench/soak_clients.py), and /health must answer every probe within 1 s.
 #   bash bench/soak.sh [KILLS] [SEED]       (as root: it mounts a tmpfs)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -52,11 +54,18 @@ mount -t tmpfs -o size=400m tmpfs "$state"
 trap 'cp -a "$state" "$work/soak-state" 2>/dev/null; umount -l "$state" 2>/dev/null || true' EXIT
 "$settler" submit "$work/sweep.json" --state "$state" > /dev/null
 daemon_kills=0 worker_kills=0 corrupted=0 disk_full=0
+# One port for every daemon of the run, so that the clients below find each new one.
+port=$(/usr/bin/python3 -c "import socket; s=socket.socket(); s.bind(('127.0.0.1', 0)); print(s.getsockname()[1])")
 start_daemon() {
-  "$settler" serve --state "$state" --cores 2 --port 0 >> "$work/soak.log" 2>&1 &
+  "$settler" serve --state "$state" --cores 2 --port "$port" >> "$work/soak.log" 2>&1 &
   daemon=$!
 }
 start_daemon
+# Throughout: IDLE idle connections from 40 addresses and 32 from 127.0.0.1 that reopen as soon
+# as they are closed, and a health probe every 0.25 s that must be answered within 1 s.
+idle=${SETTLER_SOAK_IDLE:-1000}
+/usr/bin/python3 bench/soak_clients.py "$port" "$idle" 32 > "$work/clients.json" &
+clients=$!
 for ((i = 1; i <= kills; i++)); do
   sleep "$(awk -v r=$RANDOM 'BEGIN { printf "%.2f", 0.5 + 2.5 * r / 32767 }')"
   if [ $i -eq $((kills / 3)) ]; then
@@ -95,6 +104,7 @@ for ((i = 1; i <= kills; i++)); do
 done
 if ! kill -0 $daemon 2>/dev/null; then start_daemon; fi
 wait_done "$state" 3600 || { echo "the disturbed run did not finish"; tail -40 "$work/soak.log"; exit 1; }
+kill -TERM $clients; wait $clients || true
 kill -TERM $daemon; wait $daemon || true
 
 # 3. The ledger.
@@ -117,9 +127,11 @@ for key in $(q "SELECT key FROM jobs"); do
     echo "job $key differs from the undisturbed run: '$a' vs '$b'"
   fi
 done
-rejected=$(cat "$state"/jobs/*/log.txt | grep -c "fails verification" || true)
+rejected=$(cat "$state"/jobs/*/log.txt | grep -c "is not resumed" || true)
 storage=$(grep -c "^storage: " "$work/soak.log" || true)
 attempts=$(q "SELECT COUNT(*) FROM attempts")
 echo "kills survived: $daemon_kills of the daemon, $worker_kills of workers; checkpoints damaged: $corrupted (rejected on resume: $rejected); disk filled: $disk_full time(s) (storage reports: $storage)"
 echo "attempts: $attempts for 8 jobs; jobs lost: $lost, duplicated: $duplicated, results differing from the undisturbed run: $differing"
-[ "$lost" = 0 ] && [ "$duplicated" = 0 ] && [ "$differing" = 0 ]
+echo "clients: $(cat "$work/clients.json")"
+health_failed=$(/usr/bin/python3 -c "import json; print(json.load(open('$work/clients.json'))['failed'])")
+[ "$lost" = 0 ] && [ "$duplicated" = 0 ] && [ "$differing" = 0 ] && [ "$health_failed" = 0 ]

@@ -43,11 +43,15 @@ std::string address_text(const sockaddr* a) {
   return text;
 }
 
-void raise_descriptor_limit() {
+unsigned raise_descriptor_limit() {
   rlimit r{};
-  if (::getrlimit(RLIMIT_NOFILE, &r) != 0 || r.rlim_cur >= r.rlim_max) return;
-  r.rlim_cur = r.rlim_max;
-  ::setrlimit(RLIMIT_NOFILE, &r);
+  if (::getrlimit(RLIMIT_NOFILE, &r) != 0) return 1024;
+  if (r.rlim_cur < r.rlim_max) {
+    const rlim_t was = r.rlim_cur;
+    r.rlim_cur = r.rlim_max;
+    if (::setrlimit(RLIMIT_NOFILE, &r) != 0) r.rlim_cur = was;
+  }
+  return unsigned(std::min<rlim_t>(r.rlim_cur, 1u << 30));
 }
 
 FrontDoor::FrontDoor(DoorLimits limits, Screen screen, HandOff hand_off)
@@ -90,7 +94,11 @@ void FrontDoor::start(const std::string& host, int port) {
                                            : reinterpret_cast<sockaddr_in6*>(&bound)->sin6_port);
   listen_fd_ = fd;
   wake_fd_ = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
-  raise_descriptor_limit();
+  // Waiting connections stay clear of the descriptor limit: the served ones, the job files and
+  // the store need theirs too.
+  const unsigned descriptors = raise_descriptor_limit();
+  limits_.max_waiting =
+      std::max(16u, std::min(limits_.max_waiting, descriptors > 512 ? descriptors - 512 : 16u));
   stopping_ = false;
   loop_ = std::thread([this] { run(); });
 }

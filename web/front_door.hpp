@@ -30,7 +30,7 @@ namespace settler::web {
 
 struct DoorLimits {
   HeadLimits head;
-  unsigned max_waiting = 1024;           // connections waiting for a head, in total
+  unsigned max_waiting = 4096;           // connections waiting for a head, in total
   unsigned max_waiting_per_client = 32;  // ... per remote address
   unsigned max_served = 256;             // requests handed on and not yet closed: past it 503
   unsigned max_served_per_client = 32;
@@ -116,7 +116,7 @@ class FrontDoor {
 std::string address_text(const sockaddr* a);
 
 // Raises this process's soft limit on open descriptors to its hard limit (idle connections hold
-// one each; 1 024, the usual soft limit, is too few for the caps above).
-void raise_descriptor_limit();
+// one each; 1 024, the usual soft limit, is too few for the caps above) and returns it.
+unsigned raise_descriptor_limit();
 
 }  // namespace settler::web

@@ -27,7 +27,8 @@ struct HttpLimits {
   std::size_t max_head_bytes = 32768;        // longer request heads get 431
   std::size_t max_headers = 100;             // more header lines: 431
   std::size_t max_query_params = 256;        // more: 400
-  unsigned max_waiting = 1024;               // connections waiting for their request head, in total
+  unsigned max_waiting = 4096;               // connections waiting for their request head, in all
+                                             // (at most the descriptor limit less 512)
   unsigned max_waiting_per_client = 32;      // ... per remote address; past either cap the oldest
                                              // idle one is closed to make room
   unsigned max_connections = 256;            // requests being served at once; past it 503
