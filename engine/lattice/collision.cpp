@@ -52,7 +52,7 @@ TrtRates trt_rates(const CollisionConfig& c) {
 
 MrtRates effective_mrt_rates(const CollisionConfig& c) {
   MrtRates r = c.mrt;
-  if (c.mrt_magic_q) r.s_q = 1.0 / (3.0 / 16.0 / (c.tau - 0.5) + 0.5);
+  if (c.mrt_magic_q) r.s_q = 1.0 / (c.trt_magic / (c.tau - 0.5) + 0.5);
   return r;
 }
 

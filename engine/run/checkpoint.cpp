@@ -67,8 +67,33 @@ std::optional<std::string> checkpoint_problem(const fs::path& path) {
   return io::verify_sealed_file(path);
 }
 
+namespace {
+
+// `doc` without the object keys whose value is the baseline's at the same place.
+nlohmann::json without_baseline(const nlohmann::json& doc, const nlohmann::json& baseline) {
+  if (!doc.is_object() || !baseline.is_object()) return doc;
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& [k, v] : doc.items()) {
+    const auto b = baseline.find(k);
+    if (b == baseline.end()) {
+      out[k] = v;
+    } else if (v != *b) {
+      nlohmann::json inner = without_baseline(v, *b);
+      if (!(inner.is_object() && inner.empty())) out[k] = std::move(inner);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string scene_identity_of(const nlohmann::json& written) {
+  static const nlohmann::json baseline = scene::to_json(scene::Scene{});
+  return fnv1a64_hex(without_baseline(written, baseline).dump());
+}
+
 std::string scene_identity(const scene::Scene& s) {
-  return fnv1a64_hex(scene::to_json(s).dump());
+  return scene_identity_of(scene::to_json(s));
 }
 
 std::optional<std::string> checkpoint_scene(const fs::path& path) {

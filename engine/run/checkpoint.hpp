@@ -25,10 +25,12 @@ struct CheckpointDamaged : std::runtime_error {
 std::optional<std::string> checkpoint_problem(const std::filesystem::path& path);
 
 // The identity of the scene a checkpoint was written for (under the seal): the hash of its
-// canonical JSON, as result.json's scene_hash. A job's checkpoint copied into another job's
-// directory was resumed there and stored with the wrong labels (issue 38); checkpoints written
-// before it carry none (nothing).
+// canonical JSON less every value a default scene has (so a key added later, at its default,
+// leaves the identity of a scene written before it as it was), as result.json's scene_hash. A
+// job's checkpoint copied into another job's directory was resumed there and stored with the
+// wrong labels (issue 38); checkpoints written before it carry none (nothing).
 std::string scene_identity(const scene::Scene& s);
+std::string scene_identity_of(const nlohmann::json& written);  // of a written scene document
 std::optional<std::string> checkpoint_scene(const std::filesystem::path& path);
 
 template <class T>

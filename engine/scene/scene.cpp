@@ -135,7 +135,11 @@ const Section<Fidelity>& fidelity_table() {
                              }});
     declare_lattice_keys(s, &Fidelity::collision, &Fidelity::precision, &Fidelity::interpolation);
     s.boolean("mrt_magic_q", &Fidelity::mrt_magic_q,
-              "MRT: tie s_q to tau (Lambda = 3/16) so that walls sit mid-link at any tau")
+              "MRT: tie s_q to tau (by trt_magic's Lambda) so that walls sit mid-link at any "
+              "tau")
+        .number("trt_magic", &Fidelity::trt_magic, Range::between(0.01, 10),
+                "TRT's magic parameter Lambda (MRT's too, with mrt_magic_q): 3/16 puts "
+                "bounce-back walls mid-link, 1/4 is the most stable for advection")
         .choice("momentum_exchange", &Fidelity::exchange, "")
         .boolean("force_averaging", &Fidelity::force_averaging, "")
         .integer("impulse_relaxation", &Fidelity::impulse_relaxation, 1, 1000, "")
@@ -752,6 +756,7 @@ lattice::FluidConfig fluid_config(const Scene& s) {
   cfg.collision.kind = s.fidelity.collision;
   cfg.collision.tau = lattice::tau_from_viscosity(s.viscosity);
   cfg.collision.mrt_magic_q = s.fidelity.mrt_magic_q;
+  cfg.collision.trt_magic = s.fidelity.trt_magic;
   for (int f = 0; f < 6; ++f) {
     cfg.boundaries.faces[f].kind = s.faces[f];
     cfg.boundaries.faces[f].velocity = s.face_flow[f].velocity;

@@ -45,6 +45,9 @@ struct Fidelity {
   // any tau; off: d'Humieres' fixed s_q = 1.2. Near contact at tau 0.52 it cuts the lattice's own
   // over-resistance from 7.7x to 2.1x the exact force (docs/CONTACTS.md).
   bool mrt_magic_q = false;
+  // TRT's magic parameter Lambda (and MRT's, with mrt_magic_q): 3/16 puts bounce-back walls
+  // mid-link; 1/4 is the most stable one for advection (Ginzburg et al. 2008).
+  double trt_magic = 3.0 / 16.0;
   lattice::Precision precision = lattice::Precision::single;
   coupling::Interpolation interpolation = coupling::Interpolation::quadratic;
   coupling::MomentumExchange exchange = coupling::MomentumExchange::galilean;

@@ -260,6 +260,28 @@ TEST(Run, ADamagedCheckpointIsSetAsideAndTheRunStartsAgain) {
 // stored done with wrong labels. A checkpoint names its scene under the seal now: another scene's
 // is set aside like a damaged one, the run starts again from step 0, and the rejection is kept
 // by the later attempt that resumes (it said checkpoint_rejected: null).
+// A key added to the scene later (here fidelity.trt_magic, at its default) must not change the
+// identity of a scene written before it existed: a job in flight across an upgrade would lose
+// its checkpoint. A value that differs from the default does change it.
+TEST(Run, ASceneIdentityIgnoresKeysAtTheirDefault) {
+  scene::TwoDiskParameters p;
+  p.istar = 0.0286;
+  p.re = 30;
+  p.deq = 8;
+  const nlohmann::json now = scene::to_json(scene::two_disk_scene(p));
+  nlohmann::json before = now;
+  ASSERT_TRUE(before["fidelity"].contains("trt_magic"));
+  before["fidelity"].erase("trt_magic");
+  EXPECT_EQ(run::scene_identity_of(before), run::scene_identity_of(now));
+  EXPECT_EQ(run::scene_identity_of(now), run::scene_identity(scene::two_disk_scene(p)));
+  nlohmann::json other = now;
+  other["fidelity"]["trt_magic"] = 0.25;
+  EXPECT_NE(run::scene_identity_of(other), run::scene_identity_of(now));
+  other = now;
+  other["bodies"][0]["density"] = 1.5;
+  EXPECT_NE(run::scene_identity_of(other), run::scene_identity_of(now));
+}
+
 TEST(Run, AnotherScenesCheckpointIsSetAsideAndTheRejectionIsKept) {
   const auto s = checkpointed_pair();
   auto other = s;
