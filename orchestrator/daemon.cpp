@@ -49,9 +49,9 @@ std::string utc_now() {
 
 // What an error message says when the disk, not the job, is at fault.
 bool mentions_storage_error(const std::string& m) {
-  for (const char* s :
-       {"No space left", "disk is full", "Read-only file system", "Input/output error",
-        "disk I/O error", "readonly database", "attempt to write a readonly"})
+  for (const char* s : {"No space left", "disk is full", "Read-only file system",
+                        "Input/output error", "disk I/O error", "readonly database",
+                        "attempt to write a readonly", "MiB a job needs for its checkpoint"})
     if (m.find(s) != std::string::npos) return true;
   return false;
 }
@@ -417,7 +417,7 @@ void Daemon::write_lock_file() {
 // The workers that ended, kept to be recorded, each judged now for whether the disk had room.
 void Daemon::reap() {
   for (const auto& e : executor_->reap()) {
-    exit_storage_low_[e.job] = storage_low() || !health().storage_problem.empty();
+    exit_storage_low_[e.job] = storage_low() || mentions_storage_error(health().storage_problem);
     unrecorded_.push_back(e);
   }
 }
@@ -503,15 +503,20 @@ int Daemon::run() {
   // Drain: every worker checkpoints and stops; their jobs return to the queue.
   log(fmt::format("settler serve: stopping; draining {} worker(s)", executor_->running()));
   for (const auto& j : store_->jobs("", JobState::running)) executor_->drain(j.id);
-  while (executor_->running() > 0) {
-    for (const auto& e : executor_->reap()) {
+  // Exits kept from a storage problem go first, then the drained workers' as they come.
+  bool first = true;
+  while (first || executor_->running() > 0) {
+    if (!first) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    first = false;
+    reap();
+    for (const auto& e : unrecorded_) {
       try {
         ingest(e);
       } catch (const std::exception& x) {  // the next start's recovery records it
         log(fmt::format("job {}: not recorded ({}); the next settler serve will", e.job, x.what()));
       }
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    unrecorded_.clear();
   }
   log("settler serve: stopped");
   stop_flag = 0;

@@ -80,6 +80,9 @@ void FrontDoor::start(const std::string& host, int port) {
   const int fd = ::socket(addr.ss_family, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   const int one = 1;
   if (fd >= 0) ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+  // An IPv6 address is that address only, as before the door (not IPv4 as well).
+  if (fd >= 0 && addr.ss_family == AF_INET6)
+    ::setsockopt(fd, IPPROTO_IPV6, IPV6_V6ONLY, &one, sizeof one);
   if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&addr), len) != 0 ||
       ::listen(fd, 1024) != 0) {
     const int err = errno;
@@ -97,8 +100,9 @@ void FrontDoor::start(const std::string& host, int port) {
   // Waiting connections stay clear of the descriptor limit: the served ones, the job files and
   // the store need theirs too.
   const unsigned descriptors = raise_descriptor_limit();
-  limits_.max_waiting =
-      std::max(16u, std::min(limits_.max_waiting, descriptors > 512 ? descriptors - 512 : 16u));
+  const unsigned others = limits_.max_served + unsigned(kMaxClosing) + 512;
+  limits_.max_waiting = std::max(
+      16u, std::min(limits_.max_waiting, descriptors > others ? descriptors - others : 16u));
   stopping_ = false;
   loop_ = std::thread([this] { run(); });
 }
@@ -147,7 +151,7 @@ void FrontDoor::run() {
     // Heads first: a head that has arrived is read before a newer connection can make room.
     const std::size_t nw = waiting_.size(), nc = closing_.size();
     for (std::size_t i = 0; i < nw; ++i)
-      if (fds[2 + i].revents) read_head(i);
+      if (fds[2 + i].revents) read_head(i, fds[2 + i].revents);
     for (std::size_t i = 0; i < nc; ++i)
       if (fds[2 + nw + i].revents) drain(i);
     std::erase_if(waiting_, [](const Waiting& w) { return w.fd < 0; });
@@ -181,11 +185,16 @@ void FrontDoor::accept_new() {
     if (from_client >= limits_.max_waiting_per_client) make_room(w.client);
     if (waiting_.size() >= limits_.max_waiting) make_room("");
     waiting_.push_back(std::move(w));
+    // Its head may be there already (a client sends it with the connection): read at once, so
+    // that it is served before any newer connection can make room.
+    read_head(waiting_.size() - 1, 0);
+    if (waiting_.back().fd < 0) waiting_.pop_back();
   }
 }
 
-// Closes the oldest idle connection (of `client`, or of anyone for ""): one that has sent no
-// byte if there is one, else the oldest. False when there was none.
+// Closes the oldest connection still waiting for its head (of `client`, or of anyone for "").
+// The oldest, not the one that has sent least: a connection just accepted has sent nothing yet,
+// and its head may be on its way (found by review). False when there was none.
 bool FrontDoor::make_room(const std::string& client) {
   std::size_t best = waiting_.size();
   for (std::size_t i = 0; i < waiting_.size(); ++i) {
@@ -195,8 +204,7 @@ bool FrontDoor::make_room(const std::string& client) {
       best = i;
       continue;
     }
-    const Waiting& b = waiting_[best];
-    if ((w.seen == 0) != (b.seen == 0) ? w.seen == 0 : w.since < b.since) best = i;
+    if (w.since < waiting_[best].since) best = i;
   }
   if (best == waiting_.size()) return false;
   ::close(waiting_[best].fd);
@@ -211,7 +219,7 @@ void FrontDoor::drop_waiting(std::size_t i) {
   waiting_[i].fd = -1;
 }
 
-void FrontDoor::read_head(std::size_t i) {
+void FrontDoor::read_head(std::size_t i, short events) {
   Waiting& w = waiting_[i];
   thread_local std::string buf;
   buf.resize(limits_.head.max_head_bytes + 8);
@@ -220,8 +228,8 @@ void FrontDoor::read_head(std::size_t i) {
   if (n <= 0) return drop_waiting(i);  // closed (or failed) before a whole head
   HeadRead head = read_request_head(std::string_view(buf.data(), std::size_t(n)), limits_.head);
   if (head.status == HeadRead::kIncomplete) {
-    if (std::size_t(n) == w.seen) return drop_waiting(i);  // the client's end closed mid-head
-    w.seen = std::size_t(n);
+    // The client's end closed (or failed) before a whole head: nothing more can come.
+    if (events & (POLLRDHUP | POLLHUP | POLLERR)) return drop_waiting(i);
     set_low_water(w.fd, int(n) + 1);  // readable again only once more bytes have come
     return;
   }

@@ -6,8 +6,9 @@
 // obs-fold never waits for a body), with one status line, and the socket drained a moment
 // before it is closed so the client reads the answer.
 // Connections waiting for their head are capped in total and per client address; when a cap is
-// reached the oldest idle one (no byte sent yet, else the oldest) is closed to make room, so 32
-// sockets that reconnect whenever they are closed cannot keep a client off (issue 38, 4).
+// reached the oldest of them is closed to make room, and a head that has arrived is read before
+// newer connections are accepted, so sockets that reconnect whenever they are closed cannot keep
+// a client off (issue 38, 4).
 #pragma once
 
 #include "http.hpp"
@@ -30,9 +31,9 @@ namespace settler::web {
 
 struct DoorLimits {
   HeadLimits head;
-  unsigned max_waiting = 4096;           // connections waiting for a head, in total
-  unsigned max_waiting_per_client = 32;  // ... per remote address
-  unsigned max_served = 256;             // requests handed on and not yet closed: past it 503
+  unsigned max_waiting = 4096;            // connections waiting for a head, in total
+  unsigned max_waiting_per_client = 256;  // ... per remote address
+  unsigned max_served = 256;              // requests handed on and not yet closed: past it 503
   unsigned max_served_per_client = 32;
   unsigned header_timeout_ms = 10000;  // a head within this of the connection, else closed
 };
@@ -66,7 +67,7 @@ class FrontDoor {
   struct Counts {
     unsigned waiting = 0, served = 0;
     std::uint64_t closed_for_slow_heads = 0;  // heads past the deadline
-    std::uint64_t closed_for_room = 0;        // idle connections closed for a newer one
+    std::uint64_t closed_for_room = 0;        // waiting connections closed for a newer one
     std::uint64_t refused_heads = 0;          // answered here with an error
   };
   Counts counts() const;
@@ -79,7 +80,6 @@ class FrontDoor {
     socklen_t len = 0;
     std::string client;
     Clock::time_point since;
-    std::size_t seen = 0;  // head bytes received so far
   };
   struct Closing {
     int fd = -1;
@@ -90,7 +90,7 @@ class FrontDoor {
   void run();
   void accept_new();
   bool make_room(const std::string& client);
-  void read_head(std::size_t i);
+  void read_head(std::size_t i, short events);
   void answer_and_close(int fd, const Refusal& r, bool head_only);
   void drain(std::size_t i);
   void close_overdue();

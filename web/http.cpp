@@ -138,7 +138,8 @@ struct Stream {
 struct Pending {
   HttpRequest request;
   const Route* route = nullptr;
-  std::optional<Refusal> refused;  // answered at the last call, body discarded
+  std::optional<Refusal> refused;          // answered at the last call, body discarded
+  Clock::time_point since = Clock::now();  // the head's arrival, for the body's deadline
 };
 
 }  // namespace
@@ -290,6 +291,9 @@ MHD_Result handle_request(void* cls, MHD_Connection* c, const char* url, const c
     return MHD_YES;
   }
   if (*upload_data_size > 0) {
+    // A body that trickles in holds one of the served slots: it has body_timeout_s in all
+    // (with the idle timeout between bytes, at most their sum).
+    if (Clock::now() - p->since > std::chrono::seconds(impl.limits.body_timeout_s)) return MHD_NO;
     if (!p->refused) {
       if (p->request.body.size() + *upload_data_size > impl.limits.max_body_bytes)
         p->refused =
@@ -569,11 +573,16 @@ void HttpServer::start(const std::string& host, int port) {
   impl_->daemon = MHD_start_daemon(
       flags, 0, nullptr, nullptr, &on_request, impl_.get(), MHD_OPTION_LISTEN_SOCKET, listen_fd,
       MHD_OPTION_THREAD_POOL_SIZE, unsigned(std::max(1u, l.limits.loop_threads)),
-      MHD_OPTION_CONNECTION_LIMIT, l.limits.max_connections + 16, MHD_OPTION_CONNECTION_TIMEOUT,
-      l.limits.idle_timeout_s, MHD_OPTION_CONNECTION_MEMORY_LIMIT, std::size_t(128 * 1024),
-      MHD_OPTION_NOTIFY_COMPLETED, &on_completed, impl_.get(), MHD_OPTION_NOTIFY_CONNECTION,
-      &on_connection, impl_.get(), MHD_OPTION_STRICT_FOR_CLIENT, 1, MHD_OPTION_UNESCAPE_CALLBACK,
-      &unescape, nullptr, MHD_OPTION_END);
+      // Per loop thread, libmicrohttpd splits this limit, and past a thread's share it took a
+      // lock it never gave back (0.9.75; fixed upstream in 1.0.0): one thread deadlocked with
+      // its connections, found by review. The front door caps the total, so no thread's share
+      // may be reachable: each is the whole.
+      MHD_OPTION_CONNECTION_LIMIT,
+      (l.limits.max_connections + 16) * std::max(1u, l.limits.loop_threads),
+      MHD_OPTION_CONNECTION_TIMEOUT, l.limits.idle_timeout_s, MHD_OPTION_CONNECTION_MEMORY_LIMIT,
+      std::size_t(128 * 1024), MHD_OPTION_NOTIFY_COMPLETED, &on_completed, impl_.get(),
+      MHD_OPTION_NOTIFY_CONNECTION, &on_connection, impl_.get(), MHD_OPTION_STRICT_FOR_CLIENT, 1,
+      MHD_OPTION_UNESCAPE_CALLBACK, &unescape, nullptr, MHD_OPTION_END);
   if (!impl_->daemon) {
     ::close(listen_fd);
     throw std::runtime_error(

@@ -29,14 +29,15 @@ struct HttpLimits {
   std::size_t max_query_params = 256;        // more: 400
   unsigned max_waiting = 4096;               // connections waiting for their request head, in all
                                              // (at most the descriptor limit less 512)
-  unsigned max_waiting_per_client = 32;      // ... per remote address; past either cap the oldest
-                                             // idle one is closed to make room
+  unsigned max_waiting_per_client = 256;     // ... per remote address; past either cap the
+                                             // oldest waiting one is closed to make room
   unsigned max_connections = 256;            // requests being served at once; past it 503
   unsigned max_connections_per_client = 32;  // ... per remote address, the same way
   unsigned max_streams = 64;                 // event streams open at once; 503 past it
   unsigned loop_threads = 4;                 // event loops; handlers run on them
-  unsigned idle_timeout_s = 60;              // no byte either way for this long: closed
-  unsigned header_timeout_ms = 10000;        // a request head within this of the connection
+  unsigned idle_timeout_s = 20;              // no byte either way for this long: closed
+  unsigned body_timeout_s = 30;        // a request body whole within this of its head, else closed
+  unsigned header_timeout_ms = 10000;  // a request head within this of the connection
 };
 
 using Fields = std::vector<std::pair<std::string, std::string>>;

@@ -1,9 +1,10 @@
 // The strict request-head reader (see request_head.hpp). What it refuses, each by name:
 //   400  a bare LF or bare CR; an obs-folded line; a header name that is not a token (`Host :`);
-//        a control byte in a value; a request line that is not `METHOD SP /target SP HTTP/1.x`;
-//        a missing or second Host (HTTP/1.1); a second Content-Length, or one that is not plain
-//        digits (`+5`, `0x2`, `-1`, `2, 2`); Content-Length with Transfer-Encoding; a
-//        Transfer-Encoding in which chunked is not the only coding; too many query pieces
+//        a control byte in a value, or whitespace after it; more than four empty lines first; a
+//        request line that is not `METHOD SP /target SP HTTP/1.x`; a missing or second Host
+//        (HTTP/1.1); a second Content-Length, or one that is not plain digits (`+5`, `0x2`, `-1`,
+//        `2, 2`); Content-Length with Transfer-Encoding; a Transfer-Encoding in which chunked is
+//        not the only coding; too many query pieces
 //   414  a target longer than max_path_bytes
 //   417  an Expect other than 100-continue
 //   431  a head past max_head_bytes, or past max_headers lines
@@ -126,7 +127,13 @@ std::optional<HttpError> read_header_line(std::string_view line, HttpRequest& r)
   if (!is_token(name))
     return HttpError(400, fmt::format("header name '{}' is not a token (no spaces before ':')",
                                       std::string(name.substr(0, 64))));
-  const std::string_view value = trim(line.substr(colon + 1));
+  std::string_view value = line.substr(colon + 1);
+  while (!value.empty() && (value.front() == ' ' || value.front() == '\t')) value.remove_prefix(1);
+  // Trailing whitespace is refused, not trimmed: libmicrohttpd, which reads the head again,
+  // keeps it, and a value the two read differently (`Content-Length: 2 `) brought back its
+  // doubled 400 (found by review).
+  if (!value.empty() && (value.back() == ' ' || value.back() == '\t'))
+    return HttpError(400, fmt::format("header {}: whitespace after its value", name));
   for (const char c : value) {
     const auto u = static_cast<unsigned char>(c);
     if ((u < 0x20 && c != '\t') || u == 0x7F)
@@ -181,6 +188,7 @@ HeadRead read_request_head(std::string_view bytes, const HeadLimits& limits) {
   // Empty lines before the request line are ignored (RFC 9112 2.2).
   std::size_t start = 0;
   while (bytes.substr(start, 2) == "\r\n") start += 2;
+  if (start > 8) return refuse(400, "more than four empty lines before the request line");
   const std::string_view b = bytes.substr(start);
   std::string bad;
   const std::size_t end = head_end(b.substr(0, limits.max_head_bytes), bad);

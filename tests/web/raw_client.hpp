@@ -141,6 +141,17 @@ inline std::string body_of_get(int port, const std::string& target) {
   return at == std::string::npos ? "" : all.substr(at + 4);
 }
 
+// Polls `ok` every 20 ms for up to `timeout_ms`; true once it holds.
+template <class F>
+bool wait_for_condition(F ok, int timeout_ms) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  while (std::chrono::steady_clock::now() < end) {
+    if (ok()) return true;
+    ::usleep(20000);
+  }
+  return ok();
+}
+
 // How many status lines ("HTTP/1.x NNN") `text` holds at the start of a line.
 inline int status_lines(const std::string& text) {
   int n = 0;

@@ -23,7 +23,7 @@ int refused(const std::string& bytes, HeadLimits limits = {}) {
 TEST(RequestHead, AWholeHeadIsReadWithItsQueryDecodedAndItsLength) {
   const std::string head =
       "GET /api/v1/jobs?campaign=a%20b&state=done+x&flag HTTP/1.1\r\nHost: x\r\n"
-      "X-Thing:   spaced value \t\r\n\r\n";
+      "X-Thing:   spaced value\r\n\r\n";
   const HeadRead r = read("\r\n" + head + "BODY");
   ASSERT_EQ(r.status, HeadRead::kComplete);
   EXPECT_EQ(r.head_bytes, head.size() + 2);
@@ -86,6 +86,9 @@ TEST(RequestHead, EachMalformedHeadIsRefusedWithItsStatus) {
       {"POST / HTTP/1.1\r\n" + h + "Transfer-Encoding: gzip, chunked\r\n\r\n", 400},
       {"POST / HTTP/1.0\r\nTransfer-Encoding: chunked\r\n\r\n", 400},
       {"POST / HTTP/1.1\r\n" + h + "Expect: 200-ok\r\n\r\n", 417},
+      {"POST / HTTP/1.1\r\n" + h + "Content-Length: 2 \r\n\r\n", 400},        // trailing space
+      {"GET / HTTP/1.1\r\n" + h + "Authorization: Bearer t\t\r\n\r\n", 400},  // and tab
+      {"\r\n\r\n\r\n\r\n\r\nGET / HTTP/1.1\r\n" + h + "\r\n", 400},           // five empty lines
   };
   for (const auto& c : cases) EXPECT_EQ(refused(c.bytes), c.status) << c.bytes;
   // A bad line ending is refused as soon as it is seen, before the head is whole.

@@ -262,6 +262,7 @@ TEST_F(Hardening, CapsOnStreamsAndConnectionsAnswerOrCloseAtOnce) {
   l.max_streams = 4;
   l.max_connections_per_client = 6;
   l.max_connections = 40;
+  l.max_waiting_per_client = 32;
   start(l);
   // Streams past the cap: 503 with Retry-After, at once.
   std::vector<RawConnection> streams;
@@ -683,24 +684,69 @@ TEST_F(Hardening, MalformedHeadsGetExactlyOneAnswer) {
 // Issue 38, 4: 32 idle sockets from the client's own address, reopened as soon as the server
 // closed them, kept every other local client out; 1 000 idle ones from 40 addresses left no
 // answer in 2 s. Idle connections are the first to go when a cap is reached now.
-TEST_F(Hardening, IdleConnectionsCannotLockOutAClient) {
+namespace {
+
+// `n` idle sockets from `source`, each reopened as soon as the server closes it, until destroyed.
+struct ReconnectingHog {
   std::atomic<bool> done{false};
   std::atomic<int> reopened{0};
-  std::thread hog([&] {
-    std::vector<std::unique_ptr<RawConnection>> held;
-    for (int i = 0; i < 32; ++i) held.push_back(std::make_unique<RawConnection>(port));
-    while (!done) {
-      for (auto& h : held)
-        if (h->closed_now()) h = std::make_unique<RawConnection>(port), ++reopened;
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  std::thread t;
+  ReconnectingHog(int port, int n, const std::string& source = "127.0.0.1") {
+    t = std::thread([this, port, n, source] {
+      std::vector<std::unique_ptr<RawConnection>> held;
+      for (int i = 0; i < n; ++i) held.push_back(std::make_unique<RawConnection>(port, source));
+      while (!done) {
+        for (auto& h : held)
+          if (h->closed_now()) h = std::make_unique<RawConnection>(port, source), ++reopened;
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+      }
+    });
+  }
+  ~ReconnectingHog() {
+    done = true;
+    t.join();
+  }
+};
+
+}  // namespace
+
+TEST_F(Hardening, IdleConnectionsCannotLockOutAClient) {
+  // 32 from the client's own address, under the default caps: the client's requests are served,
+  // also those whose head comes a moment after the connection (5 or 50 ms: a browser, a
+  // loaded machine).
+  double own = 0;
+  int delayed_ok = 0;
+  {
+    ReconnectingHog hog(port, 32);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    own = health_p95_ms();
+    for (int i = 0; i < 20; ++i) {
+      RawConnection c(port);
+      std::this_thread::sleep_for(std::chrono::milliseconds(i % 2 ? 5 : 50));
+      c.send(get("/api/v1/health"));
+      delayed_ok += c.status(2000) == 200;
     }
-  });
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  const double own = health_p95_ms();
-  done = true;
-  hog.join();
+  }
   EXPECT_LT(own, 1000.0);
-  EXPECT_GT(reopened.load(), 0);  // the hog did hold the address's every idle slot
+  EXPECT_EQ(delayed_ok, 20);
+  // The same with the address's cap at 32, which the hog fills: each new connection closes the
+  // oldest waiting one, whose owner reopens it at once, and a head sent with its connection is
+  // still read first.
+  server->stop();
+  web::HttpLimits l;
+  l.max_waiting_per_client = 32;
+  start(l);
+  double capped = 0;
+  int reopened = 0;
+  {
+    ReconnectingHog hog(port, 32);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    capped = health_p95_ms();
+    reopened = hog.reopened;
+  }
+  EXPECT_LT(capped, 1000.0);
+  EXPECT_GT(reopened, 0);  // the hog did fill the address's cap
+  // 1 000 idle from 40 addresses, all held.
   std::vector<RawConnection> idle;
   for (int i = 0; i < 1000; ++i) idle.emplace_back(port, "127.0.3." + std::to_string(1 + i % 40));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -709,7 +755,60 @@ TEST_F(Hardening, IdleConnectionsCannotLockOutAClient) {
   const json h = json::parse(test::body_of_get(port, "/api/v1/health"));
   EXPECT_GE(h["http"]["waiting_for_head"].get<int>(), 990) << h.dump();
   std::printf(
-      "  /health p95 with 32 reopened idle sockets: %.1f ms (%d reopened); with 1000 "
-      "idle from 40 addresses: %.1f ms\n",
-      own, reopened.load(), many);
+      "  /health p95 beside 32 reopening idle sockets of its own address: %.1f ms (20 of "
+      "20 delayed heads served), %.1f ms with that address's cap filled (%d reopened); "
+      "beside 1000 idle from 40 addresses: %.1f ms\n",
+      own, capped, reopened, many);
+}
+
+// Found by review of the front door: libmicrohttpd 0.9.75 splits its connection limit across its
+// loop threads and, past one thread's share, took a lock it never gave back; the thread hung
+// with its connections, whose slots never came back, and stop() never returned. Every served
+// slot held at once must come back when its client goes.
+TEST_F(Hardening, EveryServedSlotComesBackWhenItsClientGoes) {
+  std::vector<RawConnection> held;
+  const std::string head = "POST /api/v1/campaigns HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " +
+                           server->token() +
+                           "\r\nContent-Type: application/json\r\nContent-Length: 100\r\n\r\n";
+  // (This holds the property; it does not make the deadlock itself, which needed descriptors
+  // arranged to load one loop thread past its share: the review's harness did, this test does
+  // not, and passes with the old limit too.)
+  for (int i = 0; i < 256; ++i) {
+    held.emplace_back(port, "127.0.6." + std::to_string(1 + i % 8));
+    held.back().send(head);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  EXPECT_EQ(status_of(port, get("/api/v1/health")), 503);  // every served slot is taken
+  held.clear();
+  ASSERT_TRUE(test::wait_for_condition(
+      [&] { return status_of(port, get("/api/v1/health")) == 200; }, 5000));
+  json h;
+  EXPECT_TRUE(test::wait_for_condition(
+      [&] {
+        h = json::parse(test::body_of_get(port, "/api/v1/health"));
+        return h["http"]["connections"].get<int>() <= 1;
+      },
+      5000))
+      << h.dump();
+}
+
+// A body that trickles in holds a served slot: it gets body_timeout_s in all, then is closed.
+TEST_F(Hardening, ATricklingBodyIsClosedAtItsDeadline) {
+  server->stop();
+  web::HttpLimits l;
+  l.body_timeout_s = 1;
+  start(l);
+  RawConnection c(port);
+  c.send("POST /api/v1/campaigns HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " + server->token() +
+         "\r\nContent-Type: application/json\r\nContent-Length: 100\r\n\r\n");
+  const auto t0 = std::chrono::steady_clock::now();
+  bool closed = false;
+  for (int i = 0; i < 20 && !closed; ++i) {
+    c.send("{");
+    closed = c.closed_by_peer(300);
+  }
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_TRUE(closed);
+  EXPECT_LT(s, 3.0);
+  EXPECT_EQ(status_of(port, get("/api/v1/health")), 200);
 }
