@@ -1,7 +1,7 @@
 // The service verbs: `settler serve` (the daemon) and the commands that work on its queue:
-// submit, status, cancel, retry, export, refine. They share the state directory (--state, or
-// $SETTLER_STATE, or ./settler-state); the queue is the SQLite file there, so a command works
-// whether the daemon runs or not and says which it is.
+// submit, status, cancel, retry, export, refine, reclassify. They share the state directory
+// (--state, or $SETTLER_STATE, or ./settler-state); the queue is the SQLite file there, so a
+// command works whether the daemon runs or not and says which it is.
 #include <unistd.h>
 
 #include <cstdio>
@@ -12,6 +12,7 @@
 
 #include <fmt/format.h>
 
+#include "analysis/classifier.hpp"
 #include "compare.hpp"
 #include "daemon.hpp"
 #include "estimate.hpp"
@@ -19,6 +20,7 @@
 #include "io/atomic_file.hpp"
 #include "refine.hpp"
 #include "report.hpp"
+#include "run/classify_run.hpp"
 #include "server.hpp"
 #include "store.hpp"
 #include "sweep.hpp"
@@ -343,6 +345,69 @@ void add_refine(CLI::App& app) {
   });
 }
 
+// A stored result's labels as one line: "pattern 3 (0.60), multiple".
+std::string labels_text(const json& pattern, const json& regime, const json& confidence) {
+  return fmt::format(
+      "pattern {}{}, {}", pattern.is_number() ? pattern.dump() : "unclassified",
+      confidence.is_number() ? fmt::format(" ({:.2f})", confidence.get<double>()) : "",
+      regime.is_string() ? regime.get<std::string>() : "?");
+}
+
+void add_reclassify(CLI::App& app) {
+  auto* c = app.add_subcommand(
+      "reclassify",
+      "Relabel the stored runs with this build's classifier (after it changed), from their "
+      "trajectories: no run is repeated");
+  auto state = std::make_shared<std::string>(default_state());
+  auto campaign = std::make_shared<std::string>();
+  auto all = std::make_shared<bool>(false);
+  add_state_option(c, state);
+  c->add_option("--campaign", *campaign, "Only this campaign's results");
+  c->add_flag("--all", *all,
+              "Every finished result, also those this classifier version labelled already");
+  c->callback([=] {
+    // Beside a running daemon too: the labels go in as one write transaction of the store,
+    // which SQLite serialises with the daemon's own.
+    auto store = open_store(*state, false);
+    std::vector<orch::Store::Relabel> changes;
+    std::vector<std::string> moved;
+    int considered = 0, unreadable = 0;
+    for (const auto& r : store->results(*campaign)) {
+      if (r["status"] != name_of(orch::JobState::done)) continue;  // only finished runs have labels
+      if (!*all && r["classifier_version"].get<int>() >= analysis::kClassifierVersion) continue;
+      ++considered;
+      const fs::path dir = orch::job_directory(*state, r["key"].get<std::string>());
+      json cls;
+      try {
+        cls = run::classify_directory(dir, 0);
+      } catch (const std::exception& e) {
+        ++unreadable;
+        std::fprintf(stderr, "job %lld: left as it is: %s\n",
+                     static_cast<long long>(r["job"].get<std::int64_t>()), e.what());
+        continue;
+      }
+      const std::string before =
+          labels_text(r["pattern"], r["contact_regime"], r["pattern_confidence"]);
+      const std::string after = labels_text(cls["pattern"], cls["contact_regime"],
+                                            cls["confidence"].value("pattern", json()));
+      if (r["pattern"] != cls["pattern"] || r["contact_regime"] != cls["contact_regime"])
+        moved.push_back(fmt::format("job {} (I* {}, Re {}): {} -> {}", r["job"].get<std::int64_t>(),
+                                    r["istar"].get<double>(), r["re"].get<double>(), before,
+                                    after));
+      changes.push_back({r["job"].get<std::int64_t>(), std::move(cls)});
+    }
+    store->relabel(changes);
+    std::printf(
+        "reclassified %zu of %d result(s) with classifier version %d%s: %zu label(s) "
+        "moved\n",
+        changes.size(), considered, analysis::kClassifierVersion,
+        unreadable ? fmt::format(" ({} left as they were: no readable run)", unreadable).c_str()
+                   : "",
+        moved.size());
+    for (const auto& m : moved) std::printf("  %s\n", m.c_str());
+  });
+}
+
 }  // namespace
 
 void add_queue(CLI::App& app) {
@@ -354,6 +419,7 @@ void add_queue(CLI::App& app) {
   add_retry(app);
   add_export(app);
   add_refine(app);
+  add_reclassify(app);
 }
 
 }  // namespace settler::cli

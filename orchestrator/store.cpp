@@ -222,13 +222,14 @@ void Store::finish(std::int64_t id, const Outcome& o) {
     }
     Statement res(db_,
                   "INSERT INTO results (job_id, status, re_measured, pattern, contact_regime, "
-                  "pattern_confidence, contact_confidence, steps, seconds, result) VALUES "
-                  "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
+                  "pattern_confidence, contact_confidence, steps, seconds, result, "
+                  "classifier_version) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
     res.bind(1, id).bind(2, name_of(next)).bind(3, num("re_measured")).bind(4, pattern);
     res.bind(5, r.value("contact_regime", std::string("unclassified"))).bind(6, pc).bind(7, cc);
     std::optional<std::int64_t> steps;
     if (r.contains("steps") && r["steps"].is_number_integer()) steps = r["steps"];
     res.bind(8, steps).bind(9, num("seconds")).bind(10, r.dump());
+    res.bind(11, std::int64_t(classifier_version_of(r)));
     res.run();
   }
   const bool final = next != JobState::queued;
@@ -404,6 +405,13 @@ std::optional<json> Store::result(std::int64_t job) {
   return rows[0];
 }
 
+std::optional<json> Store::result_document(std::int64_t job) {
+  Statement q(db_, "SELECT result FROM results WHERE job_id = ?1");
+  q.bind(1, job);
+  if (!q.step()) return std::nullopt;
+  return json::parse(q.text(0), nullptr, false);
+}
+
 std::pair<double, int> Store::mean_seconds() {
   // A resumed run's `seconds` is its last attempt's only; its cell updates over its speed are
   // the whole job's (job 13 of the paper campaign: 847 s stored for ~1.7 h).
@@ -469,7 +477,8 @@ json Store::result_rows(const std::string& campaign, std::int64_t job) {
               "r.re_measured, r.pattern, r.contact_regime, r.pattern_confidence, "
               "r.contact_confidence, r.steps, r.seconds, json_extract(r.result, "
               "'$.re_on_target'), json_extract(r.result, '$.code.commit'), "
-              "json_extract(r.result, '$.scene_hash') FROM results r JOIN jobs j ON j.id = "
+              "json_extract(r.result, '$.scene_hash'), r.classifier_version FROM results r "
+              "JOIN jobs j ON j.id = "
               "r.job_id WHERE (?1 = '' OR j.id IN (SELECT cj.job_id FROM campaign_jobs cj JOIN "
               "campaigns c ON c.id = cj.campaign_id WHERE c.name = ?1)) AND (?2 = 0 OR j.id = ?2) "
               "ORDER BY j.id");
@@ -497,8 +506,48 @@ json Store::result_rows(const std::string& campaign, std::int64_t job) {
                    {"re_on_target", s.is_null(15) ? json(nullptr) : json(s.integer(15) != 0)},
                    // The code and the scene behind the row (null: a result from before).
                    {"commit", s.is_null(16) ? json(nullptr) : json(s.text(16))},
-                   {"scene_hash", s.is_null(17) ? json(nullptr) : json(s.text(17))}});
+                   {"scene_hash", s.is_null(17) ? json(nullptr) : json(s.text(17))},
+                   // The classifier that gave the labels (0: one from before versions).
+                   {"classifier_version", s.integer(18)}});
   return out;
+}
+
+int classifier_version_of(const json& result) {
+  const auto c = result.find("classification");
+  if (c == result.end() || !c->is_object()) return 0;
+  const auto v = c->find("classifier_version");
+  return v != c->end() && v->is_number_integer() ? v->get<int>() : 0;
+}
+
+void Store::relabel(const std::vector<Relabel>& changes) {
+  Transaction t(db_);
+  for (const auto& x : changes) {
+    Statement get(db_, "SELECT result FROM results WHERE job_id = ?1");
+    get.bind(1, x.job);
+    if (!get.step()) continue;
+    json r = json::parse(get.text(0));
+    json c = x.classification;
+    for (const char* k : {"pattern", "pattern_name", "contact_regime"})
+      if (c.contains(k)) r[k] = c[k];
+    if (c.contains("features")) r["features"] = c["features"];
+    c.erase("features");
+    r["classification"] = c;
+    std::optional<std::int64_t> pattern;
+    if (r.contains("pattern") && r["pattern"].is_number_integer()) pattern = r["pattern"];
+    std::optional<double> pc, cc;
+    if (c.contains("confidence")) {
+      if (c["confidence"].contains("pattern")) pc = c["confidence"]["pattern"].get<double>();
+      if (c["confidence"].contains("contact_regime"))
+        cc = c["confidence"]["contact_regime"].get<double>();
+    }
+    Statement up(db_,
+                 "UPDATE results SET pattern = ?2, contact_regime = ?3, pattern_confidence = ?4, "
+                 "contact_confidence = ?5, result = ?6, classifier_version = ?7 WHERE job_id = ?1");
+    up.bind(1, x.job).bind(2, pattern);
+    up.bind(3, r.value("contact_regime", std::string("unclassified"))).bind(4, pc).bind(5, cc);
+    up.bind(6, r.dump()).bind(7, std::int64_t(classifier_version_of(r))).run();
+  }
+  t.commit();
 }
 
 }  // namespace settler::orchestrator

@@ -68,6 +68,9 @@ struct Outcome {
   std::optional<nlohmann::json> result;  // result.json, for done and diverged
 };
 
+// The classifier version a result.json's labels come from (0: written before versions).
+int classifier_version_of(const nlohmann::json& result);
+
 class Store {
  public:
   explicit Store(const std::filesystem::path& db_path);  // opens and migrates
@@ -102,6 +105,17 @@ class Store {
   // Results with their parameters and labels (for export, refine and the diagram).
   nlohmann::json results(const std::string& campaign = "");
   std::optional<nlohmann::json> result(std::int64_t job);  // one row of results(), if stored
+  // The whole result.json as stored (relabelled by settler reclassify where it was), if stored.
+  std::optional<nlohmann::json> result_document(std::int64_t job);
+  // New labels for stored results, all in one transaction (settler reclassify): each result's
+  // pattern, contact regime, confidences, classification and features, and its
+  // classifier_version, from `classification` (what run::classify_directory gives); nothing
+  // else of the row changes.
+  struct Relabel {
+    std::int64_t job;
+    nlohmann::json classification;
+  };
+  void relabel(const std::vector<Relabel>& changes);
   // Mean wall seconds of the stored results and how many there are (for ETAs): a result's cell
   // updates over its speed where it has both, so a resumed run counts whole, else its seconds.
   std::pair<double, int> mean_seconds();

@@ -116,11 +116,12 @@ if (window.EventSource) {{
                      options, svg, list, last_event);
 }
 
-std::string job_page(const orchestrator::JobRow& j, const json& result, const fs::path& dir) {
+std::string job_page(const orchestrator::JobRow& j, const json& result, const json& stored,
+                     const fs::path& dir) {
   std::string labels = "<p>Not finished yet.</p>";
   std::string reasons;
-  json full;
-  if (const auto text = read_plain_file(dir / "result.json")) {
+  json full = stored.is_object() ? stored : json();
+  if (const auto text = full.is_null() ? read_plain_file(dir / "result.json") : std::nullopt) {
     try {
       full = json::parse(*text);
     } catch (const std::exception&) {
@@ -130,10 +131,14 @@ std::string job_page(const orchestrator::JobRow& j, const json& result, const fs
     labels = fmt::format(
         "<table><tr><th>pattern</th><td id=\"pattern\">{}</td></tr><tr><th>contact regime</th>"
         "<td id=\"regime\">{}</td></tr><tr><th>measured Re</th><td>{}</td></tr><tr><th>status</th>"
-        "<td>{}</td></tr><tr><th>seconds</th><td>{}</td></tr></table>",
+        "<td>{}</td></tr><tr><th>seconds</th><td>{}</td></tr><tr><th>classifier</th><td "
+        "id=\"classifier\">{}</td></tr></table>",
         xml_escape(result["pattern"].dump()), xml_escape(result.value("contact_regime", "?")),
         number(result["re_measured"], "{:.1f}"), xml_escape(result.value("status", "?")),
-        number(result["seconds"], "{:.0f}"));
+        number(result["seconds"], "{:.0f}"),
+        result.value("classifier_version", 0) > 0
+            ? fmt::format("version {}", result.value("classifier_version", 0))
+            : std::string("before versions (settler reclassify relabels it)"));
     if (full.contains("classification")) {
       const auto& c = full["classification"];
       reasons += "<ul class=\"why\">";

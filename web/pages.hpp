@@ -19,8 +19,10 @@ namespace settler::web {
 std::string diagram_page(const std::string& svg,
                          const std::vector<orchestrator::CampaignRow>& campaigns,
                          const std::string& selected, long last_event);
+// result: the store's row; stored: the result.json the store holds (its labels are the ones a
+// reclassify wrote; the job directory's file keeps the run's own), else null.
 std::string job_page(const orchestrator::JobRow& job, const nlohmann::json& result,
-                     const std::filesystem::path& dir);
+                     const nlohmann::json& stored, const std::filesystem::path& dir);
 std::string campaign_page(const nlohmann::json& status,
                           const std::vector<orchestrator::JobRow>& jobs);
 std::string not_found_page(const std::string& what);

@@ -519,7 +519,8 @@ void add_page_routes(HttpServer& s, const Context& ctx) {
     const auto j = id ? store.job(*id) : std::nullopt;
     if (!j) return reply_html(res, not_found_page("no job " + req.matches[1]), 404);
     const json result = store.result(*id).value_or(json());
-    reply_html(res, job_page(*j, result, job_dir(ctx, *j)));
+    reply_html(res,
+               job_page(*j, result, store.result_document(*id).value_or(json()), job_dir(ctx, *j)));
   });
   s.route("GET", "/campaigns/{name}", [ctx](const HttpRequest& req, HttpResponse& res) {
     auto& store = store_for(ctx.state);

@@ -335,6 +335,7 @@ nlohmann::json to_json(const Classification& c) {
       {"contact_regime", c.contact_regime},
       {"confidence", {{"pattern", c.pattern_confidence}, {"contact_regime", c.contact_confidence}}},
       {"reason", c.reason},
+      {"classifier_version", kClassifierVersion},
       {"settled", c.settled},
       {"nearest_row_disagrees_with", c.disagreeing},
       {"decisions",

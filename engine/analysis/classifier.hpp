@@ -25,6 +25,11 @@
 
 namespace settler::analysis {
 
+// The classifier's version, stored with every label: raise it with any change that can move a
+// label (a threshold, a decision, a row of Table C1), so that `settler reclassify` relabels the
+// runs labelled before. 0 is a label stored before versions were recorded.
+inline constexpr int kClassifierVersion = 1;
+
 // A label below this confidence is a provisional guess or the nearest row only: comparisons
 // total it apart, the diagram draws it faded.
 inline constexpr double kLowConfidence = 0.5;
@@ -53,7 +58,8 @@ Classification classify(const Features& f, const Thresholds& t = {});
 std::string pattern_description(int pattern);
 
 // {"pattern": 1..10 or "unclassified", "pattern_name", "contact_regime", "confidence",
-//  "reason", "decisions"} (what result.json and `settler classify` hold, beside the features).
+//  "reason", "decisions", "classifier_version"} (what result.json and `settler classify` hold,
+//  beside the features).
 nlohmann::json to_json(const Classification& c);
 
 }  // namespace settler::analysis

@@ -17,6 +17,7 @@
 #include <functional>
 #include <thread>
 
+#include "analysis/classifier.hpp"
 #include "daemon.hpp"
 #include "store.hpp"
 #include "wait_for.hpp"
@@ -628,4 +629,66 @@ TEST(Daemon, TooLittleRoomForAJobIsSaidAndTheQueueMovesOnceThereIsRoom) {
       << file_text(dir / "serve.log");
   ::kill(daemon, SIGTERM);
   EXPECT_EQ(exit_code(daemon), 0);
+}
+
+// Issue 39, 2: a classifier change is an edit in engine/analysis/ and one verb, not a rerun of
+// the campaign. A store whose labels come from an older classifier (here made so: version 0 and
+// other labels written over a finished run's) is relabelled from the runs' trajectories; the
+// version is stored; nothing else of the row or the job changes; a second pass finds nothing.
+TEST(Reclassify, RelabelsTheResultsOfAnOlderClassifierAndNothingElse) {
+  const auto dir = scratch("reclassify");
+  const auto state = dir / "state";
+  const auto sweep = write_sweep(dir, "relabel", {40}, 6000, 2000);
+  ASSERT_EQ(run_settler({"submit", sweep.string(), "--state", state.string()}, dir / "cli.log"), 0);
+  const pid_t daemon =
+      spawn({"serve", "--state", state.string(), "--cores", "2", "--port", "0"}, dir / "serve.log");
+  Store store(state / "settler.db");
+  ASSERT_TRUE(
+      wait_for([&] { return store.job(1)->state == settler::orchestrator::JobState::done; }, 120s))
+      << file_text(dir / "serve.log");
+  ::kill(daemon, SIGTERM);
+  EXPECT_EQ(exit_code(daemon), 0);
+  const json fresh = store.results()[0];
+  EXPECT_EQ(fresh["classifier_version"], settler::analysis::kClassifierVersion);
+  const auto row = [&](const char* sql) {
+    Statement st(store.db_for_tests(), sql);
+    st.step();
+    return std::string(st.text(0));
+  };
+  const std::string untouched_sql =
+      "SELECT status || '|' || re_measured || '|' || steps || '|' || seconds || '|' || "
+      "ingested_at || '|' || json_extract(result, '$.re_on_target') || '|' || "
+      "json_extract(result, '$.scene_hash') FROM results";
+  const std::string untouched = row(untouched_sql.c_str());
+  const std::string job_before =
+      row("SELECT state || '|' || attempts || '|' || failures || '|' || finished_at FROM jobs");
+  Statement(store.db_for_tests(),
+            "UPDATE results SET classifier_version = 0, pattern = 7, contact_regime = 'enduring', "
+            "pattern_confidence = 0.99, result = json_set(result, '$.pattern', 7, "
+            "'$.contact_regime', 'enduring', '$.classification.classifier_version', 0)")
+      .run();
+  ASSERT_EQ(run_settler({"reclassify", "--state", state.string()}, dir / "relabel.log"), 0)
+      << file_text(dir / "relabel.log");
+  const std::string out = file_text(dir / "relabel.log");
+  EXPECT_NE(out.find("reclassified 1 of 1"), std::string::npos) << out;
+  EXPECT_NE(out.find("1 label(s) moved"), std::string::npos) << out;
+  EXPECT_NE(out.find("pattern 7 (0.99), enduring ->"), std::string::npos) << out;
+  const json now = store.results()[0];
+  for (const char* k : {"pattern", "contact_regime", "pattern_confidence", "contact_confidence",
+                        "classifier_version", "re_measured", "steps", "key"})
+    EXPECT_EQ(now[k], fresh[k]) << k;
+  EXPECT_EQ(row(untouched_sql.c_str()), untouched);
+  EXPECT_EQ(row("SELECT state || '|' || attempts || '|' || failures || '|' || finished_at FROM "
+                "jobs"),
+            job_before);
+  EXPECT_EQ(row("SELECT json_extract(result, '$.classification.classifier_version') FROM results"),
+            std::to_string(settler::analysis::kClassifierVersion));
+  EXPECT_EQ(row("SELECT json_extract(result, '$.pattern') = pattern FROM results"), "1");
+  // Nothing is older now: a second pass relabels nothing (--all would take them all again).
+  ASSERT_EQ(run_settler({"reclassify", "--state", state.string()}, dir / "again.log"), 0);
+  EXPECT_NE(file_text(dir / "again.log").find("reclassified 0 of 0"), std::string::npos)
+      << file_text(dir / "again.log");
+  ASSERT_EQ(run_settler({"reclassify", "--state", state.string(), "--all"}, dir / "all.log"), 0);
+  EXPECT_NE(file_text(dir / "all.log").find("reclassified 1 of 1"), std::string::npos);
+  EXPECT_NE(file_text(dir / "all.log").find("0 label(s) moved"), std::string::npos);
 }

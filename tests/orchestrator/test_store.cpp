@@ -404,9 +404,11 @@ TEST(Store, WhetherARunLandedOnItsTargetIsInTheRowsAndTheExport) {
   EXPECT_EQ(r[1]["scene_hash"], "00000000000000bb");
   // Each exported row names its fidelity, the code and the scene behind it.
   const std::string csv = settler::orchestrator::results_csv(r);
-  EXPECT_NE(csv.find(",re_on_target,deq,resolution,commit,scene_hash\n"), std::string::npos) << csv;
-  EXPECT_NE(csv.find(",true,4.0,,abc123,00000000000000aa\n"), std::string::npos) << csv;
-  EXPECT_NE(csv.find(",false,4.0,,abc123,00000000000000bb\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",re_on_target,deq,resolution,commit,scene_hash,classifier_version\n"),
+            std::string::npos)
+      << csv;
+  EXPECT_NE(csv.find(",true,4.0,,abc123,00000000000000aa,0\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",false,4.0,,abc123,00000000000000bb,0\n"), std::string::npos) << csv;
 }
 
 TEST(Store, FailuresAreRetriedUpToTheCapInterruptionsAreNot) {

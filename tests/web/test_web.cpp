@@ -349,6 +349,10 @@ TEST_F(Fixture, PagesForAPerson) {
     ++plots;
   EXPECT_EQ(plots, 5u);  // Z*, theta, phi, D*, F_L*
   EXPECT_NE(r->body.find("fields/fields.xmf"), std::string::npos);
+  // The classifier behind the labels (the seeded result is from before versions).
+  EXPECT_NE(r->body.find("<td id=\"classifier\">before versions"), std::string::npos) << r->body;
+  EXPECT_NE(client->Get("/api/v1/jobs/1")->body.find("\"classifier_version\":0"),
+            std::string::npos);
   r = client->Get("/campaigns/seeded");
   ASSERT_EQ(r->status, 200);
   EXPECT_NE(r->body.find("75 % finished"), std::string::npos) << r->body;
