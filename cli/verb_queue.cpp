@@ -348,7 +348,7 @@ void add_refine(CLI::App& app) {
 // A stored result's labels as one line: "pattern 3 (0.60), multiple".
 std::string labels_text(const json& pattern, const json& regime, const json& confidence) {
   return fmt::format(
-      "pattern {}{}, {}", pattern.is_number() ? pattern.dump() : "unclassified",
+      "pattern {}{}, {}", pattern.is_number() ? pattern.dump() : analysis::kUnclassified,
       confidence.is_number() ? fmt::format(" ({:.2f})", confidence.get<double>()) : "",
       regime.is_string() ? regime.get<std::string>() : "?");
 }

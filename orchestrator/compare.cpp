@@ -1,5 +1,6 @@
 // Scoring results against the paper's diagram (see compare.hpp).
 #include "compare.hpp"
+#include "analysis/classifier.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -120,8 +121,8 @@ json compare_with_reference(const json& reference, const json& all_results,
       if (!r.contains("re_measured") || !r["re_measured"].is_number()) continue;
       const double re = r["re_measured"];
       if (!inside(re)) continue;
-      const json pattern = r.value("pattern", json("unclassified"));
-      const json regime = r.value("contact_regime", json("unclassified"));
+      const json pattern = r.value("pattern", json(analysis::kUnclassified));
+      const json regime = r.value("contact_regime", json(analysis::kUnclassified));
       const double pc = number_or(r.value("pattern_confidence", json()), 0);
       const double cc = number_or(r.value("contact_confidence", json()), 0);
       json m = {{"job", r.value("job", json())},
@@ -308,7 +309,7 @@ json rows_from_csv(const fs::path& p) {
         continue;
       }
       if (k == "status" || k == "contact_regime" || k == "key" ||
-          (k == "pattern" && f[i] == "unclassified")) {
+          (k == "pattern" && f[i] == analysis::kUnclassified)) {
         row[k] = f[i];
         continue;
       }

@@ -1,5 +1,6 @@
 // Adaptive refinement (see refine.hpp).
 #include "refine.hpp"
+#include "analysis/classifier.hpp"
 
 #include "job_state.hpp"
 
@@ -103,11 +104,11 @@ std::vector<Proposal> propose_refinement(const json& results) {
     const double i = r.at("istar"), re = r.at("re"), t = r.at("theta0"), d = r.at("d2");
     present.insert({i, re, t, d});
     if (r.value("status", "") != name_of(JobState::done)) continue;
-    const std::string p = label_text(r.value("pattern", json("unclassified")));
-    const std::string c = r.value("contact_regime", "unclassified");
-    if (p != "unclassified")
+    const std::string p = label_text(r.value("pattern", json(analysis::kUnclassified)));
+    const std::string c = r.value("contact_regime", analysis::kUnclassified);
+    if (p != analysis::kUnclassified)
       panels[0][{t, d}].push_back({i, re, "pattern " + p, confidence_of(r, "pattern_confidence")});
-    if (c != "unclassified")
+    if (c != analysis::kUnclassified)
       panels[1][{t, d}].push_back({i, re, "contact " + c, confidence_of(r, "contact_confidence")});
   }
   // One proposal per point: its highest uncertainty over the panels, every reason kept.

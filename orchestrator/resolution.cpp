@@ -1,5 +1,6 @@
 // The resolution check (see resolution.hpp).
 #include "resolution.hpp"
+#include "analysis/classifier.hpp"
 
 #include <algorithm>
 #include <map>
@@ -23,7 +24,7 @@ std::string point_of(json params) {
 
 // Whether two labels agree; null where either is missing.
 json agree(const json& a, const json& b) {
-  auto labelled = [](const json& v) { return !(v.is_string() && v == "unclassified"); };
+  auto labelled = [](const json& v) { return !(v.is_string() && v == analysis::kUnclassified); };
   if (!labelled(a) || !labelled(b)) return nullptr;
   return a == b;
 }

@@ -1,5 +1,6 @@
 // The durable queue (see store.hpp).
 #include "store.hpp"
+#include "analysis/classifier.hpp"
 
 #include <algorithm>
 #include <stdexcept>
@@ -225,7 +226,9 @@ void Store::finish(std::int64_t id, const Outcome& o) {
                   "pattern_confidence, contact_confidence, steps, seconds, result, "
                   "classifier_version) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
     res.bind(1, id).bind(2, name_of(next)).bind(3, num("re_measured")).bind(4, pattern);
-    res.bind(5, r.value("contact_regime", std::string("unclassified"))).bind(6, pc).bind(7, cc);
+    res.bind(5, r.value("contact_regime", std::string(analysis::kUnclassified)))
+        .bind(6, pc)
+        .bind(7, cc);
     std::optional<std::int64_t> steps;
     if (r.contains("steps") && r["steps"].is_number_integer()) steps = r["steps"];
     res.bind(8, steps).bind(9, num("seconds")).bind(10, r.dump());
@@ -495,7 +498,7 @@ json Store::result_rows(const std::string& campaign, std::int64_t job) {
                    {"d2", s.real(6)},
                    {"status", s.text(7)},
                    {"re_measured", opt(8)},
-                   {"pattern", s.is_null(9) ? json("unclassified") : json(s.integer(9))},
+                   {"pattern", s.is_null(9) ? json(analysis::kUnclassified) : json(s.integer(9))},
                    {"contact_regime", s.text(10)},
                    {"pattern_confidence", opt(11)},
                    {"contact_confidence", opt(12)},
@@ -544,7 +547,9 @@ void Store::relabel(const std::vector<Relabel>& changes) {
                  "UPDATE results SET pattern = ?2, contact_regime = ?3, pattern_confidence = ?4, "
                  "contact_confidence = ?5, result = ?6, classifier_version = ?7 WHERE job_id = ?1");
     up.bind(1, x.job).bind(2, pattern);
-    up.bind(3, r.value("contact_regime", std::string("unclassified"))).bind(4, pc).bind(5, cc);
+    up.bind(3, r.value("contact_regime", std::string(analysis::kUnclassified)))
+        .bind(4, pc)
+        .bind(5, cc);
     up.bind(6, r.dump()).bind(7, std::int64_t(classifier_version_of(r))).run();
   }
   t.commit();

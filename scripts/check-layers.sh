@@ -4,7 +4,9 @@
 #    (tests may, through Store::db_for_tests());
 #  - job states have one name table (orchestrator/job_state.hpp; run statuses in
 #    engine/run/run_status.hpp): no state name as a string literal elsewhere in the code, the
-#    SQL migrations, docs and tests excepted.
+#    SQL migrations, docs and tests excepted;
+#  - an undecided label has one spelling, analysis::kUnclassified (engine/analysis/classifier.hpp):
+#    the word is not written as a literal elsewhere in the code.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 fail=0
@@ -22,5 +24,11 @@ if [ -n "$hits" ]; then
   echo "job-state or run-status names written as literals (use name_of and the tables):"
   echo "$hits"; fail=1
 fi
-[ $fail -eq 0 ] && echo "layers: the store owns its SQL; state names come from their tables"
+hits=$(grep -rnE '"unclassified"' --include=*.cpp --include=*.hpp "${code[@]}" |
+       grep -vE '^engine/analysis/classifier\.hpp:' | grep -vE '^[^:]+:[0-9]+:\s*//')
+if [ -n "$hits" ]; then
+  echo "the undecided label written as a literal (use analysis::kUnclassified):"
+  echo "$hits"; fail=1
+fi
+[ $fail -eq 0 ] && echo "layers: the store owns its SQL; state names and the undecided label come from their tables"
 exit $fail

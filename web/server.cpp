@@ -2,6 +2,7 @@
 // resource. Handlers throw HttpError for a refusal; the layer turns it (and anything else
 // thrown) into a JSON error, so no request can end the process.
 #include "server.hpp"
+#include "analysis/classifier.hpp"
 
 #include <fcntl.h>
 #include <sqlite3.h>
@@ -194,8 +195,8 @@ json diagram_points(orch::Store& store, const std::string& campaign) {
               {"d2", j.d2},
               {"state", name_of(j.state)},
               {"re_measured", nullptr},
-              {"pattern", "unclassified"},
-              {"contact_regime", "unclassified"}};
+              {"pattern", analysis::kUnclassified},
+              {"contact_regime", analysis::kUnclassified}};
     if (const auto it = results.find(j.id); it != results.end()) {
       for (const char* k : {"re_measured", "pattern", "contact_regime", "pattern_confidence",
                             "contact_confidence", "re_on_target"})

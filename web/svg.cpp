@@ -198,7 +198,7 @@ std::string diagram_svg(const json& points, const std::string& title, const json
     const double istar = p["istar"];
     if (!(re > 0) || !(istar > 0)) continue;
     const int pattern = p["pattern"].is_number_integer() ? p["pattern"].get<int>() : 0;
-    const std::string regime = p.value("contact_regime", "unclassified");
+    const std::string regime = p.value("contact_regime", analysis::kUnclassified);
     const long job = p["job"];
     // A finished run whose measured Re missed its target's tolerance (issue 17).
     const bool off_target =
@@ -206,7 +206,7 @@ std::string diagram_svg(const json& points, const std::string& title, const json
     const std::string tip = xml_escape(fmt::format(
         "job {}: I* {:g}, Re {:g} (target {:g}{}), {}, pattern {}, contact {}", job, istar, re,
         p["re"].get<double>(), off_target ? ", off target" : "", p.value("state", "?"),
-        pattern ? std::to_string(pattern) : "unclassified", regime));
+        pattern ? std::to_string(pattern) : analysis::kUnclassified, regime));
     for (int panel = 0; panel < 2; ++panel) {
       const LogAxes& ax = panel == 0 ? a : b;
       const double x = std::clamp(ax.px(re), ax.left, ax.left + ax.width);
@@ -215,7 +215,7 @@ std::string diagram_svg(const json& points, const std::string& title, const json
       if (panel == 0 && pattern) shape = kPatternShape[pattern], colour = kPatternColour[pattern];
       for (int k = 0; k < 4 && panel == 1; ++k)
         if (regime == regimes[k]) shape = regime_shape[k], colour = regime_colour[k];
-      const bool labelled = panel == 0 ? pattern > 0 : regime != "unclassified";
+      const bool labelled = panel == 0 ? pattern > 0 : regime != analysis::kUnclassified;
       // A label of low confidence (provisional, or the nearest row only) is drawn faded.
       const json confidence =
           p.value(panel == 0 ? "pattern_confidence" : "contact_confidence", json());

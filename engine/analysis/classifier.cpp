@@ -11,7 +11,6 @@ namespace settler::analysis {
 
 namespace {
 
-constexpr const char* kUnclassified = "unclassified";
 constexpr double kProvisionalConfidence = 0.45;  // the most a provisional decision gets
 
 // 0.5 at the threshold, rising to 1 at a factor of 3 from it (either side).

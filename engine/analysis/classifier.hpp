@@ -25,6 +25,10 @@
 
 namespace settler::analysis {
 
+// The one spelling of a label not decided (a pattern or a contact regime): the only place the
+// word is written as a literal (scripts/check-layers.sh refuses it elsewhere).
+inline constexpr const char* kUnclassified = "unclassified";
+
 // The classifier's version, stored with every label: raise it with any change that can move a
 // label (a threshold, a decision, a row of Table C1), so that `settler reclassify` relabels the
 // runs labelled before. 0 is a label stored before versions were recorded.

@@ -22,9 +22,9 @@ double equivalent_diameter(const scene::Scene& s) {
 namespace {
 
 json unclassified(const std::string& why) {
-  return {{"pattern", "unclassified"},
-          {"pattern_name", "unclassified"},
-          {"contact_regime", "unclassified"},
+  return {{"pattern", analysis::kUnclassified},
+          {"pattern_name", analysis::kUnclassified},
+          {"contact_regime", analysis::kUnclassified},
           {"confidence", {{"pattern", 0.0}, {"contact_regime", 0.0}}},
           {"reason", why},
           {"settled", false}};
@@ -71,9 +71,9 @@ void withhold_unless_done(json& c, std::optional<RunStatus> s) {
   const std::string status = s ? name_of(*s) : "unknown";
   c["run_status"] = status;
   if (s == RunStatus::done) return;
-  c["pattern"] = "unclassified";
-  c["pattern_name"] = "unclassified";
-  c["contact_regime"] = "unclassified";
+  c["pattern"] = analysis::kUnclassified;
+  c["pattern_name"] = analysis::kUnclassified;
+  c["contact_regime"] = analysis::kUnclassified;
   c["confidence"] = {{"pattern", 0.0}, {"contact_regime", 0.0}};
   c["reason"] = "the run did not finish (status " + status +
                 "): only a finished run is labelled; the decisions show where it stood";

@@ -1,5 +1,6 @@
 // The run loop (see run.hpp).
 #include "run/run.hpp"
+#include "analysis/classifier.hpp"
 #include "io/atomic_file.hpp"
 
 #include <chrono>
@@ -349,7 +350,7 @@ void add_classification(json& result, const scene::Scene& s, const io::Trajector
     c.erase("features");
     result["classification"] = c;
   } catch (const std::exception& e) {
-    result["pattern"] = result["contact_regime"] = "unclassified";
+    result["pattern"] = result["contact_regime"] = analysis::kUnclassified;
     result["classification"] = {{"reason", std::string("the classifier failed: ") + e.what()}};
   }
 }
