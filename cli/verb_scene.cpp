@@ -89,7 +89,7 @@ void add_scene(CLI::App& app) {
   two->callback([two, p, precision, collision, interpolation, preset] {
     if (!preset->empty()) {
       const auto& q = scene::fidelity_preset(*preset);
-      if (two->count("--deq") == 0) p->deq = q.deq;  // DESIGN.md's CLI contract: --preset P
+      if (two->count("--deq") == 0) p->deq = q.deq;  // --preset P sets these
       if (two->count("--u-ref") == 0) p->u_ref = q.u_ref;
       if (two->count("--precision") == 0) *precision = name_of(q.precision);
       if (two->count("--collision") == 0) *collision = name_of(q.collision);

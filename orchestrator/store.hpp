@@ -130,7 +130,7 @@ class Store {
   std::int64_t last_event_id();
 
   // The database itself, for tests only (everything else goes through the methods above, so
-  // a migration touches this file alone; tests/test_layers checks nothing else calls it).
+  // a migration touches this file alone; scripts/check-layers.sh checks nothing else calls it).
   Db& db_for_tests() { return db_; }
 
  private:

@@ -1,4 +1,5 @@
-// Narrow phase with FCL and the patch centre of flat contacts (see contact_geometry.hpp).
+// Narrow phase (our own searches; FCL was tried and dropped, contact_geometry.hpp) and the patch
+// centre of flat contacts (see contact_geometry.hpp).
 #include "contact/contact_geometry.hpp"
 
 #include <algorithm>

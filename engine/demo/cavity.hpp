@@ -1,6 +1,6 @@
 // The fluid demo: a 3D lid-driven cavity, run with progress and written as HDF5/XDMF fields.
-// It is the main job until the service exists; it exercises walls, a moving wall, the sweep,
-// the health checks and the field output on a small grid that finishes in seconds.
+// `settler demo` runs it: it exercises walls, a moving wall, the sweep, the health checks and the
+// field output on a small grid that finishes in seconds.
 #pragma once
 
 #include <filesystem>

@@ -2,7 +2,7 @@
 // form (paper eqs 2.3-2.5: rho0 = 1, the populations carry only delta-rho), Guo forcing (eq 2.2).
 //
 // Viscosity enters through tau: nu = cs^2 (tau - 1/2). The rates of the other moments are
-// documented in docs/PHYSICS.md; all are validated here so that a bad value is refused with a
+// documented in docs/FLUID_ENGINE.md; all are validated here so that a bad value is refused with a
 // message instead of producing garbage later.
 #pragma once
 

@@ -7,8 +7,8 @@
 // DIR/checkpoint.h5  every checkpoint.every steps: fluid, bodies and effects (run/checkpoint)
 // DIR/result.json    parameters, status, steps, cells, seconds, MLUPS, the active effects with
 //                    the seconds each took, the measured Re, the fluid's mass drift (change of
-//                    the summed delta-rho per cell), and the classification
-//                    (unclassified until the classifier exists)
+//                    the summed delta-rho per cell), and the classification with its
+//                    classifier version (engine/analysis/classifier.hpp)
 // Every file is written to a temporary name and renamed. A run that goes unstable stops within
 // a few steps of it (run/stability.hpp: bodies every step, the fluid every 20; a body moving
 // too fast, a contact too stiff) and is recorded as "diverged" with the step, the part and the

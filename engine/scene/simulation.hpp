@@ -1,5 +1,5 @@
 // A scene made runnable: the fluid, the bodies and the step loop holding only the effects the
-// scene calls for (DESIGN.md "only the effects a scene calls for").
+// scene calls for, so that a scene without bodies pays for no coupling (docs/ARCHITECTURE.md).
 //
 //   boundaries   "periodic", "walls" or "periodic+walls", by what the faces hold
 //   bounce_back  only with bodies; "bounce_back+refill" when one of them moves
