@@ -168,6 +168,28 @@ struct HttpServer::Impl {
 
 namespace {
 
+// The front door counts the requests it handed on per address. Its slot is given back as soon
+// as a whole answer is queued (a stream's or a file's when it completes): libmicrohttpd closes
+// the connection after the client's own close, by which time a client that reconnects at once
+// is at the door again, and 32 parallel clients from one address got 503s from a count that
+// lagged behind (found with wrk).
+struct Served {
+  std::string client;
+  FrontDoor* door = nullptr;
+  bool released = false;  // (every callback of a connection runs on its own loop thread)
+};
+
+Served* served_of(MHD_Connection* c) {
+  const MHD_ConnectionInfo* i = MHD_get_connection_info(c, MHD_CONNECTION_INFO_SOCKET_CONTEXT);
+  return i ? static_cast<Served*>(i->socket_context) : nullptr;
+}
+
+void release(Served* s) {
+  if (!s || s->released) return;
+  s->released = true;
+  if (s->door) s->door->served_closed(s->client);
+}
+
 // Every answer closes its connection, so that every request comes through the front door.
 MHD_Result queue(MHD_Connection* c, int status, MHD_Response* r) {
   MHD_add_response_header(r, "Connection", "close");
@@ -183,6 +205,7 @@ MHD_Result send(MHD_Connection* c, int status, const std::string& body, const st
   if (!r) return MHD_NO;
   MHD_add_response_header(r, "Content-Type", type.c_str());
   for (const auto& [k, v] : headers) MHD_add_response_header(r, k.c_str(), v.c_str());
+  release(served_of(c));  // a whole answer in memory: the slot is free
   return queue(c, status, r);
 }
 
@@ -231,25 +254,25 @@ std::string client_of(MHD_Connection* c) {
   return i ? address_text(i->client_addr) : "";
 }
 
-// The front door counts the connections it handed on per address: told here when one closes.
 void on_connection(void* cls, MHD_Connection* c, void** socket_context,
                    MHD_ConnectionNotificationCode code) {
   auto& impl = *static_cast<HttpServer::Impl*>(cls);
   try {  // (no exception may cross into libmicrohttpd)
     if (code == MHD_CONNECTION_NOTIFY_STARTED) {
-      *socket_context = new std::string(client_of(c));
-    } else if (auto* client = static_cast<std::string*>(*socket_context)) {
-      if (impl.door) impl.door->served_closed(*client);
-      delete client;
+      *socket_context = new Served{client_of(c), impl.door.get()};
+    } else if (auto* served = static_cast<Served*>(*socket_context)) {
+      release(served);
+      delete served;
       *socket_context = nullptr;
     }
   } catch (...) {
   }
 }
 
-void on_completed(void*, MHD_Connection*, void** con_cls, MHD_RequestTerminationCode) {
+void on_completed(void*, MHD_Connection* c, void** con_cls, MHD_RequestTerminationCode) {
   delete static_cast<Pending*>(*con_cls);
   *con_cls = nullptr;
+  release(served_of(c));
 }
 
 // libmicrohttpd decodes the path and the query with this server's own rule (request_head.hpp):

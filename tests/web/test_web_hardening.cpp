@@ -812,3 +812,19 @@ TEST_F(Hardening, ATricklingBodyIsClosedAtItsDeadline) {
   EXPECT_LT(s, 3.0);
   EXPECT_EQ(status_of(port, get("/api/v1/health")), 200);
 }
+
+// Found with wrk: 32 clients from one address, each sending its next request as soon as the
+// last was answered, got 503s (13 % of 33 000), because a served slot came back only when
+// libmicrohttpd closed the connection, after the client's own close and often after its next
+// connect. The slot is free once a whole answer is queued now: every request is served.
+TEST_F(Hardening, ThirtyTwoBusyClientsFromOneAddressAreAllServed) {
+  std::atomic<int> ok{0}, other{0};
+  std::vector<std::thread> clients;
+  for (int t = 0; t < 32; ++t)
+    clients.emplace_back([&] {
+      for (int i = 0; i < 40; ++i) (status_of(port, get("/api/v1/health")) == 200 ? ok : other)++;
+    });
+  for (auto& c : clients) c.join();
+  EXPECT_EQ(other.load(), 0);
+  EXPECT_EQ(ok.load(), 32 * 40);
+}
