@@ -137,19 +137,17 @@ std::vector<typename BodyCoupler<T>::Cell> BodyCoupler<T>::cells_inside(
 // touching disks leaves a cell only off-plane neighbours (issue 35).
 template <class T>
 void BodyCoupler<T>::refill(std::size_t index, const Vec3& centre, const body::RigidBody& b,
-                            const std::array<std::uint8_t, lattice::d3q19::kQ>& usable) {
+                            const Neighbours& neighbours) {
   constexpr double kTie = 1e-12;
   const Vec3 n = b.rotation() * b.shape().outward_normal(b.to_body(centre));
   const Vec3 uw = b.velocity_at(centre);
-  const auto& L = fluid_.layout();
-  const auto neighbour = [&](int q) {
-    return static_cast<std::size_t>(static_cast<std::ptrdiff_t>(index) + L.offset(q));
-  };
+  const auto usable = [&](int q) { return neighbours[q] != kNone; };
+  const auto neighbour = [&](int q) { return neighbours[q]; };
   std::array<double, d3q19::kQ> alignment{};
   double drho_sum = 0, best = -2;
   int count = 0;
   for (int q = 1; q < d3q19::kQ; ++q) {
-    if (!usable[q]) continue;
+    if (!usable(q)) continue;
     drho_sum += fluid_.moments(neighbour(q))[0];
     ++count;
     alignment[q] = e_of(q).normalized().dot(n);
@@ -159,7 +157,7 @@ void BodyCoupler<T>::refill(std::size_t index, const Vec3& centre, const body::R
   std::array<double, d3q19::kQ> neq{};
   int tied = 0;
   for (int q = 1; q < d3q19::kQ && count; ++q) {
-    if (!usable[q] || alignment[q] < best - kTie) continue;
+    if (!usable(q) || alignment[q] < best - kTie) continue;
     const std::size_t nb = neighbour(q);
     const auto m = fluid_.moments(nb);
     const Vec3 unb(m[1], m[2], m[3]);
@@ -232,21 +230,23 @@ void BodyCoupler<T>::update_geometry(const std::vector<body::RigidBody>& bodies)
       impulses_[b].torque += (c.centre - bodies[b].pose().position).cross(j);
     }
   // Refill what the bodies left, from neighbours that were fluid and stay fluid.
-  const auto& L = fluid_.layout();
   for (std::size_t b = 0; b < bodies.size(); ++b)
     for (const auto& c : solid_[b]) {
       if (solid_now(c.index) || fluid_.is_fluid_index(c.index)) continue;
-      std::array<std::uint8_t, d3q19::kQ> usable{};
+      // Neighbours across a periodic face count like any other: reading them by the raw
+      // offset would land in the padding, and leaving them out made a disk whose rear face
+      // crossed the periodic y face refill a whole layer from its sideways neighbours only, the
+      // one its tilt favours, and kicked it out of the plane (issue 35).
+      Neighbours neighbours;
+      neighbours.fill(kNone);
       for (int q = 1; q < d3q19::kQ; ++q) {
         std::size_t nb;
         const std::array<long, 3> cc = {long(std::floor(c.centre.x())) + d3q19::kE[q][0],
                                         long(std::floor(c.centre.y())) + d3q19::kE[q][1],
                                         long(std::floor(c.centre.z())) + d3q19::kE[q][2]};
-        usable[q] =
-            wrap(cc, nb) && fluid_.is_fluid_index(nb) && !solid_now(nb) &&
-            static_cast<std::ptrdiff_t>(nb) == static_cast<std::ptrdiff_t>(c.index) + L.offset(q);
+        if (wrap(cc, nb) && fluid_.is_fluid_index(nb) && !solid_now(nb)) neighbours[q] = nb;
       }
-      refill(c.index, c.centre, bodies[b], usable);
+      refill(c.index, c.centre, bodies[b], neighbours);
       const double m = fluid_.moments(c.index)[0];
       mass_debt[b] -= m;
       stats_.mass_refilled += m;

@@ -107,8 +107,11 @@ class BodyCoupler {
   };
   bool wrap(const std::array<long, 3>& c, std::size_t& index) const;
   std::vector<Cell> cells_inside(const body::RigidBody& b) const;
+  // A cell's usable neighbour along each direction (wrapped across periodic faces), or kNone.
+  static constexpr std::size_t kNone = ~std::size_t{0};
+  using Neighbours = std::array<std::size_t, lattice::d3q19::kQ>;
   void refill(std::size_t index, const Vec3& centre, const body::RigidBody& b,
-              const std::array<std::uint8_t, lattice::d3q19::kQ>& usable);
+              const Neighbours& neighbours);
   Vec3 momentum(std::size_t index) const;  // sum f*_q e_q of a cell
   void return_mass(const std::vector<double>& debt);
 
