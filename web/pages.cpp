@@ -170,9 +170,22 @@ std::string job_page(const orchestrator::JobRow& j, const json& result, const js
       if (series.empty()) return;
       plots += fmt::format("<h3>{}</h3>", xml_escape(title)) + line_plot_svg(series, "Y*", title);
     };
+    // A disk's axis has no sign: theta jumps between +90 and -90 (and phi changes sign) where
+    // the axis passes the horizontal. Drawn as it stands, each jump is a vertical line that
+    // looks like motion; the line breaks there instead (issue 40).
+    auto axis_plot = [&](const std::string& title, const std::string& column) {
+      std::vector<Series> series;
+      for (const std::string body : {"trailing", "leading"}) {
+        if (!d.contains(column + "_" + body) || !d.contains("theta_" + body)) continue;
+        series.push_back(
+            axis_series(column + "_" + body, y, col(column + "_" + body), col("theta_" + body)));
+      }
+      if (series.empty()) return;
+      plots += fmt::format("<h3>{}</h3>", xml_escape(title)) + line_plot_svg(series, "Y*", title);
+    };
     plot("Z*", {"Z*_trailing", "Z*_leading"});
-    plot("theta (deg)", {"theta_trailing", "theta_leading"});
-    plot("phi (deg)", {"phi_trailing", "phi_leading"});
+    axis_plot("theta (deg)", "theta");
+    axis_plot("phi (deg)", "phi");
     plot("D*", {"D*"});
     plot("F_L*", {"F_L*_trailing", "F_L*_leading"});
   } else {

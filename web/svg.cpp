@@ -203,10 +203,20 @@ std::string diagram_svg(const json& points, const std::string& title, const json
     // A finished run whose measured Re missed its target's tolerance (issue 17).
     const bool off_target =
         finished && p.value("re_on_target", json()).is_boolean() && !p["re_on_target"].get<bool>();
+    // The tooltip: the job, its measured Re, each label with its confidence.
+    const auto confidence_of = [&](const char* key) {
+      const json c = p.value(key, json());
+      return c.is_number() ? fmt::format(" (confidence {:.2f})", c.get<double>()) : std::string();
+    };
+    const bool measured = finished && p.value("re_measured", json()).is_number();
+    const std::string re_text =
+        measured ? fmt::format("Re {:g} measured (target {:g}{})", re, p["re"].get<double>(),
+                               off_target ? ", off target" : "")
+                 : fmt::format("Re {:g} (target)", re);
     const std::string tip = xml_escape(fmt::format(
-        "job {}: I* {:g}, Re {:g} (target {:g}{}), {}, pattern {}, contact {}", job, istar, re,
-        p["re"].get<double>(), off_target ? ", off target" : "", p.value("state", "?"),
-        pattern ? std::to_string(pattern) : analysis::kUnclassified, regime));
+        "job {}: I* {:g}, {}, {}, pattern {}{}, contact {}{}", job, istar, re_text,
+        p.value("state", "?"), pattern ? std::to_string(pattern) : analysis::kUnclassified,
+        confidence_of("pattern_confidence"), regime, confidence_of("contact_confidence")));
     for (int panel = 0; panel < 2; ++panel) {
       const LogAxes& ax = panel == 0 ? a : b;
       const double x = std::clamp(ax.px(re), ax.left, ax.left + ax.width);
@@ -223,9 +233,8 @@ std::string diagram_svg(const json& points, const std::string& title, const json
                           confidence.get<double>() < kLowConfidence;
       s += fmt::format(
           "<a href=\"/jobs/{0}\" xlink:href=\"/jobs/{0}\" class=\"point{3}\" data-job=\"{0}\" "
-          "data-panel=\"{1}\"><title>{2}{4}</title>",
-          job, panel, tip, unsure ? " low-confidence" : "",
-          unsure ? fmt::format(" (confidence {:.2f})", confidence.get<double>()) : "");
+          "data-panel=\"{1}\"><title>{2}</title>",
+          job, panel, tip, unsure ? " low-confidence" : "");
       // The resolution check (a sweep's verify): a label that changes with d_eq is hatched.
       const json check = p.value("resolution", json());
       const json panel_agrees = check.is_object()
@@ -326,10 +335,18 @@ std::string line_plot_svg(const std::vector<Series>& series, const std::string& 
   const char* colours[] = {"#d62728", "#1f77b4", "#2ca02c", "#000", "#9467bd", "#ff7f0e"};
   int k = 0;
   for (const auto& se : series) {
+    // A value that is not finite is a gap: the line stops there and starts again after it.
     std::string d;
-    for (std::size_t i = 0; i < se.x.size() && i < se.y.size(); ++i)
-      if (std::isfinite(se.x[i]) && std::isfinite(se.y[i]))
-        d += fmt::format("{}{:.1f},{:.1f}", d.empty() ? "M" : " L", px(se.x[i]), py(se.y[i]));
+    bool gap = true;
+    for (std::size_t i = 0; i < se.x.size() && i < se.y.size(); ++i) {
+      if (!std::isfinite(se.x[i]) || !std::isfinite(se.y[i])) {
+        gap = true;
+        continue;
+      }
+      d += fmt::format("{}{:.1f},{:.1f}", gap ? (d.empty() ? "M" : " M") : " L", px(se.x[i]),
+                       py(se.y[i]));
+      gap = false;
+    }
     const char* c = colours[k % 6];
     s += fmt::format(
         "<path d=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.2\" "
@@ -345,6 +362,21 @@ std::string line_plot_svg(const std::vector<Series>& series, const std::string& 
       "<text x=\"14\" y=\"{0:.0f}\" font-size=\"11\" text-anchor=\"middle\" transform=\"rotate(-90 "
       "14 {0:.0f})\">{1}</text></svg>",
       T + Hp / 2, xml_escape(y_label));
+  return s;
+}
+
+Series axis_series(std::string label, const std::vector<double>& x,
+                   const std::vector<double>& angle, const std::vector<double>& theta) {
+  Series s{std::move(label), {}, {}};
+  const std::size_t n = std::min({x.size(), angle.size(), theta.size()});
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i > 0 && std::abs(theta[i] - theta[i - 1]) > 90) {
+      s.x.push_back(NAN);
+      s.y.push_back(NAN);
+    }
+    s.x.push_back(x[i]);
+    s.y.push_back(angle[i]);
+  }
   return s;
 }
 

@@ -24,9 +24,16 @@ struct Series {
   std::vector<double> x, y;
 };
 
-// One panel: the series against a shared x axis, axes with ticks, a legend.
+// One panel: the series against a shared x axis, axes with ticks, a legend. A point whose x or
+// y is not finite is a gap in its line.
 std::string line_plot_svg(const std::vector<Series>& series, const std::string& x_label,
                           const std::string& y_label, int width = 560, int height = 220);
+
+// An angle of a disk's axis (theta or phi) against x, with a gap wherever theta jumps by more
+// than 90 deg between rows: the axis has no sign, so where it passes the horizontal theta goes
+// from +90 to -90 and phi changes sign, which drawn joined would look like motion.
+Series axis_series(std::string label, const std::vector<double>& x,
+                   const std::vector<double>& angle, const std::vector<double>& theta);
 
 // Escapes &, <, >, " and ' for text and attributes.
 std::string xml_escape(const std::string& s);

@@ -143,18 +143,33 @@ Decision dynamics(const Features& f, const Thresholds& t) {
                       s.name, s.swing_signal, 100 * s.peak_fraction, 100 * t.periodic_peak)};
 }
 
+// The yaw the planarity test counts, and what it leaves out: a disk whose axis lies near
+// horizontal turns about the vertical through phi, a neutral direction, so its phi is not
+// counted; the reason says so, since the phi plot beside it shows the turn (issue 40).
+std::string uncounted_phi(const Features& f) {
+  std::string s;
+  for (const auto& b : f.bodies)
+    if (b.phi_is_yaw)
+      s += fmt::format(
+          "; phi of the {} disk not counted (its axis {:.0f} deg from the vertical, "
+          "where phi turns it about the vertical)",
+          b.name, b.tilt_mean);
+  return s;
+}
+
 Decision motion(const Features& f, const Thresholds& t) {
   double yaw = 0, drift = 0;
   for (const auto& b : f.bodies) yaw = std::max(yaw, b.phi_max), drift = std::max(drift, b.x_range);
   const double c = std::min(margin(std::max(yaw, 1e-3), t.planar_yaw),
                             margin(std::max(drift, 1e-4), t.planar_drift));
+  const std::string left_out = uncounted_phi(f);
   if (yaw < t.planar_yaw && drift < t.planar_drift)
     return {"planar", c,
-            fmt::format("|phi| <= {:.1f} deg (< {}) and X* range {:.2f} d_eq (< {})", yaw,
-                        t.planar_yaw, drift, t.planar_drift)};
+            fmt::format("|phi| <= {:.1f} deg (< {}){} and X* range {:.2f} d_eq (< {})", yaw,
+                        t.planar_yaw, left_out, drift, t.planar_drift)};
   return {"3d", yaw >= t.planar_yaw ? margin(yaw, t.planar_yaw) : margin(drift, t.planar_drift),
-          fmt::format("|phi| up to {:.1f} deg (limit {}), X* range {:.2f} d_eq (limit {})", yaw,
-                      t.planar_yaw, drift, t.planar_drift)};
+          fmt::format("|phi| up to {:.1f} deg (limit {}){}, X* range {:.2f} d_eq (limit {})", yaw,
+                      t.planar_yaw, left_out, drift, t.planar_drift)};
 }
 
 Decision contact_from_episodes(const Features& f, const Thresholds& t);

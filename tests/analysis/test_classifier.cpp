@@ -271,6 +271,14 @@ TEST(Classifier, AnEdgewiseDisksTurnAboutTheVerticalIsNeitherASwingNorThreeDimen
   EXPECT_FALSE(f.bodies[1].phi_is_yaw);
   EXPECT_EQ(c.dynamics.value, "steady") << c.dynamics.why;
   EXPECT_EQ(c.motion.value, "planar") << c.motion.why;
+  // The why line says the 40 deg of phi the plot shows were left out, and why: "|phi| up to
+  // 0.0 deg" alone read as a contradiction of the plot beside it (issue 40).
+  EXPECT_NE(c.motion.why.find("phi of the " + f.bodies[0].name + " disk not counted"),
+            std::string::npos)
+      << c.motion.why;
+  EXPECT_EQ(c.motion.why.find("phi of the " + f.bodies[1].name + " disk not counted"),
+            std::string::npos)
+      << c.motion.why;
   expect_pattern(c, 8, "single");
   // The same turn of a disk whose axis is near vertical tilts it: not steady then.
   s.phi = [](int b, double y) { return b == 1 ? 40 * (y / 100) : 0.0; };

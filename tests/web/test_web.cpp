@@ -2,6 +2,7 @@
 // path-traversal attempts on artifacts, and proof that a refused request changes nothing.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -11,6 +12,7 @@
 #include "seed.hpp"
 #include "server.hpp"
 #include "store.hpp"
+#include "svg.hpp"
 // httplib last: its <resolv.h> breaks Eigen headers included after it.
 #include <httplib.h>
 
@@ -107,6 +109,10 @@ TEST_F(Fixture, ReadsAreOpenAndListCampaignsJobsResultsAndTheDiagram) {
   EXPECT_EQ(faded, 1u);
   EXPECT_NE(r->body.find("data-job=\"2\" data-panel=\"0\"><title>job 2"), std::string::npos);
   EXPECT_NE(r->body.find("(confidence 0.30)"), std::string::npos);
+  // Issue 40: every finished point's tooltip gives its measured Re and each label's confidence,
+  // firm ones too (job 2's contact regime, 0.90).
+  EXPECT_NE(r->body.find("(confidence 0.90)"), std::string::npos);
+  EXPECT_NE(r->body.find("Re 90 measured (target"), std::string::npos);
   EXPECT_NE(r->body.find("(b) contact regimes"), std::string::npos);
   // Issue 17: the run off its target Re is ringed in both panels, and the points say so.
   std::size_t rings = 0;
@@ -415,4 +421,27 @@ TEST_F(Fixture, TheMotionOfAJobIsServedOnceItHasATrajectory) {
   EXPECT_EQ(r->status, 500);
   EXPECT_NE(body(r)["error"].get<std::string>().find("scene.json"), std::string::npos);
   EXPECT_NE(client->Get("/jobs/1")->body.find("The motion cannot be drawn"), std::string::npos);
+}
+
+// Issue 40: a disk's axis has no sign, so theta jumps from +90 to -90 where it passes the
+// horizontal; the plot breaks its line there instead of drawing a vertical stroke.
+TEST(Plots, AnAxisAngleBreaksItsLineWhereTheAxisPassesTheHorizontal) {
+  const std::vector<double> y = {0, 1, 2, 3, 4};
+  const std::vector<double> theta = {80, 88, -89, -85, -80};
+  const auto s = web::axis_series("theta_leading", y, theta, theta);
+  ASSERT_EQ(s.y.size(), 6u);  // one gap, between rows 1 and 2
+  EXPECT_TRUE(std::isnan(s.y[2]));
+  EXPECT_DOUBLE_EQ(s.y[3], -89);
+  EXPECT_DOUBLE_EQ(s.x[3], 2);
+  // phi is broken at theta's flips, where it changes sign with the axis.
+  const auto phi = web::axis_series("phi_leading", y, {5, 6, -6, -5, -4}, theta);
+  EXPECT_TRUE(std::isnan(phi.y[2]));
+  const std::string svg = web::line_plot_svg({s}, "Y*", "theta");
+  const auto path = svg.substr(svg.find("<path d=\"") + 9);
+  EXPECT_EQ(path.substr(0, path.find('"')).find(" M"), path.substr(0, path.find('"')).rfind(" M"));
+  EXPECT_NE(path.substr(0, path.find('"')).find(" M"), std::string::npos);
+  // Joined rows stay joined: a swing within the half-range is one line.
+  const auto swing =
+      web::axis_series("theta_leading", y, {10, -10, 10, -10, 10}, {10, -10, 10, -10, 10});
+  EXPECT_EQ(swing.y.size(), 5u);
 }
