@@ -1,5 +1,6 @@
 // The daemon's loop (see daemon.hpp).
 #include "daemon.hpp"
+#include "common/build_info.hpp"
 
 #include "compare.hpp"
 
@@ -484,8 +485,17 @@ void Daemon::tick_once() {
   }
 }
 
+std::string provenance_warning(std::string_view commit) {
+  if (rebuildable_commit(commit)) return {};
+  return fmt::format(
+      "warning: this binary was built from {} ({}): no commit rebuilds the results it stores, "
+      "and each row says so (rebuildable: false)",
+      commit == "unknown" ? "outside a git checkout" : "a tree with uncommitted changes", commit);
+}
+
 int Daemon::run() {
   log(fmt::format("settler serve: state {}, {} cores", o_.state.string(), o_.cores));
+  if (const std::string w = provenance_warning(build_commit()); !w.empty()) log(w);
   const auto pause = std::chrono::milliseconds(int(o_.poll_seconds * 1000));
   while (!stop_flag) {
     tick();

@@ -22,6 +22,7 @@
 #include <mutex>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "executor.hpp"
@@ -105,5 +106,9 @@ class Daemon {
 
 // The job directory of a key under a state directory.
 std::filesystem::path job_directory(const std::filesystem::path& state, const std::string& key);
+
+// What the daemon says at start when its binary was built from a dirty tree or outside a
+// checkout (empty for a clean commit): the rows it stores cannot be rebuilt (issue 40).
+std::string provenance_warning(std::string_view commit);
 
 }  // namespace settler::orchestrator

@@ -217,11 +217,11 @@ std::string results_csv(const json& results) {
   std::string out =
       "job,key,istar,re,theta0,d2,status,re_measured,pattern,contact_regime,pattern_confidence,"
       "contact_confidence,steps,seconds,re_on_target,deq,resolution,commit,scene_hash,"
-      "classifier_version\n";
+      "classifier_version,rebuildable\n";
   auto num = [](const json& v) { return v.is_null() ? std::string() : v.dump(); };
   for (const auto& r : results)
     out += fmt::format(
-        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r["job"].get<long>(),
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r["job"].get<long>(),
         r["key"].get<std::string>(), r["istar"].dump(), r["re"].dump(), r["theta0"].dump(),
         r["d2"].dump(), csv_field(r["status"].get<std::string>()), num(r["re_measured"]),
         r["pattern"].is_string() ? r["pattern"].get<std::string>() : r["pattern"].dump(),
@@ -231,7 +231,7 @@ std::string results_csv(const json& results) {
         num(r.value("params", json::object()).value("deq", json())),
         r.contains("resolution") ? r["resolution"]["state"].get<std::string>() : std::string(),
         text_or_empty(r.value("commit", json())), text_or_empty(r.value("scene_hash", json())),
-        num(r.value("classifier_version", json())));
+        num(r.value("classifier_version", json())), num(r.value("rebuildable", json())));
   return out;
 }
 

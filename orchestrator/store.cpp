@@ -1,6 +1,7 @@
 // The durable queue (see store.hpp).
 #include "store.hpp"
 #include "analysis/classifier.hpp"
+#include "common/build_info.hpp"
 
 #include <algorithm>
 #include <stdexcept>
@@ -489,29 +490,32 @@ json Store::result_rows(const std::string& campaign, std::int64_t job) {
   json out = json::array();
   auto opt = [&](int i) { return s.is_null(i) ? json(nullptr) : json(s.real(i)); };
   while (s.step())
-    out.push_back({{"job", s.integer(0)},
-                   {"key", s.text(1)},
-                   {"params", json::parse(s.text(2))},
-                   {"istar", s.real(3)},
-                   {"re", s.real(4)},
-                   {"theta0", s.real(5)},
-                   {"d2", s.real(6)},
-                   {"status", s.text(7)},
-                   {"re_measured", opt(8)},
-                   {"pattern", s.is_null(9) ? json(analysis::kUnclassified) : json(s.integer(9))},
-                   {"contact_regime", s.text(10)},
-                   {"pattern_confidence", opt(11)},
-                   {"contact_confidence", opt(12)},
-                   {"steps", s.is_null(13) ? json(nullptr) : json(s.integer(13))},
-                   {"seconds", opt(14)},
-                   // Whether the run landed within its target's tolerance (null: not known,
-                   // a result from before runs said so).
-                   {"re_on_target", s.is_null(15) ? json(nullptr) : json(s.integer(15) != 0)},
-                   // The code and the scene behind the row (null: a result from before).
-                   {"commit", s.is_null(16) ? json(nullptr) : json(s.text(16))},
-                   {"scene_hash", s.is_null(17) ? json(nullptr) : json(s.text(17))},
-                   // The classifier that gave the labels (0: one from before versions).
-                   {"classifier_version", s.integer(18)}});
+    out.push_back(
+        {{"job", s.integer(0)},
+         {"key", s.text(1)},
+         {"params", json::parse(s.text(2))},
+         {"istar", s.real(3)},
+         {"re", s.real(4)},
+         {"theta0", s.real(5)},
+         {"d2", s.real(6)},
+         {"status", s.text(7)},
+         {"re_measured", opt(8)},
+         {"pattern", s.is_null(9) ? json(analysis::kUnclassified) : json(s.integer(9))},
+         {"contact_regime", s.text(10)},
+         {"pattern_confidence", opt(11)},
+         {"contact_confidence", opt(12)},
+         {"steps", s.is_null(13) ? json(nullptr) : json(s.integer(13))},
+         {"seconds", opt(14)},
+         // Whether the run landed within its target's tolerance (null: not known,
+         // a result from before runs said so).
+         {"re_on_target", s.is_null(15) ? json(nullptr) : json(s.integer(15) != 0)},
+         // The code and the scene behind the row (null: a result from before).
+         {"commit", s.is_null(16) ? json(nullptr) : json(s.text(16))},
+         // Built from a dirty tree (or outside a checkout): no commit rebuilds it.
+         {"rebuildable", s.is_null(16) ? json(nullptr) : json(rebuildable_commit(s.text(16)))},
+         {"scene_hash", s.is_null(17) ? json(nullptr) : json(s.text(17))},
+         // The classifier that gave the labels (0: one from before versions).
+         {"classifier_version", s.integer(18)}});
   return out;
 }
 

@@ -3,6 +3,7 @@
 // thrown) into a JSON error, so no request can end the process.
 #include "server.hpp"
 #include "analysis/classifier.hpp"
+#include "common/build_info.hpp"
 
 #include <fcntl.h>
 #include <sqlite3.h>
@@ -262,6 +263,10 @@ void add_service_routes(HttpServer& s, const Context& ctx) {
           [](const HttpRequest&, HttpResponse& res) { res.body = openapi_document(); });
   s.route("GET", "/api/v1/health", [ctx](const HttpRequest&, HttpResponse& res) {
     json h = {{"ok", true}, {"daemon", orch::daemon_pid(ctx.state)}};
+    // The code answering (a daemon started from the same binary stores rows with it).
+    h["build"] = {{"version", build_version()},
+                  {"commit", build_commit()},
+                  {"rebuildable", rebuildable_commit(build_commit())}};
     if (ctx.health) h["http"] = ctx.health();
     // A full disk or a read-only state directory: the service answers, but claims no job.
     const json d = ctx.daemon_health ? ctx.daemon_health() : json::object();

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <map>
 
+#include "common/build_info.hpp"
 #include "daemon.hpp"
 #include "estimate.hpp"
 #include "migrations.hpp"
@@ -389,12 +390,14 @@ TEST(Store, WhetherARunLandedOnItsTargetIsInTheRowsAndTheExport) {
   for (bool on : {true, false}) {
     const auto j = store.claim(1, 0);
     ASSERT_TRUE(j);
-    store.finish(j->id, done_with({{"status", "done"},
-                                   {"re_measured", on ? 30.5 : 66.0},
-                                   {"re_target", on ? 30 : 60},
-                                   {"re_on_target", on},
-                                   {"scene_hash", on ? "00000000000000aa" : "00000000000000bb"},
-                                   {"code", {{"version", "0.1.0"}, {"commit", "abc123"}}}}));
+    store.finish(
+        j->id,
+        done_with({{"status", "done"},
+                   {"re_measured", on ? 30.5 : 66.0},
+                   {"re_target", on ? 30 : 60},
+                   {"re_on_target", on},
+                   {"scene_hash", on ? "00000000000000aa" : "00000000000000bb"},
+                   {"code", {{"version", "0.1.0"}, {"commit", on ? "abc123" : "abc123-dirty"}}}}));
   }
   const auto r = store.results();
   ASSERT_EQ(r.size(), 2u);
@@ -402,13 +405,32 @@ TEST(Store, WhetherARunLandedOnItsTargetIsInTheRowsAndTheExport) {
   EXPECT_EQ(r[1]["re_on_target"], false);
   EXPECT_EQ(r[0]["commit"], "abc123");
   EXPECT_EQ(r[1]["scene_hash"], "00000000000000bb");
+  // Issue 40: a row from a dirty tree says that no commit rebuilds it.
+  EXPECT_EQ(r[0]["rebuildable"], true);
+  EXPECT_EQ(r[1]["rebuildable"], false);
   // Each exported row names its fidelity, the code and the scene behind it.
   const std::string csv = settler::orchestrator::results_csv(r);
-  EXPECT_NE(csv.find(",re_on_target,deq,resolution,commit,scene_hash,classifier_version\n"),
-            std::string::npos)
+  EXPECT_NE(
+      csv.find(",re_on_target,deq,resolution,commit,scene_hash,classifier_version,rebuildable\n"),
+      std::string::npos)
       << csv;
-  EXPECT_NE(csv.find(",true,4.0,,abc123,00000000000000aa,0\n"), std::string::npos) << csv;
-  EXPECT_NE(csv.find(",false,4.0,,abc123,00000000000000bb,0\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",true,4.0,,abc123,00000000000000aa,0,true\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",false,4.0,,abc123-dirty,00000000000000bb,0,false\n"), std::string::npos)
+      << csv;
+}
+
+TEST(BuildInfo, OnlyACleanCommitIsRebuildable) {
+  EXPECT_TRUE(settler::rebuildable_commit("676be9e1c2ab"));
+  EXPECT_FALSE(settler::rebuildable_commit("676be9e1c2ab-dirty"));
+  EXPECT_FALSE(settler::rebuildable_commit("unknown"));
+  EXPECT_FALSE(settler::rebuildable_commit(""));
+  EXPECT_TRUE(settler::rebuildable_commit("v0.1.0-3-g676be9e"));  // a described tag is a commit
+  // The daemon says so at start, naming the commit; nothing for a clean one.
+  EXPECT_EQ(settler::orchestrator::provenance_warning("676be9e1c2ab"), "");
+  const std::string w = settler::orchestrator::provenance_warning("676be9e1c2ab-dirty");
+  EXPECT_NE(w.find("uncommitted changes (676be9e1c2ab-dirty)"), std::string::npos) << w;
+  EXPECT_NE(settler::orchestrator::provenance_warning("unknown").find("outside a git checkout"),
+            std::string::npos);
 }
 
 TEST(Store, FailuresAreRetriedUpToTheCapInterruptionsAreNot) {

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "common/build_info.hpp"
 #include "compare.hpp"
 #include "io/trajectory.hpp"
 #include "scene/two_disk.hpp"
@@ -65,6 +66,9 @@ TEST_F(Fixture, ReadsAreOpenAndListCampaignsJobsResultsAndTheDiagram) {
   auto r = client->Get("/api/v1/health");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 200);
+  // Issue 40: the code answering, and whether a commit rebuilds what it stores.
+  EXPECT_EQ(body(r)["build"]["commit"], settler::build_commit());
+  EXPECT_EQ(body(r)["build"]["rebuildable"], settler::rebuildable_commit(settler::build_commit()));
   r = client->Get("/api/v1/openapi.json");
   ASSERT_EQ(r->status, 200);
   EXPECT_EQ(body(r)["openapi"], "3.0.3");
