@@ -7,6 +7,7 @@ packages=(
   libhwy-dev libfmt-dev libcli11-dev nlohmann-json3-dev libeigen3-dev
   libhdf5-dev hdf5-tools libsqlite3-dev libmicrohttpd-dev libxxhash-dev libcpp-httplib-dev libgtest-dev
   clang-14 libfuzzer-14-dev curl python3-h5py python3-pandas python3-matplotlib
+  python3-venv python3-pip python3-setuptools python3-nbclient python3-nbformat python3-ipykernel
   chromium nodejs wrk
   slurmctld slurmd slurm-client munge
 )

@@ -106,3 +106,16 @@ set_tests_properties(body_surfaces_xdmf PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=
 add_test(NAME example_analysis COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_analysis.sh
   $<TARGET_FILE:settler> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-artifacts/example-analysis)
 set_tests_properties(example_analysis PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+
+# The README's main-job figures are what scripts/measure-main-job.sh measured (issue 40).
+add_test(NAME readme_figures COMMAND /usr/bin/python3
+  ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_readme_figures.py ${CMAKE_SOURCE_DIR})
+
+# The Python client, installed offline into a venv, against a real settler serve (issue 40).
+add_test(NAME python_client COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/check_client.sh
+  $<TARGET_FILE:settler> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-artifacts/python-client)
+set_tests_properties(python_client PROPERTIES TIMEOUT 600)
+# examples/analysis.ipynb executed with nbclient against a real daemon (issue 40).
+add_test(NAME example_notebook COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/check_client.sh
+  $<TARGET_FILE:settler> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-artifacts/notebook notebook)
+set_tests_properties(example_notebook PROPERTIES TIMEOUT 600)
