@@ -3,7 +3,7 @@
 # cores, a fresh state) and writes what it found, together, so the README cannot promise other
 # figures than the code gives (issue 40):
 #   docs/results/default-campaign.csv, .json    the rows (settler export)
-#   docs/results/default-campaign-summary.json  wall time, cores, commit, SIMD target, agreement
+#   docs/results/main-job/summary.json  wall time, cores, commit, SIMD target, agreement
 #   README.md                                   the block between the main-job markers
 # The build must be of a clean commit: rows from a dirty tree name no commit that rebuilds them.
 #   bash scripts/measure-main-job.sh   (after bash scripts/build.sh; about 3 min on 2 cores)
@@ -49,6 +49,7 @@ wait "$pid" || true
 "$bin" export --state "$state" --format csv --out docs/results/default-campaign.csv
 "$bin" export --state "$state" --format json --out docs/results/default-campaign.json
 "$bin" diagram --compare paper --state "$state" --json > "$state/compare.json"
+mkdir -p docs/results/main-job
 "$py" - "$state/compare.json" "$start" "$end" "$cores" "$commit" "$simd" <<'PY'
 import json, re, sys
 compare, start, end, cores, commit, simd = sys.argv[1:]
@@ -65,8 +66,8 @@ summary = {
     "patterns": c["patterns"],
     "contact_regimes": c["contact_regimes"],
 }
-json.dump(summary, open("docs/results/default-campaign-summary.json", "w"), indent=1)
-open("docs/results/default-campaign-summary.json", "a").write("\n")
+json.dump(summary, open("docs/results/main-job/summary.json", "w"), indent=1)
+open("docs/results/main-job/summary.json", "a").write("\n")
 s = summary
 minutes, secs = divmod(round(s["seconds"]), 60)
 p, r = s["patterns"], s["contact_regimes"]

@@ -119,3 +119,7 @@ set_tests_properties(python_client PROPERTIES TIMEOUT 600)
 add_test(NAME example_notebook COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/check_client.sh
   $<TARGET_FILE:settler> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-artifacts/notebook notebook)
 set_tests_properties(example_notebook PROPERTIES TIMEOUT 600)
+# The committed exports read as results: `--compare --results docs/results` takes every *.json
+# in that folder, so anything else there would break it.
+add_test(NAME committed_results_compare COMMAND settler diagram --compare paper
+  --results ${CMAKE_SOURCE_DIR}/docs/results --json)
