@@ -2,7 +2,7 @@
 """The README's main-job figures are the ones scripts/measure-main-job.sh measured (issue 40).
 
 The block between README.md's main-job markers must be what the script writes from
-docs/results/default-campaign-summary.json, and the summary must agree with the committed rows
+docs/results/main-job/summary.json, and the summary must agree with the committed rows
 (docs/results/default-campaign.json): the same commit on every row, a clean one, as many jobs and
 labelled points. Run by ctest as readme_figures; prints what differs and exits 1.
 """
@@ -12,7 +12,7 @@ import sys
 
 root = sys.argv[1]
 readme = open(f"{root}/README.md").read()
-summary = json.load(open(f"{root}/docs/results/default-campaign-summary.json"))
+summary = json.load(open(f"{root}/docs/results/main-job/summary.json"))
 rows = json.load(open(f"{root}/docs/results/default-campaign.json"))
 problems = []
 
