@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   settler::cli::add_run(app);
   settler::cli::add_classify(app);
   settler::cli::add_queue(app);
+  settler::cli::add_report(app);
   // An unknown verb: name it and list the verbs (CLI11 would only say one is required).
   std::string verbs;
   bool known = false;

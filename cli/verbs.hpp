@@ -12,5 +12,6 @@ void add_scene(CLI::App& app);
 void add_run(CLI::App& app);
 void add_classify(CLI::App& app);
 void add_queue(CLI::App& app);  // serve, submit, status, cancel, retry, export, refine
+void add_report(CLI::App& app);
 
 }  // namespace settler::cli

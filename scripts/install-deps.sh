@@ -8,7 +8,7 @@ packages=(
   libhdf5-dev hdf5-tools libsqlite3-dev libmicrohttpd-dev libxxhash-dev libcpp-httplib-dev libgtest-dev
   clang-14 libfuzzer-14-dev curl python3-h5py python3-pandas python3-matplotlib
   python3-venv python3-pip python3-setuptools python3-nbclient python3-nbformat python3-ipykernel
-  chromium nodejs wrk
+  chromium nodejs wrk poppler-utils
   slurmctld slurmd slurm-client munge
 )
 missing=()

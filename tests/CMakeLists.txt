@@ -123,3 +123,7 @@ set_tests_properties(example_notebook PROPERTIES TIMEOUT 600)
 # in that folder, so anything else there would break it.
 add_test(NAME committed_results_compare COMMAND settler diagram --compare paper
   --results ${CMAKE_SOURCE_DIR}/docs/results --json)
+# settler report on a finished tiny campaign: HTML and, through chromium, its PDF (issue 40).
+add_test(NAME campaign_report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web/check_report.sh
+  $<TARGET_FILE:settler> ${CMAKE_BINARY_DIR}/test-artifacts/campaign-report)
+set_tests_properties(campaign_report PROPERTIES TIMEOUT 600)

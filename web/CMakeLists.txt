@@ -12,6 +12,6 @@ add_custom_command(
   COMMENT "Embedding docs/openapi.json"
   VERBATIM)
 
-add_library(settler_web front_door.cpp http.cpp job_files.cpp motion_view.cpp pages.cpp request_head.cpp route_pattern.cpp server.cpp svg.cpp ${SETTLER_OPENAPI_CPP})
+add_library(settler_web campaign_report.cpp front_door.cpp http.cpp job_files.cpp motion_view.cpp pages.cpp request_head.cpp route_pattern.cpp server.cpp svg.cpp ${SETTLER_OPENAPI_CPP})
 target_include_directories(settler_web PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(settler_web PUBLIC settler_orchestrator PRIVATE PkgConfig::MICROHTTPD)

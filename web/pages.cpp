@@ -116,8 +116,7 @@ if (window.EventSource) {{
                      options, svg, list, last_event);
 }
 
-std::string job_page(const orchestrator::JobRow& j, const json& result, const json& stored,
-                     const fs::path& dir) {
+JobParts job_parts(const json& result, const json& stored, const fs::path& dir) {
   std::string labels = "<p>Not finished yet.</p>";
   std::string reasons;
   json full = stored.is_object() ? stored : json();
@@ -191,6 +190,12 @@ std::string job_page(const orchestrator::JobRow& j, const json& result, const js
   } else {
     plots = "<p>No observables yet.</p>";
   }
+  return {labels, reasons, plots};
+}
+
+std::string job_page(const orchestrator::JobRow& j, const json& result, const json& stored,
+                     const fs::path& dir) {
+  const auto [labels, reasons, plots] = job_parts(result, stored, dir);
   // Sequential snapshots of the bodies and the animation (the paper's Figures 9 and 16); they
   // grow with a running job's trajectory.
   std::string motion = "<p>No trajectory yet.</p>";

@@ -23,6 +23,13 @@ std::string diagram_page(const std::string& svg,
 // reclassify wrote; the job directory's file keeps the run's own), else null.
 std::string job_page(const orchestrator::JobRow& job, const nlohmann::json& result,
                      const nlohmann::json& stored, const std::filesystem::path& dir);
+// A finished job's labels (a table), the reasons for them (a list) and its plots against Y*:
+// the job page's and the report's card's (web/report.hpp).
+struct JobParts {
+  std::string labels, reasons, plots;
+};
+JobParts job_parts(const nlohmann::json& result, const nlohmann::json& stored,
+                   const std::filesystem::path& dir);
 std::string campaign_page(const nlohmann::json& status,
                           const std::vector<orchestrator::JobRow>& jobs);
 std::string not_found_page(const std::string& what);

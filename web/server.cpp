@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/field_error.hpp"
+#include "campaign_report.hpp"
 #include "compare.hpp"
 #include "daemon.hpp"
 #include "estimate.hpp"
@@ -181,32 +182,6 @@ json job_json(const orch::JobRow& j) {
           {"created_at", j.created_at},
           {"started_at", j.started_at},
           {"finished_at", j.finished_at}};
-}
-
-// Jobs with their results: the diagram's points.
-json diagram_points(orch::Store& store, const std::string& campaign) {
-  std::map<std::int64_t, json> results;
-  for (auto& r : store.results(campaign)) results[r["job"].get<std::int64_t>()] = r;
-  json points = json::array();
-  for (const auto& j : store.jobs(campaign)) {
-    json p = {{"job", j.id},
-              {"istar", j.istar},
-              {"re", j.re},
-              {"theta0", j.theta0},
-              {"d2", j.d2},
-              {"state", name_of(j.state)},
-              {"re_measured", nullptr},
-              {"pattern", analysis::kUnclassified},
-              {"contact_regime", analysis::kUnclassified}};
-    if (const auto it = results.find(j.id); it != results.end()) {
-      for (const char* k : {"re_measured", "pattern", "contact_regime", "pattern_confidence",
-                            "contact_confidence", "re_on_target"})
-        p[k] = it->second[k];
-      if (it->second.contains("resolution")) p["resolution"] = it->second["resolution"];
-    }
-    points.push_back(p);
-  }
-  return points;
 }
 
 const char* content_type(const fs::path& p) {
@@ -535,6 +510,15 @@ void add_page_routes(HttpServer& s, const Context& ctx) {
     for (const auto& c : st["campaigns"])
       if (c["campaign"] == name) return reply_html(res, campaign_page(c, store.jobs(name)));
     reply_html(res, not_found_page("no campaign " + name), 404);
+  });
+  // The report to send (web/campaign_report.hpp): what `settler report --campaign NAME` writes.
+  s.route("GET", "/campaigns/{name}/report", [ctx](const HttpRequest& req, HttpResponse& res) {
+    auto& store = store_for(ctx.state);
+    try {
+      reply_html(res, campaign_report(store, ctx.state, req.matches[1]));
+    } catch (const std::invalid_argument& e) {
+      reply_html(res, not_found_page(e.what()), 404);
+    }
   });
 }
 

@@ -128,6 +128,26 @@ TEST_F(Fixture, ReadsAreOpenAndListCampaignsJobsResultsAndTheDiagram) {
   EXPECT_TRUE(points[1]["re_on_target"].is_null());
 }
 
+// Issue 40: the report to send, from the service (what `settler report --campaign` writes).
+TEST_F(Fixture, ACampaignsReportHasBothPanelsTheAgreementAndACardPerJob) {
+  auto r = client->Get("/campaigns/seeded/report");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  EXPECT_NE(r->body.find("<h1>Campaign seeded</h1>"), std::string::npos);
+  EXPECT_NE(r->body.find("(a) falling patterns"), std::string::npos);
+  EXPECT_NE(r->body.find("(b) contact regimes"), std::string::npos);
+  EXPECT_NE(r->body.find("Agreement with the paper"), std::string::npos);
+  std::size_t cards = 0;
+  for (std::size_t at = 0; (at = r->body.find("class=\"card\"", at)) != std::string::npos; ++at)
+    ++cards;
+  EXPECT_EQ(cards, 4u);  // the queued job too: a card says it has no labels yet
+  EXPECT_EQ(r->body.find("<script"), std::string::npos);  // a document, not a page that runs
+  r = client->Get("/campaigns/nope/report");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 404);
+  EXPECT_NE(r->body.find("no campaign named &#39;nope&#39;"), std::string::npos) << r->body;
+}
+
 // Issue 17: a point run at two d_eq (a sweep's verify) says in the API whether its labels agree,
 // and the diagram hatches a label that changes.
 TEST_F(Fixture, TheResolutionCheckReachesTheApiAndTheDiagram) {

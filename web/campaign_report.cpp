@@ -1,0 +1,197 @@
+// The campaign report (see campaign_report.hpp).
+#include "campaign_report.hpp"
+
+#include <map>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "analysis/classifier.hpp"
+#include "common/build_info.hpp"
+#include "common/enum_names.hpp"
+#include "compare.hpp"
+#include "job_files.hpp"
+#include "motion_view.hpp"
+#include "pages.hpp"
+#include "svg.hpp"
+
+namespace settler::web {
+
+namespace fs = std::filesystem;
+namespace orch = settler::orchestrator;
+using nlohmann::json;
+
+json diagram_points(orch::Store& store, const std::string& campaign) {
+  std::map<std::int64_t, json> results;
+  for (auto& r : store.results(campaign)) results[r["job"].get<std::int64_t>()] = r;
+  json points = json::array();
+  for (const auto& j : store.jobs(campaign)) {
+    json p = {{"job", j.id},
+              {"istar", j.istar},
+              {"re", j.re},
+              {"theta0", j.theta0},
+              {"d2", j.d2},
+              {"state", name_of(j.state)},
+              {"re_measured", nullptr},
+              {"pattern", analysis::kUnclassified},
+              {"contact_regime", analysis::kUnclassified}};
+    if (const auto it = results.find(j.id); it != results.end()) {
+      for (const char* k : {"re_measured", "pattern", "contact_regime", "pattern_confidence",
+                            "contact_confidence", "re_on_target"})
+        p[k] = it->second[k];
+      if (it->second.contains("resolution")) p["resolution"] = it->second["resolution"];
+    }
+    points.push_back(p);
+  }
+  return points;
+}
+
+namespace {
+
+// Printed, each card starts a page; on screen they are boxes.
+constexpr const char* kReportStyle = R"(<style>
+body{font-family:sans-serif;margin:1.2em;color:#222;max-width:1100px}
+table{border-collapse:collapse;font-size:13px} td,th{border-bottom:1px solid #ddd;padding:3px 8px;text-align:left}
+.why{color:#555;font-size:13px} pre{font-size:11px;white-space:pre-wrap}
+.card{border:1px solid #ccc;border-radius:4px;padding:0.6em 1em;margin:1.2em 0}
+.dirty{color:#b00}
+@media print{.card{break-before:page;border:none} h1{margin-top:0}}
+</style>)";
+
+std::string number(const json& v, const char* f = "{:.4g}") {
+  return v.is_number() ? fmt::format(fmt::runtime(f), v.get<double>()) : std::string("-");
+}
+
+// Totals of a comparison as "a of b" per panel, by d_eq and in all.
+std::string agreement_table(const json& cmp) {
+  const auto row = [](const std::string& what, const json& t) {
+    const auto& p = t["patterns"];
+    const auto& r = t["contact_regimes"];
+    return fmt::format("<tr><td>{}</td><td>{} of {}</td><td>{} of {}</td><td>{} of {}</td></tr>",
+                       what, p["agree"].get<int>(), p["compared"].get<int>(),
+                       p["low_confidence"]["compared"].get<int>(), p["compared"].get<int>(),
+                       r["agree"].get<int>(), r["compared"].get<int>());
+  };
+  std::string s =
+      "<table><tr><th></th><th>patterns agree</th><th>of them at low confidence</th><th>contact "
+      "regimes agree</th></tr>";
+  for (const auto& [deq, t] : cmp["by_deq"].items()) s += row("d_eq " + deq, t);
+  s += row("<b>all</b>", cmp["totals"]);
+  return s + "</table>";
+}
+
+// What the runs cost: jobs, mean steps and hours per d_eq.
+std::string cost_table(const json& results) {
+  struct Cost {
+    int jobs = 0;
+    double steps = 0, seconds = 0;
+  };
+  std::map<double, Cost> by_deq;
+  for (const auto& r : results) {
+    const double deq = r.value("params", json::object()).value("deq", 0.0);
+    Cost& c = by_deq[deq];
+    ++c.jobs;
+    c.steps += r["steps"].is_number() ? r["steps"].get<double>() : 0;
+    c.seconds += r["seconds"].is_number() ? r["seconds"].get<double>() : 0;
+  }
+  std::string s =
+      "<table><tr><th>d_eq</th><th>finished jobs</th><th>mean steps</th><th>hours (all "
+      "jobs)</th><th>hours per job</th></tr>";
+  for (const auto& [deq, c] : by_deq)
+    s += fmt::format(
+        "<tr><td>{:g}</td><td>{}</td><td>{:.0f}</td><td>{:.2f}</td><td>{:.2f}</td></tr>", deq,
+        c.jobs, c.steps / c.jobs, c.seconds / 3600, c.seconds / 3600 / c.jobs);
+  return s + "</table>";
+}
+
+// The fidelity and run keys of a job's params: its identity beyond the point.
+std::string fidelity_of(const json& params) {
+  json f = params;
+  for (const char* k : {"istar", "re", "theta0", "d2"}) f.erase(k);
+  return f.dump();
+}
+
+std::string job_card(orch::Store& store, const fs::path& state, const orch::JobRow& j,
+                     const json& row) {
+  const json result = store.result(j.id).value_or(json());
+  const json stored = store.result_document(j.id).value_or(json());
+  const fs::path dir = real_job_directory(state, j.key).value_or(state / "jobs" / j.key);
+  const auto parts = job_parts(result, stored, dir);
+  std::string motion = "<p class=\"why\">No trajectory.</p>";
+  try {
+    std::vector<std::string> names;
+    if (const auto m = job_motion(dir, 12, &names)) motion = motion_svg(*m, names);
+  } catch (const std::exception& e) {
+    motion = "<p class=\"why\">The motion cannot be drawn: " + xml_escape(e.what()) + "</p>";
+  }
+  const json commit = row.value("commit", json());
+  const bool rebuildable = row.value("rebuildable", json()) == json(true);
+  const std::string code = commit.is_string()
+                               ? xml_escape(commit.get<std::string>()) +
+                                     (rebuildable ? ""
+                                                  : " <span class=\"dirty\">(not a clean commit: "
+                                                    "no checkout rebuilds it)</span>")
+                               : std::string("-");
+  return fmt::format(
+      R"(<div class="card" id="job-{0}"><h2>Job {0}: I* {1:g}, Re {2:g}, theta0 {3:g}, d2 {4:g}</h2>
+<table><tr><th>state</th><td>{5}</td><th>measured Re</th><td>{6}</td></tr>
+<tr><th>code</th><td colspan="3">{7}</td></tr><tr><th>scene hash</th><td colspan="3">{8}</td></tr>
+<tr><th>fidelity</th><td colspan="3"><code>{9}</code></td></tr></table>
+{10}{11}<h3>Motion</h3>{12}{13}</div>)",
+      j.id, j.istar, j.re, j.theta0, j.d2, xml_escape(name_of(j.state)),
+      number(row.value("re_measured", json()), "{:.1f}"), code,
+      xml_escape(row.value("scene_hash", json()).is_string() ? row["scene_hash"].get<std::string>()
+                                                             : "-"),
+      xml_escape(fidelity_of(json::parse(j.params))), parts.labels, parts.reasons, motion,
+      parts.plots);
+}
+
+std::string campaign_section(orch::Store& store, const fs::path& state, const std::string& name) {
+  const json results = store.results(name);
+  std::map<std::int64_t, json> by_job;
+  for (const auto& r : results) by_job[r["job"].get<std::int64_t>()] = r;
+  const json cmp = orch::compare_with_reference(orch::paper_reference(), results);
+  std::string cards;
+  const auto jobs = store.jobs(name);
+  for (const auto& j : jobs) {
+    const auto it = by_job.find(j.id);  // none yet for a job without a result
+    cards += job_card(store, state, j, it != by_job.end() ? it->second : json::object());
+  }
+  return fmt::format(
+      R"(<section class="campaign"><h1>Campaign {0}</h1>
+<p>{1} jobs, {2} finished with results.</p>
+<h2>Phase diagram</h2>{3}
+<p class="why">Points at their measured Re; beneath them, the paper's statements (bands and rings in
+the colour of the label the paper allows there). Patterns and contact regimes as in Table C1 and
+Figure 20 of Liu et al.</p>
+<h2>Agreement with the paper</h2>{4}
+<pre>{5}</pre>
+<h2>What the runs cost</h2>{6}
+<h2>Jobs</h2>{7}</section>)",
+      xml_escape(name), jobs.size(), results.size(),
+      diagram_svg(diagram_points(store, name), "campaign " + name, orch::paper_reference()),
+      agreement_table(cmp), xml_escape(orch::comparison_text(cmp, true)), cost_table(results),
+      cards);
+}
+
+}  // namespace
+
+std::string campaign_report(orch::Store& store, const fs::path& state,
+                            const std::string& campaign) {
+  std::vector<std::string> names;
+  for (const auto& c : store.campaigns())
+    if (campaign.empty() || c.name == campaign) names.push_back(c.name);
+  if (!campaign.empty() && names.empty())
+    throw std::invalid_argument("report: no campaign named '" + campaign + "' in this state");
+  std::string body;
+  for (const auto& n : names) body += campaign_section(store, state, n);
+  if (names.empty()) body = "<p>No campaigns in this state.</p>";
+  return fmt::format(
+      R"(<!doctype html><html><head><meta charset="utf-8"><title>settler report{}</title>{}</head><body>
+<p class="why">settler {} ({}{}), report of {}.</p>{}</body></html>)",
+      campaign.empty() ? "" : ": " + xml_escape(campaign), kReportStyle, build_version(),
+      build_commit(), rebuildable_commit(build_commit()) ? "" : ", not a clean commit",
+      xml_escape(state.string()), body);
+}
+
+}  // namespace settler::web
