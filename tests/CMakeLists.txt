@@ -127,3 +127,6 @@ add_test(NAME committed_results_compare COMMAND settler diagram --compare paper
 add_test(NAME campaign_report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web/check_report.sh
   $<TARGET_FILE:settler> ${CMAKE_BINARY_DIR}/test-artifacts/campaign-report)
 set_tests_properties(campaign_report PROPERTIES TIMEOUT 600)
+# No committed result row names a dirty or unknown build (issue 40).
+add_test(NAME committed_rows_rebuildable COMMAND /usr/bin/python3
+  ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_committed_rows.py ${CMAKE_SOURCE_DIR})

@@ -54,7 +54,7 @@ body{font-family:sans-serif;margin:1.2em;color:#222;max-width:1100px}
 table{border-collapse:collapse;font-size:13px} td,th{border-bottom:1px solid #ddd;padding:3px 8px;text-align:left}
 .why{color:#555;font-size:13px} pre{font-size:11px;white-space:pre-wrap}
 .card{border:1px solid #ccc;border-radius:4px;padding:0.6em 1em;margin:1.2em 0}
-.dirty{color:#b00}
+.dirty{color:#b00} td code{white-space:pre-wrap;word-break:break-all;font-size:11px}
 @media print{.card{break-before:page;border:none} h1{margin-top:0}}
 </style>)";
 
@@ -151,6 +151,16 @@ std::string campaign_section(orch::Store& store, const fs::path& state, const st
   std::map<std::int64_t, json> by_job;
   for (const auto& r : results) by_job[r["job"].get<std::int64_t>()] = r;
   const json cmp = orch::compare_with_reference(orch::paper_reference(), results);
+  // Rows no commit rebuilds (a dirty tree, or no checkout), listed where they are counted.
+  std::string unrebuildable;
+  for (const auto& r : results)
+    if (r.value("rebuildable", json()) == json(false))
+      unrebuildable += fmt::format("{}<a href=\"#job-{}\">job {}</a> ({})",
+                                   unrebuildable.empty() ? "" : ", ", r["job"].get<long>(),
+                                   r["job"].get<long>(), xml_escape(r.value("commit", "")));
+  if (!unrebuildable.empty())
+    unrebuildable =
+        "<p class=\"dirty\">From builds that no commit rebuilds: " + unrebuildable + ".</p>";
   std::string cards;
   const auto jobs = store.jobs(name);
   for (const auto& j : jobs) {
@@ -159,7 +169,7 @@ std::string campaign_section(orch::Store& store, const fs::path& state, const st
   }
   return fmt::format(
       R"(<section class="campaign"><h1>Campaign {0}</h1>
-<p>{1} jobs, {2} finished with results.</p>
+<p>{1} jobs, {2} finished with results.</p>{8}
 <h2>Phase diagram</h2>{3}
 <p class="why">Points at their measured Re; beneath them, the paper's statements (bands and rings in
 the colour of the label the paper allows there). Patterns and contact regimes as in Table C1 and
@@ -171,7 +181,7 @@ Figure 20 of Liu et al.</p>
       xml_escape(name), jobs.size(), results.size(),
       diagram_svg(diagram_points(store, name), "campaign " + name, orch::paper_reference()),
       agreement_table(cmp), xml_escape(orch::comparison_text(cmp, true)), cost_table(results),
-      cards);
+      cards, unrebuildable);
 }
 
 }  // namespace

@@ -51,6 +51,8 @@ inline std::filesystem::path seeded_state(const std::string& name) {
         {"re_measured", 90.0 + 80 * k},
         // Job 1 (target 100) fell at 90: off its target, as its result says.
         {"re_on_target", k == 0 ? json(false) : json(nullptr)},
+        // Job 3 came from a dirty tree: no commit rebuilds it (issue 40).
+        {"code", {{"commit", k == 2 ? "0123456789ab-dirty" : "0123456789ab"}}},
         {"pattern", labels[k]["pattern"]},
         {"contact_regime", labels[k]["contact_regime"]},
         {"classification",

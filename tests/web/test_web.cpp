@@ -142,6 +142,14 @@ TEST_F(Fixture, ACampaignsReportHasBothPanelsTheAgreementAndACardPerJob) {
     ++cards;
   EXPECT_EQ(cards, 4u);  // the queued job too: a card says it has no labels yet
   EXPECT_EQ(r->body.find("<script"), std::string::npos);  // a document, not a page that runs
+  // The row no commit rebuilds is listed, and its card says so; the clean ones are not.
+  EXPECT_NE(r->body.find("From builds that no commit rebuilds: <a href=\"#job-3\">job 3</a> "
+                         "(0123456789ab-dirty)."),
+            std::string::npos);
+  std::size_t warnings = 0;
+  for (std::size_t at = 0; (at = r->body.find("not a clean commit", at)) != std::string::npos; ++at)
+    ++warnings;
+  EXPECT_EQ(warnings, 1u + (settler::rebuildable_commit(settler::build_commit()) ? 0u : 1u));
   r = client->Get("/campaigns/nope/report");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 404);
