@@ -177,7 +177,7 @@ Figure 20 of Liu et al.</p>
 <h2>Agreement with the paper</h2>{4}
 <pre>{5}</pre>
 <h2>What the runs cost</h2>{6}
-<h2>Jobs</h2>{7}</section>)",
+{7}</section>)",
       xml_escape(name), jobs.size(), results.size(),
       diagram_svg(diagram_points(store, name), "campaign " + name, orch::paper_reference()),
       agreement_table(cmp), xml_escape(orch::comparison_text(cmp, true)), cost_table(results),
