@@ -55,6 +55,9 @@ table{border-collapse:collapse;font-size:13px} td,th{border-bottom:1px solid #dd
 .why{color:#555;font-size:13px} pre{font-size:11px;white-space:pre-wrap}
 .card{border:1px solid #ccc;border-radius:4px;padding:0.6em 1em;margin:1.2em 0}
 .dirty{color:#b00} td code{white-space:pre-wrap;word-break:break-all;font-size:11px}
+.plots{display:grid;grid-template-columns:1fr 1fr;gap:0 1em} .plot{break-inside:avoid}
+.plot svg{width:100%;height:auto} .plot h3{margin:0.4em 0 0.1em;font-size:13px}
+.motion{display:flex;gap:1em;align-items:flex-start} .motion>div{flex:1}
 @media print{.card{break-before:page;border:none} h1{margin-top:0}}
 </style>)";
 
@@ -111,6 +114,19 @@ std::string fidelity_of(const json& params) {
   return f.dump();
 }
 
+// The job page's plots ("<h3>title</h3><svg>...</svg>" each) as cells of a two-column grid,
+// so that a card prints on about one page and no title is parted from its plot.
+std::string plot_grid(const std::string& plots) {
+  std::string out;
+  for (std::size_t at = plots.find("<h3>"); at != std::string::npos;) {
+    const std::size_t next = plots.find("<h3>", at + 4);
+    out += "<div class=\"plot\">" + plots.substr(at, next == std::string::npos ? next : next - at) +
+           "</div>";
+    at = next;
+  }
+  return out.empty() ? plots : "<div class=\"plots\">" + out + "</div>";
+}
+
 std::string job_card(orch::Store& store, const fs::path& state, const orch::JobRow& j,
                      const json& row) {
   const json result = store.result(j.id).value_or(json());
@@ -137,13 +153,13 @@ std::string job_card(orch::Store& store, const fs::path& state, const orch::JobR
 <table><tr><th>state</th><td>{5}</td><th>measured Re</th><td>{6}</td></tr>
 <tr><th>code</th><td colspan="3">{7}</td></tr><tr><th>scene hash</th><td colspan="3">{8}</td></tr>
 <tr><th>fidelity</th><td colspan="3"><code>{9}</code></td></tr></table>
-{10}{11}<h3>Motion</h3>{12}{13}</div>)",
+<div class="motion"><div>{10}{11}</div><div><h3>Motion</h3>{12}</div></div>{13}</div>)",
       j.id, j.istar, j.re, j.theta0, j.d2, xml_escape(name_of(j.state)),
       number(row.value("re_measured", json()), "{:.1f}"), code,
       xml_escape(row.value("scene_hash", json()).is_string() ? row["scene_hash"].get<std::string>()
                                                              : "-"),
       xml_escape(fidelity_of(json::parse(j.params))), parts.labels, parts.reasons, motion,
-      parts.plots);
+      plot_grid(parts.plots));
 }
 
 std::string campaign_section(orch::Store& store, const fs::path& state, const std::string& name) {
