@@ -6,30 +6,16 @@ error, and unless the notebook drew its two figures.
 """
 import os
 import pathlib
-import re
-import shutil
-import subprocess
 import sys
-import time
 
 import nbclient
 import nbformat
 
+sys.path.insert(0, str(pathlib.Path(__file__).parent))
+from live_daemon import live_daemon  # noqa: E402
+
 binary, notebook, scratch = sys.argv[1], pathlib.Path(sys.argv[2]), pathlib.Path(sys.argv[3])
-shutil.rmtree(scratch, ignore_errors=True)
-scratch.mkdir(parents=True)
-state = scratch / "state"
-log = open(scratch / "serve.log", "w")
-daemon = subprocess.Popen([binary, "serve", "--state", str(state), "--port", "0", "--cores", "2"],
-                          stdout=log, stderr=subprocess.STDOUT)
-try:
-    url, deadline = None, time.time() + 30
-    while url is None and time.time() < deadline and daemon.poll() is None:
-        m = re.search(r"(http://127\.0\.0\.1:\d+)/", (scratch / "serve.log").read_text())
-        url = m.group(1) if m else None
-        time.sleep(0.2)
-    if url is None:
-        sys.exit("the daemon did not start: " + (scratch / "serve.log").read_text())
+with live_daemon(binary, scratch) as (url, state):
     os.environ["SETTLER_URL"], os.environ["SETTLER_STATE"] = url, str(state)
     nb = nbformat.read(notebook, as_version=4)
     client = nbclient.NotebookClient(nb, timeout=300, kernel_name="python3",
@@ -40,9 +26,3 @@ try:
         if not (scratch / figure).stat().st_size > 1000:
             sys.exit(f"the notebook did not draw {figure}")
     print("executed", len(nb.cells), "cells; figures in", scratch)
-finally:
-    daemon.terminate()
-    try:
-        daemon.wait(timeout=60)
-    except subprocess.TimeoutExpired:
-        daemon.kill()

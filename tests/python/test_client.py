@@ -7,25 +7,17 @@ Run by ctest as python_client, with the package installed into a fresh venv (che
   test_client.py SETTLER_BINARY SCRATCH_DIR
 """
 import io
-import json
 import pathlib
-import re
-import shutil
-import subprocess
 import sys
-import time
 
 import pandas as pd
 
 from settler import Client, SettlerError
 
+sys.path.insert(0, str(pathlib.Path(__file__).parent))
+from live_daemon import live_daemon  # noqa: E402
+
 binary, scratch = sys.argv[1], pathlib.Path(sys.argv[2])
-shutil.rmtree(scratch, ignore_errors=True)
-scratch.mkdir(parents=True)
-state = scratch / "state"
-log = open(scratch / "serve.log", "w")
-daemon = subprocess.Popen([binary, "serve", "--state", str(state), "--port", "0", "--cores", "2"],
-                          stdout=log, stderr=subprocess.STDOUT, text=True)
 failures = []
 
 
@@ -35,15 +27,7 @@ def check(condition, what):
         print("FAILED:", what)
 
 
-try:
-    # The daemon prints its address once it listens.
-    url = None
-    deadline = time.time() + 30
-    while url is None and time.time() < deadline and daemon.poll() is None:
-        m = re.search(r"(http://127\.0\.0\.1:\d+)/", (scratch / "serve.log").read_text())
-        url = m.group(1) if m else None
-        time.sleep(0.2)
-    check(url is not None, "the daemon printed its address")
+with live_daemon(binary, scratch) as (url, state):
     client = Client(url, state=state)
     check(client.token and len(client.token) > 10, "the token is read from STATE/api-token")
     check(client.health()["ok"] is True, "health answers ok")
@@ -96,12 +80,6 @@ try:
         check(False, "nothing listens on port 1")
     except SettlerError as e:
         check(e.status == 0 and "cannot reach" in e.message, f"unreachable: {e}")
-finally:
-    daemon.terminate()
-    try:
-        daemon.wait(timeout=60)
-    except subprocess.TimeoutExpired:
-        daemon.kill()
 
 print(f"{len(failures)} failures")
 sys.exit(1 if failures else 0)
