@@ -1,9 +1,13 @@
 // `settler report`: a campaign's results as one self-contained HTML document (and a PDF through
 // headless chromium), written from the state directory, with or without a daemon running.
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
@@ -21,6 +25,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// A file:// URL of an absolute path, each byte outside the unreserved set and '/' escaped (an
+// output folder named with '#', '?' or '%' is still the same file).
+std::string file_url(const fs::path& p) {
+  std::string url = "file://";
+  for (const unsigned char c : fs::absolute(p).string())
+    url += std::isalnum(c) || std::strchr("/-._~", c) ? std::string(1, char(c))
+                                                      : fmt::format("%{:02X}", c);
+  return url;
+}
+
 // chromium prints the page to PDF; as root it needs --no-sandbox. Its own output goes to a log
 // beside the PDF, so that a failure can be read.
 void print_pdf(const fs::path& html, const fs::path& pdf) {
@@ -29,24 +43,40 @@ void print_pdf(const fs::path& html, const fs::path& pdf) {
     throw std::runtime_error("--pdf needs chromium (/usr/bin/chromium; scripts/install-deps.sh)");
   const fs::path log = pdf.parent_path() / "chromium.log";
   fs::remove(pdf);
-  const std::string url = "file://" + fs::absolute(html).string();
+  const std::string url = file_url(html);
   const std::string out = "--print-to-pdf=" + pdf.string();
-  // A profile of its own, so that two reports at once do not share one.
-  const fs::path profile = fs::temp_directory_path() / fmt::format("settler-report-{}", getpid());
+  // A profile of its own (mkdtemp: private, unique), so that two reports at once, or two users,
+  // never share one.
+  std::string profile_template = (fs::temp_directory_path() / "settler-report-XXXXXX").string();
+  if (!mkdtemp(profile_template.data()))
+    throw std::runtime_error("--pdf: cannot make a profile folder for chromium");
+  const fs::path profile = profile_template;
   const std::string profile_flag = "--user-data-dir=" + profile.string();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("--pdf: cannot start chromium");
   if (pid == 0) {
     if (std::FILE* f = std::freopen(log.c_str(), "w", stdout)) dup2(fileno(f), 2);
     execl(browser, browser, "--headless", "--no-sandbox", "--disable-gpu", "--no-pdf-header-footer",
-          "--user-data-dir=/tmp/settler-report-chromium", out.c_str(), url.c_str(),
-          static_cast<char*>(nullptr));
+          profile_flag.c_str(), out.c_str(), url.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
+  // A browser that hangs is stopped after two minutes (a report of hundreds of cards prints in
+  // seconds).
   int status = 0;
-  waitpid(pid, &status, 0);
+  bool ended = false;
+  for (int tenth = 0; tenth < 1200 && !ended; ++tenth) {
+    ended = waitpid(pid, &status, WNOHANG) == pid;
+    if (!ended) usleep(100000);
+  }
+  if (!ended) {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+  }
   std::error_code ec;
   fs::remove_all(profile, ec);
+  if (!ended)
+    throw std::runtime_error(
+        fmt::format("--pdf: chromium did not finish in 120 s (see {})", log.string()));
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !fs::exists(pdf))
     throw std::runtime_error(
         fmt::format("--pdf: chromium did not write {} (see {})", pdf.string(), log.string()));

@@ -27,7 +27,8 @@ if [ -n "$(git status --porcelain --untracked-files=no)" ]; then
   exit 1
 fi
 state=$(mktemp -d /tmp/settler-main-job.XXXXXX)
-trap 'kill "$pid" 2> /dev/null || true; rm -rf "$state"' EXIT
+pid=
+trap '[ -n "$pid" ] && kill "$pid" 2> /dev/null; rm -rf "$state"' EXIT
 cores=$(nproc)
 start=$(date +%s.%N)
 "$bin" serve --state "$state" --port 0 --submit examples/default-campaign.json \
@@ -37,10 +38,10 @@ pid=$!
 while :; do
   sleep 2
   kill -0 "$pid" 2> /dev/null || { cat "$state/serve.log" >&2; exit 1; }
-  left=$("$bin" status --state "$state" --json | "$py" -c '
+  left=$("$bin" status --state "$state" --json 2> /dev/null | "$py" -c '
 import json, sys
 c = [x for x in json.load(sys.stdin)["campaigns"] if x["campaign"] == "default"]
-print(1 if not c else c[0]["queued"] + c[0]["running"])')
+print(1 if not c else c[0]["queued"] + c[0]["running"])' 2> /dev/null || echo 1)
   [ "$left" = 0 ] && break
 done
 end=$(date +%s.%N)

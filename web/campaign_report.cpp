@@ -131,7 +131,10 @@ std::string job_card(orch::Store& store, const fs::path& state, const orch::JobR
                      const json& row) {
   const json result = store.result(j.id).value_or(json());
   const json stored = store.result_document(j.id).value_or(json());
-  const fs::path dir = real_job_directory(state, j.key).value_or(state / "jobs" / j.key);
+  // A job directory that is a link or not a directory is not read (issue 38): a path that
+  // cannot exist stands for it, as on the service's job page.
+  const fs::path dir =
+      real_job_directory(state, j.key).value_or(state / "jobs" / (j.key + ".not-a-directory"));
   const auto parts = job_parts(result, stored, dir);
   std::string motion = "<p class=\"why\">No trajectory.</p>";
   try {
@@ -181,7 +184,15 @@ std::string campaign_section(orch::Store& store, const fs::path& state, const st
   const auto jobs = store.jobs(name);
   for (const auto& j : jobs) {
     const auto it = by_job.find(j.id);  // none yet for a job without a result
-    cards += job_card(store, state, j, it != by_job.end() ? it->second : json::object());
+    // One job's malformed files cost its card, not the report.
+    try {
+      cards += job_card(store, state, j, it != by_job.end() ? it->second : json::object());
+    } catch (const std::exception& e) {
+      cards += fmt::format(
+          "<div class=\"card\" id=\"job-{0}\"><h2>Job {0}</h2><p class=\"dirty\">This job's "
+          "card cannot be drawn: {1}</p></div>",
+          j.id, xml_escape(e.what()));
+    }
   }
   return fmt::format(
       R"(<section class="campaign"><h1>Campaign {0}</h1>
@@ -195,7 +206,8 @@ Figure 20 of Liu et al.</p>
 <h2>What the runs cost</h2>{6}
 {7}</section>)",
       xml_escape(name), jobs.size(), results.size(),
-      diagram_svg(diagram_points(store, name), "campaign " + name, orch::paper_reference()),
+      diagram_svg(diagram_points(store, name), "campaign " + name, orch::paper_reference(),
+                  "#job-"),
       agreement_table(cmp), xml_escape(orch::comparison_text(cmp, true)), cost_table(results),
       cards, unrebuildable);
 }

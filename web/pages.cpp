@@ -129,10 +129,13 @@ JobParts job_parts(const json& result, const json& stored, const fs::path& dir) 
   if (!result.is_null()) {
     labels = fmt::format(
         "<table><tr><th>pattern</th><td id=\"pattern\">{}</td></tr><tr><th>contact regime</th>"
-        "<td id=\"regime\">{}</td></tr><tr><th>measured Re</th><td>{}</td></tr><tr><th>status</th>"
+        "<td id=\"regime\">{}</td></tr><tr><th>confidence</th><td>pattern {}, contact {}</td></tr>"
+        "<tr><th>measured Re</th><td>{}</td></tr><tr><th>status</th>"
         "<td>{}</td></tr><tr><th>seconds</th><td>{}</td></tr><tr><th>classifier</th><td "
         "id=\"classifier\">{}</td></tr></table>",
         xml_escape(result["pattern"].dump()), xml_escape(result.value("contact_regime", "?")),
+        number(result.value("pattern_confidence", json()), "{:.2f}"),
+        number(result.value("contact_confidence", json()), "{:.2f}"),
         number(result["re_measured"], "{:.1f}"), xml_escape(result.value("status", "?")),
         number(result["seconds"], "{:.0f}"),
         result.value("classifier_version", 0) > 0

@@ -24,7 +24,7 @@ std::string diagram_page(const std::string& svg,
 std::string job_page(const orchestrator::JobRow& job, const nlohmann::json& result,
                      const nlohmann::json& stored, const std::filesystem::path& dir);
 // A finished job's labels (a table), the reasons for them (a list) and its plots against Y*:
-// the job page's and the report's card's (web/report.hpp).
+// the job page's and the report's card's (web/campaign_report.hpp).
 struct JobParts {
   std::string labels, reasons, plots;
 };

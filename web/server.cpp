@@ -24,8 +24,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "common/field_error.hpp"
 #include "campaign_report.hpp"
+#include "common/field_error.hpp"
 #include "compare.hpp"
 #include "daemon.hpp"
 #include "estimate.hpp"

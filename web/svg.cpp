@@ -174,7 +174,8 @@ std::string reference_overlay(const json& reference, const LogAxes& a, const Log
 
 }  // namespace
 
-std::string diagram_svg(const json& points, const std::string& title, const json& reference) {
+std::string diagram_svg(const json& points, const std::string& title, const json& reference,
+                        const std::string& job_link) {
   const int W = 1000, H = 500;
   LogAxes a{1, std::log10(3000.0), std::log10(2e-3), std::log10(0.5), 70, 50, 360, 320};
   LogAxes b = a;
@@ -232,9 +233,9 @@ std::string diagram_svg(const json& points, const std::string& title, const json
       const bool unsure = finished && labelled && confidence.is_number() &&
                           confidence.get<double>() < kLowConfidence;
       s += fmt::format(
-          "<a href=\"/jobs/{0}\" xlink:href=\"/jobs/{0}\" class=\"point{3}\" data-job=\"{0}\" "
+          "<a href=\"{5}{0}\" xlink:href=\"{5}{0}\" class=\"point{3}\" data-job=\"{0}\" "
           "data-panel=\"{1}\"><title>{2}</title>",
-          job, panel, tip, unsure ? " low-confidence" : "");
+          job, panel, tip, unsure ? " low-confidence" : "", "", xml_escape(job_link));
       // The resolution check (a sweep's verify): a label that changes with d_eq is hatched.
       const json check = p.value("resolution", json());
       const json panel_agrees = check.is_object()
@@ -370,7 +371,10 @@ Series axis_series(std::string label, const std::vector<double>& x,
   Series s{std::move(label), {}, {}};
   const std::size_t n = std::min({x.size(), angle.size(), theta.size()});
   for (std::size_t i = 0; i < n; ++i) {
-    if (i > 0 && std::abs(theta[i] - theta[i - 1]) > 90) {
+    // theta flips where the axis passes the horizontal in the y-z plane; phi where it passes it
+    // near x (theta then stays continuous): either jump of more than 90 deg is a gap.
+    if (i > 0 &&
+        (std::abs(theta[i] - theta[i - 1]) > 90 || std::abs(angle[i] - angle[i - 1]) > 90)) {
       s.x.push_back(NAN);
       s.y.push_back(NAN);
     }

@@ -16,8 +16,11 @@ namespace settler::web {
 // reference: the paper's diagram as data (schema/reference/paper-diagram.json), drawn beneath
 // the points: a range as a band at its I*, a stated point as a dashed ring, each in the colour
 // of the label the paper allows there (grey where it allows several); null: none.
+// job_link: what a point links to, before its job id ("/jobs/" on the service; "#job-" in the
+// report, whose cards carry those ids).
 std::string diagram_svg(const nlohmann::json& points, const std::string& title,
-                        const nlohmann::json& reference = nullptr);
+                        const nlohmann::json& reference = nullptr,
+                        const std::string& job_link = "/jobs/");
 
 struct Series {
   std::string label;
@@ -29,9 +32,10 @@ struct Series {
 std::string line_plot_svg(const std::vector<Series>& series, const std::string& x_label,
                           const std::string& y_label, int width = 560, int height = 220);
 
-// An angle of a disk's axis (theta or phi) against x, with a gap wherever theta jumps by more
-// than 90 deg between rows: the axis has no sign, so where it passes the horizontal theta goes
-// from +90 to -90 and phi changes sign, which drawn joined would look like motion.
+// An angle of a disk's axis (theta or phi) against x, with a gap wherever theta, or the angle
+// itself, jumps by more than 90 deg between rows: the axis has no sign, so where it passes the
+// horizontal theta goes from +90 to -90 and phi changes sign, which drawn joined would look like
+// motion.
 Series axis_series(std::string label, const std::vector<double>& x,
                    const std::vector<double>& angle, const std::vector<double>& theta);
 

@@ -5,6 +5,7 @@ given directly or read from the state directory. Every refusal of the service ra
 SettlerError with its status, its message and the field it names.
 """
 
+import http.client
 import io
 import json
 import pathlib
@@ -25,9 +26,6 @@ class SettlerError(Exception):
     def __init__(self, status, message, field=None):
         super().__init__(f"{status}: {message}" + (f" (field {field})" if field else ""))
         self.status, self.message, self.field = status, message, field
-
-
-_ENDED = ("done", "diverged", "failed", "cancelled")
 
 
 class Client:
@@ -61,12 +59,21 @@ class Client:
             text = e.read().decode(errors="replace")
             try:
                 doc = json.loads(text)
-                raise SettlerError(e.code, doc.get("error", text), doc.get("field")) from None
             except ValueError:
-                raise SettlerError(e.code, text or e.reason) from None
+                doc = None
+            if isinstance(doc, dict) and "error" in doc:
+                raise SettlerError(e.code, doc["error"], doc.get("field")) from None
+            raise SettlerError(e.code, text or str(e.reason)) from None
         except urllib.error.URLError as e:
             raise SettlerError(0, f"cannot reach {self.url}: {e.reason}") from None
-        return payload if raw else json.loads(payload)
+        except (OSError, http.client.HTTPException) as e:  # a timeout, a reset, a cut reply
+            raise SettlerError(0, f"{method} {path}: the connection failed: {e}") from None
+        if raw:
+            return payload
+        try:
+            return json.loads(payload)
+        except ValueError:
+            raise SettlerError(0, f"{method} {path}: the reply is not JSON") from None
 
     # --- the service -------------------------------------------------------------------------
 
@@ -83,14 +90,14 @@ class Client:
         return self._request("POST", "/api/v1/campaigns", body=sweep)
 
     def cancel(self, campaign):
-        return self._request("POST", f"/api/v1/campaigns/{urllib.parse.quote(campaign)}/cancel")
+        return self._request("POST", f"/api/v1/campaigns/{urllib.parse.quote(campaign, safe='')}/cancel")
 
     def campaigns(self):
         """Every campaign with its counts by state, progress and ETA."""
         return self._request("GET", "/api/v1/campaigns")["campaigns"]
 
     def campaign(self, name):
-        return self._request("GET", f"/api/v1/campaigns/{urllib.parse.quote(name)}")
+        return self._request("GET", f"/api/v1/campaigns/{urllib.parse.quote(name, safe='')}")
 
     def jobs(self, campaign=None, state=None):
         return self._request("GET", "/api/v1/jobs", params={"campaign": campaign, "state": state})
@@ -103,7 +110,17 @@ class Client:
         Returns the campaign's final counts; raises SettlerError on a timeout (seconds)."""
         start = time.monotonic()
         while True:
-            c = self.campaign(campaign)
+            try:
+                c = self.campaign(campaign)
+            except SettlerError as e:
+                # A daemon restarting (unreachable, or 5xx for a moment) is waited out; a
+                # refusal (an unknown campaign: 404) is not.
+                if e.status != 0 and e.status < 500:
+                    raise
+                if timeout is not None and time.monotonic() - start > timeout:
+                    raise
+                time.sleep(poll)
+                continue
             left = c["queued"] + c["running"]
             if progress:
                 ended = c["jobs"] - left

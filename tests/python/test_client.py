@@ -72,9 +72,20 @@ with live_daemon(binary, scratch) as (url, state):
         check(e.status == 404 and "no job 999" in e.message, f"404: {e}")
     try:
         Client(url).submit(sweep)
-        check(False, "submit without a token is refused")
+        check(False, "submit without a token is refused by the client")
     except SettlerError as e:
-        check(e.status == 401, f"401 without a token: {e}")
+        check(e.status == 401 and "give Client a token" in e.message, f"no token: {e}")
+    try:
+        Client(url, token="not-the-token").submit(sweep)
+        check(False, "submit with a wrong token is refused by the service")
+    except SettlerError as e:
+        check(e.status == 401 and "token is wrong" in e.message,
+              f"the service's 401 with its message: {e}")
+    try:
+        client.wait("no-such-campaign", progress=False, timeout=5)
+        check(False, "waiting for an unknown campaign is refused")
+    except SettlerError as e:
+        check(e.status == 404 and "no campaign named" in e.message, f"404 for the wait: {e}")
     try:
         Client("http://127.0.0.1:1").health()
         check(False, "nothing listens on port 1")

@@ -18,10 +18,11 @@ pid=$!
 trap 'kill "$pid" 2> /dev/null || true' EXIT
 for _ in $(seq 300); do
   sleep 0.5
-  left=$("$bin" status --state "$state" --json | /usr/bin/python3 -c '
+  # (before the daemon has made its store, status refuses: not finished either)
+  left=$("$bin" status --state "$state" --json 2> /dev/null | /usr/bin/python3 -c '
 import json, sys
 c = [x for x in json.load(sys.stdin)["campaigns"] if x["campaign"] == "tiny"]
-print(1 if not c else c[0]["queued"] + c[0]["running"])')
+print(1 if not c else c[0]["queued"] + c[0]["running"])' 2> /dev/null || echo 1)
   [ "$left" = 0 ] && break
 done
 [ "$left" = 0 ] || { echo "the tiny campaign did not finish"; cat "$scratch/serve.log"; exit 1; }
@@ -42,11 +43,14 @@ pages=$(pdfinfo "$out/report.pdf" | sed -n 's/^Pages: *//p')
 for job in 1 2; do
   found=0
   for p in $(seq 1 "$pages"); do
-    pdftotext -f "$p" -l "$p" "$out/report.pdf" - | grep -v '^\s*$' | head -1 |
-      grep -q "^Job $job: " && found=1
+    pdftotext -f "$p" -l "$p" "$out/report.pdf" "$out/page.txt"
+    first=$(grep -v '^\s*$' "$out/page.txt" | head -1 || true)
+    case "$first" in "Job $job: "*) found=1 ;; esac
   done
   [ "$found" = 1 ] || fail "job $job's card does not start a page"
 done
-pdftoppm -f 1 -l 1 -r 40 -png "$out/report.pdf" "$out/page"
-[ "$(stat -c %s "$out/page-1.png")" -gt 5000 ] || fail "page 1 did not render"
+pdftoppm -f 1 -l 1 -r 40 -png -singlefile "$out/report.pdf" "$out/page"
+[ "$(stat -c %s "$out/page.png")" -gt 5000 ] || fail "page 1 did not render"
+# The diagram's points link to the cards, within the document.
+grep -q 'href="#job-1"' "$html" || fail "the diagram's points do not link to the cards"
 echo "report: $pages pages, 2 cards"
