@@ -32,7 +32,10 @@ inline constexpr const char* kUnclassified = "unclassified";
 // The classifier's version, stored with every label: raise it with any change that can move a
 // label (a threshold, a decision, a row of Table C1), so that `settler reclassify` relabels the
 // runs labelled before. 0 is a label stored before versions were recorded.
-inline constexpr int kClassifierVersion = 1;
+//   1  the first recorded
+//   2  the swing judged on the sign-continuous axis: theta no longer jumps by 180 deg where a
+//      disk's axis passes the horizontal (issue 40)
+inline constexpr int kClassifierVersion = 2;
 
 // A label below this confidence is a provisional guess or the nearest row only: comparisons
 // total it apart, the diagram draws it faded.

@@ -51,15 +51,23 @@ BodyFeatures body_features(const Observables& o, const BodySeries& b, std::size_
                            const Thresholds& t) {
   BodyFeatures f;
   f.name = b.name;
-  const auto theta = slice(b.theta, w0), phi = slice(b.phi, w0);
-  const std::size_t n = theta.size();
+  const auto theta_row = slice(b.theta, w0), phi_row = slice(b.phi, w0);
+  const std::size_t n = theta_row.size();
   // Net rotation: the axis is a line, so it is made sign-continuous first; the summed cross
   // products of successive axes cancel for an oscillation and add up for a tumble.
-  Vec3 prev = axis_of(theta[0], phi[0]), turn = Vec3::Zero();
+  // The angles the swing is judged on are that continuous axis' too: the rows' theta jumps
+  // from +90 to -90 deg (and phi changes sign) where the axis passes the horizontal, which read
+  // as a swing of 180 deg for a disk that only wobbles about it (issue 40; the plots break
+  // their lines there instead).
+  std::vector<double> theta(n), phi(n);
+  Vec3 prev = axis_of(theta_row[0], phi_row[0]), turn = Vec3::Zero();
   double tilt = 0, ratio = 0, xmin = 1e300, xmax = -1e300;
   for (std::size_t i = 0; i < n; ++i) {
-    Vec3 a = axis_of(theta[i], phi[i]);
+    Vec3 a = axis_of(theta_row[i], phi_row[i]);
     if (a.dot(prev) < 0) a = -a;
+    phi[i] = std::atan2(a.x(), std::hypot(a.y(), a.z())) * kDeg;
+    theta[i] = std::atan2(a.z(), a.y()) * kDeg;
+    if (i > 0) theta[i] -= 360 * std::round((theta[i] - theta[i - 1]) / 360);
     if (i > 0) {
       const Vec3 c = prev.cross(a);
       const double s = c.norm();

@@ -285,6 +285,24 @@ TEST(Classifier, AnEdgewiseDisksTurnAboutTheVerticalIsNeitherASwingNorThreeDimen
   EXPECT_NE(classify(s).dynamics.value, "steady");
 }
 
+TEST(Classifier, ADiskWobblingAboutTheHorizontalIsNotASwingOf180Degrees) {
+  // The trailing disk falls edgewise, its axis in the y-z plane wobbling by 1 deg about the
+  // horizontal: the rows' theta (in (-90, 90]) jumps between about +89 and -89 at every pass.
+  // The classifier judges the swing on the sign-continuous axis, as the plots draw it: a wobble
+  // of 1 deg, steady; version 1 read the jumps as a settled swing of ~180 deg.
+  Synthetic s = single_then_steady(85, 3);
+  s.theta = [](int b, double y) {
+    if (b != 0) return 3.0;
+    const double t = 90 + 1.0 * std::sin(2 * kPi * y / 8);
+    return t > 90 ? t - 180 : t;
+  };
+  analysis::Features f;
+  const auto c = classify(s, &f);
+  EXPECT_LT(f.bodies[0].theta_amplitude, 3.0);
+  EXPECT_LT(f.bodies[0].angle_drift, 3.0);
+  EXPECT_EQ(c.dynamics.value, "steady") << c.dynamics.why;
+}
+
 // A provisional decision: a best guess below 0.5, the run not settled, the reason kept.
 void expect_provisional(const analysis::Classification& c, const analysis::Decision& d,
                         const char* value, const char* why) {
