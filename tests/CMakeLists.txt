@@ -109,7 +109,8 @@ set_tests_properties(example_analysis PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"
 
 # The README's main-job figures are what scripts/measure-main-job.sh measured (issue 40).
 add_test(NAME readme_figures COMMAND /usr/bin/python3
-  ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_readme_figures.py ${CMAKE_SOURCE_DIR})
+  ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_readme_figures.py ${CMAKE_SOURCE_DIR}
+  $<TARGET_FILE:settler>)
 
 # The Python client, installed offline into a venv, against a real settler serve (issue 40).
 add_test(NAME python_client COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/check_client.sh

@@ -4,10 +4,14 @@
 The block between README.md's main-job markers must be what the script writes from
 docs/results/main-job/summary.json, and the summary must agree with the committed rows
 (docs/results/default-campaign.json): the same commit on every row, a clean one, as many jobs and
-labelled points. Run by ctest as readme_figures; prints what differs and exits 1.
+labelled points, and the same agreement as `settler diagram --compare paper` gives on those rows
+(so that neither can be edited alone). Run by ctest as readme_figures; prints what differs and
+exits 1.
+  check_readme_figures.py SOURCE_DIR [SETTLER_BINARY]
 """
 import json
 import re
+import subprocess
 import sys
 
 root = sys.argv[1]
@@ -45,6 +49,15 @@ if len(rows) != s["jobs"]:
 labelled = sum(1 for row in rows if row["pattern"] != "unclassified")
 if labelled != s["labelled"]:
     problems.append(f"{labelled} labelled rows against the summary's {s['labelled']}")
+
+if len(sys.argv) > 2:
+    cmp = json.loads(subprocess.run(
+        [sys.argv[2], "diagram", "--compare", "paper", "--results",
+         f"{root}/docs/results/default-campaign.json", "--json"],
+        check=True, capture_output=True, text=True).stdout)["totals"]
+    for panel in ("patterns", "contact_regimes"):
+        if cmp[panel] != s[panel]:
+            problems.append(f"{panel}: the rows score {cmp[panel]}, the summary says {s[panel]}")
 
 for problem in problems:
     print(problem)
