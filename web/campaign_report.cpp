@@ -61,10 +61,6 @@ table{border-collapse:collapse;font-size:13px} td,th{border-bottom:1px solid #dd
 @media print{.card{break-before:page;border:none} h1{margin-top:0}}
 </style>)";
 
-std::string number(const json& v, const char* f = "{:.4g}") {
-  return v.is_number() ? fmt::format(fmt::runtime(f), v.get<double>()) : std::string("-");
-}
-
 // Totals of a comparison as "a of b" per panel, by d_eq and in all.
 std::string agreement_table(const json& cmp) {
   const auto row = [](const std::string& what, const json& t) {
@@ -114,27 +110,20 @@ std::string fidelity_of(const json& params) {
   return f.dump();
 }
 
-// The job page's plots ("<h3>title</h3><svg>...</svg>" each) as cells of a two-column grid,
-// so that a card prints on about one page and no title is parted from its plot.
-std::string plot_grid(const std::string& plots) {
+// The plots as cells of a two-column grid, so that a card prints on about one page and no
+// title is parted from its plot.
+std::string plot_grid(const std::vector<std::string>& plots) {
+  if (plots.empty()) return "<p class=\"why\">No observables.</p>";
   std::string out;
-  for (std::size_t at = plots.find("<h3>"); at != std::string::npos;) {
-    const std::size_t next = plots.find("<h3>", at + 4);
-    out += "<div class=\"plot\">" + plots.substr(at, next == std::string::npos ? next : next - at) +
-           "</div>";
-    at = next;
-  }
-  return out.empty() ? plots : "<div class=\"plots\">" + out + "</div>";
+  for (const auto& p : plots) out += "<div class=\"plot\">" + p + "</div>";
+  return "<div class=\"plots\">" + out + "</div>";
 }
 
 std::string job_card(orch::Store& store, const fs::path& state, const orch::JobRow& j,
                      const json& row) {
   const json result = store.result(j.id).value_or(json());
   const json stored = store.result_document(j.id).value_or(json());
-  // A job directory that is a link or not a directory is not read (issue 38): a path that
-  // cannot exist stands for it, as on the service's job page.
-  const fs::path dir =
-      real_job_directory(state, j.key).value_or(state / "jobs" / (j.key + ".not-a-directory"));
+  const fs::path dir = readable_job_directory(state, j.key);
   const auto parts = job_parts(result, stored, dir);
   std::string motion = "<p class=\"why\">No trajectory.</p>";
   try {

@@ -30,6 +30,10 @@ std::optional<fs::path> real_job_directory(const fs::path& state, const std::str
   return dir;
 }
 
+fs::path readable_job_directory(const fs::path& state, const std::string& key) {
+  return real_job_directory(state, key).value_or(state / "jobs" / (key + ".not-a-directory"));
+}
+
 bool plain_file(const fs::path& p) {
   struct stat st {};
   return ::lstat(p.c_str(), &st) == 0 && plain(st);

@@ -16,6 +16,10 @@ namespace settler::web {
 // state/jobs/<key>, if it and state/jobs are directories and neither is a symbolic link.
 std::optional<std::filesystem::path> real_job_directory(const std::filesystem::path& state,
                                                         const std::string& key);
+// The job directory to read from: the real one, or else a path that cannot exist, so that
+// nothing behind a link is read and every file of it is simply missing (issue 38).
+std::filesystem::path readable_job_directory(const std::filesystem::path& state,
+                                             const std::string& key);
 
 // A regular file with one link, by lstat (not following a link at the last component).
 bool plain_file(const std::filesystem::path& p);

@@ -35,11 +35,11 @@ std::string head(const std::string& title) {
       xml_escape(title), kStyle);
 }
 
-std::string number(const json& v, const char* fmtstr = "{:.4g}") {
+}  // namespace
+
+std::string number(const json& v, const char* fmtstr) {
   return v.is_number() ? fmt::format(fmt::runtime(fmtstr), v.get<double>()) : std::string("-");
 }
-
-}  // namespace
 
 std::optional<json> observables_columns(const fs::path& csv) {
   const auto text = read_plain_file(csv);
@@ -154,8 +154,8 @@ JobParts job_parts(const json& result, const json& stored, const fs::path& dir) 
       reasons += "</ul>";
     }
   }
-  // Plots of the observables against Y*.
-  std::string plots;
+  // Plots of the observables against Y*, one entry each (a title and its SVG).
+  std::vector<std::string> plots;
   if (const auto obs = observables_columns(dir / "observables.csv")) {
     const auto& d = (*obs)["data"];
     auto col = [&](const std::string& n) {
@@ -170,7 +170,8 @@ JobParts job_parts(const json& result, const json& stored, const fs::path& dir) 
       for (const auto& n : names)
         if (d.contains(n)) series.push_back({n, y, col(n)});
       if (series.empty()) return;
-      plots += fmt::format("<h3>{}</h3>", xml_escape(title)) + line_plot_svg(series, "Y*", title);
+      plots.push_back(fmt::format("<h3>{}</h3>", xml_escape(title)) +
+                      line_plot_svg(series, "Y*", title));
     };
     // A disk's axis has no sign: theta jumps between +90 and -90 (and phi changes sign) where
     // the axis passes the horizontal. Drawn as it stands, each jump is a vertical line that
@@ -183,22 +184,24 @@ JobParts job_parts(const json& result, const json& stored, const fs::path& dir) 
             axis_series(column + "_" + body, y, col(column + "_" + body), col("theta_" + body)));
       }
       if (series.empty()) return;
-      plots += fmt::format("<h3>{}</h3>", xml_escape(title)) + line_plot_svg(series, "Y*", title);
+      plots.push_back(fmt::format("<h3>{}</h3>", xml_escape(title)) +
+                      line_plot_svg(series, "Y*", title));
     };
     plot("Z*", {"Z*_trailing", "Z*_leading"});
     axis_plot("theta (deg)", "theta");
     axis_plot("phi (deg)", "phi");
     plot("D*", {"D*"});
     plot("F_L*", {"F_L*_trailing", "F_L*_leading"});
-  } else {
-    plots = "<p>No observables yet.</p>";
   }
   return {labels, reasons, plots};
 }
 
 std::string job_page(const orchestrator::JobRow& j, const json& result, const json& stored,
                      const fs::path& dir) {
-  const auto [labels, reasons, plots] = job_parts(result, stored, dir);
+  const auto [labels, reasons, plot_list] = job_parts(result, stored, dir);
+  std::string plots;
+  for (const auto& p : plot_list) plots += p;
+  if (plots.empty()) plots = "<p>No observables yet.</p>";
   // Sequential snapshots of the bodies and the animation (the paper's Figures 9 and 16); they
   // grow with a running job's trajectory.
   std::string motion = "<p>No trajectory yet.</p>";

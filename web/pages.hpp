@@ -26,13 +26,17 @@ std::string job_page(const orchestrator::JobRow& job, const nlohmann::json& resu
 // A finished job's labels (a table), the reasons for them (a list) and its plots against Y*:
 // the job page's and the report's card's (web/campaign_report.hpp).
 struct JobParts {
-  std::string labels, reasons, plots;
+  std::string labels, reasons;
+  std::vector<std::string> plots;  // each "<h3>title</h3><svg>...</svg>"; empty: no observables
 };
 JobParts job_parts(const nlohmann::json& result, const nlohmann::json& stored,
                    const std::filesystem::path& dir);
 std::string campaign_page(const nlohmann::json& status,
                           const std::vector<orchestrator::JobRow>& jobs);
 std::string not_found_page(const std::string& what);
+
+// A JSON number in `fmtstr`, "-" for anything else (a value not measured, or from before).
+std::string number(const nlohmann::json& v, const char* fmtstr = "{:.4g}");
 
 // observables.csv as {"columns": [...], "rows": n, "data": {column: [values]}}.
 std::optional<nlohmann::json> observables_columns(const std::filesystem::path& csv);

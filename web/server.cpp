@@ -149,8 +149,7 @@ std::size_t count_param(const HttpRequest& req, const std::string& name, std::si
 // The job's directory if it is a real one (not a symlink, under a real jobs/); else a path that
 // does not exist, so that every read finds nothing (a queued job has no directory yet).
 fs::path job_dir(const Context& ctx, const orch::JobRow& j) {
-  if (auto d = real_job_directory(ctx.state, j.key)) return *d;
-  return ctx.state / "jobs" / (j.key + ".not-a-directory");
+  return readable_job_directory(ctx.state, j.key);
 }
 
 // The job named by the route's first group, or the 400/404 that says why not.
