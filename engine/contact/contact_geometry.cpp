@@ -155,6 +155,37 @@ Vec3 best_direction(const Shape& a, const Pose& pa, const Shape& b, const Pose& 
   return best.second;
 }
 
+// The plane of mirror symmetry of a pair, if it has one through both centres: a cylinder is
+// its own mirror image in every plane through its axis, a sphere in every plane through its
+// centre. Returned as the plane's unit normal. Such a pair's separation is the same along n and
+// along n's mirror image, so its (unique) maximum lies in the plane; the searches above end
+// 1e-14..1e-8 off it, by an amount their world-fixed trial directions decide, which gave a pair
+// released in the plane an out-of-plane contact force (issue 35).
+std::optional<Vec3> mirror_plane(const Shape& a, const Pose& pa, const Shape& b, const Pose& pb) {
+  const Vec3 c = pb.position - pa.position;
+  const bool cyl_a = dynamic_cast<const Cylinder*>(&a), cyl_b = dynamic_cast<const Cylinder*>(&b);
+  const Vec3 ax = pa.orientation * Vec3::UnitZ(), bx = pb.orientation * Vec3::UnitZ();
+  constexpr double tiny = 1e-12;
+  auto unit = [&](const Vec3& v) -> std::optional<Vec3> {
+    if (!(v.norm() > tiny * std::max(1.0, c.norm()))) return std::nullopt;
+    return Vec3(v.normalized());
+  };
+  std::optional<Vec3> m;
+  if (cyl_a && cyl_b) {
+    m = unit(ax.cross(bx));
+    if (!m) m = unit(ax.cross(c));  // parallel axes: the plane through them both
+  } else if (cyl_a || cyl_b) {
+    m = unit((cyl_a ? ax : bx).cross(c));
+  }
+  if (m && std::abs(c.dot(*m)) <= tiny * c.norm()) return m;
+  return std::nullopt;
+}
+
+// x moved into the plane through `on` with unit normal m.
+Vec3 into_plane(const Vec3& x, const Vec3& on, const Vec3& m) {
+  return x - (x - on).dot(m) * m;
+}
+
 // The feature a shape presents along a world direction d (unit): a face (disk of centre c,
 // radius r), a side (segment c0-c1) or a single point.
 struct Patch {
@@ -274,6 +305,7 @@ ContactGeometry between(const Shape& a, const Pose& pa, const Shape& b, const Po
   const auto* sa = dynamic_cast<const Sphere*>(&a);
   const auto* sb = dynamic_cast<const Sphere*>(&b);
   Vec3 qa, qb;  // closest points (deepest points when overlapping)
+  const std::optional<Vec3> mirror = sa && sb ? std::nullopt : mirror_plane(a, pa, b, pb);
   if (sa && sb) {
     const Vec3 d = pb.position - pa.position;
     const double dist = d.norm();
@@ -283,6 +315,7 @@ ContactGeometry between(const Shape& a, const Pose& pa, const Shape& b, const Po
     qb = pb.position - sb->radius() * g.normal;
   } else {
     g.normal = best_direction(a, pa, b, pb, hint);
+    if (mirror) g.normal = into_plane(g.normal, Vec3::Zero(), *mirror).normalized();
     g.gap = separation(a, pa, b, pb, g.normal);
     qa = support_point(a, pa, g.normal);
     qb = support_point(b, pb, -g.normal);
@@ -292,6 +325,7 @@ ContactGeometry between(const Shape& a, const Pose& pa, const Shape& b, const Po
   g.first = fa.kind;
   g.second = fb.kind;
   g.point = patch_centre(fa, fb, g.normal, mid, tol);
+  if (mirror) g.point = into_plane(g.point, pa.position, *mirror);
   return g;
 }
 

@@ -304,3 +304,34 @@ TEST(ContactGeometry, TrackingFromLastNormalAgreesWithTheFullSearch) {
     last = tracked.normal;
   }
 }
+
+TEST(ContactGeometry, APairSymmetricAboutAPlaneHasItsNormalAndPointInThatPlane) {
+  // Two disks whose axes and centres lie in the plane x = 37.5 (as in a two-disk scene released
+  // in the plane), in every contact of the Y-configuration: a rim on a face, rim on rim, apart,
+  // touching and overlapping, tracked and searched afresh. The mirror x -> 75 - x maps the pair
+  // onto itself, so the normal and the point must lie in the plane exactly: a search that ends
+  // 1e-14 off it gave the contact force an x component, and a released-in-plane pair left the
+  // plane from it (issue 35: Fig 12 at d_eq 8 unperturbed, from step 2 201).
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> angle(-90, 90), offset(-12, 12), u(0, 1);
+  int cases = 0, off_plane = 0;
+  for (int k = 0; k < 400; ++k) {
+    const Pose pa = at({37.5, 228.28 - 10 * u(rng), 37.5 + 3 * u(rng)}, rot(angle(rng), {1, 0, 0}));
+    const Quat qb = rot(angle(rng), {1, 0, 0});
+    // The trailing disk above, placed where the pair is near contact: move it down the line of
+    // centres until the gap is about a cell or less.
+    Pose pb = at(pa.position + Vec3(0, 16, offset(rng)), qb);
+    for (int i = 0; i < 200 && between(disk, pa, disk, pb).gap > 0.5; ++i) pb.position.y() -= 0.1;
+    pb.position.y() -= 0.6 * u(rng);  // apart, touching or overlapping
+    Vec3 hint(0, 1, 0);
+    for (const bool tracked : {false, true}) {
+      const auto g = between(disk, pa, disk, pb, kFlatTolerance, tracked ? &hint : nullptr);
+      ++cases;
+      off_plane += g.normal.x() != 0 || g.point.x() != 37.5;
+      EXPECT_EQ(g.normal.x(), 0) << "case " << k << " gap " << g.gap;
+      EXPECT_EQ(g.point.x(), 37.5) << "case " << k << " gap " << g.gap;
+      hint = g.normal;
+    }
+  }
+  EXPECT_EQ(off_plane, 0) << "of " << cases;
+}

@@ -27,17 +27,19 @@ json disk(const std::string& name, double y, double vy, double pitch_deg, double
           {"motion", "free"}};
 }
 
-// The lower disk lies flat (axis along y), the upper one stands on its rim (axis along z) above
-// it and is sent down onto it with `speed`.
-scene::Scene symmetric_pair(double upper_density, double speed) {
+// The lower disk lies flat (axis along y) or pitched by `lower_pitch`, the upper one stands on
+// its rim (axis along z) or pitched by `upper_pitch` above it, and is sent down onto it with
+// `speed`.
+scene::Scene symmetric_pair(double upper_density, double speed, double lower_pitch = -90,
+                            double upper_pitch = 0, double upper_y = 23.5) {
   return scene::scene_from_json(
       {{"settler_scene", 1},
        {"domain", {{"cells", {25, 48, 25}}}},
        {"fluid", {{"viscosity", 0.04}}},
        {"boundaries", {{"x_lo", "wall"}, {"x_hi", "wall"}, {"z_lo", "wall"}, {"z_hi", "wall"}}},
        {"gravity", {0, -1e-4, 0}},
-       {"bodies", json::array({disk("leading", 16, 0, -90, 1.5),
-                               disk("trailing", 23.5, -speed, 0, upper_density)})},
+       {"bodies", json::array({disk("leading", 16, 0, lower_pitch, 1.5),
+                               disk("trailing", upper_y, -speed, upper_pitch, upper_density)})},
        {"run", {{"steps", 10}}}});
 }
 
@@ -75,6 +77,7 @@ struct Case {
   double upper_density, speed;
   int steps;
   bool touches;  // solid contact (else lubrication only, gap under a cell)
+  double lower_pitch = -90, upper_pitch = 0, upper_y = 23.5;
 };
 
 void PrintTo(const Case& c, std::ostream* os) {
@@ -87,10 +90,14 @@ class MirrorSymmetry : public ::testing::TestWithParam<Case> {};
 
 // "near": the case that broke the symmetry before the fix (at step ~220: bodies 7e-9, field
 // 6e-7, then solid cells that were no longer mirror images). "contact": a heavy upper disk lands
-// on the lower one and rides it in solid contact.
+// on the lower one and rides it in solid contact. "tilted": the same with both disks pitched, as
+// in the Y-configuration, the upper one's rim on the lower one's face: the contact normal is
+// then off the lattice axes, and its search ended 1e-14 off the mirror plane (bodies 1e-15 by
+// step ~100 before the contact geometry kept it in the plane).
 TEST_P(MirrorSymmetry, APairThatComesCloseOrTouchesStaysSymmetricToRoundOff) {
   const Case c = GetParam();
-  scene::Simulation<double> sim(symmetric_pair(c.upper_density, c.speed));
+  scene::Simulation<double> sim(
+      symmetric_pair(c.upper_density, c.speed, c.lower_pitch, c.upper_pitch, c.upper_y));
   ASSERT_NE(sim.contacts(), nullptr);
   double closest = 1e9, worst_body = 0, worst_field = 0;
   bool touched = false;
@@ -105,12 +112,13 @@ TEST_P(MirrorSymmetry, APairThatComesCloseOrTouchesStaysSymmetricToRoundOff) {
     }
   }
   EXPECT_LT(closest, 1.0);
-  EXPECT_EQ(touched, c.touches);
+  EXPECT_EQ(touched, c.touches) << "closest gap " << closest;
   EXPECT_LT(worst_body, 1e-16);   // (about 1e-20 with the fix)
   EXPECT_LT(worst_field, 1e-15);  // (about 1e-18)
 }
 
 INSTANTIATE_TEST_SUITE_P(Pairs, MirrorSymmetry,
                          ::testing::Values(Case{"near", 1.5, 0.03, 400, false},
-                                           Case{"contact", 4, 0.05, 600, true}),
+                                           Case{"contact", 4, 0.05, 600, true},
+                                           Case{"tilted", 10, 0.05, 600, true, -80, -30, 22.6}),
                          [](const auto& info) { return std::string(info.param.name); });
