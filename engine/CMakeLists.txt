@@ -15,6 +15,7 @@ add_library(settler_engine
   scene/scene.cpp
   scene/simulation.cpp
   scene/two_disk.cpp
+  scene/two_disk_knobs.cpp
   scene/until_settled.cpp
   contact/contact_geometry.cpp
   contact/contact_model.cpp

@@ -25,7 +25,7 @@ SweepEstimate estimate(const Sweep& sweep, Store& store, int cores) {
   SweepEstimate e;
   double float_updates = 0;  // the cell updates at float's speed: 16-bit storage's go faster
   for (const auto& j : sweep.jobs()) {
-    const auto s = scene::two_disk_scene(j.scene_parameters(sweep.checkpoint_every));
+    const auto s = scene::two_disk_scene(j);
     const double updates = double(s.shape.cells()) * double(s.steps);
     e.cell_updates += updates;
     float_updates +=

@@ -1,6 +1,7 @@
 // The resolution check (see resolution.hpp).
 #include "resolution.hpp"
 #include "analysis/classifier.hpp"
+#include "scene/two_disk_knobs.hpp"
 
 #include <algorithm>
 #include <map>
@@ -16,9 +17,7 @@ namespace {
 
 // The point a job's parameters name, its fidelity left out.
 std::string point_of(json params) {
-  for (const char* k :
-       {"deq", "u_ref", "precision", "collision", "interpolation", "steps", "trajectory_every"})
-    params.erase(k);
+  for (const auto& k : scene::two_disk_fidelity_keys()) params.erase(k);
   return params.dump();
 }
 

@@ -116,7 +116,7 @@ SubmitResult Store::submit(const Sweep& sweep) {
     insert.reset();
     insert.bind(1, j.key()).bind(2, params).bind(3, j.istar).bind(4, j.re).bind(5, j.theta0);
     insert.bind(6, j.d2).bind(7, sweep.priority).bind(8, sweep.threads).bind(9, sweep.max_failures);
-    insert.bind(10, sweep.checkpoint_every);
+    insert.bind(10, sweep.base.checkpoint_every);
     insert.run();
     const bool fresh = db_.changes() == 1;
     find.reset();

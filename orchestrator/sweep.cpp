@@ -10,8 +10,7 @@
 #include "common/field_error.hpp"
 #include "common/hash.hpp"
 #include "common/param_table.hpp"
-#include "scene/lattice_keys.hpp"
-#include "scene/presets.hpp"
+#include "scene/two_disk_knobs.hpp"
 
 namespace settler::orchestrator {
 
@@ -55,12 +54,7 @@ void check_memory(double bytes, const std::string& what, std::size_t jobs, int t
       ErrorKind::unfit, "sweep");
 }
 
-// Ten significant digits: 0.1 + 0.2 and 0.3 are the same point, and so are -0 and 0.
-double normalised(double v) {
-  if (v == 0) return 0.0;
-  const std::string text = fmt::format("{:.10g}", v);
-  return std::strtod(text.c_str(), nullptr);
-}
+using scene::normalised;
 
 double number(const json& v, const std::string& field, double lo, double hi) {
   return params::read_number(v, "sweep." + field, params::Range::between(lo, hi));
@@ -137,49 +131,12 @@ params::Param<T> read_by_owner(const char* key, json schema) {
   return {key, false, nullptr, nullptr, [schema](const T&) { return schema; }};
 }
 
-const params::Section<Fidelity>& fidelity_table() {
-  static const params::Section<Fidelity> t = [] {
-    params::Section<Fidelity> f;
-    f.custom(params::Param<Fidelity>{
-        "preset", false,
-        [](const json& v, const std::string& path, Fidelity& fid, const params::Units&) {
-          const auto names = scene::fidelity_preset_names();
-          const auto& p = scene::fidelity_preset(params::read_text(v, path, names));
-          fid.deq = p.deq, fid.u_ref = p.u_ref;
-          fid.precision = p.precision, fid.collision = p.collision;
-          fid.interpolation = p.interpolation;
-        },
-        nullptr,
-        [](const Fidelity&) {
-          return json{{"enum", scene::fidelity_preset_names()},
-                      {"description",
-                       "A fidelity preset (settler scene presets, docs/ACCURACY.md): survey "
-                       "d_eq 6, standard 8, fine 12, finer 16, paper 31.88; all MRT, quadratic, "
-                       "u_ref 0.04; fine and finer store in half, the others in float; keys "
-                       "given beside it win."}};
-        }});
-    f.number("deq", &Fidelity::deq, params::Range::between(4, 64), "Cells per equivalent diameter.")
-        .number("u_ref", &Fidelity::u_ref, params::Range::between(1e-3, 0.15),
-                "Lattice velocity budget (expected fall speed).");
-    scene::declare_lattice_keys(f, &Fidelity::collision, &Fidelity::precision,
-                                &Fidelity::interpolation);
-    return f;
-  }();
-  return t;
-}
+// The sweep's base job, where its fidelity, run and release keys go.
+constexpr auto base = [](auto& s) -> auto& {
+  return s.base;
+};
 
 const params::Section<Sweep>& sweep_table() {
-  static const params::Section<Sweep> run = [] {
-    params::Section<Sweep> r;
-    r.integer(
-         "steps", [](auto& s) -> auto& { return s.fidelity.steps; }, 1, 1000000000,
-         "Default: three domain heights of fall at u_ref.")
-        .integer("checkpoint_every", &Sweep::checkpoint_every, 1, 100000000, "")
-        .integer(
-            "trajectory_every", [](auto& s) -> auto& { return s.fidelity.trajectory_every; }, 1,
-            1000000, "");
-    return r;
-  }();
   static const params::Section<Sweep> t = [] {
     params::Section<Sweep> s(
         "A campaign: the (I*, Re, theta0, d2) points to run, at one fidelity. Each point becomes "
@@ -233,52 +190,42 @@ const params::Section<Sweep>& sweep_table() {
                                      [] {
                                        json a =
                                            axis_schema("Initial pitch in degrees, in [0, 90].");
-                                       a["default"] = 60;
+                                       a["default"] = scene::TwoDiskParameters{}.theta0;
                                        return a;
                                      }()))
         .custom(read_by_owner<Sweep>(
             "d2",
             [] {
               json a = axis_schema("Initial distance of the centres in d_eq, in [0.5, 20].");
-              a["default"] = 2.82;
+              a["default"] = scene::TwoDiskParameters{}.d2;
               return a;
             }()))
-        .object("fidelity", &Sweep::fidelity, fidelity_table())
-        .group("run", run)
+        .object("fidelity", base, scene::two_disk_fidelity_table())
+        .object("run", base, scene::two_disk_run_table())
         .custom(params::Param<Sweep>{
             "verify", false,
             [](const json& v, const std::string& path, Sweep& sw, const params::Units& u) {
               // Read after fidelity and run: what it does not give is the sweep's.
-              Fidelity f = sw.fidelity;
-              fidelity_table().read(v, path, f, u);
-              if (!(f.deq > sw.fidelity.deq))
+              scene::TwoDiskParameters f = sw.base;
+              scene::two_disk_fidelity_table().read(v, path, f, u);
+              if (!(f.deq > sw.base.deq))
                 bad("verify.deq", fmt::format("{} cells: the check must be finer than the sweep's "
                                               "d_eq of {}",
-                                              f.deq, sw.fidelity.deq));
+                                              f.deq, sw.base.deq));
               // The same fall in d_eq: an explicit run length grows with d_eq.
-              if (f.steps > 0)
-                f.steps = std::llround(double(sw.fidelity.steps) * f.deq / sw.fidelity.deq);
+              if (f.steps > 0) f.steps = std::llround(double(sw.base.steps) * f.deq / sw.base.deq);
               sw.verify = f;
             },
             nullptr,
             [](const Sweep&) {
-              json s = fidelity_table().schema(Fidelity{});
+              json s = scene::two_disk_fidelity_table().schema(scene::TwoDiskParameters{});
               s["description"] =
                   "Run every point also at this finer fidelity ({\"preset\": \"fine\"} or "
                   "{\"deq\": 16}); keys not given are the sweep's. The two labels are compared: "
                   "resolution-stable where they agree.";
               return s;
             }})
-        .boolean("re_control", &Sweep::re_control,
-                 "Scale gravity during the fall until the leading disk is at its target Re "
-                 "(within 3 %, or the result says off target); false: the Clift-based gravity "
-                 "alone, and the point lands where it falls.")
-        .boolean("tank_bottom", &Sweep::tank_bottom,
-                 "Balance the disks' buoyant weight by a uniform force on the fluid, so the "
-                 "periodic column does not fall as a whole (settler's reading of the paper's "
-                 "'very deep tank')")
-        .object("perturbation", &Sweep::perturbation, scene::perturbation_table())
-        .object("until_settled", &Sweep::until_settled, scene::until_settled_table())
+        .lift(scene::two_disk_release_table(), base)
         .integer("threads", &Sweep::threads, 1, 256,
                  "OpenMP threads per job; the daemon runs as many jobs as fit in its cores.")
         .integer("priority", &Sweep::priority, -100, 100, "Higher runs first.")
@@ -318,34 +265,7 @@ bool DayWindow::contains(int m) const {
 }
 
 std::string JobSpec::params() const {
-  json j = {{"istar", normalised(istar)},
-            {"re", normalised(re)},
-            {"theta0", normalised(theta0)},
-            {"d2", normalised(d2)},
-            {"deq", normalised(fidelity.deq)},
-            {"u_ref", normalised(fidelity.u_ref)},
-            {"precision", name_of(fidelity.precision)},
-            {"collision", name_of(fidelity.collision)},
-            {"steps", fidelity.steps},
-            {"trajectory_every", fidelity.trajectory_every}};
-  // Present only when on, so a job stored before they existed keeps its identity.
-  if (re_control) j["re_control"] = true;
-  if (fidelity.interpolation != coupling::Interpolation::quadratic)
-    j["interpolation"] = name_of(fidelity.interpolation);
-  if (tank_bottom) j["tank_bottom"] = true;
-  if (perturbation.any())
-    j["perturbation"] = {{"tilt", normalised(perturbation.tilt)},
-                         {"offset", normalised(perturbation.offset)},
-                         {"seed", perturbation.seed}};
-  if (until_settled.on()) {
-    j["until_settled"] = {{"cap", normalised(until_settled.cap)},
-                          {"check_every", normalised(until_settled.check_every)}};
-    if (until_settled.least < 1) {  // early ends (older jobs' keys stay as they were)
-      j["until_settled"]["least"] = normalised(until_settled.least);
-      j["until_settled"]["confidence"] = normalised(until_settled.confidence);
-    }
-  }
-  return j.dump();  // object keys sorted: canonical
+  return scene::identity_of(*this).dump();
 }
 
 std::string JobSpec::key() const {
@@ -353,78 +273,33 @@ std::string JobSpec::key() const {
 }
 
 scene::TwoDiskParameters JobSpec::scene_parameters(int checkpoint_every) const {
-  scene::TwoDiskParameters p;
-  p.istar = istar;
-  p.re = re;
-  p.theta0 = theta0;
-  p.d2 = d2;
-  p.deq = fidelity.deq;
-  p.u_ref = fidelity.u_ref;
-  p.steps = fidelity.steps;
-  p.trajectory_every = fidelity.trajectory_every;
+  scene::TwoDiskParameters p = *this;
   p.checkpoint_every = checkpoint_every;
-  p.fidelity.precision = fidelity.precision;
-  p.fidelity.collision = fidelity.collision;
-  p.fidelity.interpolation = fidelity.interpolation;
-  p.re_control = re_control;
-  p.tank_bottom = tank_bottom;
-  p.perturbation = perturbation;
-  p.until_settled = until_settled;
   return p;
 }
 
 JobSpec job_from_params(const std::string& params) {
-  const json j = json::parse(params);
   JobSpec s;
-  s.istar = j.at("istar");
-  s.re = j.at("re");
-  s.theta0 = j.at("theta0");
-  s.d2 = j.at("d2");
-  s.fidelity.deq = j.at("deq");
-  s.fidelity.u_ref = j.at("u_ref");
-  s.fidelity.precision =
-      enum_from_name<lattice::Precision>(j.at("precision").get<std::string>(), "precision");
-  s.fidelity.collision =
-      enum_from_name<lattice::CollisionKind>(j.at("collision").get<std::string>(), "collision");
-  s.fidelity.interpolation = enum_from_name<coupling::Interpolation>(
-      j.value("interpolation", std::string("quadratic")), "interpolation");
-  s.fidelity.steps = j.at("steps");
-  s.fidelity.trajectory_every = j.at("trajectory_every");
-  s.re_control = j.value("re_control", false);
-  s.tank_bottom = j.value("tank_bottom", false);
-  s.perturbation = {};
-  if (j.contains("perturbation"))
-    scene::perturbation_table().read(j["perturbation"], "params.perturbation", s.perturbation);
-  s.until_settled = {0, scene::kDefaultUntilSettled.check_every};
-  if (j.contains("until_settled"))
-    scene::until_settled_table().read(j["until_settled"], "params.until_settled", s.until_settled);
+  static_cast<scene::TwoDiskParameters&>(s) = scene::from_identity(json::parse(params));
   return s;
 }
 
 std::vector<JobSpec> Sweep::jobs() const {
-  std::vector<JobSpec> out;
   std::vector<std::pair<double, double>> plane = points;
   if (plane.empty())
     for (double i : istar)
       for (double r : re) plane.emplace_back(i, r);
-  for (const auto& [i, r] : plane)
-    for (double t : theta0)
-      for (double d : d2) {
-        JobSpec s;
-        s.istar = i, s.re = r, s.theta0 = t, s.d2 = d, s.fidelity = fidelity;
-        s.re_control = re_control;
-        s.tank_bottom = tank_bottom;
-        s.perturbation = perturbation;
-        s.until_settled = until_settled;
-        out.push_back(s);
-      }
-  if (verify) {
-    const std::size_t n = out.size();
-    for (std::size_t k = 0; k < n; ++k) {
-      JobSpec fine = out[k];
-      fine.fidelity = *verify;
-      out.push_back(fine);
-    }
+  std::vector<JobSpec> out;
+  for (const scene::TwoDiskParameters* fidelity : {&base, verify ? &*verify : nullptr}) {
+    if (!fidelity) continue;
+    for (const auto& [i, r] : plane)
+      for (double t : theta0)
+        for (double d : d2) {
+          JobSpec s;
+          static_cast<scene::TwoDiskParameters&>(s) = *fidelity;
+          s.istar = i, s.re = r, s.theta0 = t, s.d2 = d;
+          out.push_back(s);
+        }
   }
   return out;
 }
@@ -455,8 +330,8 @@ Sweep sweep_from_json(const json& doc, const SweepLimits& limits) {
     s.istar = axis(doc, "istar", 1e-4, 1.0, std::nullopt);
     s.re = axis(doc, "re", 1.0, 5000.0, std::nullopt);
   }
-  s.theta0 = axis(doc, "theta0", 0.0, 90.0, 60.0);
-  s.d2 = axis(doc, "d2", 0.5, 20.0, 2.82);
+  s.theta0 = axis(doc, "theta0", 0.0, 90.0, s.base.theta0);
+  s.d2 = axis(doc, "d2", 0.5, 20.0, s.base.d2);
   const std::size_t n = (s.points.empty() ? s.istar.size() * s.re.size() : s.points.size()) *
                         s.theta0.size() * s.d2.size() * (s.verify ? 2 : 1);
   if (n > limits.max_jobs)
@@ -473,10 +348,10 @@ Sweep sweep_from_json(const json& doc, const SweepLimits& limits) {
   for (const auto& j : jobs) {
     std::string why;
     try {
-      const auto sc = scene::two_disk_scene(j.scene_parameters(s.checkpoint_every));
+      const auto sc = scene::two_disk_scene(j);
       if (const double b = scene::memory_bytes(sc); b > largest)
         largest = b,
-        largest_job = fmt::format("d_eq {:g} in {}", j.fidelity.deq, name_of(j.fidelity.precision));
+        largest_job = fmt::format("d_eq {:g} in {}", j.deq, name_of(j.fidelity.precision));
       for (const auto& f : scene::check_validity(sc))
         if (f.error) {
           why += (why.empty() ? "" : "; ") + (f.field.empty() ? "" : f.field + ": ") + f.message;

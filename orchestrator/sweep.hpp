@@ -26,53 +26,33 @@ inline constexpr const char* kCampaignNameRule =
     "a name is 1 to 100 characters of A-Z a-z 0-9 . _ -, starting with a letter or a digit";
 bool valid_campaign_name(std::string_view name);
 
-struct Fidelity {
-  double deq = 8, u_ref = 0.04;
-  lattice::Precision precision = lattice::Precision::single;
-  lattice::CollisionKind collision = lattice::CollisionKind::mrt;
-  // The paper's quadratic rule by default; in a job's params only when another (older keys
-  // stay as they were).
-  coupling::Interpolation interpolation = coupling::Interpolation::quadratic;
-  std::int64_t steps = 0;  // 0: the builder's (three domain heights at u_ref)
-  int trajectory_every = 50;
-};
-
 // A window of the day in local time, in minutes after midnight; end < start spans midnight.
 struct DayWindow {
   int start = 0, end = 0;
   bool contains(int minute_of_day) const;
 };
 
-struct JobSpec {
-  double istar = 0, re = 0, theta0 = 60, d2 = 2.82;
-  Fidelity fidelity;
-  // Gravity scaled until the leading disk is at Re, and the tank bottom (scene/two_disk.hpp).
-  // Jobs stored before they existed had neither: their params lack the keys and read as false.
-  bool re_control = true, tank_bottom = true;
-  // The release perturbation; stored jobs without one had none.
-  scene::ReleasePerturbation perturbation = scene::kDefaultReleasePerturbation;
-  // Run until the labels settle (scene/until_settled.hpp); stored jobs without it ran a fixed
-  // length.
-  scene::UntilSettled until_settled = scene::kDefaultUntilSettled;
-  std::string params() const;  // canonical JSON: the job's identity
+// A job: one point's parameters, all of them (scene/two_disk_knobs.hpp declares each knob).
+struct JobSpec : scene::TwoDiskParameters {
+  std::string params() const;  // canonical JSON: the job's identity (scene::identity_of)
   std::string key() const;     // 16 hex digits of a 64-bit FNV-1a hash of params()
   scene::TwoDiskParameters scene_parameters(int checkpoint_every) const;
 };
 
 struct Sweep {
+  Sweep() { base.checkpoint_every = 2000; }
   std::string name;
   std::vector<double> istar, re, theta0, d2;
   // Instead of the istar x re grid, explicit (I*, Re) points (what `settler refine` proposes).
   std::vector<std::pair<double, double>> points;
-  Fidelity fidelity;
+  // What every job shares: the fidelity, run and release keys as read (the point's own
+  // istar, re, theta0 and d2 are the axes').
+  scene::TwoDiskParameters base;
   // Each point also at this finer fidelity (the resolution check, issue 17): keys not given
   // are the sweep's, an explicit run length is scaled by the ratio of d_eq. Store::results
   // pairs the two and says whether their labels agree.
-  std::optional<Fidelity> verify;
-  bool re_control = true, tank_bottom = true;
-  scene::ReleasePerturbation perturbation = scene::kDefaultReleasePerturbation;
-  scene::UntilSettled until_settled = scene::kDefaultUntilSettled;
-  int threads = 1, priority = 0, max_failures = 3, checkpoint_every = 2000;
+  std::optional<scene::TwoDiskParameters> verify;
+  int threads = 1, priority = 0, max_failures = 3;
   std::optional<DayWindow> window;
   nlohmann::json document;  // as submitted
 

@@ -22,6 +22,7 @@
 #include <functional>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -81,12 +82,30 @@ void only_keys(const json& v, const std::string& path, const std::vector<std::st
 
 template <class T>
 struct Param {
+  using Reader = std::function<void(const json&, const std::string&, T&, const Units&)>;
+  using Writer = std::function<json(const T&)>;
+  using Schema = std::function<json(const T&)>;
+  Param(std::string k, bool req, Reader r, Writer w, Schema s)
+      : key(std::move(k)),
+        required(req),
+        read(std::move(r)),
+        write(std::move(w)),
+        schema(std::move(s)) {}
+
   std::string key;
   bool required = false;
   // Reads the key's value into the struct; null: the section's owner reads it itself.
   std::function<void(const json& value, const std::string& path, T&, const Units&)> read;
   std::function<json(const T&)> write;            // null: not written
   std::function<json(const T& defaults)> schema;  // the key's JSON Schema
+  // Tags read by the owners of documents built from several tables (a two-disk job's identity,
+  // scene/two_disk_knobs.hpp): whether the key is part of the identity; whether it is a
+  // fidelity knob (left out when one point is compared across fidelities); and the value a
+  // record written before the key existed is read as, frozen, which is also the value that
+  // leaves the key out of the identity, so adding a knob moves no stored key.
+  bool identity = true;
+  bool fidelity = false;
+  std::optional<json> baseline;
 };
 
 template <class T>
@@ -226,6 +245,34 @@ class Section {
 
   Section& custom(Param<T> p) { return add(std::move(p)); }
 
+  // Tags of the key declared last, or of the key `select` names (Param's tags).
+  Section& select(const std::string& key) {
+    for (std::size_t i = 0; i < params_.size(); ++i)
+      if (params_[i].key == key) return cursor_ = i, *this;
+    throw std::logic_error("no key " + key + " to tag");
+  }
+  Section& fidelity_knob() { return last().fidelity = true, *this; }
+  Section& not_identity() { return last().identity = false, *this; }
+  Section& baseline(json v) { return last().baseline = std::move(v), *this; }
+
+  // Every key of `sub` (with its tags) as a key of this section, reaching the struct `sub`
+  // fills through `at`: the sweep's top-level release keys fill its base job's parameters.
+  template <class U, class A>
+  Section& lift(const Section<U>& sub, A at) {
+    for (const Param<U>& p : sub.params()) {
+      Param<T> q{p.key, p.required, nullptr, nullptr, nullptr};
+      q.identity = p.identity, q.fidelity = p.fidelity, q.baseline = p.baseline;
+      if (p.read)
+        q.read = [r = p.read, at](const json& v, const std::string& path, T& t, const Units& u) {
+          r(v, path, std::invoke(at, t), u);
+        };
+      if (p.write) q.write = [w = p.write, at](const T& t) { return w(std::invoke(at, t)); };
+      q.schema = [sc = p.schema, at](const T& d) { return sc(std::invoke(at, d)); };
+      add(std::move(q));
+    }
+    return *this;
+  }
+
   // Merges `extra` into the key's schema (a null value removes that schema key).
   Section& describe(const std::string& key, json extra) {
     for (auto& p : params_)
@@ -298,10 +345,16 @@ class Section {
  private:
   Section& add(Param<T> p) {
     params_.push_back(std::move(p));
+    cursor_ = params_.size() - 1;
     return *this;
+  }
+  Param<T>& last() {
+    if (params_.empty()) throw std::logic_error("a tag before any key");
+    return params_[cursor_];
   }
   std::string description_;
   std::vector<Param<T>> params_;
+  std::size_t cursor_ = 0;  // the key tags apply to
 };
 
 }  // namespace settler::params

@@ -49,4 +49,10 @@ const FidelityPreset& fidelity_preset(const std::string& name) {
   throw std::invalid_argument("fidelity preset '" + name + "' is not one of " + names);
 }
 
+void apply_preset(const FidelityPreset& preset, Fidelity& f) {
+  f.collision = preset.collision;
+  f.precision = preset.precision;
+  f.interpolation = preset.interpolation;
+}
+
 }  // namespace settler::scene

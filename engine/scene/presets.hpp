@@ -9,6 +9,7 @@
 
 #include "coupling/body_coupling.hpp"
 #include "lattice/fluid_lattice.hpp"
+#include "scene/scene.hpp"
 
 namespace settler::scene {
 
@@ -25,5 +26,8 @@ const std::vector<FidelityPreset>& fidelity_presets();
 std::vector<std::string> fidelity_preset_names();  // for messages, CLI checks and schemas
 // Throws std::invalid_argument naming the presets there are.
 const FidelityPreset& fidelity_preset(const std::string& name);
+// The one overlay of a preset's lattice keys on a scene's fidelity (a two-disk point's d_eq
+// and u_ref too: scene/two_disk_knobs.hpp). Keys given beside a preset are read after it.
+void apply_preset(const FidelityPreset& preset, Fidelity& f);
 
 }  // namespace settler::scene

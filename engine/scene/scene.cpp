@@ -662,11 +662,9 @@ const Section<Scene>& scene_table() {
                                // business).
                                if (v.contains("preset")) {
                                  const auto names = fidelity_preset_names();
-                                 const auto& p = fidelity_preset(
-                                     params::read_text(v["preset"], path + ".preset", names));
-                                 s.fidelity.collision = p.collision;
-                                 s.fidelity.precision = p.precision;
-                                 s.fidelity.interpolation = p.interpolation;
+                                 apply_preset(fidelity_preset(params::read_text(
+                                                  v["preset"], path + ".preset", names)),
+                                              s.fidelity);
                                }
                                fidelity_table().read(v, path, s.fidelity, u);
                              },

@@ -177,7 +177,7 @@ TEST(Sweep, RangesAndIdentity) {
   b.re = 10.000000000001;
   EXPECT_EQ(a.params(), b.params());
   EXPECT_EQ(a.key(), b.key());
-  b.fidelity.deq = 8;
+  b.deq = 8;
   EXPECT_NE(a.key(), b.key());
   EXPECT_EQ(job_from_params(a.params()).params(), a.params());
   EXPECT_EQ(a.key().size(), 16u);
@@ -687,15 +687,15 @@ TEST(Sweep, FidelityPresetsSetTheKnobsAndKeysBesideThemWin) {
   d["fidelity"] = {{"preset", "fine"}};
   d.erase("run");  // the preset's own run length
   auto s = sweep_from_json(d);
-  EXPECT_DOUBLE_EQ(s.fidelity.deq, 12);
-  EXPECT_EQ(s.fidelity.collision, settler::lattice::CollisionKind::mrt);
+  EXPECT_DOUBLE_EQ(s.base.deq, 12);
+  EXPECT_EQ(s.base.fidelity.collision, settler::lattice::CollisionKind::mrt);
   // fine stores in 16 bits (ACCURACY.md: within 0.24 % of float's drag at d_eq 8-16).
-  EXPECT_EQ(s.fidelity.precision, settler::lattice::Precision::half);
-  EXPECT_DOUBLE_EQ(s.fidelity.u_ref, 0.04);
+  EXPECT_EQ(s.base.fidelity.precision, settler::lattice::Precision::half);
+  EXPECT_DOUBLE_EQ(s.base.u_ref, 0.04);
   d["fidelity"] = {{"preset", "fine"}, {"deq", 10}, {"precision", "double"}};
   s = sweep_from_json(d);
-  EXPECT_DOUBLE_EQ(s.fidelity.deq, 10);
-  EXPECT_EQ(s.fidelity.precision, settler::lattice::Precision::double_);
+  EXPECT_DOUBLE_EQ(s.base.deq, 10);
+  EXPECT_EQ(s.base.fidelity.precision, settler::lattice::Precision::double_);
   d["fidelity"] = {{"preset", "sloppy"}};
   const std::string e = error_of(d);
   EXPECT_NE(e.find("fidelity.preset"), std::string::npos) << e;
@@ -828,17 +828,17 @@ TEST(Verify, EveryPointIsQueuedAgainAtTheFinerFidelityWithItsRunLengthScaled) {
   const auto s = sweep_from_json(d);
   const auto jobs = s.jobs();
   ASSERT_EQ(jobs.size(), 4u);
-  EXPECT_DOUBLE_EQ(jobs[0].fidelity.deq, 4);
-  EXPECT_DOUBLE_EQ(jobs[2].fidelity.deq, 6);
+  EXPECT_DOUBLE_EQ(jobs[0].deq, 4);
+  EXPECT_DOUBLE_EQ(jobs[2].deq, 6);
   EXPECT_DOUBLE_EQ(jobs[2].re, jobs[0].re);
-  EXPECT_EQ(jobs[2].fidelity.steps, 450);  // 300 x 6 / 4: the same fall in d_eq
-  EXPECT_EQ(jobs[2].fidelity.trajectory_every, jobs[0].fidelity.trajectory_every);
+  EXPECT_EQ(jobs[2].steps, 450);  // 300 x 6 / 4: the same fall in d_eq
+  EXPECT_EQ(jobs[2].trajectory_every, jobs[0].trajectory_every);
   EXPECT_NE(jobs[2].key(), jobs[0].key());
   // A preset sets what it sets; keys beside it win.
   d["verify"] = {{"preset", "fine"}, {"u_ref", 0.03}};
   const auto p = sweep_from_json(d).jobs();
-  EXPECT_DOUBLE_EQ(p[2].fidelity.deq, 12);
-  EXPECT_DOUBLE_EQ(p[2].fidelity.u_ref, 0.03);
+  EXPECT_DOUBLE_EQ(p[2].deq, 12);
+  EXPECT_DOUBLE_EQ(p[2].u_ref, 0.03);
   // Not finer: refused, naming the field.
   d["verify"] = {{"deq", 4}};
   EXPECT_NE(error_of(d).find("verify.deq"), std::string::npos) << error_of(d);

@@ -1,0 +1,198 @@
+// The knobs of a two-disk point and a job's identity (see two_disk_knobs.hpp).
+#include "scene/two_disk_knobs.hpp"
+
+#include <cstdlib>
+
+#include <fmt/format.h>
+
+#include "scene/lattice_keys.hpp"
+
+namespace settler::scene {
+
+using nlohmann::json;
+using params::Range;
+using params::Section;
+using P = TwoDiskParameters;
+
+double normalised(double v) {
+  if (v == 0) return 0.0;
+  const std::string text = fmt::format("{:.10g}", v);
+  return std::strtod(text.c_str(), nullptr);
+}
+
+namespace {
+
+json normalised_all(json v) {
+  if (v.is_number_float()) return normalised(v.get<double>());
+  if (v.is_structured())
+    for (auto& x : v) x = normalised_all(x);
+  return v;
+}
+
+// The tables whose keys make up an identity, in the order they are read.
+const std::vector<const Section<P>*>& identity_tables() {
+  static const std::vector<const Section<P>*> t = {
+      &two_disk_point_table(), &two_disk_fidelity_table(), &two_disk_run_table(),
+      &two_disk_release_table()};
+  return t;
+}
+
+const Section<P>& identity_table() {
+  static const Section<P> t = [] {
+    Section<P> s;
+    for (const auto* part : identity_tables())
+      s.lift(
+          *part, [](auto& p) -> auto& { return p; });
+    return s;
+  }();
+  return t;
+}
+
+}  // namespace
+
+const Section<P>& two_disk_point_table() {
+  static const Section<P> t = [] {
+    Section<P> s;
+    s.number("istar", &P::istar, Range::between(1e-4, 1),
+             "Dimensionless moment of inertia I* (eq 1.1)")
+        .number("re", &P::re, Range::between(1, 5000), "Target Reynolds number on d_eq (eq 5.2)")
+        .number("theta0", &P::theta0, Range::between(0, 90).in("degrees"), "Initial pitch")
+        .number("d2", &P::d2, Range::between(0.5, 20).in("d_eq"),
+                "Initial distance of the centres");
+    return s;
+  }();
+  return t;
+}
+
+const Section<P>& two_disk_fidelity_table() {
+  static const Section<P> t = [] {
+    Section<P> s;
+    s
+        .custom(params::Param<P>{
+            "preset", false,
+            [](const json& v, const std::string& path, P& p, const params::Units&) {
+              apply_preset(fidelity_preset(params::read_text(v, path, fidelity_preset_names())), p);
+            },
+            nullptr,
+            [](const P&) {
+              return json{
+                  {"enum", fidelity_preset_names()},
+                  {"description",
+                   "A fidelity preset (settler scene presets, docs/ACCURACY.md): survey "
+                   "d_eq 6, standard 8, fine 12, finer 16, paper 31.88; all MRT, quadratic, "
+                   "u_ref 0.04; fine and finer store in half, the others in float; keys "
+                   "given beside it win."}};
+            }})
+        .not_identity()
+        .number("deq", &P::deq, Range::between(4, 64), "Cells per equivalent diameter.")
+        .fidelity_knob()
+        .number("u_ref", &P::u_ref, Range::between(1e-3, 0.15),
+                "Lattice velocity budget (expected fall speed).")
+        .fidelity_knob();
+    declare_lattice_keys(
+        s, [](auto& p) -> auto& { return p.fidelity.collision; },
+        [](auto& p) -> auto& { return p.fidelity.precision; },
+        [](auto& p) -> auto& { return p.fidelity.interpolation; });
+    s.select("collision").fidelity_knob();
+    s.select("precision").fidelity_knob();
+    s.select("interpolation").fidelity_knob().baseline("quadratic");
+    return s;
+  }();
+  return t;
+}
+
+const Section<P>& two_disk_run_table() {
+  static const Section<P> t = [] {
+    Section<P> s;
+    s.integer("steps", &P::steps, 0, 1000000000,
+              "0 (the default): three domain heights of fall at u_ref.")
+        .fidelity_knob()
+        .integer("checkpoint_every", &P::checkpoint_every, 1, 100000000, "")
+        .not_identity()
+        .integer("trajectory_every", &P::trajectory_every, 1, 1000000, "")
+        .fidelity_knob();
+    return s;
+  }();
+  return t;
+}
+
+const Section<P>& two_disk_release_table() {
+  static const Section<P> t = [] {
+    Section<P> s;
+    s.boolean("re_control", &P::re_control,
+              "Scale gravity during the fall until the leading disk is at its target Re (within "
+              "3 %, or the result says off target); false: the Clift-based gravity alone, and "
+              "the point lands where it falls.")
+        .baseline(false)
+        .boolean("tank_bottom", &P::tank_bottom,
+                 "Balance the disks' buoyant weight by a uniform force on the fluid, so the "
+                 "periodic column does not fall as a whole (settler's reading of the paper's "
+                 "'very deep tank')")
+        .baseline(false)
+        // An identity names a perturbation only when there is one, and an until-settled rule
+        // only when it is on (with its early end only when it has one): the forms jobs were
+        // stored in before these keys were tables.
+        .custom(params::Param<P>{
+            "perturbation", false,
+            [](const json& v, const std::string& path, P& p, const params::Units& u) {
+              perturbation_table().read(v, path, p.perturbation, u);
+            },
+            [](const P& p) {
+              return p.perturbation.any() ? perturbation_table().write(p.perturbation) : json();
+            },
+            [](const P& d) { return perturbation_table().schema(d.perturbation); }})
+        .baseline({{"tilt", 0}, {"offset", 0}, {"seed", 1}})
+        .custom(params::Param<P>{
+            "until_settled", false,
+            [](const json& v, const std::string& path, P& p, const params::Units& u) {
+              until_settled_table().read(v, path, p.until_settled, u);
+            },
+            [](const P& p) {
+              const auto& u = p.until_settled;
+              if (!u.on()) return json();
+              json j = {{"cap", u.cap}, {"check_every", u.check_every}};
+              if (u.least < 1) j["least"] = u.least, j["confidence"] = u.confidence;
+              return j;
+            },
+            [](const P& d) { return until_settled_table().schema(d.until_settled); }})
+        .baseline({{"cap", 0}});
+    return s;
+  }();
+  return t;
+}
+
+json identity_of(const P& p) {
+  json out = json::object();
+  for (const auto& q : identity_table().params()) {
+    if (!q.identity || !q.write) continue;
+    json w = q.write(p);
+    if (w.is_null()) continue;
+    w = normalised_all(w);
+    if (q.baseline && w == normalised_all(*q.baseline)) continue;
+    out[q.key] = std::move(w);
+  }
+  return out;  // object keys sorted: canonical
+}
+
+P from_identity(const json& identity) {
+  P p;
+  for (const auto& q : identity_table().params())
+    if (q.baseline && q.read) q.read(*q.baseline, "params." + q.key, p, {});
+  identity_table().read(identity, "params", p);
+  return p;
+}
+
+std::vector<std::string> two_disk_fidelity_keys() {
+  std::vector<std::string> out;
+  for (const auto& q : identity_table().params())
+    if (q.identity && q.fidelity) out.push_back(q.key);
+  return out;
+}
+
+void apply_preset(const FidelityPreset& preset, P& p) {
+  p.deq = preset.deq;
+  p.u_ref = preset.u_ref;
+  apply_preset(preset, p.fidelity);
+}
+
+}  // namespace settler::scene
