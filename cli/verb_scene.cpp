@@ -11,7 +11,9 @@
 #include "scene/presets.hpp"
 #include "scene/scene.hpp"
 #include "scene/two_disk.hpp"
+#include "scene/two_disk_knobs.hpp"
 #include "sweep.hpp"
+#include "table_flags.hpp"
 #include "verbs.hpp"
 
 namespace settler::cli {
@@ -32,18 +34,14 @@ void add_scene(CLI::App& app) {
       "two-disk",
       "Two disks in tandem (paper section 3) at (I*, Re, theta0, d2): prints the scene JSON");
   auto p = std::make_shared<scene::TwoDiskParameters>();
-  auto precision = std::make_shared<std::string>("float");
-  auto collision = std::make_shared<std::string>("mrt");
-  auto interpolation = std::make_shared<std::string>("quadratic");
-  two->add_option("--istar", p->istar, "Dimensionless moment of inertia I* (eq 1.1)")->required();
-  two->add_option("--re", p->re, "Reynolds number on d_eq (eq 5.2)")->required();
-  two->add_option("--theta0", p->theta0, "Initial pitch, degrees")->required();
-  two->add_option("--d2", p->d2, "Initial distance of the centres, in d_eq")->required();
-  two->add_option("--deq", p->deq, "Equivalent diameter in cells")->capture_default_str();
-  two->add_option("--u-ref", p->u_ref, "Lattice velocity budget (expected fall speed)")
-      ->capture_default_str();
-  two->add_option("--steps", p->steps, "Steps (default: three domain heights at u_ref)")
-      ->check(whole_number_in(1, 1'000'000'000'000));
+  // The point, fidelity and run flags from the knob tables (scene/two_disk_knobs.hpp); the
+  // release's own below.
+  auto flags = std::make_shared<TableFlags<scene::TwoDiskParameters>>();
+  flags->add(two, scene::two_disk_point_table(), *p, {"istar", "re", "theta0", "d2"});
+  flags->add(two, scene::two_disk_fidelity_table(), *p, {}, {{"preset", "--preset,--fidelity"}});
+  flags->add(two, scene::two_disk_run_table(), *p);
+  // 0 is a stored job's word for the default; here it is refused (issue 38, 15).
+  two->get_option("--steps")->check(whole_number_in(1, 1'000'000'000'000));
   two->add_option("--tilt", p->perturbation.tilt,
                   "Largest turn of a disk's axis out of the release plane, degrees (seeded)")
       ->check(CLI::Range(0.0, 10.0))
@@ -63,42 +61,10 @@ void add_scene(CLI::App& app) {
   two->add_flag("!--no-re-control", p->re_control,
                 "Keep the Clift-based gravity (default: scale it during the early fall until the "
                 "leading disk is at --re)");
-  two->add_option("--trajectory-every", p->trajectory_every, "Steps between trajectory rows")
-      ->capture_default_str();
-  two->add_option("--checkpoint-every", p->checkpoint_every, "Steps between checkpoints")
-      ->capture_default_str();
   two->add_option("--fields-every", p->fields_every, "Steps between field snapshots (0: none)")
       ->capture_default_str();
-  two->add_option("--precision", *precision,
-                  "Storage of the populations: float, double, or half (16 bits, IEEE FP16S)")
-      ->check(CLI::IsMember(enum_names(lattice::Precision{}).names()))
-      ->capture_default_str();
-  two->add_option("--collision", *collision, "Collision operator")
-      ->check(CLI::IsMember(enum_names(lattice::CollisionKind{}).names()))
-      ->capture_default_str();
-  two->add_option("--interpolation", *interpolation,
-                  "The bodies' interpolated bounce-back: quadratic (the paper's), linear or simple")
-      ->check(CLI::IsMember(enum_names(coupling::Interpolation{}).names()))
-      ->capture_default_str();
-  auto preset = std::make_shared<std::string>();
-  const auto names = scene::fidelity_preset_names();
-  two->add_option("--preset,--fidelity", *preset,
-                  "A fidelity preset (settler scene presets); --deq, --u-ref, --precision, "
-                  "--collision and --interpolation given beside it win")
-      ->check(CLI::IsMember(names));
-  two->callback([two, p, precision, collision, interpolation, preset] {
-    if (!preset->empty()) {
-      const auto& q = scene::fidelity_preset(*preset);
-      if (two->count("--deq") == 0) p->deq = q.deq;  // --preset P sets these
-      if (two->count("--u-ref") == 0) p->u_ref = q.u_ref;
-      if (two->count("--precision") == 0) *precision = name_of(q.precision);
-      if (two->count("--collision") == 0) *collision = name_of(q.collision);
-      if (two->count("--interpolation") == 0) *interpolation = name_of(q.interpolation);
-    }
-    p->fidelity.precision = enum_from_name<lattice::Precision>(*precision, "--precision");
-    p->fidelity.collision = enum_from_name<lattice::CollisionKind>(*collision, "--collision");
-    p->fidelity.interpolation =
-        enum_from_name<coupling::Interpolation>(*interpolation, "--interpolation");
+  two->callback([p, flags] {
+    flags->apply(*p);
     const auto s = scene::two_disk_scene(*p);
     bool stop = false;
     for (const auto& f : scene::check_validity(s, physical_memory())) {
@@ -128,12 +94,11 @@ void add_scene(CLI::App& app) {
     for (const auto& q : scene::fidelity_presets()) {
       // The Figure 12 point as the yardstick: cells x steps of one two-disk job.
       scene::TwoDiskParameters t;
-      t.istar = 5.97e-3, t.re = 100, t.deq = q.deq, t.u_ref = q.u_ref;
+      t.istar = 5.97e-3, t.re = 100;
+      scene::apply_preset(q, t);
       const auto s = scene::two_disk_scene(t);
-      const double updates = double(s.shape.cells()) * double(s.steps);
-      const double speedup =
-          q.precision == lattice::Precision::half ? orchestrator::kHalfSpeedup : 1.0;
-      const double per_thread = updates / (*mlups * speedup * 1e6);
+      const auto cost = orchestrator::job_cost(s);
+      const double updates = cost.updates, per_thread = cost.float_updates / (*mlups * 1e6);
       std::printf("%-9s %6g %6g %-6s %10lld %7lld %9.2e %10.0f %8.1f  %s\n", q.name.c_str(), q.deq,
                   q.u_ref, name_of(q.precision).c_str(), (long long)s.shape.cells(),
                   (long long)s.steps, updates, per_thread, per_thread / *threads / 60,

@@ -21,15 +21,19 @@ json SweepEstimate::to_json() const {
           {"seconds", seconds}};
 }
 
+JobCost job_cost(const scene::Scene& s) {
+  const double updates = double(s.shape.cells()) * double(s.steps);
+  return {updates,
+          updates / (s.fidelity.precision == lattice::Precision::half ? kHalfSpeedup : 1.0)};
+}
+
 SweepEstimate estimate(const Sweep& sweep, Store& store, int cores) {
   SweepEstimate e;
   double float_updates = 0;  // the cell updates at float's speed: 16-bit storage's go faster
   for (const auto& j : sweep.jobs()) {
-    const auto s = scene::two_disk_scene(j);
-    const double updates = double(s.shape.cells()) * double(s.steps);
-    e.cell_updates += updates;
-    float_updates +=
-        updates / (s.fidelity.precision == lattice::Precision::half ? kHalfSpeedup : 1.0);
+    const JobCost c = job_cost(scene::two_disk_scene(j));
+    e.cell_updates += c.updates;
+    float_updates += c.float_updates;
     ++e.jobs;
   }
   // This machine's speed from the runs it finished: result.json's MLUPS over the job's threads.

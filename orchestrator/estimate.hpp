@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scene/scene.hpp"
 #include "store.hpp"
 #include "sweep.hpp"
 
@@ -33,5 +34,13 @@ struct SweepEstimate {
 };
 
 SweepEstimate estimate(const Sweep& sweep, Store& store, int cores);
+
+// A job's cost: its cell updates at its least length (cells x steps), and the same counted at
+// float's speed (16-bit storage's go kHalfSpeedup faster). The estimate and `settler scene
+// presets` both cost jobs with it.
+struct JobCost {
+  double updates = 0, float_updates = 0;
+};
+JobCost job_cost(const scene::Scene& s);
 
 }  // namespace settler::orchestrator
