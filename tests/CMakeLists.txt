@@ -43,7 +43,8 @@ set_source_files_properties(contact/test_contact_geometry.cpp contact/test_conta
   contact/test_lubrication_flow.cpp contact/test_near_contact.cpp contact/test_face_film.cpp PROPERTIES
   COMPILE_OPTIONS -Wno-maybe-uninitialized)
 settler_test(test_scene scene/test_scene.cpp scene/test_simulation.cpp scene/test_two_disk.cpp
-  scene/test_perturbation.cpp scene/test_mirror_symmetry.cpp scene/test_periodic_crossing.cpp)
+  scene/test_perturbation.cpp scene/test_mirror_symmetry.cpp scene/test_periodic_crossing.cpp
+  scene/test_two_disk_knobs.cpp)
 target_compile_definitions(test_scene PRIVATE SETTLER_SCHEMA_DIR="${PROJECT_SOURCE_DIR}/schema")
 set_source_files_properties(scene/test_scene.cpp scene/test_simulation.cpp
   scene/test_two_disk.cpp scene/test_perturbation.cpp scene/test_mirror_symmetry.cpp

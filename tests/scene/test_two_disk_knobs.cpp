@@ -1,0 +1,89 @@
+// The knob model (scene/two_disk_knobs.hpp): a job's identity is the tables' written form minus
+// the frozen baselines, it reads back to the same parameters, and every key of the tables is
+// reachable from a sweep, the identity and the CLI without a list written elsewhere.
+#include <gtest/gtest.h>
+
+#include "scene/two_disk_knobs.hpp"
+
+using namespace settler;
+using nlohmann::json;
+
+namespace {
+
+// Every key the identity carries, each off its baseline (the value a job stored before the key
+// existed ran with): a knob added to the tables is covered by the tests below once it is set
+// here.
+scene::TwoDiskParameters off_baseline() {
+  scene::TwoDiskParameters p;
+  p.istar = 0.0286, p.re = 70, p.theta0 = 45, p.d2 = 3;
+  p.deq = 12, p.u_ref = 0.05, p.steps = 1234, p.trajectory_every = 25;
+  p.fidelity.collision = lattice::CollisionKind::trt;
+  p.fidelity.precision = lattice::Precision::half;
+  p.fidelity.interpolation = coupling::Interpolation::linear;
+  p.fidelity.mrt_magic_q = !p.fidelity.mrt_magic_q;
+  p.fidelity.trt_magic = 0.25;
+  p.re_control = true, p.tank_bottom = true;
+  p.perturbation = {0.001, 0.01, 7};
+  p.until_settled.cap = 3, p.until_settled.least = 0.5;
+  return p;
+}
+
+}  // namespace
+
+TEST(TwoDiskKnobs, AnIdentityReadsBackToTheParametersItNames) {
+  for (const auto& p : {scene::TwoDiskParameters{}, off_baseline()}) {
+    const json id = scene::identity_of(p);
+    const auto back = scene::from_identity(id);
+    EXPECT_EQ(scene::identity_of(back), id) << id.dump();
+  }
+}
+
+TEST(TwoDiskKnobs, AKnobAtItsBaselineIsLeftOutAndAnyOtherValueIsIn) {
+  scene::TwoDiskParameters p;
+  p.re_control = false, p.tank_bottom = false;
+  p.perturbation = {}, p.until_settled.cap = 0;
+  const json plain = scene::identity_of(p);
+  // The keys every stored job has, and nothing else: what a job of the first campaigns wrote.
+  for (const char* k : {"istar", "re", "theta0", "d2", "deq", "u_ref", "precision", "collision",
+                        "steps", "trajectory_every"})
+    EXPECT_TRUE(plain.contains(k)) << k;
+  EXPECT_EQ(plain.size(), 10u) << plain.dump();
+  // Each tagged key enters the identity when it leaves its baseline, and only then.
+  const json all = scene::identity_of(off_baseline());
+  for (const auto* table : {&scene::two_disk_fidelity_table(), &scene::two_disk_release_table()})
+    for (const auto& q : table->params())
+      if (q.identity && q.baseline) {
+        EXPECT_FALSE(plain.contains(q.key)) << q.key;
+        EXPECT_TRUE(all.contains(q.key)) << q.key << " is not set off its baseline in this test";
+      }
+  // A stored job without the newer keys ran with their baselines.
+  const auto old = scene::from_identity(plain);
+  EXPECT_FALSE(old.re_control);
+  EXPECT_FALSE(old.perturbation.any());
+  EXPECT_FALSE(old.until_settled.on());
+  EXPECT_EQ(old.fidelity.interpolation, coupling::Interpolation::quadratic);
+}
+
+TEST(TwoDiskKnobs, TheFidelityKeysAreTheTaggedOnes) {
+  const auto keys = scene::two_disk_fidelity_keys();
+  for (const char* k :
+       {"deq", "u_ref", "precision", "collision", "interpolation", "steps", "trajectory_every"})
+    EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
+  for (const char* k :
+       {"istar", "re", "theta0", "d2", "re_control", "perturbation", "preset", "checkpoint_every"})
+    EXPECT_EQ(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
+}
+
+TEST(TwoDiskKnobs, AStoredKeyOutOfPlaceIsRefusedNamingIt) {
+  json id = scene::identity_of({});
+  id["deq"] = 2;
+  try {
+    scene::from_identity(id);
+    FAIL() << "a d_eq of 2 was read";
+  } catch (const FieldError& e) {
+    EXPECT_NE(std::string(e.what()).find("params.deq"), std::string::npos) << e.what();
+  }
+  id = scene::identity_of({});
+  id["frobnicate"] = 1;
+  EXPECT_THROW(scene::from_identity(id), FieldError);
+}
