@@ -96,6 +96,11 @@ const Section<P>& two_disk_fidelity_table() {
     s.select("collision").fidelity_knob();
     s.select("precision").fidelity_knob();
     s.select("interpolation").fidelity_knob().baseline("quadratic");
+    s.boolean(
+         "mrt_magic_q", [](auto& p) -> auto& { return p.fidelity.mrt_magic_q; },
+         "MRT: tie s_q to tau (by trt_magic's Lambda) so that walls sit mid-link at any tau")
+        .fidelity_knob()
+        .baseline(false);
     return s;
   }();
   return t;
