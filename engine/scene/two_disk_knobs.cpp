@@ -101,6 +101,13 @@ const Section<P>& two_disk_fidelity_table() {
          "MRT: tie s_q to tau (by trt_magic's Lambda) so that walls sit mid-link at any tau")
         .fidelity_knob()
         .baseline(false);
+    s.number(
+         "trt_magic", [](auto& p) -> auto& { return p.fidelity.trt_magic; },
+         Range::between(0.01, 10),
+         "TRT's magic parameter Lambda (MRT's too, with mrt_magic_q): 3/16 puts bounce-back walls "
+         "mid-link, 1/4 is the most stable for advection")
+        .fidelity_knob()
+        .baseline(0.1875);
     return s;
   }();
   return t;
