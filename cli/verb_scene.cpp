@@ -41,7 +41,7 @@ void add_scene(CLI::App& app) {
   flags->add(two, scene::two_disk_fidelity_table(), *p, {}, {{"preset", "--preset,--fidelity"}});
   flags->add(two, scene::two_disk_run_table(), *p);
   // 0 is a stored job's word for the default; here it is refused (issue 38, 15).
-  two->get_option("--steps")->check(whole_number_in(1, 1'000'000'000'000));
+  two->get_option("--steps")->type_name("INT")->check(whole_number_in(1, 1'000'000'000'000));
   two->add_option("--tilt", p->perturbation.tilt,
                   "Largest turn of a disk's axis out of the release plane, degrees (seeded)")
       ->check(CLI::Range(0.0, 10.0))
