@@ -71,14 +71,20 @@ struct Force {
   V<D> x, y, z;
 };
 
-// Density and momentum of the pulled populations.
+// Density and momentum of the pulled populations. Summed in groups that a mirror of the lattice
+// along an axis maps onto themselves (each pair, then the two edge pairs of a plane, then the
+// rest), so the moments of a mirrored cell are the mirrored moments to the last bit: summed
+// left to right, a mirror-symmetric two-disk scene in float lost its symmetry at 1e-5 within
+// 600 steps under TRT and BGK (test_scene MirrorSymmetry/*_float; issue 35). MRT has its own.
 template <class Vec>
 HWY_INLINE void moments(const Vec* f, Vec& drho, Vec& jx, Vec& jy, Vec& jz) {
-  drho = f[0] + f[1] + f[2] + f[3] + f[4] + f[5] + f[6] + f[7] + f[8] + f[9] + f[10] + f[11] +
-         f[12] + f[13] + f[14] + f[15] + f[16] + f[17] + f[18];
-  jx = (f[1] - f[2]) + (f[7] - f[8]) + (f[9] - f[10]) + (f[11] - f[12]) + (f[13] - f[14]);
-  jy = (f[3] - f[4]) + (f[7] - f[8]) - (f[9] - f[10]) + (f[15] - f[16]) + (f[17] - f[18]);
-  jz = (f[5] - f[6]) + (f[11] - f[12]) - (f[13] - f[14]) + (f[15] - f[16]) - (f[17] - f[18]);
+  auto s = [&](int a, int b) { return f[a] + f[b]; };
+  auto d = [&](int a, int b) { return f[a] - f[b]; };
+  drho = f[0] + ((s(1, 2) + s(3, 4)) + s(5, 6)) +
+         ((s(7, 8) + s(9, 10)) + (s(11, 12) + s(13, 14)) + (s(15, 16) + s(17, 18)));
+  jx = d(1, 2) + ((d(7, 8) + d(9, 10)) + (d(11, 12) + d(13, 14)));
+  jy = d(3, 4) + ((d(7, 8) - d(9, 10)) + (d(15, 16) + d(17, 18)));
+  jz = d(5, 6) + ((d(11, 12) - d(13, 14)) + (d(15, 16) - d(17, 18)));
 }
 
 // ---------------------------------------------------------------------------------------------

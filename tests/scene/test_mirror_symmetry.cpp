@@ -31,7 +31,8 @@ json disk(const std::string& name, double y, double vy, double pitch_deg, double
 // its rim (axis along z) or pitched by `upper_pitch` above it, and is sent down onto it with
 // `speed`.
 scene::Scene symmetric_pair(double upper_density, double speed, double lower_pitch = -90,
-                            double upper_pitch = 0, double upper_y = 23.5) {
+                            double upper_pitch = 0, double upper_y = 23.5,
+                            json fidelity = json::object()) {
   return scene::scene_from_json(
       {{"settler_scene", 1},
        {"domain", {{"cells", {25, 48, 25}}}},
@@ -40,6 +41,7 @@ scene::Scene symmetric_pair(double upper_density, double speed, double lower_pit
        {"gravity", {0, -1e-4, 0}},
        {"bodies", json::array({disk("leading", 16, 0, lower_pitch, 1.5),
                                disk("trailing", upper_y, -speed, upper_pitch, upper_density)})},
+       {"fidelity", fidelity},
        {"run", {{"steps", 10}}}});
 }
 
@@ -48,7 +50,8 @@ struct Asymmetry {
   double field = 0;  // largest |u(x) - M u(nx-1-x)| over the fluid cells
 };
 
-Asymmetry asymmetry_of(scene::Simulation<double>& sim) {
+template <class T>
+Asymmetry asymmetry_of(scene::Simulation<T>& sim) {
   Asymmetry a;
   for (const auto& b : sim.bodies()) {
     const auto& p = b.pose();
@@ -78,13 +81,12 @@ struct Case {
   int steps;
   bool touches;  // solid contact (else lubrication only, gap under a cell)
   double lower_pitch = -90, upper_pitch = 0, upper_y = 23.5;
+  json fidelity = json::object();
 };
 
 void PrintTo(const Case& c, std::ostream* os) {
   *os << c.name;
 }
-
-}  // namespace
 
 class MirrorSymmetry : public ::testing::TestWithParam<Case> {};
 
@@ -94,10 +96,10 @@ class MirrorSymmetry : public ::testing::TestWithParam<Case> {};
 // in the Y-configuration, the upper one's rim on the lower one's face: the contact normal is
 // then off the lattice axes, and its search ended 1e-14 off the mirror plane (bodies 1e-15 by
 // step ~100 before the contact geometry kept it in the plane).
-TEST_P(MirrorSymmetry, APairThatComesCloseOrTouchesStaysSymmetricToRoundOff) {
-  const Case c = GetParam();
-  scene::Simulation<double> sim(
-      symmetric_pair(c.upper_density, c.speed, c.lower_pitch, c.upper_pitch, c.upper_y));
+template <class T>
+void run_pair(const Case& c) {
+  scene::Simulation<T> sim(symmetric_pair(c.upper_density, c.speed, c.lower_pitch, c.upper_pitch,
+                                          c.upper_y, c.fidelity));
   ASSERT_NE(sim.contacts(), nullptr);
   double closest = 1e9, worst_body = 0, worst_field = 0;
   bool touched = false;
@@ -113,12 +115,45 @@ TEST_P(MirrorSymmetry, APairThatComesCloseOrTouchesStaysSymmetricToRoundOff) {
   }
   EXPECT_LT(closest, 1.0);
   EXPECT_EQ(touched, c.touches) << "closest gap " << closest;
-  EXPECT_LT(worst_body, 1e-16);   // (about 1e-20 with the fix)
+  EXPECT_LT(worst_body, 1e-16);   // (about 1e-20 with the fixes)
   EXPECT_LT(worst_field, 1e-15);  // (about 1e-18)
 }
 
-INSTANTIATE_TEST_SUITE_P(Pairs, MirrorSymmetry,
-                         ::testing::Values(Case{"near", 1.5, 0.03, 400, false},
-                                           Case{"contact", 4, 0.05, 600, true},
-                                           Case{"tilted", 10, 0.05, 600, true, -80, -30, 22.6}),
-                         [](const auto& info) { return std::string(info.param.name); });
+}  // namespace
+
+TEST_P(MirrorSymmetry, APairThatComesCloseOrTouchesStaysSymmetricToRoundOff) {
+  const Case c = GetParam();
+  if (c.fidelity.value("precision", "double") == "float")
+    run_pair<float>(c);
+  else
+    run_pair<double>(c);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Pairs, MirrorSymmetry,
+    ::testing::Values(
+        Case{"near", 1.5, 0.03, 400, false}, Case{"contact", 4, 0.05, 600, true},
+        Case{"tilted", 10, 0.05, 600, true, -80, -30, 22.6},
+        Case{"tilted_trt", 10, 0.05, 600, true, -80, -30, 22.6, {{"collision", "trt"}}},
+        Case{"tilted_linear", 10, 0.05, 600, true, -80, -30, 22.6, {{"interpolation", "linear"}}},
+        Case{"tilted_bgk", 10, 0.05, 600, true, -80, -30, 22.6, {{"collision", "bgk"}}},
+        Case{"tilted_float", 10, 0.05, 600, true, -80, -30, 22.6, {{"precision", "float"}}},
+        Case{"tilted_trt_float",
+             10,
+             0.05,
+             600,
+             true,
+             -80,
+             -30,
+             22.6,
+             {{"collision", "trt"}, {"precision", "float"}}},
+        Case{"tilted_bgk_float",
+             10,
+             0.05,
+             600,
+             true,
+             -80,
+             -30,
+             22.6,
+             {{"collision", "bgk"}, {"precision", "float"}}}),
+    [](const auto& info) { return std::string(info.param.name); });
