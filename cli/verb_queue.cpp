@@ -44,93 +44,101 @@ fs::path self_binary() {
   return fs::read_symlink("/proc/self/exe");
 }
 
-void add_serve(CLI::App& app) {
-  auto* c = app.add_subcommand("serve", "The daemon: runs the queued jobs on local cores");
-  auto state = std::make_shared<std::string>(default_state());
-  auto cores = std::make_shared<int>(0);
-  auto nice = std::make_shared<int>(10);
-  auto sweep = std::make_shared<std::string>();
-  add_state_option(c, state);
-  c->add_option("--cores", *cores, "Cores for jobs (threads per job x jobs; default: all)")
+// What `settler serve` is told.
+struct ServeFlags {
+  std::shared_ptr<std::string> state = std::make_shared<std::string>(default_state());
+  int cores = 0, max_jobs = 0, nice = 10, port = 8080;
+  double max_memory_gb = 0;
+  std::string sweep, executor = "local", host = "127.0.0.1";
+  orch::SlurmOptions slurm;
+};
+
+void add_slurm_options(CLI::App* c, orch::SlurmOptions& slurm) {
+  c->add_option("--slurm-partition", slurm.partition, "slurm: partition");
+  c->add_option("--slurm-account", slurm.account, "slurm: account");
+  c->add_option("--slurm-time", slurm.time_limit_minutes, "slurm: time limit, minutes")
       ->check(CLI::NonNegativeNumber);
-  auto max_jobs = std::make_shared<int>(0);
-  c->add_option("--max-jobs", *max_jobs, "Cap on jobs in flight (default: none beyond --cores)")
-      ->check(CLI::NonNegativeNumber);
-  c->add_option("--nice", *nice, "CPU priority of the workers below the daemon's")
-      ->check(CLI::Range(0, 19))
-      ->default_str("10");
-  c->add_option("--submit", *sweep, "Submit this sweep first (skipped if already submitted)");
-  auto executor = std::make_shared<std::string>("local");
-  auto slurm = std::make_shared<orch::SlurmOptions>();
-  c->add_option("--executor", *executor, "Where jobs run: local cores or a Slurm cluster")
-      ->check(CLI::IsMember({"local", "slurm"}))
-      ->default_str("local");
-  c->add_option("--slurm-partition", slurm->partition, "slurm: partition");
-  c->add_option("--slurm-account", slurm->account, "slurm: account");
-  c->add_option("--slurm-time", slurm->time_limit_minutes, "slurm: time limit, minutes")
-      ->check(CLI::NonNegativeNumber);
-  c->add_option("--slurm-option", slurm->extra,
+  c->add_option("--slurm-option", slurm.extra,
                 "slurm: extra sbatch option (allow-list: --mem= --qos= --constraint= --gres= "
                 "--reservation= --nice= --exclusive)");
-  c->add_option("--slurm-completion-log", slurm->completion_log,
+  c->add_option("--slurm-completion-log", slurm.completion_log,
                 "slurm: the controller's jobcomp/filetxt file (for jobs aged out)");
-  c->add_option("--slurm-poll", slurm->poll_seconds,
+  c->add_option("--slurm-poll", slurm.poll_seconds,
                 "slurm: seconds between state listings (one scontrol call for all jobs)")
       ->check(CLI::PositiveNumber)
       ->default_str("2");
-  auto max_memory_gb = std::make_shared<double>(0);
-  c->add_option("--max-memory", *max_memory_gb,
+}
+
+// --submit's sweep, unless a campaign of its name is already in the store.
+void submit_first(orch::Daemon& d, const ServeFlags& f, int cores) {
+  orch::SweepLimits limits;
+  limits.memory_bytes = orch::service_memory(*f.state);
+  limits.cores = cores > 0 ? cores : orch::service_cores(*f.state);
+  const auto s = orch::sweep_from_json(read_document(f.sweep), limits);
+  for (const auto& c : d.store().campaigns())
+    if (c.name == s.name) return;
+  const auto r = d.store().submit(s);
+  std::fprintf(stderr, "campaign '%s': %d new job(s), %d already known\n", s.name.c_str(),
+               r.new_jobs, r.existing_jobs);
+}
+
+// The daemon and its HTTP API, until a signal stops the daemon.
+void serve(const ServeFlags& f) {
+  orch::DaemonOptions o;
+  o.state = *f.state;
+  o.cores = f.cores;
+  o.max_jobs = f.max_jobs;
+  o.max_memory_bytes = f.max_memory_gb * 1e9;
+  o.nice = f.nice;
+  o.settler_binary = self_binary();
+  o.executor = f.executor;
+  o.slurm = f.slurm;
+  orch::Daemon d(o);
+  if (!f.sweep.empty()) submit_first(d, f, o.cores);
+  web::WebOptions wo;
+  wo.state = *f.state;
+  wo.host = f.host;
+  wo.port = f.port;
+  wo.daemon_health = [&d] {
+    const auto h = d.health();
+    return json{
+        {"storage_problem", h.storage_problem}, {"since", h.since}, {"claiming", h.claiming}};
+  };
+  web::WebServer http(wo);
+  http.start();
+  std::fprintf(stderr, "settler serve: http://%s:%d/  (writes need the token in %s)\n",
+               f.host.c_str(), http.port(), (fs::path(*f.state) / "api-token").c_str());
+  orch::Daemon::install_signal_handlers();
+  const int rc = d.run();
+  http.stop();
+  if (rc != 0) throw CLI::RuntimeError(rc);
+}
+
+void add_serve(CLI::App& app) {
+  auto* c = app.add_subcommand("serve", "The daemon: runs the queued jobs on local cores");
+  auto f = std::make_shared<ServeFlags>();
+  add_state_option(c, f->state);
+  c->add_option("--cores", f->cores, "Cores for jobs (threads per job x jobs; default: all)")
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("--max-jobs", f->max_jobs, "Cap on jobs in flight (default: none beyond --cores)")
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("--nice", f->nice, "CPU priority of the workers below the daemon's")
+      ->check(CLI::Range(0, 19))
+      ->default_str("10");
+  c->add_option("--submit", f->sweep, "Submit this sweep first (skipped if already submitted)");
+  c->add_option("--executor", f->executor, "Where jobs run: local cores or a Slurm cluster")
+      ->check(CLI::IsMember({"local", "slurm"}))
+      ->default_str("local");
+  add_slurm_options(c, f->slurm);
+  c->add_option("--max-memory", f->max_memory_gb,
                 "Memory jobs may use, GB: sweeps whose jobs would not fit are refused at submit "
                 "(default: this machine's)")
       ->check(CLI::Range(0.1, 1e6));
-  auto host = std::make_shared<std::string>("127.0.0.1");
-  auto port = std::make_shared<int>(8080);
-  c->add_option("--host", *host, "Address the HTTP API listens on")->default_str("127.0.0.1");
-  c->add_option("--port", *port, "HTTP port (0: any free one, printed at start)")
+  c->add_option("--host", f->host, "Address the HTTP API listens on")->default_str("127.0.0.1");
+  c->add_option("--port", f->port, "HTTP port (0: any free one, printed at start)")
       ->check(CLI::Range(0, 65535))
       ->default_str("8080");
-  c->callback([=] {
-    orch::DaemonOptions o;
-    o.state = *state;
-    o.cores = *cores;
-    o.max_jobs = *max_jobs;
-    o.max_memory_bytes = *max_memory_gb * 1e9;
-    o.nice = *nice;
-    o.settler_binary = self_binary();
-    o.executor = *executor;
-    o.slurm = *slurm;
-    orch::Daemon d(o);
-    if (!sweep->empty()) {
-      orch::SweepLimits limits;
-      limits.memory_bytes = orch::service_memory(*state);
-      limits.cores = o.cores > 0 ? o.cores : orch::service_cores(*state);
-      const auto s = orch::sweep_from_json(read_document(*sweep), limits);
-      bool known = false;
-      for (const auto& c : d.store().campaigns()) known = known || c.name == s.name;
-      if (!known) {
-        const auto r = d.store().submit(s);
-        std::fprintf(stderr, "campaign '%s': %d new job(s), %d already known\n", s.name.c_str(),
-                     r.new_jobs, r.existing_jobs);
-      }
-    }
-    web::WebOptions wo;
-    wo.state = *state;
-    wo.host = *host;
-    wo.port = *port;
-    wo.daemon_health = [&d] {
-      const auto h = d.health();
-      return json{
-          {"storage_problem", h.storage_problem}, {"since", h.since}, {"claiming", h.claiming}};
-    };
-    web::WebServer http(wo);
-    http.start();
-    std::fprintf(stderr, "settler serve: http://%s:%d/  (writes need the token in %s)\n",
-                 host->c_str(), http.port(), (fs::path(*state) / "api-token").c_str());
-    orch::Daemon::install_signal_handlers();
-    const int rc = d.run();
-    http.stop();
-    if (rc != 0) throw CLI::RuntimeError(rc);
-  });
+  c->callback([f] { serve(*f); });
 }
 
 void add_submit(CLI::App& app) {

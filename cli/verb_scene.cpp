@@ -25,11 +25,9 @@ double physical_memory() {
   return pages > 0 && size > 0 ? double(pages) * double(size) : 0.0;
 }
 
-}  // namespace
-
-void add_scene(CLI::App& app) {
-  auto* scene = app.add_subcommand("scene", "Scene documents from the paper's set-ups");
-  scene->require_subcommand(1);
+// `scene two-disk`: the flags of the knob tables and the release's own, then the builder and
+// the validity limits.
+void add_two_disk(CLI::App* scene) {
   auto* two = scene->add_subcommand(
       "two-disk",
       "Two disks in tandem (paper section 3) at (I*, Re, theta0, d2): prints the scene JSON");
@@ -75,7 +73,10 @@ void add_scene(CLI::App& app) {
     if (stop) throw CLI::RuntimeError(2);
     std::puts(scene::to_json(s).dump(2).c_str());
   });
+}
 
+// `scene presets`: each preset's cost at the Figure 12 point.
+void add_presets(CLI::App* scene) {
   auto* list = scene->add_subcommand(
       "presets", "The fidelity presets: what each is for and what a job costs at it here");
   auto mlups = std::make_shared<double>(orchestrator::kFallbackMlupsPerThread);
@@ -110,7 +111,9 @@ void add_scene(CLI::App& app) {
         "thread (x %.1f with 16-bit storage).\n",
         scene::kDefaultUntilSettled.cap, *threads, *mlups, orchestrator::kHalfSpeedup);
   });
+}
 
+void add_schema(CLI::App* scene) {
   // The JSON Schemas, from the readers' own tables (schema/*.schema.json are these; a test
   // keeps them equal, scripts/write-schemas.sh rewrites them).
   auto* schema = scene->add_subcommand("schema", "The JSON Schema of scene or sweep documents");
@@ -122,6 +125,16 @@ void add_scene(CLI::App& app) {
     const auto j = *which == "scene" ? scene::scene_schema() : orchestrator::sweep_schema();
     std::puts(j.dump(2).c_str());
   });
+}
+
+}  // namespace
+
+void add_scene(CLI::App& app) {
+  auto* scene = app.add_subcommand("scene", "Scene documents from the paper's set-ups");
+  scene->require_subcommand(1);
+  add_two_disk(scene);
+  add_presets(scene);
+  add_schema(scene);
 }
 
 }  // namespace settler::cli

@@ -109,31 +109,42 @@ double memory_bytes(const Scene& s, const ValidityLimits& lim) {
                                                                        : lim.bytes_per_cell_half);
 }
 
-std::vector<Finding> check_validity(const Scene& s, double memory, const ValidityLimits& lim) {
-  std::vector<Finding> out;
-  const bool built = s.parameters.value("builder", "") == "two-disk";
+namespace {
+
+// What the checks below share: whether a builder made the scene (a finding then names the
+// builder's knob), its fastest and thinnest bodies, its largest size, the speed it must carry.
+struct Survey {
+  bool built = false;
   std::size_t fastest = 0, thinnest_body = 0;
-  for (std::size_t i = 0; i < s.bodies.size(); ++i) {
-    if (s.bodies[i].initial.velocity.norm() > s.bodies[fastest].initial.velocity.norm())
-      fastest = i;
-    if (s.bodies[i].shape == "cylinder" && (s.bodies[thinnest_body].shape != "cylinder" ||
-                                            s.bodies[i].length < s.bodies[thinnest_body].length))
-      thinnest_body = i;
-  }
-  const auto body_field = [](std::size_t i, const char* key) {
-    return fmt::format("bodies[{}].{}", i, key);
-  };
-  const double tau = lattice::tau_from_viscosity(s.viscosity);
   double u = 0, thinnest = 1e300, largest = 0;
-  for (const auto& b : s.bodies) {
-    if (b.shape == "cylinder") thinnest = std::min(thinnest, b.length);
-    largest = std::max(largest, b.diameter);
-    u = std::max(u, b.initial.velocity.norm());
+};
+
+std::string body_field(std::size_t i, const char* key) {
+  return fmt::format("bodies[{}].{}", i, key);
+}
+
+Survey survey_of(const Scene& s) {
+  Survey v;
+  v.built = s.parameters.value("builder", "") == "two-disk";
+  for (std::size_t i = 0; i < s.bodies.size(); ++i) {
+    const auto& b = s.bodies[i];
+    if (b.initial.velocity.norm() > s.bodies[v.fastest].initial.velocity.norm()) v.fastest = i;
+    if (b.shape == "cylinder" && (s.bodies[v.thinnest_body].shape != "cylinder" ||
+                                  b.length < s.bodies[v.thinnest_body].length))
+      v.thinnest_body = i;
+    if (b.shape == "cylinder") v.thinnest = std::min(v.thinnest, b.length);
+    v.largest = std::max(v.largest, b.diameter);
+    v.u = std::max(v.u, b.initial.velocity.norm());
   }
-  if (s.parameters.contains("u_ref")) u = std::max(u, s.parameters["u_ref"].get<double>());
+  if (s.parameters.contains("u_ref")) v.u = std::max(v.u, s.parameters["u_ref"].get<double>());
+  return v;
+}
+
+void check_si_rounding(const Scene& s, const ValidityLimits& lim, std::vector<Finding>& out) {
   // An SI box is simulated in whole cells: say where rounding moved its far faces (and so the
   // bodies relative to them) by more than a stated fraction of a cell.
-  if (s.si.on) {
+  if (!s.si.on) return;
+  {
     const int n[3] = {s.shape.nx, s.shape.ny, s.shape.nz};
     for (int k = 0; k < 3; ++k) {
       const double asked = s.si.size_requested[k] / s.si.dx, moved = n[k] - asked;
@@ -149,6 +160,15 @@ std::vector<Finding> check_validity(const Scene& s, double memory, const Validit
              fmt::format("domain.size[{}]", k)});
     }
   }
+}
+
+// tau, Mach, the 16-bit floor and the grid Reynolds number.
+void check_fluid(const Scene& s, const Survey& v, const ValidityLimits& lim,
+                 std::vector<Finding>& out) {
+  const double tau = lattice::tau_from_viscosity(s.viscosity);
+  const double u = v.u, largest = v.largest;
+  const std::size_t fastest = v.fastest;
+  const bool built = v.built;
   if (tau < lim.tau_min)
     out.push_back({true,
                    fmt::format("tau = {:.5f} is at the stability edge 1/2: raise d_eq or "
@@ -193,6 +213,14 @@ std::vector<Finding> check_validity(const Scene& s, double memory, const Validit
                                "the paper's own 31 (Re 1000 at d_eq 31.88): raise d_eq",
                                u / s.viscosity),
                    built ? "fidelity.deq" : "fluid.viscosity"});
+}
+
+// Thickness, memory, the coaxial release, overlaps at release and the domain's size.
+void check_bodies(const Scene& s, const Survey& v, double memory, const ValidityLimits& lim,
+                  std::vector<Finding>& out) {
+  const bool built = v.built;
+  const double thinnest = v.thinnest, largest = v.largest;
+  const std::size_t thinnest_body = v.thinnest_body;
   if (thinnest < lim.min_thickness)
     out.push_back({true,
                    fmt::format("a disk is {:.2f} cells thick: diagonal links pass through it "
@@ -247,6 +275,16 @@ std::vector<Finding> check_validity(const Scene& s, double memory, const Validit
                                  n, "xyz"[axis], largest),
                      built ? "fidelity.deq" : "domain.cells"});
   }
+}
+
+}  // namespace
+
+std::vector<Finding> check_validity(const Scene& s, double memory, const ValidityLimits& lim) {
+  std::vector<Finding> out;
+  const Survey v = survey_of(s);
+  check_si_rounding(s, lim, out);
+  check_fluid(s, v, lim, out);
+  check_bodies(s, v, memory, lim, out);
   return out;
 }
 
