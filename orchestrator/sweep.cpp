@@ -136,6 +136,120 @@ constexpr auto base = [](auto& s) -> auto& {
   return s.base;
 };
 
+// The version key and the campaign's name.
+params::Param<Sweep> version_param() {
+  return params::Param<Sweep>{"settler_sweep", true,
+                              [](const json& v, const std::string&, Sweep&, const params::Units&) {
+                                if (v != 1)
+                                  bad("settler_sweep",
+                                      "must be 1 (the version of the sweep document)");
+                              },
+                              nullptr,
+                              [](const Sweep&) {
+                                return json{{"const", 1}};
+                              }};
+}
+
+params::Param<Sweep> name_param() {
+  return params::Param<Sweep>{
+      "name", true,
+      [](const json& v, const std::string&, Sweep& sw, const params::Units&) {
+        if (!v.is_string()) bad("name", "is required (a string)");
+        sw.name = v.get<std::string>();
+        if (!valid_campaign_name(sw.name)) bad("name", kCampaignNameRule);
+      },
+      nullptr,
+      [](const Sweep&) {
+        return json{
+            {"type", "string"},
+            {"pattern", "^[A-Za-z0-9][A-Za-z0-9._-]{0,99}$"},
+            {"description", std::string("Unique among campaigns; ") + kCampaignNameRule + "."}};
+      }};
+}
+
+// The axes, read by sweep_from_json (they depend on each other): here for the schema.
+void declare_axes(params::Section<Sweep>& s) {
+  s.custom(read_by_owner<Sweep>(
+               "istar", axis_schema("Dimensionless moment of inertia I* (eq 1.1), in [1e-4, 1]. "
+                                    "Required unless points is given.")))
+      .custom(read_by_owner<Sweep>(
+          "re", axis_schema("Target Reynolds number on d_eq, in [1, 5000]. Required unless "
+                            "points is given.")))
+      .custom(read_by_owner<Sweep>(
+          "points",
+          {{"type", "array"},
+           {"items",
+            {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 2}, {"maxItems", 2}}},
+           {"minItems", 1},
+           {"description",
+            "Explicit [istar, re] pairs instead of the istar x re grid (what settler refine "
+            "proposes)."}}))
+
+      .custom(read_by_owner<Sweep>("theta0",
+                                   [] {
+                                     json a = axis_schema("Initial pitch in degrees, in [0, 90].");
+                                     a["default"] = scene::TwoDiskParameters{}.theta0;
+                                     return a;
+                                   }()))
+      .custom(read_by_owner<Sweep>("d2", [] {
+        json a = axis_schema("Initial distance of the centres in d_eq, in [0.5, 20].");
+        a["default"] = scene::TwoDiskParameters{}.d2;
+        return a;
+      }()));
+}
+
+// The finer fidelity every point also runs at.
+params::Param<Sweep> verify_param() {
+  return params::Param<Sweep>{
+      "verify", false,
+      [](const json& v, const std::string& path, Sweep& sw, const params::Units& u) {
+        // Read after fidelity and run: what it does not give is the sweep's.
+        scene::TwoDiskParameters f = sw.base;
+        scene::two_disk_fidelity_table().read(v, path, f, u);
+        if (!(f.deq > sw.base.deq))
+          bad("verify.deq", fmt::format("{} cells: the check must be finer than the sweep's "
+                                        "d_eq of {}",
+                                        f.deq, sw.base.deq));
+        // The same fall in d_eq: an explicit run length grows with d_eq.
+        if (f.steps > 0) f.steps = std::llround(double(sw.base.steps) * f.deq / sw.base.deq);
+        sw.verify = f;
+      },
+      nullptr,
+      [](const Sweep&) {
+        json s = scene::two_disk_fidelity_table().schema(scene::TwoDiskParameters{});
+        s["description"] =
+            "Run every point also at this finer fidelity ({\"preset\": \"fine\"} or "
+            "{\"deq\": 16}); keys not given are the sweep's. The two labels are compared: "
+            "resolution-stable where they agree.";
+        return s;
+      }};
+}
+
+// The hours the campaign's jobs may run.
+params::Param<Sweep> window_param() {
+  return params::Param<Sweep>{
+      "window", false,
+      [](const json& w, const std::string&, Sweep& sw, const params::Units&) {
+        if (!w.is_object() || !w.contains("start") || !w.contains("end"))
+          bad("window", "must be {\"start\": \"HH:MM\", \"end\": \"HH:MM\"} (local time)");
+        params::only_keys(w, "sweep.window", {"start", "end"});
+        sw.window =
+            DayWindow{minute_of(w["start"], "window.start"), minute_of(w["end"], "window.end")};
+      },
+      nullptr,
+      [](const Sweep&) {
+        const json hhmm = {{"type", "string"}, {"pattern", "^[0-2][0-9]:[0-5][0-9]$"}};
+        return json{{"type", "object"},
+                    {"additionalProperties", false},
+                    {"required", {"start", "end"}},
+                    {"description",
+                     "Local times HH:MM between which the campaign's jobs run; end before "
+                     "start spans midnight. Outside it running jobs are checkpointed and "
+                     "paused."},
+                    {"properties", {{"start", hhmm}, {"end", hhmm}}}};
+      }};
+}
+
 const params::Section<Sweep>& sweep_table() {
   static const params::Section<Sweep> t = [] {
     params::Section<Sweep> s(
@@ -144,114 +258,18 @@ const params::Section<Sweep>& sweep_table() {
         "shared, not run again). Every point's scene is built and checked before anything is "
         "queued; a sweep with a point that cannot run is refused whole, naming the point and "
         "the knob to turn. Unknown fields are errors (docs/ORCHESTRATOR.md).");
-    s.custom(params::Param<Sweep>{
-                 "settler_sweep", true,
-                 [](const json& v, const std::string&, Sweep&, const params::Units&) {
-                   if (v != 1)
-                     bad("settler_sweep", "must be 1 (the version of the sweep document)");
-                 },
-                 nullptr,
-                 [](const Sweep&) {
-                   return json{{"const", 1}};
-                 }})
-        .custom(params::Param<Sweep>{
-            "name", true,
-            [](const json& v, const std::string&, Sweep& sw, const params::Units&) {
-              if (!v.is_string()) bad("name", "is required (a string)");
-              sw.name = v.get<std::string>();
-              if (!valid_campaign_name(sw.name)) bad("name", kCampaignNameRule);
-            },
-            nullptr,
-            [](const Sweep&) {
-              return json{{"type", "string"},
-                          {"pattern", "^[A-Za-z0-9][A-Za-z0-9._-]{0,99}$"},
-                          {"description",
-                           std::string("Unique among campaigns; ") + kCampaignNameRule + "."}};
-            }})
-        .custom(read_by_owner<Sweep>(
-            "istar", axis_schema("Dimensionless moment of inertia I* (eq 1.1), in [1e-4, 1]. "
-                                 "Required unless points is given.")))
-        .custom(read_by_owner<Sweep>(
-            "re", axis_schema("Target Reynolds number on d_eq, in [1, 5000]. Required unless "
-                              "points is given.")))
-        .custom(read_by_owner<Sweep>(
-            "points",
-            {{"type", "array"},
-             {"items",
-              {{"type", "array"},
-               {"items", {{"type", "number"}}},
-               {"minItems", 2},
-               {"maxItems", 2}}},
-             {"minItems", 1},
-             {"description",
-              "Explicit [istar, re] pairs instead of the istar x re grid (what settler refine "
-              "proposes)."}}))
-        .custom(read_by_owner<Sweep>("theta0",
-                                     [] {
-                                       json a =
-                                           axis_schema("Initial pitch in degrees, in [0, 90].");
-                                       a["default"] = scene::TwoDiskParameters{}.theta0;
-                                       return a;
-                                     }()))
-        .custom(read_by_owner<Sweep>(
-            "d2",
-            [] {
-              json a = axis_schema("Initial distance of the centres in d_eq, in [0.5, 20].");
-              a["default"] = scene::TwoDiskParameters{}.d2;
-              return a;
-            }()))
-        .object("fidelity", base, scene::two_disk_fidelity_table())
+    s.custom(version_param()).custom(name_param());
+    declare_axes(s);
+    s.object("fidelity", base, scene::two_disk_fidelity_table())
         .object("run", base, scene::two_disk_run_table())
-        .custom(params::Param<Sweep>{
-            "verify", false,
-            [](const json& v, const std::string& path, Sweep& sw, const params::Units& u) {
-              // Read after fidelity and run: what it does not give is the sweep's.
-              scene::TwoDiskParameters f = sw.base;
-              scene::two_disk_fidelity_table().read(v, path, f, u);
-              if (!(f.deq > sw.base.deq))
-                bad("verify.deq", fmt::format("{} cells: the check must be finer than the sweep's "
-                                              "d_eq of {}",
-                                              f.deq, sw.base.deq));
-              // The same fall in d_eq: an explicit run length grows with d_eq.
-              if (f.steps > 0) f.steps = std::llround(double(sw.base.steps) * f.deq / sw.base.deq);
-              sw.verify = f;
-            },
-            nullptr,
-            [](const Sweep&) {
-              json s = scene::two_disk_fidelity_table().schema(scene::TwoDiskParameters{});
-              s["description"] =
-                  "Run every point also at this finer fidelity ({\"preset\": \"fine\"} or "
-                  "{\"deq\": 16}); keys not given are the sweep's. The two labels are compared: "
-                  "resolution-stable where they agree.";
-              return s;
-            }})
+        .custom(verify_param())
         .lift(scene::two_disk_release_table(), base)
         .integer("threads", &Sweep::threads, 1, 256,
                  "OpenMP threads per job; the daemon runs as many jobs as fit in its cores.")
         .integer("priority", &Sweep::priority, -100, 100, "Higher runs first.")
         .integer("max_failures", &Sweep::max_failures, 1, 20,
                  "Failed attempts (not divergence) before a job is marked failed.")
-        .custom(params::Param<Sweep>{
-            "window", false,
-            [](const json& w, const std::string&, Sweep& sw, const params::Units&) {
-              if (!w.is_object() || !w.contains("start") || !w.contains("end"))
-                bad("window", "must be {\"start\": \"HH:MM\", \"end\": \"HH:MM\"} (local time)");
-              params::only_keys(w, "sweep.window", {"start", "end"});
-              sw.window = DayWindow{minute_of(w["start"], "window.start"),
-                                    minute_of(w["end"], "window.end")};
-            },
-            nullptr,
-            [](const Sweep&) {
-              const json hhmm = {{"type", "string"}, {"pattern", "^[0-2][0-9]:[0-5][0-9]$"}};
-              return json{{"type", "object"},
-                          {"additionalProperties", false},
-                          {"required", {"start", "end"}},
-                          {"description",
-                           "Local times HH:MM between which the campaign's jobs run; end before "
-                           "start spans midnight. Outside it running jobs are checkpointed and "
-                           "paused."},
-                          {"properties", {{"start", hhmm}, {"end", hhmm}}}};
-            }});
+        .custom(window_param());
     return s;
   }();
   return t;
