@@ -355,27 +355,74 @@ void add_classification(json& result, const scene::Scene& s, const io::Trajector
   }
 }
 
+// Each effect's time and report, for result.json.
 template <class T>
-RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
-  const StartingPoint start = prepare_directory(s, o);
-  scene::Simulation<T> sim(s);
-  const std::int64_t steps = o.steps > 0 ? o.steps : s.steps;
-  SettleWatch watch(s, steps);
-  const std::int64_t last = watch.last_step();
-  RunOutputs<T> out(s, o, sim, steps, last);
-  const std::int64_t first = start.resume ? out.resume() : 1;
-  const bool ended = start.resume && watch.replay(out.trajectory(), first - 1);
-  const double mass0 = sim.fluid().total_mass();  // (of this leg, on a resume)
-  StabilityLimits limits;
-  limits.fluid_every = std::max(1, o.health_every);
-  StabilityMonitor monitor(limits);
-  monitor.set_mass(mass0);
-  out.start_clock(first);
-  RunResult r;
-  r.status = RunStatus::done;
+json effects_report(scene::Simulation<T>& sim) {
+  json effects = json::array();
+  for (const auto& e : sim.loop().timings()) {
+    effects.push_back({{"name", e.name}, {"seconds", e.seconds}});
+    if (!e.report.is_null()) effects.back()["report"] = e.report;
+  }
+  return effects;
+}
+
+// The gravity scale the labels' forces are scaled by: the controller's mean after its early
+// fall where it ran, else the scale at the end.
+template <class T>
+double label_gravity_scale(scene::Simulation<T>& sim) {
+  double scale = sim.loop().world().gravity_scale;
+  for (const auto& e : sim.loop().timings())
+    if (e.report.is_object() && e.report.contains("gravity_scale_after_fast") &&
+        e.report["gravity_scale_after_fast"].is_object())
+      scale = double(e.report["gravity_scale_after_fast"]["mean"]);
+  return scale;
+}
+
+struct Measured {
+  double re = NAN, settling_speed = NAN;
+};
+
+// Section 5's observables as a table beside the trajectory (observables.csv); the forces scaled
+// by one body's buoyant weight (1 where there is no gravity). The measured Re and settling
+// speed once there are four rows.
+template <class T>
+Measured write_observables(const scene::Scene& s, scene::Simulation<T>& sim,
+                           const io::Trajectory& trajectory, const body::Vec3& window_gravity,
+                           const fs::path& dir) {
+  Measured m;
+  if (s.bodies.empty() || trajectory.bodies()[0].empty()) return m;
+  const auto& b0 = sim.bodies()[0];
+  const double w = std::abs(b0.density() - 1) * b0.shape().volume() * window_gravity.norm();
+  const auto obs = analysis::observables(trajectory, equivalent_diameter(s), w > 0 ? w : 1.0,
+                                         s.viscosity, s.gravity);
+  const analysis::SiScale si{s.si.dx, s.si.dt, s.si.mass_unit()};
+  analysis::write_csv(obs, dir / "observables.csv", s.si.on ? &si : nullptr);
+  if (trajectory.bodies()[0].size() >= 4) m = {obs.re_measured, obs.settling_speed};
+  return m;
+}
+
+// A scene written in SI: the conversion beside the lattice values, to read the run back.
+json si_report(const scene::Scene& s, const body::Vec3& gravity, double settling_speed,
+               std::int64_t done) {
+  const double dt2 = s.si.dt * s.si.dt;
+  return {
+      {"settling_speed_m_per_s",
+       std::isfinite(settling_speed) ? json(settling_speed * s.si.dx / s.si.dt) : json(nullptr)},
+      {"gravity_used_m_per_s2",
+       {gravity.x() * s.si.dx / dt2, gravity.y() * s.si.dx / dt2, gravity.z() * s.si.dx / dt2}},
+      {"kinematic_viscosity_m2_per_s", s.viscosity * s.si.dx * s.si.dx / s.si.dt},
+      {"simulated_seconds", double(done) * s.si.dt}};
+}
+
+// Steps from `first` to `last`, or until the labels settle, a signal stops it or a step
+// throws (the status and message in r): the last step done.
+template <class T>
+std::int64_t step_through(scene::Simulation<T>& sim, RunOutputs<T>& out, SettleWatch& watch,
+                          StabilityMonitor& monitor, const RunOptions& o, std::int64_t first,
+                          std::int64_t last, RunResult& r) {
   std::int64_t done = first - 1;
   try {
-    for (std::int64_t k = first; !ended && k <= last; ++k) {
+    for (std::int64_t k = first; k <= last; ++k) {
       sim.step();
       done = k;
       // Before anything of this step is recorded: no non-finite value reaches the outputs (a
@@ -395,39 +442,41 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
   } catch (...) {
     record_exception(r, done);
   }
+  return done;
+}
+
+template <class T>
+RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
+  const StartingPoint start = prepare_directory(s, o);
+  scene::Simulation<T> sim(s);
+  const std::int64_t steps = o.steps > 0 ? o.steps : s.steps;
+  SettleWatch watch(s, steps);
+  const std::int64_t last = watch.last_step();
+  RunOutputs<T> out(s, o, sim, steps, last);
+  const std::int64_t first = start.resume ? out.resume() : 1;
+  const bool ended = start.resume && watch.replay(out.trajectory(), first - 1);
+  const double mass0 = sim.fluid().total_mass();  // (of this leg, on a resume)
+  StabilityLimits limits;
+  limits.fluid_every = std::max(1, o.health_every);
+  StabilityMonitor monitor(limits);
+  monitor.set_mass(mass0);
+  out.start_clock(first);
+  RunResult r;
+  r.status = RunStatus::done;
+  const std::int64_t done =
+      ended ? first - 1 : step_through(sim, out, watch, monitor, o, first, last, r);
   out.finish();
   const double secs = out.seconds();
   r.steps = done;
-  json effects = json::array();
-  for (const auto& e : sim.loop().timings()) {
-    effects.push_back({{"name", e.name}, {"seconds", e.seconds}});
-    if (!e.report.is_null()) effects.back()["report"] = e.report;
-  }
+  const json effects = effects_report(sim);
   // The gravity the bodies fell under at the end (the Reynolds controller may have scaled it),
   // and its mean after the controller's early fall, which scales the forces for the labels.
   const body::Vec3 gravity = sim.loop().world().gravity_scale * s.gravity;
-  double label_scale = sim.loop().world().gravity_scale;
-  for (const auto& e : sim.loop().timings())
-    if (e.report.is_object() && e.report.contains("gravity_scale_after_fast") &&
-        e.report["gravity_scale_after_fast"].is_object())
-      label_scale = double(e.report["gravity_scale_after_fast"]["mean"]);
+  const double label_scale = label_gravity_scale(sim);
   const body::Vec3 window_gravity = label_scale * s.gravity;
   const auto& trajectory = out.trajectory();
-  double re = NAN, settling_speed = NAN;
-  if (!s.bodies.empty() && !trajectory.bodies()[0].empty()) {
-    // Section 5's observables as a table beside the trajectory; the forces scaled by one
-    // body's buoyant weight (1 where there is no gravity).
-    const auto& b0 = sim.bodies()[0];
-    const double w = std::abs(b0.density() - 1) * b0.shape().volume() * window_gravity.norm();
-    const auto obs = analysis::observables(trajectory, equivalent_diameter(s), w > 0 ? w : 1.0,
-                                           s.viscosity, s.gravity);
-    const analysis::SiScale si{s.si.dx, s.si.dt, s.si.mass_unit()};
-    analysis::write_csv(obs, o.out / "observables.csv", s.si.on ? &si : nullptr);
-    if (trajectory.bodies()[0].size() >= 4) {
-      re = obs.re_measured;
-      settling_speed = obs.settling_speed;
-    }
-  }
+  const Measured m = write_observables(s, sim, trajectory, window_gravity, o.out);
+  const double re = m.re, settling_speed = m.settling_speed;
   r.json = {
       {"status", name_of(r.status)},
       {"message", r.message},
@@ -463,14 +512,7 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
   // A scene written in SI: the conversion beside the lattice values, to read the run back.
   if (s.si.on) {
     r.json["si_frame"] = scene::to_json(s)["si_frame"];
-    r.json["si"] = {
-        {"settling_speed_m_per_s",
-         std::isfinite(settling_speed) ? json(settling_speed * s.si.dx / s.si.dt) : json(nullptr)},
-        {"gravity_used_m_per_s2",
-         {gravity.x() * s.si.dx / (s.si.dt * s.si.dt), gravity.y() * s.si.dx / (s.si.dt * s.si.dt),
-          gravity.z() * s.si.dx / (s.si.dt * s.si.dt)}},
-        {"kinematic_viscosity_m2_per_s", s.viscosity * s.si.dx * s.si.dx / s.si.dt},
-        {"simulated_seconds", double(done) * s.si.dt}};
+    r.json["si"] = si_report(s, gravity, settling_speed, done);
   }
   if (auto flow = flow_report(s, trajectory); !flow.is_null()) r.json["flow"] = flow;
   add_reynolds_target(r.json, s, re);
