@@ -63,18 +63,14 @@ std::string deq_of(const json& row) {
   return "unknown";
 }
 
-}  // namespace
-
-json compare_with_reference(const json& reference, const json& all_results,
-                            const CompareOptions& o) {
-  // A job key (the same scene and fidelity) run more than once, in one store or in several
-  // exports, counts once: its last row, so a point rerun after a fix is scored on the rerun.
+// A job key (the same scene and fidelity) run more than once, in one store or in several
+// exports, counts once: its last row, so a point rerun after a fix is scored on the rerun.
+json last_row_of_each_key(const json& all_results, int& superseded) {
   std::map<std::string, std::size_t> last_of_key;
   for (std::size_t i = 0; i < all_results.size(); ++i)
     if (all_results[i].value("key", json()).is_string())
       last_of_key[all_results[i]["key"].get<std::string>()] = i;
   json results = json::array();
-  int superseded = 0;
   for (std::size_t i = 0; i < all_results.size(); ++i) {
     const json& r = all_results[i];
     if (r.value("key", json()).is_string() && last_of_key[r["key"].get<std::string>()] != i) {
@@ -83,93 +79,118 @@ json compare_with_reference(const json& reference, const json& all_results,
     }
     results.push_back(r);
   }
+  return results;
+}
+
+// The agreement so far: in total and per d_eq.
+struct Score {
   Tally patterns, contacts;
   std::map<std::string, std::pair<Tally, Tally>> by_deq;
+};
+
+// A finished row inside the entry: its labels, confidences and whether each agrees (counted).
+json scored_match(const json& e, const json& r, double re, const CompareOptions& o, Score& score) {
+  const json pattern = r.value("pattern", json(analysis::kUnclassified));
+  const json regime = r.value("contact_regime", json(analysis::kUnclassified));
+  const double pc = number_or(r.value("pattern_confidence", json()), 0);
+  const double cc = number_or(r.value("contact_confidence", json()), 0);
+  json m = {{"job", r.value("job", json())},
+            {"key", r.value("key", json())},
+            {"deq", deq_of(r)},
+            {"re_measured", re},
+            {"re_on_target", r.value("re_on_target", json())},
+            {"pattern", pattern},
+            {"contact_regime", regime},
+            {"pattern_confidence", pc},
+            {"contact_confidence", cc},
+            {"pattern_agrees", nullptr},
+            {"contact_agrees", nullptr}};
+  auto& per = score.by_deq[m["deq"].get<std::string>()];
+  if (!e.at("patterns").empty()) {
+    const bool ok = allowed(e["patterns"], pattern);
+    m["pattern_agrees"] = ok;
+    score.patterns.add(ok, pc < o.low_confidence);
+    per.first.add(ok, pc < o.low_confidence);
+  }
+  if (!e.at("contact_regimes").empty()) {
+    const bool ok = allowed(e["contact_regimes"], regime);
+    m["contact_agrees"] = ok;
+    score.contacts.add(ok, cc < o.low_confidence);
+    per.second.add(ok, cc < o.low_confidence);
+  }
+  return m;
+}
+
+// One reference entry against the rows: the finished ones inside it, scored, and the
+// unfinished ones (diverged, failed, cancelled) whose target lies inside it.
+json compare_entry(const json& e, const json& results, const CompareOptions& o, Score& score) {
+  const double istar = e.at("istar");
+  const auto theta = e.at("theta0");
+  const bool point = e.at("kind") == "point";
+  json matches = json::array(), unfinished = json::array();
+  const auto inside = [&](double re) {
+    return point ? std::abs(re / e.at("re").get<double>() - 1) <= o.point_tolerance
+                 : re >= e.at("re_from").get<double>() && re <= e.at("re_to").get<double>();
+  };
+  for (const auto& r : results) {
+    const double ri = number_or(r.value("istar", json()), -1),
+                 th = number_or(r.value("theta0", json()), 60);
+    if (ri <= 0 || std::abs(ri / istar - 1) > o.istar_tolerance) continue;
+    if (th < theta.at(0).get<double>() - 1e-9 || th > theta.at(1).get<double>() + 1e-9) continue;
+    const std::string status = r.value("status", "");
+    if (status != name_of(JobState::done)) {
+      if (status != name_of(JobState::diverged) && status != name_of(JobState::failed) &&
+          status != name_of(JobState::cancelled))
+        continue;  // queued or running: neither a result nor a failure yet
+      // Not compared, but listed by its target Re, so that an entry whose runs all diverged
+      // does not read as one nobody tried.
+      const double target = number_or(r.value("re", json()), -1);
+      if (target > 0 && inside(target))
+        unfinished.push_back({{"job", r.value("job", json())},
+                              {"key", r.value("key", json())},
+                              {"deq", deq_of(r)},
+                              {"status", status},
+                              {"steps", r.value("steps", json())},
+                              {"re_target", target}});
+      continue;
+    }
+    if (!r.contains("re_measured") || !r["re_measured"].is_number()) continue;
+    const double re = r["re_measured"];
+    if (inside(re)) matches.push_back(scored_match(e, r, re, o, score));
+  }
+  json out = {{"id", e["id"]},
+              {"kind", e["kind"]},
+              {"istar", istar},
+              {"patterns", e["patterns"]},
+              {"contact_regimes", e["contact_regimes"]},
+              {"certainty", e["certainty"]},
+              {"source", e["source"]},
+              {"matches", matches},
+              {"not_finished", unfinished}};
+  if (point)
+    out["re"] = e["re"];
+  else
+    out["re_from"] = e["re_from"], out["re_to"] = e["re_to"];
+  return out;
+}
+
+}  // namespace
+
+json compare_with_reference(const json& reference, const json& all_results,
+                            const CompareOptions& o) {
+  int superseded = 0;
+  const json results = last_row_of_each_key(all_results, superseded);
+  Score score;
   json entries = json::array();
   int matched_entries = 0, unfinished_only = 0;
   for (const auto& e : reference.at("entries")) {
-    const double istar = e.at("istar");
-    const auto theta = e.at("theta0");
-    const bool point = e.at("kind") == "point";
-    json matches = json::array(), unfinished = json::array();
-    const auto inside = [&](double re) {
-      return point ? std::abs(re / e.at("re").get<double>() - 1) <= o.point_tolerance
-                   : re >= e.at("re_from").get<double>() && re <= e.at("re_to").get<double>();
-    };
-    for (const auto& r : results) {
-      const double ri = number_or(r.value("istar", json()), -1),
-                   th = number_or(r.value("theta0", json()), 60);
-      if (ri <= 0 || std::abs(ri / istar - 1) > o.istar_tolerance) continue;
-      if (th < theta.at(0).get<double>() - 1e-9 || th > theta.at(1).get<double>() + 1e-9) continue;
-      const std::string status = r.value("status", "");
-      if (status != name_of(JobState::done)) {
-        if (status != name_of(JobState::diverged) && status != name_of(JobState::failed) &&
-            status != name_of(JobState::cancelled))
-          continue;  // queued or running: neither a result nor a failure yet
-        // Not compared, but listed by its target Re, so that an entry whose runs all diverged
-        // does not read as one nobody tried.
-        const double target = number_or(r.value("re", json()), -1);
-        if (target > 0 && inside(target))
-          unfinished.push_back({{"job", r.value("job", json())},
-                                {"key", r.value("key", json())},
-                                {"deq", deq_of(r)},
-                                {"status", status},
-                                {"steps", r.value("steps", json())},
-                                {"re_target", target}});
-        continue;
-      }
-      if (!r.contains("re_measured") || !r["re_measured"].is_number()) continue;
-      const double re = r["re_measured"];
-      if (!inside(re)) continue;
-      const json pattern = r.value("pattern", json(analysis::kUnclassified));
-      const json regime = r.value("contact_regime", json(analysis::kUnclassified));
-      const double pc = number_or(r.value("pattern_confidence", json()), 0);
-      const double cc = number_or(r.value("contact_confidence", json()), 0);
-      json m = {{"job", r.value("job", json())},
-                {"key", r.value("key", json())},
-                {"deq", deq_of(r)},
-                {"re_measured", re},
-                {"re_on_target", r.value("re_on_target", json())},
-                {"pattern", pattern},
-                {"contact_regime", regime},
-                {"pattern_confidence", pc},
-                {"contact_confidence", cc},
-                {"pattern_agrees", nullptr},
-                {"contact_agrees", nullptr}};
-      auto& per = by_deq[m["deq"].get<std::string>()];
-      if (!e.at("patterns").empty()) {
-        const bool ok = allowed(e["patterns"], pattern);
-        m["pattern_agrees"] = ok;
-        patterns.add(ok, pc < o.low_confidence);
-        per.first.add(ok, pc < o.low_confidence);
-      }
-      if (!e.at("contact_regimes").empty()) {
-        const bool ok = allowed(e["contact_regimes"], regime);
-        m["contact_agrees"] = ok;
-        contacts.add(ok, cc < o.low_confidence);
-        per.second.add(ok, cc < o.low_confidence);
-      }
-      matches.push_back(m);
-    }
-    matched_entries += !matches.empty();
-    unfinished_only += matches.empty() && !unfinished.empty();
-    json out = {{"id", e["id"]},
-                {"kind", e["kind"]},
-                {"istar", istar},
-                {"patterns", e["patterns"]},
-                {"contact_regimes", e["contact_regimes"]},
-                {"certainty", e["certainty"]},
-                {"source", e["source"]},
-                {"matches", matches},
-                {"not_finished", unfinished}};
-    if (point)
-      out["re"] = e["re"];
-    else
-      out["re_from"] = e["re_from"], out["re_to"] = e["re_to"];
-    entries.push_back(out);
+    json out = compare_entry(e, results, o, score);
+    matched_entries += !out["matches"].empty();
+    unfinished_only += out["matches"].empty() && !out["not_finished"].empty();
+    entries.push_back(std::move(out));
   }
   json deqs = json::object();
-  for (const auto& [deq, t] : by_deq)
+  for (const auto& [deq, t] : score.by_deq)
     deqs[deq] = {{"patterns", t.first.to_json()}, {"contact_regimes", t.second.to_json()}};
   return {{"reference", reference.value("title", "")},
           {"matching",
@@ -178,8 +199,8 @@ json compare_with_reference(const json& reference, const json& all_results,
             {"low_confidence", o.low_confidence}}},
           {"entries", entries},
           {"totals",
-           {{"patterns", patterns.to_json()},
-            {"contact_regimes", contacts.to_json()},
+           {{"patterns", score.patterns.to_json()},
+            {"contact_regimes", score.contacts.to_json()},
             {"entries", entries.size()},
             {"entries_matched", matched_entries},
             {"rows_superseded", superseded},
