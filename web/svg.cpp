@@ -172,6 +172,123 @@ std::string reference_overlay(const json& reference, const LogAxes& a, const Log
   return s + "</g>";
 }
 
+const char* const kRegimes[] = {"enduring", "multiple", "single", "none"};
+const char* const kRegimeColour[] = {"#d62728", "#ff7f0e", "#2ca02c", "#1f77b4"};
+const char* const kRegimeShape[] = {"circle", "square", "triangle", "diamond"};
+
+// One point of the diagram as drawn: where (the measured Re once finished), its labels, and the
+// tooltip with the job, its measured Re and each label with its confidence.
+struct DiagramPoint {
+  bool finished = false, off_target = false;
+  double re = 0, istar = 0;
+  int pattern = 0;
+  std::string regime, tip;
+  long job = 0;
+};
+
+DiagramPoint diagram_point(const json& p) {
+  DiagramPoint d;
+  d.finished = p.value("state", "") == name_of(orchestrator::JobState::done);
+  d.re = d.finished && p["re_measured"].is_number() ? p["re_measured"].get<double>()
+                                                    : p["re"].get<double>();
+  d.istar = p["istar"];
+  d.pattern = p["pattern"].is_number_integer() ? p["pattern"].get<int>() : 0;
+  d.regime = p.value("contact_regime", analysis::kUnclassified);
+  d.job = p["job"];
+  // A finished run whose measured Re missed its target's tolerance (issue 17).
+  d.off_target =
+      d.finished && p.value("re_on_target", json()).is_boolean() && !p["re_on_target"].get<bool>();
+  const auto confidence_of = [&](const char* key) {
+    const json c = p.value(key, json());
+    return c.is_number() ? fmt::format(" (confidence {:.2f})", c.get<double>()) : std::string();
+  };
+  const bool measured = d.finished && p.value("re_measured", json()).is_number();
+  const std::string re_text =
+      measured ? fmt::format("Re {:g} measured (target {:g}{})", d.re, p["re"].get<double>(),
+                             d.off_target ? ", off target" : "")
+               : fmt::format("Re {:g} (target)", d.re);
+  d.tip = xml_escape(fmt::format(
+      "job {}: I* {:g}, {}, {}, pattern {}{}, contact {}{}", d.job, d.istar, re_text,
+      p.value("state", "?"), d.pattern ? std::to_string(d.pattern) : analysis::kUnclassified,
+      confidence_of("pattern_confidence"), d.regime, confidence_of("contact_confidence")));
+  return d;
+}
+
+// The point in one panel (0: patterns, 1: contact regimes), a link to its job: faded when its
+// label is of low confidence, hatched when it changes with d_eq, ringed when off its target.
+std::string panel_marker(const json& p, const DiagramPoint& d, int panel, const LogAxes& ax,
+                         const std::string& job_link) {
+  const double x = std::clamp(ax.px(d.re), ax.left, ax.left + ax.width);
+  const double y = std::clamp(ax.py(d.istar), ax.top, ax.top + ax.height);
+  std::string shape = "circle", colour = "#999";
+  if (panel == 0 && d.pattern) shape = kPatternShape[d.pattern], colour = kPatternColour[d.pattern];
+  for (int k = 0; k < 4 && panel == 1; ++k)
+    if (d.regime == kRegimes[k]) shape = kRegimeShape[k], colour = kRegimeColour[k];
+  const bool labelled = panel == 0 ? d.pattern > 0 : d.regime != analysis::kUnclassified;
+  const json confidence = p.value(panel == 0 ? "pattern_confidence" : "contact_confidence", json());
+  const bool unsure =
+      d.finished && labelled && confidence.is_number() && confidence.get<double>() < kLowConfidence;
+  std::string s = fmt::format(
+      "<a href=\"{5}{0}\" xlink:href=\"{5}{0}\" class=\"point{3}\" data-job=\"{0}\" "
+      "data-panel=\"{1}\"><title>{2}</title>",
+      d.job, panel, d.tip, unsure ? " low-confidence" : "", "", xml_escape(job_link));
+  // The resolution check (a sweep's verify): a label that changes with d_eq is hatched.
+  const json check = p.value("resolution", json());
+  const json panel_agrees =
+      check.is_object() ? check.value(panel == 0 ? "pattern" : "contact_regime", json()) : json();
+  const bool unstable = panel_agrees.is_boolean() && !panel_agrees.get<bool>();
+  if (unsure) s += "<g opacity=\"0.4\">";
+  s += marker(shape, x, y, 6, d.finished && labelled ? colour : "none",
+              d.finished ? (labelled ? "#222" : "#999") : "#bbb");
+  if (unsure) s += "</g>";
+  if (unstable)
+    s += fmt::format(
+        "<path d=\"M{:.1f},{:.1f}l9,-9M{:.1f},{:.1f}l9,-9\" stroke=\"#fff\" "
+        "stroke-width=\"1.5\" class=\"resolution-unstable\"/>",
+        x - 6.5, y + 2.5, x - 2.5, y + 6.5);
+  if (d.off_target)
+    s += fmt::format(
+        "<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"9.5\" fill=\"none\" stroke=\"#c00\" "
+        "stroke-dasharray=\"2,2\" class=\"off-target\"/>",
+        x, y);
+  if (panel == 0 && d.pattern)
+    s += fmt::format(
+        "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"8\" text-anchor=\"middle\" "
+        "pointer-events=\"none\">{}</text>",
+        x, y + 3, d.pattern);
+  return s + "</a>";
+}
+
+std::string diagram_legends(int drawn, bool with_reference) {
+  std::string s;
+  double ly = 432;
+  for (int p = 1; p <= 10; ++p) {
+    const double x = 75 + (p - 1) % 5 * 75, y = ly + (p - 1) / 5 * 18;
+    s += marker(kPatternShape[p], x, y, 5, kPatternColour[p], "#222");
+    s += fmt::format("<text x=\"{:.0f}\" y=\"{:.0f}\" font-size=\"11\">pattern {}</text>", x + 9,
+                     y + 4, p);
+  }
+  for (int k = 0; k < 4; ++k) {
+    const double x = 575 + k * 95;
+    s += marker(kRegimeShape[k], x, ly, 5, kRegimeColour[k], "#222");
+    s += fmt::format("<text x=\"{:.0f}\" y=\"{:.0f}\" font-size=\"11\">{}</text>", x + 9, ly + 4,
+                     kRegimes[k]);
+  }
+  s += fmt::format(
+      "<text x=\"575\" y=\"{:.0f}\" font-size=\"10\" fill=\"#666\">hollow: queued, running or "
+      "unclassified (at the target Re); faded: confidence below {:g};</text>"
+      "<text x=\"575\" y=\"{:.0f}\" font-size=\"10\" fill=\"#666\">hatched: changes with d_eq; "
+      "dashed red ring: off its target Re; {} point(s)</text>",
+      ly + 22, kLowConfidence, ly + 35, drawn);
+  if (with_reference)
+    s += fmt::format(
+        "<text x=\"75\" y=\"{:.0f}\" font-size=\"10\" fill=\"#666\">beneath: the paper's "
+        "statements (schema/reference/paper-diagram.json): shaded bands its ranges, dashed rings "
+        "its stated points, in the colour of the label it allows (grey: several)</text>",
+        ly + 52);
+  return s;
+}
+
 }  // namespace
 
 std::string diagram_svg(const json& points, const std::string& title, const json& reference,
@@ -187,110 +304,15 @@ std::string diagram_svg(const json& points, const std::string& title, const json
       W, H, W, H, xml_escape(title));
   s += log_frame(a, "(a) falling patterns");
   s += log_frame(b, "(b) contact regimes");
-  const char* const regimes[] = {"enduring", "multiple", "single", "none"};
-  const char* const regime_colour[] = {"#d62728", "#ff7f0e", "#2ca02c", "#1f77b4"};
-  const char* const regime_shape[] = {"circle", "square", "triangle", "diamond"};
-  if (reference.is_object()) s += reference_overlay(reference, a, b, regimes, regime_colour);
+  if (reference.is_object()) s += reference_overlay(reference, a, b, kRegimes, kRegimeColour);
   int drawn = 0;
   for (const auto& p : points) {
-    const bool finished = p.value("state", "") == name_of(orchestrator::JobState::done);
-    const double re = finished && p["re_measured"].is_number() ? p["re_measured"].get<double>()
-                                                               : p["re"].get<double>();
-    const double istar = p["istar"];
-    if (!(re > 0) || !(istar > 0)) continue;
-    const int pattern = p["pattern"].is_number_integer() ? p["pattern"].get<int>() : 0;
-    const std::string regime = p.value("contact_regime", analysis::kUnclassified);
-    const long job = p["job"];
-    // A finished run whose measured Re missed its target's tolerance (issue 17).
-    const bool off_target =
-        finished && p.value("re_on_target", json()).is_boolean() && !p["re_on_target"].get<bool>();
-    // The tooltip: the job, its measured Re, each label with its confidence.
-    const auto confidence_of = [&](const char* key) {
-      const json c = p.value(key, json());
-      return c.is_number() ? fmt::format(" (confidence {:.2f})", c.get<double>()) : std::string();
-    };
-    const bool measured = finished && p.value("re_measured", json()).is_number();
-    const std::string re_text =
-        measured ? fmt::format("Re {:g} measured (target {:g}{})", re, p["re"].get<double>(),
-                               off_target ? ", off target" : "")
-                 : fmt::format("Re {:g} (target)", re);
-    const std::string tip = xml_escape(fmt::format(
-        "job {}: I* {:g}, {}, {}, pattern {}{}, contact {}{}", job, istar, re_text,
-        p.value("state", "?"), pattern ? std::to_string(pattern) : analysis::kUnclassified,
-        confidence_of("pattern_confidence"), regime, confidence_of("contact_confidence")));
-    for (int panel = 0; panel < 2; ++panel) {
-      const LogAxes& ax = panel == 0 ? a : b;
-      const double x = std::clamp(ax.px(re), ax.left, ax.left + ax.width);
-      const double y = std::clamp(ax.py(istar), ax.top, ax.top + ax.height);
-      std::string shape = "circle", colour = "#999";
-      if (panel == 0 && pattern) shape = kPatternShape[pattern], colour = kPatternColour[pattern];
-      for (int k = 0; k < 4 && panel == 1; ++k)
-        if (regime == regimes[k]) shape = regime_shape[k], colour = regime_colour[k];
-      const bool labelled = panel == 0 ? pattern > 0 : regime != analysis::kUnclassified;
-      // A label of low confidence (provisional, or the nearest row only) is drawn faded.
-      const json confidence =
-          p.value(panel == 0 ? "pattern_confidence" : "contact_confidence", json());
-      const bool unsure = finished && labelled && confidence.is_number() &&
-                          confidence.get<double>() < kLowConfidence;
-      s += fmt::format(
-          "<a href=\"{5}{0}\" xlink:href=\"{5}{0}\" class=\"point{3}\" data-job=\"{0}\" "
-          "data-panel=\"{1}\"><title>{2}</title>",
-          job, panel, tip, unsure ? " low-confidence" : "", "", xml_escape(job_link));
-      // The resolution check (a sweep's verify): a label that changes with d_eq is hatched.
-      const json check = p.value("resolution", json());
-      const json panel_agrees = check.is_object()
-                                    ? check.value(panel == 0 ? "pattern" : "contact_regime", json())
-                                    : json();
-      const bool unstable = panel_agrees.is_boolean() && !panel_agrees.get<bool>();
-      if (unsure) s += "<g opacity=\"0.4\">";
-      s += marker(shape, x, y, 6, finished && labelled ? colour : "none",
-                  finished ? (labelled ? "#222" : "#999") : "#bbb");
-      if (unsure) s += "</g>";
-      if (unstable)
-        s += fmt::format(
-            "<path d=\"M{:.1f},{:.1f}l9,-9M{:.1f},{:.1f}l9,-9\" stroke=\"#fff\" "
-            "stroke-width=\"1.5\" class=\"resolution-unstable\"/>",
-            x - 6.5, y + 2.5, x - 2.5, y + 6.5);
-      if (off_target)
-        s += fmt::format(
-            "<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"9.5\" fill=\"none\" stroke=\"#c00\" "
-            "stroke-dasharray=\"2,2\" class=\"off-target\"/>",
-            x, y);
-      if (panel == 0 && pattern)
-        s += fmt::format(
-            "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"8\" text-anchor=\"middle\" "
-            "pointer-events=\"none\">{}</text>",
-            x, y + 3, pattern);
-      s += "</a>";
-    }
+    const DiagramPoint d = diagram_point(p);
+    if (!(d.re > 0) || !(d.istar > 0)) continue;
+    s += panel_marker(p, d, 0, a, job_link) + panel_marker(p, d, 1, b, job_link);
     ++drawn;
   }
-  // Legends.
-  double ly = 432;
-  for (int p = 1; p <= 10; ++p) {
-    const double x = 75 + (p - 1) % 5 * 75, y = ly + (p - 1) / 5 * 18;
-    s += marker(kPatternShape[p], x, y, 5, kPatternColour[p], "#222");
-    s += fmt::format("<text x=\"{:.0f}\" y=\"{:.0f}\" font-size=\"11\">pattern {}</text>", x + 9,
-                     y + 4, p);
-  }
-  for (int k = 0; k < 4; ++k) {
-    const double x = 575 + k * 95;
-    s += marker(regime_shape[k], x, ly, 5, regime_colour[k], "#222");
-    s += fmt::format("<text x=\"{:.0f}\" y=\"{:.0f}\" font-size=\"11\">{}</text>", x + 9, ly + 4,
-                     regimes[k]);
-  }
-  s += fmt::format(
-      "<text x=\"575\" y=\"{:.0f}\" font-size=\"10\" fill=\"#666\">hollow: queued, running or "
-      "unclassified (at the target Re); faded: confidence below {:g};</text>"
-      "<text x=\"575\" y=\"{:.0f}\" font-size=\"10\" fill=\"#666\">hatched: changes with d_eq; "
-      "dashed red ring: off its target Re; {} point(s)</text>",
-      ly + 22, kLowConfidence, ly + 35, drawn);
-  if (reference.is_object())
-    s += fmt::format(
-        "<text x=\"75\" y=\"{:.0f}\" font-size=\"10\" fill=\"#666\">beneath: the paper's "
-        "statements (schema/reference/paper-diagram.json): shaded bands its ranges, dashed rings "
-        "its stated points, in the colour of the label it allows (grey: several)</text>",
-        ly + 52);
+  s += diagram_legends(drawn, reference.is_object());
   s += "</svg>";
   return s;
 }
