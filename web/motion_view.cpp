@@ -64,6 +64,70 @@ std::optional<analysis::Motion> job_motion(const fs::path& dir, std::size_t fram
   return analysis::motion(shapes, t, run::equivalent_diameter(s), s.gravity, frames);
 }
 
+namespace {
+
+// The snapshot figure's geometry: each plane's bounds, the scale, margins and panels.
+struct SnapshotFrame {
+  double h0[2], h1[2], v0, v1, scale, L, T, H, W[2], X0[2];
+};
+
+// One plane of the snapshot figure (0: y-z, 1: x-y): its frame, ticks and every frame's outlines.
+std::string snapshot_panel(const analysis::Motion& m, const SnapshotFrame& g, int p) {
+  const double *h0 = g.h0, *h1 = g.h1, *W = g.W, *X0 = g.X0;
+  const double v0 = g.v0, v1 = g.v1, scale = g.scale, L = g.L, T = g.T, H = g.H;
+  const char* titles[2] = {"y-z plane", "x-y plane"};
+  const char* across[2] = {"z / d_eq", "x / d_eq"};
+  std::string s;
+  // Centre the drawing in a panel wider than it.
+  const double mid = X0[p] + W[p] / 2, hm = (h0[p] + h1[p]) / 2;
+  auto px = [&](double h) { return mid + (h - hm) * scale; };
+  auto py = [&](double v) { return T + (v1 - v) * scale; };
+  s += fmt::format(
+      "<rect x=\"{:.1f}\" y=\"{}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"white\" "
+      "stroke=\"#333\"/><text x=\"{:.1f}\" y=\"{}\" font-size=\"12\" "
+      "text-anchor=\"middle\">{}</text><text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"11\" "
+      "text-anchor=\"middle\">{}</text>",
+      X0[p], T, W[p], H, mid, T - 8, titles[p], mid, T + H + 28, across[p]);
+  // Ticks every 1, 2, 5 or 10 d_eq, about eight down the fall.
+  const double span = v1 - v0;
+  double step = 1;
+  for (double c : {1.0, 2.0, 5.0, 10.0, 20.0, 50.0})
+    if (span / c <= 10) {
+      step = c;
+      break;
+    }
+  for (double v = std::ceil(v0 / step) * step; v <= v1; v += step) {
+    s += fmt::format(
+        "<line x1=\"{:.1f}\" x2=\"{:.1f}\" y1=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#eee\"/>", X0[p],
+        X0[p] + W[p], py(v), py(v));
+    if (p == 0)
+      s += fmt::format(
+          "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"10\" text-anchor=\"end\">{:g}</text>", L - 4,
+          py(v) + 3, std::abs(v) < 1e-9 ? 0.0 : v);
+  }
+  for (double h = std::ceil(h0[p]); h <= h1[p]; h += 1)
+    s += fmt::format(
+        "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"10\" text-anchor=\"middle\">{:g}</text>",
+        px(h), T + H + 13, std::abs(h) < 1e-9 ? 0.0 : h);
+  for (std::size_t i = 0; i < m.frames.size(); ++i) {
+    const auto& f = m.frames[i];
+    const auto& outlines = p == 0 ? f.yz : f.xy;
+    for (std::size_t b = 0; b < outlines.size(); ++b) {
+      std::string d;
+      for (const auto& q : outlines[b])
+        d += fmt::format("{}{:.1f},{:.1f}", d.empty() ? "M" : "L", px(q[0]), py(q[1]));
+      s += fmt::format(
+          "<path class=\"outline\" data-frame=\"{}\" data-body=\"{}\" d=\"{}Z\" fill=\"{}\" "
+          "fill-opacity=\"{}\" stroke=\"{}\" stroke-width=\"1.1\"{}/>",
+          i, b, d, colour(b), f.touching ? "0.55" : "0", colour(b),
+          f.at_wall ? " stroke-dasharray=\"3 2\"" : "");
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
 std::string motion_svg(const analysis::Motion& m, const std::vector<std::string>& names) {
   // Bounds of each plane's outlines over every frame (the vertical axis, y, is shared).
   double h0[2] = {1e300, 1e300}, h1[2] = {-1e300, -1e300}, v0 = 1e300, v1 = -1e300;
@@ -85,59 +149,13 @@ std::string motion_svg(const analysis::Motion& m, const std::vector<std::string>
   for (int p = 0; p < 2; ++p) W[p] = std::max(110.0, (h1[p] - h0[p]) * scale);
   X0[0] = L, X0[1] = L + W[0] + gap;
   const double width = X0[1] + W[1] + 12, height = T + H + 76;
+  const SnapshotFrame g{{h0[0], h0[1]}, {h1[0], h1[1]}, v0, v1, scale, L, T, H,
+                        {W[0], W[1]},   {X0[0], X0[1]}};
   std::string s = fmt::format(
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0:.0f}\" height=\"{1:.0f}\" viewBox=\"0 "
       "0 {0:.0f} {1:.0f}\" font-family=\"sans-serif\" class=\"settler-motion\">",
       width, height);
-  const char* titles[2] = {"y-z plane", "x-y plane"};
-  const char* across[2] = {"z / d_eq", "x / d_eq"};
-  for (int p = 0; p < 2; ++p) {
-    // Centre the drawing in a panel wider than it.
-    const double mid = X0[p] + W[p] / 2, hm = (h0[p] + h1[p]) / 2;
-    auto px = [&](double h) { return mid + (h - hm) * scale; };
-    auto py = [&](double v) { return T + (v1 - v) * scale; };
-    s += fmt::format(
-        "<rect x=\"{:.1f}\" y=\"{}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"white\" "
-        "stroke=\"#333\"/><text x=\"{:.1f}\" y=\"{}\" font-size=\"12\" "
-        "text-anchor=\"middle\">{}</text><text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"11\" "
-        "text-anchor=\"middle\">{}</text>",
-        X0[p], T, W[p], H, mid, T - 8, titles[p], mid, T + H + 28, across[p]);
-    // Ticks every 1, 2, 5 or 10 d_eq, about eight down the fall.
-    const double span = v1 - v0;
-    double step = 1;
-    for (double c : {1.0, 2.0, 5.0, 10.0, 20.0, 50.0})
-      if (span / c <= 10) {
-        step = c;
-        break;
-      }
-    for (double v = std::ceil(v0 / step) * step; v <= v1; v += step) {
-      s += fmt::format(
-          "<line x1=\"{:.1f}\" x2=\"{:.1f}\" y1=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#eee\"/>", X0[p],
-          X0[p] + W[p], py(v), py(v));
-      if (p == 0)
-        s += fmt::format(
-            "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"10\" text-anchor=\"end\">{:g}</text>",
-            L - 4, py(v) + 3, std::abs(v) < 1e-9 ? 0.0 : v);
-    }
-    for (double h = std::ceil(h0[p]); h <= h1[p]; h += 1)
-      s += fmt::format(
-          "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"10\" text-anchor=\"middle\">{:g}</text>",
-          px(h), T + H + 13, std::abs(h) < 1e-9 ? 0.0 : h);
-    for (std::size_t i = 0; i < m.frames.size(); ++i) {
-      const auto& f = m.frames[i];
-      const auto& outlines = p == 0 ? f.yz : f.xy;
-      for (std::size_t b = 0; b < outlines.size(); ++b) {
-        std::string d;
-        for (const auto& q : outlines[b])
-          d += fmt::format("{}{:.1f},{:.1f}", d.empty() ? "M" : "L", px(q[0]), py(q[1]));
-        s += fmt::format(
-            "<path class=\"outline\" data-frame=\"{}\" data-body=\"{}\" d=\"{}Z\" fill=\"{}\" "
-            "fill-opacity=\"{}\" stroke=\"{}\" stroke-width=\"1.1\"{}/>",
-            i, b, d, colour(b), f.touching ? "0.55" : "0", colour(b),
-            f.at_wall ? " stroke-dasharray=\"3 2\"" : "");
-      }
-    }
-  }
+  for (int p = 0; p < 2; ++p) s += snapshot_panel(m, g, p);
   s += fmt::format(
       "<text x=\"{}\" y=\"{:.1f}\" font-size=\"11\" transform=\"rotate(-90 {} {:.1f})\" "
       "text-anchor=\"middle\">y / d_eq</text>",
@@ -183,9 +201,9 @@ json motion_json(const analysis::Motion& m, const std::vector<std::string>& name
           {"contacts", contacts}};
 }
 
-std::string motion_animation_html(std::int64_t id, bool live) {
-  // The window follows the pair down; the horizontal origin stays at the release.
-  static const char* kScript = R"JS(
+// The animation's script: the window follows the pair down; the horizontal origin stays at
+// the release. JOB and LIVE are replaced by the job's id and whether it is running.
+const char* const kAnimationScript = R"JS(
 (() => {
 const svg = document.getElementById('animation'), scrub = document.getElementById('scrub');
 const button = document.getElementById('play'), NS = 'http://www.w3.org/2000/svg';
@@ -271,7 +289,9 @@ if (LIVE)
   }, 10000);
 })();
 )JS";
-  std::string script = kScript;
+
+std::string motion_animation_html(std::int64_t id, bool live) {
+  std::string script = kAnimationScript;
   for (const auto& [key, value] : {std::pair<std::string, std::string>{"JOB", std::to_string(id)},
                                    {"LIVE", live ? "true" : "false"}})
     for (std::size_t at; (at = script.find(key)) != std::string::npos;)

@@ -361,6 +361,10 @@ void add_job_routes(HttpServer& s, const Context& ctx) {
           reply(res, job_json(*store.job(j.id)));
         });
   }
+}
+
+// A job's files, its motion (frames and snapshots) and its observables.
+void add_job_file_routes(HttpServer& s, const Context& ctx) {
   s.route("GET", "/api/v1/jobs/{id}/artifacts", [ctx](const HttpRequest& req, HttpResponse& res) {
     const auto j = with_job(ctx, req);
     const fs::path dir = job_dir(ctx, j);
@@ -565,6 +569,7 @@ void WebServer::routes() {
   add_service_routes(*http_, ctx);
   add_campaign_routes(*http_, ctx);
   add_job_routes(*http_, ctx);
+  add_job_file_routes(*http_, ctx);
   add_diagram_routes(*http_, ctx);
   add_event_routes(*http_, ctx);
   add_page_routes(*http_, ctx);
