@@ -594,6 +594,78 @@ Param<Scene> bodies_param() {
           }};
 }
 
+// The version key, the units (written as lattice: a document read in SI is converted),
+// the fidelity (a preset, then its keys) and the builder's free-form parameters.
+Param<Scene> scene_version_param() {
+  return Param<Scene>{"settler_scene", true,
+                      [](const json& v, const std::string& path, Scene&, const Units&) {
+                        if (!v.is_number_integer() || v.get<long>() != 1)
+                          refuse(path, "must be 1 (the version of the scene document)");
+                      },
+                      [](const Scene&) { return json(1); },
+                      [](const Scene&) {
+                        return json{{"const", 1}};
+                      }};
+}
+
+Param<Scene> units_param() {
+  return Param<Scene>{
+      "units", false, nullptr,
+      [](const Scene&) {
+        return json{{"system", "lattice"}};
+      },
+      [](const Scene&) {
+        return json{{"type", "object"},
+                    {"additionalProperties", false},
+                    {"properties",
+                     {{"system", {{"enum", {"lattice", "si"}}, {"default", "lattice"}}},
+                      {"dx",
+                       {{"type", "number"},
+                        {"exclusiveMinimum", 0},
+                        {"description", "si: metres per cell"}}},
+                      {"tau",
+                       {{"type", "number"},
+                        {"exclusiveMinimum", 0.5},
+                        {"maximum", 10},
+                        {"description",
+                         "si: relaxation time; fixes the time step through the viscosity"}}}}}};
+      }};
+}
+
+Param<Scene> scene_fidelity_param() {
+  return Param<Scene>{
+      "fidelity", false,
+      [](const json& v, const std::string& path, Scene& s, const Units& u) {
+        if (!v.is_object()) refuse(path, "must be an object");
+        // A preset gives the defaults of its keys (its d_eq is the builders'
+        // business).
+        if (v.contains("preset")) {
+          const auto names = fidelity_preset_names();
+          apply_preset(fidelity_preset(params::read_text(v["preset"], path + ".preset", names)),
+                       s.fidelity);
+        }
+        fidelity_table().read(v, path, s.fidelity, u);
+      },
+      [](const Scene& s) { return fidelity_table().write(s.fidelity); },
+      [](const Scene& d) { return fidelity_table().schema(d.fidelity); }};
+}
+
+Param<Scene> parameters_param() {
+  return Param<Scene>{"parameters", false,
+                      [](const json& v, const std::string& path, Scene& s, const Units&) {
+                        if (!v.is_object()) refuse(path, "must be an object");
+                        s.parameters = v;
+                      },
+                      [](const Scene& s) { return s.parameters; },
+                      [](const Scene&) {
+                        return json{
+                            {"type", "object"},
+                            {"description",
+                             "Free-form: the inputs of the builder that made the scene (I*, Re, "
+                             "theta0, d2, ...)."}};
+                      }};
+}
+
 const Section<Scene>& scene_table() {
   static const Section<Scene> run = [] {
     Section<Scene> s;
@@ -614,39 +686,10 @@ const Section<Scene>& scene_table() {
         "units.system = si, lengths are metres, velocities m/s, gravity m/s^2, the fluid's "
         "viscosity m^2/s and densities kg/m^3, converted on reading as paper Appendix B does "
         "(docs/SCENES.md). Unknown fields are errors.");
-    s.custom(Param<Scene>{"settler_scene", true,
-                          [](const json& v, const std::string& path, Scene&, const Units&) {
-                            if (!v.is_number_integer() || v.get<long>() != 1)
-                              refuse(path, "must be 1 (the version of the scene document)");
-                          },
-                          [](const Scene&) { return json(1); },
-                          [](const Scene&) {
-                            return json{{"const", 1}};
-                          }})
+    s.custom(scene_version_param())
         .text("name", &Scene::name, "")
         .custom(si_frame_param())
-        .custom(Param<Scene>{
-            "units", false, nullptr,
-            [](const Scene&) {
-              return json{{"system", "lattice"}};
-            },
-            [](const Scene&) {
-              return json{
-                  {"type", "object"},
-                  {"additionalProperties", false},
-                  {"properties",
-                   {{"system", {{"enum", {"lattice", "si"}}, {"default", "lattice"}}},
-                    {"dx",
-                     {{"type", "number"},
-                      {"exclusiveMinimum", 0},
-                      {"description", "si: metres per cell"}}},
-                    {"tau",
-                     {{"type", "number"},
-                      {"exclusiveMinimum", 0.5},
-                      {"maximum", 10},
-                      {"description",
-                       "si: relaxation time; fixes the time step through the viscosity"}}}}}};
-            }})
+        .custom(units_param())
         .custom(domain_param())
         .custom(fluid_param())
         .custom(boundaries_param())
@@ -655,40 +698,14 @@ const Section<Scene>& scene_table() {
                  "Balance the bodies' buoyant weight by a uniform upward force on the fluid, as "
                  "a deep tank's bottom would.")
         .custom(bodies_param())
-        .custom(Param<Scene>{"fidelity", false,
-                             [](const json& v, const std::string& path, Scene& s, const Units& u) {
-                               if (!v.is_object()) refuse(path, "must be an object");
-                               // A preset gives the defaults of its keys (its d_eq is the builders'
-                               // business).
-                               if (v.contains("preset")) {
-                                 const auto names = fidelity_preset_names();
-                                 apply_preset(fidelity_preset(params::read_text(
-                                                  v["preset"], path + ".preset", names)),
-                                              s.fidelity);
-                               }
-                               fidelity_table().read(v, path, s.fidelity, u);
-                             },
-                             [](const Scene& s) { return fidelity_table().write(s.fidelity); },
-                             [](const Scene& d) { return fidelity_table().schema(d.fidelity); }})
+        .custom(scene_fidelity_param())
         .object("contacts", &Scene::contacts, contacts_table())
         .object("reynolds_control", &Scene::reynolds_control, reynolds_control_table())
         .object("perturbation", &Scene::perturbation, perturbation_table())
         .group("run", run)
         .group("checkpoint", checkpoint)
         .object("output", &Scene::output, output_table())
-        .custom(Param<Scene>{
-            "parameters", false,
-            [](const json& v, const std::string& path, Scene& s, const Units&) {
-              if (!v.is_object()) refuse(path, "must be an object");
-              s.parameters = v;
-            },
-            [](const Scene& s) { return s.parameters; },
-            [](const Scene&) {
-              return json{{"type", "object"},
-                          {"description",
-                           "Free-form: the inputs of the builder that made the scene (I*, Re, "
-                           "theta0, d2, ...)."}};
-            }})
+        .custom(parameters_param())
         .require("run");
     return s;
   }();
