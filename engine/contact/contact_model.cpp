@@ -125,6 +125,38 @@ int ContactModel::broad_phase(const std::vector<RigidBody>& bodies, double dt) {
   return std::max(needed, 1);
 }
 
+namespace {
+
+// The squeeze film of faces closing parallel: its normal force and where it acts replace
+// lub_n and lub_at where the film resists more (a: null against the wall `wall`).
+void squeeze_film(const LawSettings& law, const Wall* wall, const RigidBody* a, const RigidBody& b,
+                  int ia, int ib, const ContactGeometry& g, const std::vector<Wrench>& out,
+                  double sub_dt, double rc, double& lub_n, Vec3& lub_at) {
+  const auto film = wall ? face_film(*wall, b.shape(), b.pose())
+                         : face_film(a->shape(), a->pose(), b.shape(), b.pose(), g.normal);
+  if (!film) return;
+  const double damping = squeeze_film_damping(law.viscosity, film->area, film->gap,
+                                              law.face_handoff_cells, law.layers.eps1 * rc);
+  const Vec3 va_film = wall ? Vec3::Zero() : a->velocity_at(film->centroid);
+  const double vn_film = (b.velocity_at(film->centroid) - va_film).dot(g.normal);
+  // The approach speed the sub-step would end with under the other forces: with it, a film
+  // pressed by a steady force lets the faces close at force / c, as a real one does.
+  const auto accel = [&](const RigidBody* body, int index) -> Vec3 {
+    if (!body || body->motion() != Motion::free) return Vec3::Zero();
+    return out[index].force / body->mass();
+  };
+  const double an = (accel(&b, ib) - accel(a, ia)).dot(g.normal);
+  const double film_n =
+      -implicit_damping(damping, sub_dt, mass_at_point(a, b, film->centroid, g.normal)) *
+      (vn_film + sub_dt * an);
+  if (std::abs(film_n) > std::abs(lub_n)) {
+    lub_n = film_n;
+    lub_at = film->centroid;
+  }
+}
+
+}  // namespace
+
 void ContactModel::interact(const std::vector<RigidBody>& bodies, Candidate& c,
                             std::vector<Wrench>& out, double weight) {
   const RigidBody& b = bodies[c.b];
@@ -158,30 +190,9 @@ void ContactModel::interact(const std::vector<RigidBody>& bodies, Candidate& c,
   double lub_n = f.lubrication;
   Vec3 lub_at = g.point;
   if (law.face_handoff_cells > 0 && law.lubrication && law.viscosity > 0 &&
-      g.gap < law.face_handoff_cells && g.gap >= law.layers.eps2 * rc) {
-    const auto film = wall ? face_film(settings_.walls[-1 - c.a], b.shape(), b.pose())
-                           : face_film(a->shape(), a->pose(), b.shape(), b.pose(), g.normal);
-    if (film) {
-      const double damping = squeeze_film_damping(law.viscosity, film->area, film->gap,
-                                                  law.face_handoff_cells, law.layers.eps1 * rc);
-      const Vec3 va_film = wall ? Vec3::Zero() : a->velocity_at(film->centroid);
-      const double vn_film = (b.velocity_at(film->centroid) - va_film).dot(g.normal);
-      // The approach speed the sub-step would end with under the other forces: with it, a
-      // film pressed by a steady force lets the faces close at force / c, as a real one does.
-      const auto accel = [&](const RigidBody* body, int index) -> Vec3 {
-        if (!body || body->motion() != Motion::free) return Vec3::Zero();
-        return out[index].force / body->mass();
-      };
-      const double an = (accel(&b, c.b) - accel(a, c.a)).dot(g.normal);
-      const double film_n =
-          -implicit_damping(damping, sub_dt_, mass_at_point(a, b, film->centroid, g.normal)) *
-          (vn_film + sub_dt_ * an);
-      if (std::abs(film_n) > std::abs(lub_n)) {
-        lub_n = film_n;
-        lub_at = film->centroid;
-      }
-    }
-  }
+      g.gap < law.face_handoff_cells && g.gap >= law.layers.eps2 * rc)
+    squeeze_film(law, wall ? &settings_.walls[-1 - c.a] : nullptr, a, b, c.a, c.b, g, out, sub_dt_,
+                 rc, lub_n, lub_at);
   const Vec3 lub = lub_n * g.normal, solid = f.solid * g.normal;
   const auto apply = [&](const RigidBody& body, int index, double sign) {
     const Vec3 r_lub = lub_at - body.pose().position, r_solid = g.point - body.pose().position;

@@ -199,36 +199,73 @@ void Trajectory::write(const fs::path& path) const {
   });
 }
 
+namespace {
+
+// Body names are the members of /bodies, placed by their "index" attribute.
+std::vector<std::string> body_names(hid_t file_id, const fs::path& path) {
+  std::vector<std::string> names;
+  h5::Handle group{H5Gopen2(file_id, "/bodies", H5P_DEFAULT), H5Gclose};
+  if (group.id < 0) throw std::runtime_error(fmt::format("{}: no /bodies group", path.string()));
+  H5G_info_t info;
+  H5Gget_info(group.id, &info);
+  for (hsize_t i = 0; i < info.nlinks; ++i) {
+    const ssize_t len =
+        H5Lget_name_by_idx(group.id, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    std::string name(len > 0 ? std::size_t(len) : 0, '\0');
+    if (len <= 0 || H5Lget_name_by_idx(group.id, ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(),
+                                       std::size_t(len) + 1, H5P_DEFAULT) < 0)
+      throw std::runtime_error(fmt::format("{}: unreadable body name", path.string()));
+    h5::Handle member{H5Gopen2(group.id, name.c_str(), H5P_DEFAULT), H5Gclose};
+    double index = -1;
+    h5::Handle attr{H5Aopen(member.id, "index", H5P_DEFAULT), H5Aclose};
+    if (attr.id < 0 || H5Aread(attr.id, H5T_NATIVE_DOUBLE, &index) < 0 || index < 0 ||
+        index >= double(info.nlinks))
+      throw std::runtime_error(
+          fmt::format("{}: body '{}' has no valid index attribute", path.string(), name));
+    if (names.size() < info.nlinks) names.resize(info.nlinks);
+    names[std::size_t(index)] = name;
+  }
+  return names;
+}
+
+// The pair records of /interactions.
+std::vector<InteractionRow> read_interactions(hid_t file_id, const fs::path& path) {
+  std::vector<InteractionRow> out;
+  auto get = [&](const char* n) {
+    return h5::read_doubles(file_id, path, std::string("/interactions/") + n);
+  };
+  const auto step = get("step"), a = get("a"), b = get("b"), gap = get("gap"),
+             touching = get("touching"), normal = get("normal"), point = get("point"),
+             lub = get("lubrication"), con = get("contact");
+  // Files written before the paper's range was recorded apart: a force meant in range then.
+  const bool has_range = H5Lexists(file_id, "/interactions/in_range", H5P_DEFAULT) > 0;
+  const auto in_range = has_range ? get("in_range") : std::vector<double>{};
+  for (std::size_t i = 0; i < step.size(); ++i) {
+    InteractionRow r;
+    r.step = std::int64_t(step[i]);
+    r.record.a = int(a[i]);
+    r.record.b = int(b[i]);
+    r.record.gap = gap[i];
+    r.record.touching = touching[i] != 0;
+    r.record.normal = v3(normal, i);
+    r.record.point = v3(point, i);
+    r.record.lubrication = v3(lub, i);
+    r.record.contact = v3(con, i);
+    r.record.in_range =
+        has_range ? in_range[i] != 0 : (r.record.lubrication + r.record.contact).norm() > 0;
+    out.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace
+
 Trajectory Trajectory::read(const fs::path& path) {
   const h5::Quiet quiet;
   h5::Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
   if (file.id < 0)
     throw std::runtime_error(fmt::format("HDF5: cannot open {} as a trajectory", path.string()));
-  // Body names are the members of /bodies, placed by their "index" attribute.
-  std::vector<std::string> names;
-  {
-    h5::Handle group{H5Gopen2(file.id, "/bodies", H5P_DEFAULT), H5Gclose};
-    if (group.id < 0) throw std::runtime_error(fmt::format("{}: no /bodies group", path.string()));
-    H5G_info_t info;
-    H5Gget_info(group.id, &info);
-    for (hsize_t i = 0; i < info.nlinks; ++i) {
-      const ssize_t len =
-          H5Lget_name_by_idx(group.id, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
-      std::string name(len > 0 ? std::size_t(len) : 0, '\0');
-      if (len <= 0 || H5Lget_name_by_idx(group.id, ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(),
-                                         std::size_t(len) + 1, H5P_DEFAULT) < 0)
-        throw std::runtime_error(fmt::format("{}: unreadable body name", path.string()));
-      h5::Handle member{H5Gopen2(group.id, name.c_str(), H5P_DEFAULT), H5Gclose};
-      double index = -1;
-      h5::Handle attr{H5Aopen(member.id, "index", H5P_DEFAULT), H5Aclose};
-      if (attr.id < 0 || H5Aread(attr.id, H5T_NATIVE_DOUBLE, &index) < 0 || index < 0 ||
-          index >= double(info.nlinks))
-        throw std::runtime_error(
-            fmt::format("{}: body '{}' has no valid index attribute", path.string(), name));
-      if (names.size() < info.nlinks) names.resize(info.nlinks);
-      names[std::size_t(index)] = name;
-    }
-  }
+  const std::vector<std::string> names = body_names(file.id, path);
   Trajectory t(names);
   for (std::size_t b = 0; b < names.size(); ++b) {
     const std::string g = "/bodies/" + names[b] + "/";
@@ -252,30 +289,7 @@ Trajectory Trajectory::read(const fs::path& path) {
       t.rows_[b].push_back(r);
     }
   }
-  auto get = [&](const char* n) {
-    return h5::read_doubles(file.id, path, std::string("/interactions/") + n);
-  };
-  const auto step = get("step"), a = get("a"), b = get("b"), gap = get("gap"),
-             touching = get("touching"), normal = get("normal"), point = get("point"),
-             lub = get("lubrication"), con = get("contact");
-  // Files written before the paper's range was recorded apart: a force meant in range then.
-  const bool has_range = H5Lexists(file.id, "/interactions/in_range", H5P_DEFAULT) > 0;
-  const auto in_range = has_range ? get("in_range") : std::vector<double>{};
-  for (std::size_t i = 0; i < step.size(); ++i) {
-    InteractionRow r;
-    r.step = std::int64_t(step[i]);
-    r.record.a = int(a[i]);
-    r.record.b = int(b[i]);
-    r.record.gap = gap[i];
-    r.record.touching = touching[i] != 0;
-    r.record.normal = v3(normal, i);
-    r.record.point = v3(point, i);
-    r.record.lubrication = v3(lub, i);
-    r.record.contact = v3(con, i);
-    r.record.in_range =
-        has_range ? in_range[i] != 0 : (r.record.lubrication + r.record.contact).norm() > 0;
-    t.interactions_.push_back(r);
-  }
+  t.interactions_ = read_interactions(file.id, path);
   t.episodes_logged_ = H5Lexists(file.id, "/episodes", H5P_DEFAULT) > 0;
   if (t.episodes_logged_) {
     auto eget = [&](const char* n) {
