@@ -30,5 +30,9 @@ if [ -n "$hits" ]; then
   echo "the undecided label written as a literal (use analysis::kUnclassified):"
   echo "$hits"; fail=1
 fi
+if ! out=$(python3 scripts/long_functions.py 5); then
+  echo "more functions over 80 lines than the five allowed (split one before adding one):"
+  echo "$out"; fail=1
+fi
 [ $fail -eq 0 ] && echo "layers: the store owns its SQL; state names and the undecided label come from their tables"
 exit $fail
