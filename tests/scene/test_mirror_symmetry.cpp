@@ -129,31 +129,19 @@ TEST_P(MirrorSymmetry, APairThatComesCloseOrTouchesStaysSymmetricToRoundOff) {
     run_pair<double>(c);
 }
 
+// The tilted pair under another fidelity.
+Case tilted(const char* name, json fidelity) {
+  return Case{name, 10, 0.05, 600, true, -80, -30, 22.6, std::move(fidelity)};
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Pairs, MirrorSymmetry,
-    ::testing::Values(
-        Case{"near", 1.5, 0.03, 400, false}, Case{"contact", 4, 0.05, 600, true},
-        Case{"tilted", 10, 0.05, 600, true, -80, -30, 22.6},
-        Case{"tilted_trt", 10, 0.05, 600, true, -80, -30, 22.6, {{"collision", "trt"}}},
-        Case{"tilted_linear", 10, 0.05, 600, true, -80, -30, 22.6, {{"interpolation", "linear"}}},
-        Case{"tilted_bgk", 10, 0.05, 600, true, -80, -30, 22.6, {{"collision", "bgk"}}},
-        Case{"tilted_float", 10, 0.05, 600, true, -80, -30, 22.6, {{"precision", "float"}}},
-        Case{"tilted_trt_float",
-             10,
-             0.05,
-             600,
-             true,
-             -80,
-             -30,
-             22.6,
-             {{"collision", "trt"}, {"precision", "float"}}},
-        Case{"tilted_bgk_float",
-             10,
-             0.05,
-             600,
-             true,
-             -80,
-             -30,
-             22.6,
-             {{"collision", "bgk"}, {"precision", "float"}}}),
+    ::testing::Values(Case{"near", 1.5, 0.03, 400, false}, Case{"contact", 4, 0.05, 600, true},
+                      tilted("tilted", json::object()),
+                      tilted("tilted_trt", {{"collision", "trt"}}),
+                      tilted("tilted_linear", {{"interpolation", "linear"}}),
+                      tilted("tilted_bgk", {{"collision", "bgk"}}),
+                      tilted("tilted_float", {{"precision", "float"}}),
+                      tilted("tilted_trt_float", {{"collision", "trt"}, {"precision", "float"}}),
+                      tilted("tilted_bgk_float", {{"collision", "bgk"}, {"precision", "float"}})),
     [](const auto& info) { return std::string(info.param.name); });
