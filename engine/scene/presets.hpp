@@ -14,11 +14,13 @@
 namespace settler::scene {
 
 struct FidelityPreset {
+  // Every value given by the table in presets.cpp (the defaults of a point are
+  // TwoDiskParameters' and scene::Fidelity's, not a preset's).
   std::string name;
-  double deq = 8, u_ref = 0.04;
-  lattice::CollisionKind collision = lattice::CollisionKind::mrt;
-  lattice::Precision precision = lattice::Precision::single;
-  coupling::Interpolation interpolation = coupling::Interpolation::quadratic;
+  double deq, u_ref;
+  lattice::CollisionKind collision;
+  lattice::Precision precision;
+  coupling::Interpolation interpolation;
   std::string purpose;  // what it is good for, and what it costs against standard
 };
 
