@@ -1,5 +1,6 @@
 // Queue benchmark (see queue_bench.hpp).
 #include "queue_bench.hpp"
+#include "analysis/classifier.hpp"
 
 #include <unistd.h>
 
@@ -48,7 +49,7 @@ json sample_result(int k) {
           {"re_measured", 120.7 + k % 13},
           {"pattern", 1 + k % 10},
           {"pattern_name", "Periodic swinging with intermittent disk-disk contacts"},
-          {"contact_regime", "multiple"},
+          {"contact_regime", name_of(analysis::ContactRegime::multiple)},
           {"classification",
            {{"confidence", {{"pattern", 0.7}, {"contact_regime", 1.0}}}, {"decisions", decisions}}},
           {"features", {{"bodies", bodies}, {"rows", 451}, {"window_rows", 226}}},

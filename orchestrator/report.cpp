@@ -1,9 +1,12 @@
 // Status and export (see report.hpp).
 #include "report.hpp"
+#include "analysis/classifier.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
+
+#include <cctype>
 
 #include <algorithm>
 #include <cmath>
@@ -239,12 +242,10 @@ std::string diagram_text(Store& store, const std::string& campaign) {
   // Labels of finished jobs by id.
   std::map<std::int64_t, std::string> label;
   for (const auto& r : store.results(campaign)) {
-    const std::string regime = r["contact_regime"].get<std::string>();
-    const char c = regime == "enduring"   ? 'E'
-                   : regime == "multiple" ? 'M'
-                   : regime == "single"   ? 'S'
-                   : regime == "none"     ? 'N'
-                                          : '?';
+    // The regime's initial (E, M, S, N), '?' for none decided.
+    const auto regime =
+        enum_names(analysis::ContactRegime{}).find(r["contact_regime"].get<std::string>());
+    const char c = regime ? char(std::toupper(name_of(*regime)[0])) : '?';
     const std::string p = r["pattern"].is_number() ? r["pattern"].dump() : "?";
     label[r["job"].get<std::int64_t>()] = r["status"] == name_of(JobState::diverged)
                                               ? "x"

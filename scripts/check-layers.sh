@@ -30,9 +30,16 @@ if [ -n "$hits" ]; then
   echo "the undecided label written as a literal (use analysis::kUnclassified):"
   echo "$hits"; fail=1
 fi
+hits=$(grep -rnE "[\"'](enduring|multiple|single)[\"']" \
+         --include=*.cpp --include=*.hpp --include=*.js --include=*.html "${code[@]}" |
+       grep -vE '^engine/analysis/classifier\.hpp:' | grep -vE '^[^:]+:[0-9]+:\s*//')
+if [ -n "$hits" ]; then
+  echo "contact regimes written as literals (use analysis::ContactRegime and name_of):"
+  echo "$hits"; fail=1
+fi
 if ! out=$(python3 scripts/long_functions.py 5); then
   echo "more functions over 80 lines than the five allowed (split one before adding one):"
   echo "$out"; fail=1
 fi
-[ $fail -eq 0 ] && echo "layers: the store owns its SQL; state names and the undecided label come from their tables"
+[ $fail -eq 0 ] && echo "layers: the store owns its SQL; state names, contact regimes and the undecided label come from their tables"
 exit $fail

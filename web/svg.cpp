@@ -128,7 +128,7 @@ namespace {
 
 // The paper's statements beneath the points (see svg.hpp); returns the SVG and counts them.
 std::string reference_overlay(const json& reference, const LogAxes& a, const LogAxes& b,
-                              const char* const regimes[4], const char* const regime_colour[4]) {
+                              const std::string regimes[4], const char* const regime_colour[4]) {
   std::string s = "<g class=\"reference\">";
   for (const auto& e : reference.value("entries", json::array())) {
     const double istar = e.value("istar", 0.0);
@@ -172,7 +172,9 @@ std::string reference_overlay(const json& reference, const LogAxes& a, const Log
   return s + "</g>";
 }
 
-const char* const kRegimes[] = {"enduring", "multiple", "single", "none"};
+const std::string kRegimes[] = {
+    name_of(analysis::ContactRegime::enduring), name_of(analysis::ContactRegime::multiple),
+    name_of(analysis::ContactRegime::single), name_of(analysis::ContactRegime::none)};
 const char* const kRegimeColour[] = {"#d62728", "#ff7f0e", "#2ca02c", "#1f77b4"};
 const char* const kRegimeShape[] = {"circle", "square", "triangle", "diamond"};
 

@@ -23,7 +23,7 @@ struct Row {
   int number;
   const char* dynamics;
   const char* motion;
-  const char* contact;
+  ContactRegime contact;
   const char* orientation;  // "any" for tumbling
   const char* description;
 };
@@ -31,31 +31,31 @@ struct Row {
 // Appendix C, Table C1. Pattern 2's motion is "transitional" in the table; Figure 20a draws it
 // in regime I (planar), and so does this table.
 constexpr std::array<Row, 10> kTable{{
-    {1, "steady", "planar", "enduring", "vertical",
+    {1, "steady", "planar", ContactRegime::enduring, "vertical",
      "Steady falling with enduring disk-disk contact"},
-    {2, "periodic", "planar", "multiple", "vertical",
+    {2, "periodic", "planar", ContactRegime::multiple, "vertical",
      "Periodic swinging with intermittent disk-disk contacts"},
-    {3, "periodic", "3d", "multiple", "vertical",
+    {3, "periodic", "3d", ContactRegime::multiple, "vertical",
      "Three-dimensional oscillating with intermittent contacts"},
-    {4, "steady", "planar", "single", "vertical",
+    {4, "steady", "planar", ContactRegime::single, "vertical",
      "Separation after a single collision and steady falling with major axes of the disks "
      "aligned vertically"},
-    {5, "chaotic", "3d", "single", "vertical",
+    {5, "chaotic", "3d", ContactRegime::single, "vertical",
      "Separation after a single collision and chaotic three-dimensional oscillating with the "
      "major axes aligned almost vertically"},
-    {6, "chaotic", "3d", "none", "vertical",
+    {6, "chaotic", "3d", ContactRegime::none, "vertical",
      "Falling without disk-disk contact and three-dimensional oscillating with the major axes "
      "aligned almost vertically"},
-    {7, "steady", "planar", "single", "horizontal",
+    {7, "steady", "planar", ContactRegime::single, "horizontal",
      "Separation after a single collision and steady falling with major axes aligned "
      "horizontally"},
-    {8, "steady", "planar", "single", "mixed",
+    {8, "steady", "planar", ContactRegime::single, "mixed",
      "Separation after a single collision and steady falling with no preferential alignment of "
      "the major axes"},
-    {9, "chaotic", "3d", "none", "horizontal",
+    {9, "chaotic", "3d", ContactRegime::none, "horizontal",
      "Falling without disk-disk contact and three-dimensional oscillating with the major axes "
      "aligned almost horizontally"},
-    {10, "tumbling", "3d", "none", "any", "Tumbling without disk-disk contact"},
+    {10, "tumbling", "3d", ContactRegime::none, "any", "Tumbling without disk-disk contact"},
 }};
 
 Decision unclassified(std::string why) {
@@ -197,31 +197,33 @@ Decision contact_from_episodes(const Features& f, const Thresholds& t) {
     const double covered =
         (c.last_window_fraction - t.enduring_fraction) / std::max(1e-9, 1 - t.enduring_fraction);
     if (c.last_window_fraction >= t.enduring_fraction)
-      return {"enduring", 0.5 + 0.5 * std::min(1.0, covered),
+      return {name_of(ContactRegime::enduring), 0.5 + 0.5 * std::min(1.0, covered),
               fmt::format("in contact to the end, over {:.0f} % of the window (>= {:.0f} %)",
                           100 * c.last_window_fraction, 100 * t.enduring_fraction)};
     if (c.last_fall >= t.late_contact_fall)
       return provisional(
-          n >= 2 ? "multiple" : "enduring", c.last_window_fraction / t.enduring_fraction,
+          n >= 2 ? name_of(ContactRegime::multiple) : name_of(ContactRegime::enduring),
+          c.last_window_fraction / t.enduring_fraction,
           fmt::format("a contact began at Y* = {:.1f} and lasts to the end ({:.1f} d_eq, {:.0f} % "
                       "of the window, {} contact(s) in all): run longer to tell enduring from "
                       "intermittent",
                       c.contacts.back().y_first, c.last_fall, 100 * c.last_window_fraction, n));
   }
   if (n >= 2)
-    return {"multiple", n >= 3 ? 1.0 : 0.75,
+    return {name_of(ContactRegime::multiple), n >= 3 ? 1.0 : 0.75,
             fmt::format("{} separate contacts ({} episodes logged)", n, c.raw_episodes)};
   if (closing)
     return provisional(
-        n == 1 ? "single" : "none", t.closing_rate / c.closing_rate,
+        n == 1 ? name_of(ContactRegime::single) : name_of(ContactRegime::none),
+        t.closing_rate / c.closing_rate,
         fmt::format("the disks still close in at the end (dD*/dY* = {:.4f}, D* = {:.2f}) after {} "
                     "contact(s): run longer",
                     -c.closing_rate, c.d_star_end, n));
   if (n == 1)
-    return {"single", c.closing_rate > 0 ? 0.75 : 1.0,
+    return {name_of(ContactRegime::single), c.closing_rate > 0 ? 0.75 : 1.0,
             fmt::format("one contact at Y* = {:.1f}..{:.1f}, then apart (D* = {:.2f} at the end)",
                         c.contacts[0].y_first, c.contacts[0].y_last, c.d_star_end)};
-  return {"none", c.closing_rate > 0 ? 0.75 : 1.0,
+  return {name_of(ContactRegime::none), c.closing_rate > 0 ? 0.75 : 1.0,
           fmt::format("never within the lubrication range; D* >= {:.2f}", c.d_star_min)};
 }
 
@@ -256,7 +258,7 @@ std::vector<const Decision*> disagreements(const Classification& c, const Row& r
   std::vector<const Decision*> d;
   if (c.dynamics.value != r.dynamics) d.push_back(&c.dynamics);
   if (c.motion.value != r.motion) d.push_back(&c.motion);
-  if (c.contact.value != r.contact) d.push_back(&c.contact);
+  if (c.contact.value != name_of(r.contact)) d.push_back(&c.contact);
   if (std::string(r.orientation) != "any" && c.orientation.value != r.orientation)
     d.push_back(&c.orientation);
   return d;

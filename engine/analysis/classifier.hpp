@@ -22,12 +22,24 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/features.hpp"
+#include "common/enum_names.hpp"
 
 namespace settler::analysis {
 
 // The one spelling of a label not decided (a pattern or a contact regime): the only place the
 // word is written as a literal (scripts/check-layers.sh refuses it elsewhere).
 inline constexpr const char* kUnclassified = "unclassified";
+
+// Figure 20b's four contact regimes, with their one name table: the only place their words
+// are written as literals (scripts/check-layers.sh refuses them elsewhere).
+enum class ContactRegime { enduring, multiple, single, none };
+inline const EnumNames<ContactRegime>& enum_names(ContactRegime) {
+  static const EnumNames<ContactRegime> t{{ContactRegime::enduring, "enduring"},
+                                          {ContactRegime::multiple, "multiple"},
+                                          {ContactRegime::single, "single"},
+                                          {ContactRegime::none, "none"}};
+  return t;
+}
 
 // The classifier's version, stored with every label: raise it with any change that can move a
 // label (a threshold, a decision, a row of Table C1), so that `settler reclassify` relabels the
