@@ -1,6 +1,7 @@
 // The daemon's loop (see daemon.hpp).
 #include "daemon.hpp"
 #include "common/build_info.hpp"
+#include "io/run_directory.hpp"
 
 #include "compare.hpp"
 
@@ -213,7 +214,7 @@ void Daemon::recover() {
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
       if (process_alive(*j.pid)) ::kill(pid_t(*j.pid), SIGKILL);
     }
-    const auto r = read_json(dir / "result.json");
+    const auto r = read_json(io::RunDirectory{dir}.result());
     const auto status =
         r ? enum_names(run::RunStatus{}).find(r->value("status", "")) : std::nullopt;
     Outcome o;
@@ -234,14 +235,14 @@ void Daemon::recover() {
 void Daemon::start(const JobRow& j) {
   const fs::path dir = job_directory(o_.state, j.key);
   fs::create_directories(dir);
-  const fs::path scene_path = dir / "scene.json";
+  const fs::path scene_path = io::RunDirectory{dir}.scene();
   try {
     if (!fs::exists(scene_path)) {
       const auto spec = job_from_params(j.params);
       const auto s = scene::two_disk_scene(spec.scene_parameters(j.checkpoint_every));
       io::write_atomically(scene_path, scene::to_json(s).dump(2) + "\n");
     }
-    const bool resume = fs::exists(dir / "checkpoint.h5");
+    const bool resume = fs::exists(io::RunDirectory{dir}.checkpoint());
     std::vector<std::string> argv{o_.settler_binary.string(),
                                   "run",
                                   scene_path.string(),
@@ -251,7 +252,7 @@ void Daemon::start(const JobRow& j) {
                                   std::to_string(j.threads),
                                   "--quiet",
                                   "--progress-file",
-                                  (dir / "progress.json").string()};
+                                  io::RunDirectory{dir}.progress().string()};
     if (resume) argv.push_back("--resume");
     std::error_code ec;
     const auto log_size = fs::file_size(dir / "log.txt", ec);
@@ -284,7 +285,7 @@ void Daemon::ingest(const Exit& e) {
   const auto j = store_->job(e.job);
   if (!j) return;
   const fs::path dir = job_directory(o_.state, j->key);
-  const auto r = read_json(dir / "result.json");
+  const auto r = read_json(io::RunDirectory{dir}.result());
   Outcome o;
   o.exit_code = e.exit_code;
   o.signal = e.signal;
@@ -309,8 +310,8 @@ void Daemon::ingest(const Exit& e) {
     o.message =
         fmt::format("exit {}: {}", e.exit_code, log_tail(dir / "log.txt", log_start_[e.job]));
     // A resume that failed may have met a damaged checkpoint: the retry starts afresh.
-    if (resumed_[e.job] && fs::exists(dir / "checkpoint.h5"))
-      fs::rename(dir / "checkpoint.h5", dir / "checkpoint.h5.refused");
+    if (resumed_[e.job] && fs::exists(io::RunDirectory{dir}.checkpoint()))
+      fs::rename(io::RunDirectory{dir}.checkpoint(), io::RunDirectory{dir}.refused_checkpoint());
   }
   const bool low_at_exit = exit_storage_low_.count(e.job) && exit_storage_low_[e.job];
   if (o.kind == AttemptEnd::failed &&

@@ -1,6 +1,7 @@
 // Status and export (see report.hpp).
 #include "report.hpp"
 #include "analysis/classifier.hpp"
+#include "io/run_directory.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -68,7 +69,7 @@ json status(Store& store, const fs::path& state, int cores) {
     const json params = json::parse(j.params, nullptr, false);
     if (params.is_object() && params.contains("deq") && params["deq"].is_number())
       r["deq"] = params["deq"];
-    std::ifstream in(job_directory(state, j.key) / "progress.json");
+    std::ifstream in(io::RunDirectory{job_directory(state, j.key)}.progress());
     double left = 1;
     if (in) {
       try {

@@ -1,5 +1,6 @@
 // Slurm executor (see slurm_executor.hpp).
 #include "slurm_executor.hpp"
+#include "io/run_directory.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -113,7 +114,7 @@ std::string SlurmExecutor::batch_script(const Launch& l) const {
   s += fmt::format("cd {} || exit 2\n", shell_quote(l.dir.string()));
   // A requeued attempt (node failure) continues from the checkpoint, on any node.
   s += fmt::format("resume=()\n[ -f {} ] && resume=(--resume)\nexec",
-                   shell_quote((l.dir / "checkpoint.h5").string()));
+                   shell_quote(io::RunDirectory{l.dir}.checkpoint().string()));
   for (const auto& a : l.argv)
     if (a != "--resume") s += fmt::format(" {}", shell_quote(a));
   s += " \"${resume[@]}\"\n";

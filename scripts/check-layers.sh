@@ -37,9 +37,16 @@ if [ -n "$hits" ]; then
   echo "contact regimes written as literals (use analysis::ContactRegime and name_of):"
   echo "$hits"; fail=1
 fi
+hits=$(grep -rnE '"(trajectory\.h5|result\.json|observables\.csv|scene\.json|checkpoint\.h5|bodies\.h5|trajectory\.xmf|progress\.json)"' \
+         --include=*.cpp --include=*.hpp "${code[@]}" |
+       grep -vE '^engine/io/run_directory\.hpp:' | grep -vE '^[^:]+:[0-9]+:\s*//')
+if [ -n "$hits" ]; then
+  echo "a run directory's file names written as literals (use io::RunDirectory):"
+  echo "$hits"; fail=1
+fi
 if ! out=$(python3 scripts/long_functions.py 5); then
   echo "more functions over 80 lines than the five allowed (split one before adding one):"
   echo "$out"; fail=1
 fi
-[ $fail -eq 0 ] && echo "layers: the store owns its SQL; state names, contact regimes and the undecided label come from their tables"
+[ $fail -eq 0 ] && echo "layers: the store owns its SQL; state names, contact regimes, the undecided label and a run directory's files come from their tables"
 exit $fail

@@ -1,5 +1,6 @@
 // The hard-case suite (see hard_cases.hpp).
 #include "hard_cases.hpp"
+#include "io/run_directory.hpp"
 
 #include <fstream>
 #include <regex>
@@ -150,12 +151,13 @@ HardCaseOutcome run_hard_case(const HardCase& c, double deq, std::int64_t steps,
   o.seconds = r.json.value("seconds", 0.0);
   o.outcome = r.status == run::RunStatus::done ? "bounded" : name_of(r.status);
   o.message = r.message;
-  o.stored_non_finite = has_non_finite(out / "result.json");
+  const io::RunDirectory run{out};
+  o.stored_non_finite = has_non_finite(run.result());
   // observables.csv: a column may legitimately read "nan" only where nothing is defined;
   // after a divergence no row may carry a non-finite pose or force.
-  if (has_non_finite(out / "observables.csv")) o.stored_non_finite = true;
-  if (fs::exists(out / "trajectory.h5")) {
-    const auto t = io::Trajectory::read(out / "trajectory.h5");
+  if (has_non_finite(run.observables())) o.stored_non_finite = true;
+  if (fs::exists(run.trajectory())) {
+    const auto t = io::Trajectory::read(run.trajectory());
     for (const auto& e : t.episodes()) o.min_gap = std::min(o.min_gap, e.min_gap);
     o.contacts = int(t.episodes().size());
   }

@@ -1,5 +1,6 @@
 // The job page's snapshot figure and animation (see motion_view.hpp).
 #include "motion_view.hpp"
+#include "io/run_directory.hpp"
 
 #include "job_files.hpp"
 
@@ -39,7 +40,8 @@ json outline_json(const analysis::Outline& o) {
 
 std::optional<analysis::Motion> job_motion(const fs::path& dir, std::size_t frames,
                                            std::vector<std::string>* names) {
-  const fs::path scene_path = dir / "scene.json", trajectory_path = dir / "trajectory.h5";
+  const io::RunDirectory run{dir};
+  const fs::path scene_path = run.scene(), trajectory_path = run.trajectory();
   // Plain files only: HDF5 would follow a link and block on a FIFO.
   if (!plain_file(trajectory_path) || !plain_file(scene_path)) return std::nullopt;
   const auto text = read_plain_file(scene_path);

@@ -1,5 +1,6 @@
 // HTML pages (see pages.hpp).
 #include "pages.hpp"
+#include "io/run_directory.hpp"
 
 #include "job_files.hpp"
 
@@ -120,7 +121,8 @@ JobParts job_parts(const json& result, const json& stored, const fs::path& dir) 
   std::string labels = "<p>Not finished yet.</p>";
   std::string reasons;
   json full = stored.is_object() ? stored : json();
-  if (const auto text = full.is_null() ? read_plain_file(dir / "result.json") : std::nullopt) {
+  if (const auto text =
+          full.is_null() ? read_plain_file(io::RunDirectory{dir}.result()) : std::nullopt) {
     try {
       full = json::parse(*text);
     } catch (const std::exception&) {
@@ -156,7 +158,7 @@ JobParts job_parts(const json& result, const json& stored, const fs::path& dir) 
   }
   // Plots of the observables against Y*, one entry each (a title and its SVG).
   std::vector<std::string> plots;
-  if (const auto obs = observables_columns(dir / "observables.csv")) {
+  if (const auto obs = observables_columns(io::RunDirectory{dir}.observables())) {
     const auto& d = (*obs)["data"];
     auto col = [&](const std::string& n) {
       std::vector<double> v;

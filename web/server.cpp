@@ -4,6 +4,7 @@
 #include "server.hpp"
 #include "analysis/classifier.hpp"
 #include "common/build_info.hpp"
+#include "io/run_directory.hpp"
 
 #include <fcntl.h>
 #include <sqlite3.h>
@@ -414,7 +415,7 @@ void add_job_file_routes(HttpServer& s, const Context& ctx) {
   });
   s.route("GET", "/api/v1/jobs/{id}/observables", [ctx](const HttpRequest& req, HttpResponse& res) {
     const auto j = with_job(ctx, req);
-    const auto csv = observables_columns(job_dir(ctx, j) / "observables.csv");
+    const auto csv = observables_columns(io::RunDirectory{job_dir(ctx, j)}.observables());
     if (!csv) throw HttpError(404, fmt::format("job {} has no observables yet", j.id));
     reply(res, *csv);
   });

@@ -1,5 +1,6 @@
 // Body surfaces along the trajectory, with their XDMF index (see body_series.hpp).
 #include "io/body_series.hpp"
+#include "io/run_directory.hpp"
 
 #include <hdf5.h>
 
@@ -35,7 +36,7 @@ void write_body_series(const Trajectory& trajectory, const std::vector<const bod
   std::vector<body::SurfaceMesh> meshes;
   // 32 segments: a sphere of 482 points, a disk of 66, per row (the series holds every row).
   for (const auto* s : shapes) meshes.push_back(body::surface_mesh(*s, 32));
-  const fs::path h5 = dir / "bodies.h5";
+  const fs::path h5 = RunDirectory{dir}.bodies();
   write_atomically(h5, [&](const fs::path& tmp) {
     h5::Handle file{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
     if (file.id < 0) throw std::runtime_error(fmt::format("HDF5: cannot create {}", tmp.string()));
@@ -93,7 +94,7 @@ void write_body_series(const Trajectory& trajectory, const std::vector<const bod
     x += "    </Grid>\n";
   }
   x += "  </Domain>\n</Xdmf>\n";
-  write_atomically(dir / "trajectory.xmf", x);
+  write_atomically(RunDirectory{dir}.trajectory_index(), x);
 }
 
 }  // namespace settler::io

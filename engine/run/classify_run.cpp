@@ -1,5 +1,6 @@
 // Classification of a run (see classify_run.hpp).
 #include "run/classify_run.hpp"
+#include "io/run_directory.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -80,7 +81,8 @@ void withhold_unless_done(json& c, std::optional<RunStatus> s) {
 }
 
 RunFiles read_run_directory(const std::filesystem::path& dir) {
-  const auto scene_path = dir / "scene.json", trajectory_path = dir / "trajectory.h5";
+  const io::RunDirectory run{dir};
+  const auto scene_path = run.scene(), trajectory_path = run.trajectory();
   if (!std::filesystem::is_directory(dir))
     throw std::runtime_error(dir.string() + ": not a run directory");
   std::ifstream in(scene_path);
@@ -101,7 +103,7 @@ json classify_directory(const std::filesystem::path& dir, std::int64_t until_ste
   auto [s, trajectory] = read_run_directory(dir);
   std::optional<RunStatus> status;  // unknown: no result (yet), or one that cannot be read
   double gravity_scale = 1;
-  if (std::ifstream r(dir / "result.json"); r) {
+  if (std::ifstream r(io::RunDirectory{dir}.result()); r) {
     try {
       const json result = json::parse(r);
       status = enum_names(RunStatus{}).find(result.value("status", ""));

@@ -1,5 +1,6 @@
 // The out-of-plane growth rate of a run directory (see instability.hpp).
 #include "run/instability.hpp"
+#include "io/run_directory.hpp"
 
 #include <stdexcept>
 
@@ -16,7 +17,7 @@ using nlohmann::json;
 json instability_of_directory(const std::filesystem::path& dir, const InstabilityOptions& o) {
   const auto [s, t] = read_run_directory(dir);
   if (t.bodies().empty() || t.bodies()[0].size() < 2)
-    throw std::runtime_error((dir / "trajectory.h5").string() + ": fewer than two rows");
+    throw std::runtime_error(io::RunDirectory{dir}.trajectory().string() + ": fewer than two rows");
   const double deq = equivalent_diameter(s);
   const auto obs = analysis::observables(t, deq, 1.0, s.viscosity, s.gravity);
   bool has_axis = !s.bodies.empty();

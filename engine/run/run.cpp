@@ -2,6 +2,7 @@
 #include "run/run.hpp"
 #include "analysis/classifier.hpp"
 #include "io/atomic_file.hpp"
+#include "io/run_directory.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -81,7 +82,7 @@ struct StartingPoint {
 // The rejections an earlier attempt in `dir` recorded (its result.json), so that a later
 // attempt that resumes does not drop them (it said checkpoint_rejected: null, issue 38).
 json earlier_rejections(const fs::path& dir) {
-  std::ifstream in(dir / "result.json");
+  std::ifstream in(io::RunDirectory{dir}.result());
   if (!in) return json::array();
   const json j = json::parse(in, nullptr, false);
   if (j.is_discarded()) return json::array();
@@ -104,14 +105,14 @@ std::optional<std::string> refusal_of(const fs::path& path, const scene::Scene& 
 }
 
 StartingPoint prepare_directory(const scene::Scene& s, const RunOptions& o) {
-  const auto checkpoint_path = o.out / "checkpoint.h5";
+  const auto checkpoint_path = io::RunDirectory{o.out}.checkpoint();
   StartingPoint start{o.resume, json()};
   if (start.resume) {
     if (!fs::exists(checkpoint_path))
       throw std::runtime_error(fmt::format("--resume: no checkpoint in {}", o.out.string()));
     // Resuming another scene's directory is the caller's mistake: refused. A checkpoint in the
     // right directory that is damaged or another scene's: set aside, the run starts again.
-    if (!scene::same_scene(read_json(o.out / "scene.json"), scene::to_json(s)))
+    if (!scene::same_scene(read_json(io::RunDirectory{o.out}.scene()), scene::to_json(s)))
       throw std::runtime_error(fmt::format(
           "--resume: the scene differs from the one {} was started with", o.out.string()));
     start.rejections = earlier_rejections(o.out);
@@ -132,7 +133,7 @@ StartingPoint prepare_directory(const scene::Scene& s, const RunOptions& o) {
   }
   if (!start.resume) {
     fs::create_directories(o.out);
-    write_json(o.out / "scene.json", scene::to_json(s));
+    write_json(io::RunDirectory{o.out}.scene(), scene::to_json(s));
   }
   return start;
 }
@@ -249,8 +250,8 @@ class RunOutputs {
     for (const auto& b : s.bodies) names.push_back(b.name);
     return names;
   }
-  fs::path checkpoint_path() const { return o_.out / "checkpoint.h5"; }
-  fs::path trajectory_path() const { return o_.out / "trajectory.h5"; }
+  fs::path checkpoint_path() const { return io::RunDirectory{o_.out}.checkpoint(); }
+  fs::path trajectory_path() const { return io::RunDirectory{o_.out}.trajectory(); }
 
   void record_row(std::int64_t k) {
     if (k % s_.output.trajectory_every == 0)
@@ -396,7 +397,7 @@ Measured write_observables(const scene::Scene& s, scene::Simulation<T>& sim,
   const auto obs = analysis::observables(trajectory, equivalent_diameter(s), w > 0 ? w : 1.0,
                                          s.viscosity, s.gravity);
   const analysis::SiScale si{s.si.dx, s.si.dt, s.si.mass_unit()};
-  analysis::write_csv(obs, dir / "observables.csv", s.si.on ? &si : nullptr);
+  analysis::write_csv(obs, io::RunDirectory{dir}.observables(), s.si.on ? &si : nullptr);
   if (trajectory.bodies()[0].size() >= 4) m = {obs.re_measured, obs.settling_speed};
   return m;
 }
@@ -517,7 +518,7 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
   if (auto flow = flow_report(s, trajectory); !flow.is_null()) r.json["flow"] = flow;
   add_reynolds_target(r.json, s, re);
   add_classification(r.json, s, trajectory, r.status, label_scale);
-  write_json(o.out / "result.json", r.json);
+  write_json(io::RunDirectory{o.out}.result(), r.json);
   stop_requested = 0;  // a later run in this process starts afresh
   return r;
 }
