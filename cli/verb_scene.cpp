@@ -39,7 +39,11 @@ void add_two_disk(CLI::App* scene) {
   flags->add(two, scene::two_disk_fidelity_table(), *p, {}, {{"preset", "--preset,--fidelity"}});
   flags->add(two, scene::two_disk_run_table(), *p);
   // 0 is a stored job's word for the default; here it is refused (issue 38, 15).
-  two->get_option("--steps")->type_name("INT")->check(whole_number_in(1, 1'000'000'000'000));
+  two->get_option("--steps")
+      ->type_name("INT in [1, 10^12]")
+      ->default_str("")
+      ->description("Steps (default: three domain heights of fall at u_ref)")
+      ->check(whole_number_in(1, scene::kMaxSteps).description(""));
   two->add_option("--tilt", p->perturbation.tilt,
                   "Largest turn of a disk's axis out of the release plane, degrees (seeded)")
       ->check(CLI::Range(0.0, 10.0))

@@ -55,6 +55,7 @@ void check_memory(double bytes, const std::string& what, std::size_t jobs, int t
 }
 
 using scene::normalised;
+constexpr std::int64_t kMaxSteps = scene::kMaxSteps;
 
 double number(const json& v, const std::string& field, double lo, double hi) {
   return params::read_number(v, "sweep." + field, params::Range::between(lo, hi));
@@ -198,31 +199,33 @@ void declare_axes(params::Section<Sweep>& s) {
       }()));
 }
 
-// The finer fidelity every point also runs at.
+// The finer fidelity every point also runs at: the sweep's base job with the fidelity keys
+// `verify` gives. Read by sweep_from_json after every other key (a table reads in its own
+// order, and the base must be whole first: its release keys are the verify jobs' too).
+void read_verify(const json& v, Sweep& sw) {
+  scene::TwoDiskParameters f = sw.base;
+  scene::two_disk_fidelity_table().read(v, "sweep.verify", f);
+  if (!(f.deq > sw.base.deq))
+    bad("verify.deq", fmt::format("{} cells: the check must be finer than the sweep's "
+                                  "d_eq of {}",
+                                  f.deq, sw.base.deq));
+  // The same fall in d_eq: an explicit run length grows with d_eq.
+  if (f.steps > 0) f.steps = std::llround(double(sw.base.steps) * f.deq / sw.base.deq);
+  if (f.steps > kMaxSteps)
+    bad("verify.deq", fmt::format("the run length scaled to d_eq {} is {} steps, more than {}",
+                                  f.deq, f.steps, kMaxSteps));
+  sw.verify = f;
+}
+
 params::Param<Sweep> verify_param() {
-  return params::Param<Sweep>{
-      "verify", false,
-      [](const json& v, const std::string& path, Sweep& sw, const params::Units& u) {
-        // Read after fidelity and run: what it does not give is the sweep's.
-        scene::TwoDiskParameters f = sw.base;
-        scene::two_disk_fidelity_table().read(v, path, f, u);
-        if (!(f.deq > sw.base.deq))
-          bad("verify.deq", fmt::format("{} cells: the check must be finer than the sweep's "
-                                        "d_eq of {}",
-                                        f.deq, sw.base.deq));
-        // The same fall in d_eq: an explicit run length grows with d_eq.
-        if (f.steps > 0) f.steps = std::llround(double(sw.base.steps) * f.deq / sw.base.deq);
-        sw.verify = f;
-      },
-      nullptr,
-      [](const Sweep&) {
-        json s = scene::two_disk_fidelity_table().schema(scene::TwoDiskParameters{});
-        s["description"] =
-            "Run every point also at this finer fidelity ({\"preset\": \"fine\"} or "
-            "{\"deq\": 16}); keys not given are the sweep's. The two labels are compared: "
-            "resolution-stable where they agree.";
-        return s;
-      }};
+  return read_by_owner<Sweep>("verify", [] {
+    json s = scene::two_disk_fidelity_table().schema(scene::TwoDiskParameters{});
+    s["description"] =
+        "Run every point also at this finer fidelity ({\"preset\": \"fine\"} or "
+        "{\"deq\": 16}); keys not given are the sweep's. The two labels are compared: "
+        "resolution-stable where they agree.";
+    return s;
+  }());
 }
 
 // The hours the campaign's jobs may run.
@@ -329,6 +332,7 @@ Sweep sweep_from_json(const json& doc, const SweepLimits& limits) {
   Sweep s;
   s.document = doc;
   sweep_table().read(doc, "sweep", s);
+  if (doc.contains("verify")) read_verify(doc["verify"], s);
   // The axes: read here, as they depend on each other (points or the istar x re grid).
   if (doc.contains("points")) {
     if (doc.contains("istar") || doc.contains("re"))

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -188,12 +189,14 @@ struct DiagramPoint {
   long job = 0;
 };
 
-DiagramPoint diagram_point(const json& p) {
+// Nothing for a point with no positive Re or I* (not drawn), before its other fields are read.
+std::optional<DiagramPoint> diagram_point(const json& p) {
   DiagramPoint d;
   d.finished = p.value("state", "") == name_of(orchestrator::JobState::done);
   d.re = d.finished && p["re_measured"].is_number() ? p["re_measured"].get<double>()
                                                     : p["re"].get<double>();
   d.istar = p["istar"];
+  if (!(d.re > 0) || !(d.istar > 0)) return std::nullopt;
   d.pattern = p["pattern"].is_number_integer() ? p["pattern"].get<int>() : 0;
   d.regime = p.value("contact_regime", analysis::kUnclassified);
   d.job = p["job"];
@@ -309,9 +312,9 @@ std::string diagram_svg(const json& points, const std::string& title, const json
   if (reference.is_object()) s += reference_overlay(reference, a, b, kRegimes, kRegimeColour);
   int drawn = 0;
   for (const auto& p : points) {
-    const DiagramPoint d = diagram_point(p);
-    if (!(d.re > 0) || !(d.istar > 0)) continue;
-    s += panel_marker(p, d, 0, a, job_link) + panel_marker(p, d, 1, b, job_link);
+    const auto d = diagram_point(p);
+    if (!d) continue;
+    s += panel_marker(p, *d, 0, a, job_link) + panel_marker(p, *d, 1, b, job_link);
     ++drawn;
   }
   s += diagram_legends(drawn, reference.is_object());

@@ -158,27 +158,33 @@ Vec3 best_direction(const Shape& a, const Pose& pa, const Shape& b, const Pose& 
 // The plane of mirror symmetry of a pair, if it has one through both centres: a cylinder is
 // its own mirror image in every plane through its axis, a sphere in every plane through its
 // centre. Returned as the plane's unit normal. Such a pair's separation is the same along n and
-// along n's mirror image, so its (unique) maximum lies in the plane; the searches above end
-// 1e-14..1e-8 off it, by an amount their world-fixed trial directions decide, which gave a pair
-// released in the plane an out-of-plane contact force (issue 35).
+// along n's mirror image, so where its maximum is unique (always when the bodies are apart) it
+// lies in the plane; the searches above end 1e-14..1e-8 off it, by an amount their world-fixed
+// trial directions decide, which gave a pair released in the plane an out-of-plane contact
+// force (issue 35). Only shapes known to have these symmetries qualify.
 std::optional<Vec3> mirror_plane(const Shape& a, const Pose& pa, const Shape& b, const Pose& pb) {
   const Vec3 c = pb.position - pa.position;
   const bool cyl_a = dynamic_cast<const Cylinder*>(&a), cyl_b = dynamic_cast<const Cylinder*>(&b);
+  const bool sph_a = dynamic_cast<const Sphere*>(&a), sph_b = dynamic_cast<const Sphere*>(&b);
+  if (!(cyl_a || sph_a) || !(cyl_b || sph_b) || !(c.norm() > 0)) return std::nullopt;
   const Vec3 ax = pa.orientation * Vec3::UnitZ(), bx = pb.orientation * Vec3::UnitZ();
   constexpr double tiny = 1e-12;
-  auto unit = [&](const Vec3& v) -> std::optional<Vec3> {
-    if (!(v.norm() > tiny * std::max(1.0, c.norm()))) return std::nullopt;
+  std::optional<Vec3> m;
+  auto plane_through = [&](const Vec3& axis) -> std::optional<Vec3> {  // the axis and c
+    const Vec3 v = axis.cross(c);
+    if (!(v.norm() > tiny * c.norm())) return std::nullopt;  // c along the axis: any plane
     return Vec3(v.normalized());
   };
-  std::optional<Vec3> m;
   if (cyl_a && cyl_b) {
-    m = unit(ax.cross(bx));
-    if (!m) m = unit(ax.cross(c));  // parallel axes: the plane through them both
+    const Vec3 v = ax.cross(bx);  // unit axes: dimensionless
+    m = v.norm() > tiny ? std::optional<Vec3>(v.normalized()) : plane_through(ax);
   } else if (cyl_a || cyl_b) {
-    m = unit((cyl_a ? ax : bx).cross(c));
+    m = plane_through(cyl_a ? ax : bx);
   }
-  if (m && std::abs(c.dot(*m)) <= tiny * c.norm()) return m;
-  return std::nullopt;
+  if (!m || std::abs(c.dot(*m)) > tiny * c.norm()) return std::nullopt;
+  if ((cyl_a && std::abs(ax.dot(*m)) > tiny) || (cyl_b && std::abs(bx.dot(*m)) > tiny))
+    return std::nullopt;
+  return m;
 }
 
 // x moved into the plane through `on` with unit normal m.
@@ -305,7 +311,7 @@ ContactGeometry between(const Shape& a, const Pose& pa, const Shape& b, const Po
   const auto* sa = dynamic_cast<const Sphere*>(&a);
   const auto* sb = dynamic_cast<const Sphere*>(&b);
   Vec3 qa, qb;  // closest points (deepest points when overlapping)
-  const std::optional<Vec3> mirror = sa && sb ? std::nullopt : mirror_plane(a, pa, b, pb);
+  std::optional<Vec3> mirror = sa && sb ? std::nullopt : mirror_plane(a, pa, b, pb);
   if (sa && sb) {
     const Vec3 d = pb.position - pa.position;
     const double dist = d.norm();
@@ -315,7 +321,16 @@ ContactGeometry between(const Shape& a, const Pose& pa, const Shape& b, const Po
     qb = pb.position - sb->radius() * g.normal;
   } else {
     g.normal = best_direction(a, pa, b, pb, hint);
-    if (mirror) g.normal = into_plane(g.normal, Vec3::Zero(), *mirror).normalized();
+    // Into the mirror plane, unless the search found one of two mirror-image maxima off it
+    // (overlapping bodies can have them): then the plane's direction is no maximum.
+    if (mirror) {
+      const Vec3 in = into_plane(g.normal, Vec3::Zero(), *mirror);
+      if (in.norm() > 0.5 &&
+          separation(a, pa, b, pb, in.normalized()) >= separation(a, pa, b, pb, g.normal) - 1e-9)
+        g.normal = in.normalized();
+      else
+        mirror.reset();
+    }
     g.gap = separation(a, pa, b, pb, g.normal);
     qa = support_point(a, pa, g.normal);
     qb = support_point(b, pb, -g.normal);

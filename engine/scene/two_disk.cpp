@@ -144,21 +144,18 @@ void check_si_rounding(const Scene& s, const ValidityLimits& lim, std::vector<Fi
   // An SI box is simulated in whole cells: say where rounding moved its far faces (and so the
   // bodies relative to them) by more than a stated fraction of a cell.
   if (!s.si.on) return;
-  {
-    const int n[3] = {s.shape.nx, s.shape.ny, s.shape.nz};
-    for (int k = 0; k < 3; ++k) {
-      const double asked = s.si.size_requested[k] / s.si.dx, moved = n[k] - asked;
-      if (std::abs(moved) > lim.si_rounding_warn)
-        out.push_back(
-            {false,
-             fmt::format(
-                 "{:g} m is {:.2f} cells at dx = {:g} m, simulated as {} ({:g} m): the far "
-                 "face moves by {:+.2f} cells and a body at the SI centre sits {:.2f} cells "
-                 "off the box's centre (limit {:g} cells); choose dx dividing the box",
-                 s.si.size_requested[k], asked, s.si.dx, n[k], n[k] * s.si.dx, moved,
-                 std::abs(moved) / 2, lim.si_rounding_warn),
-             fmt::format("domain.size[{}]", k)});
-    }
+  const int n[3] = {s.shape.nx, s.shape.ny, s.shape.nz};
+  for (int k = 0; k < 3; ++k) {
+    const double asked = s.si.size_requested[k] / s.si.dx, moved = n[k] - asked;
+    if (std::abs(moved) > lim.si_rounding_warn)
+      out.push_back(
+          {false,
+           fmt::format("{:g} m is {:.2f} cells at dx = {:g} m, simulated as {} ({:g} m): the far "
+                       "face moves by {:+.2f} cells and a body at the SI centre sits {:.2f} cells "
+                       "off the box's centre (limit {:g} cells); choose dx dividing the box",
+                       s.si.size_requested[k], asked, s.si.dx, n[k], n[k] * s.si.dx, moved,
+                       std::abs(moved) / 2, lim.si_rounding_warn),
+           fmt::format("domain.size[{}]", k)});
   }
 }
 

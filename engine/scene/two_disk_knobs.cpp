@@ -116,7 +116,7 @@ const Section<P>& two_disk_fidelity_table() {
 const Section<P>& two_disk_run_table() {
   static const Section<P> t = [] {
     Section<P> s;
-    s.integer("steps", &P::steps, 0, 1000000000,
+    s.integer("steps", &P::steps, 0, kMaxSteps,
               "0 (the default): three domain heights of fall at u_ref.")
         .fidelity_knob()
         .integer("checkpoint_every", &P::checkpoint_every, 1, 100000000, "")

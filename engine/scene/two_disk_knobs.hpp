@@ -25,6 +25,9 @@
 
 namespace settler::scene {
 
+// The longest run a point may ask for, in steps (a scene document allows 2^40).
+inline constexpr std::int64_t kMaxSteps = 1'000'000'000'000;
+
 const params::Section<TwoDiskParameters>& two_disk_point_table();
 const params::Section<TwoDiskParameters>& two_disk_fidelity_table();
 const params::Section<TwoDiskParameters>& two_disk_run_table();

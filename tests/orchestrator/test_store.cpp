@@ -22,6 +22,7 @@
 #include "refine.hpp"
 #include "report.hpp"
 #include "store.hpp"
+#include "scene/two_disk_knobs.hpp"
 
 using namespace settler::orchestrator;
 namespace fs = std::filesystem;
@@ -936,4 +937,33 @@ TEST(Status, LongCampaignNamesAreShownWholeAndRunningJobsWithTheirResolution) {
   ASSERT_NE(row, std::string::npos) << table;
   EXPECT_NE(table.substr(row).find("0.0286"), std::string::npos) << table;
   EXPECT_NE(table.substr(row).find("      4 "), std::string::npos) << table;
+}
+
+TEST(Sweep, AVerifyJobSharesTheSweepsReleaseKeysWhereverTheyAreWritten) {
+  // The finer fidelity of `verify` changes the fidelity only: the release keys (Reynolds
+  // control, tank bottom, perturbation, until-settled) are the sweep's, whichever order the
+  // document writes them in. (The knob model's first version read verify before them, so its
+  // jobs kept the defaults: another physics, another key, and no resolution pair.)
+  for (const bool verify_first : {true, false}) {
+    json d = tiny_sweep("v", {30});
+    if (verify_first) d["verify"] = {{"deq", 6}};
+    d["re_control"] = false;
+    d["tank_bottom"] = false;
+    d["perturbation"] = {{"tilt", 0}};
+    d["until_settled"] = {{"cap", 0}};
+    if (!verify_first) d["verify"] = {{"deq", 6}};
+    const auto jobs = sweep_from_json(d).jobs();
+    ASSERT_EQ(jobs.size(), 2u);
+    for (const auto& j : jobs) {
+      EXPECT_FALSE(j.re_control);
+      EXPECT_FALSE(j.tank_bottom);
+      EXPECT_FALSE(j.perturbation.any());
+      EXPECT_FALSE(j.until_settled.on());
+    }
+    EXPECT_DOUBLE_EQ(jobs[1].deq, 6);
+    // The same point: the identities differ in fidelity keys only.
+    json a = json::parse(jobs[0].params()), b = json::parse(jobs[1].params());
+    for (const auto& k : settler::scene::two_disk_fidelity_keys()) a.erase(k), b.erase(k);
+    EXPECT_EQ(a, b);
+  }
 }
