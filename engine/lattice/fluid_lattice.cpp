@@ -321,12 +321,21 @@ std::array<double, 4> FluidLattice<T>::macroscopic_at(int x, int y, int z) const
 
 template <class T>
 std::array<double, 4> FluidLattice<T>::moments(std::size_t i) const {
-  std::array<double, 4> m{0, 0, 0, 0};
-  for (int q = 0; q < d3q19::kQ; ++q) {
-    const double f = slot(q, i);
-    m[0] += f;
-    for (int a = 0; a < 3; ++a) m[a + 1] += d3q19::kE[q][a] * f;
-  }
+  // Summed in the groups the kernels use (collision_ops.hpp, moments), which a mirror of the
+  // lattice maps onto themselves: a mirrored cell's moments are the mirrored moments to the
+  // last bit in double too (in float every order is exact).
+  static_assert(d3q19::kE[7][0] == 1 && d3q19::kE[7][1] == 1 && d3q19::kE[9][1] == -1 &&
+                    d3q19::kE[13][2] == -1 && d3q19::kE[17][2] == -1,
+                "the grouping below follows d3q19.hpp's order");
+  const auto f = [&](int q) { return double(slot(q, i)); };
+  const auto s = [&](int a, int b) { return f(a) + f(b); };
+  const auto d = [&](int a, int b) { return f(a) - f(b); };
+  std::array<double, 4> m{
+      f(0) + ((s(1, 2) + s(3, 4)) + s(5, 6)) +
+          ((s(7, 8) + s(9, 10)) + (s(11, 12) + s(13, 14)) + (s(15, 16) + s(17, 18))),
+      d(1, 2) + ((d(7, 8) + d(9, 10)) + (d(11, 12) + d(13, 14))),
+      d(3, 4) + ((d(7, 8) - d(9, 10)) + (d(15, 16) + d(17, 18))),
+      d(5, 6) + ((d(11, 12) - d(13, 14)) + (d(15, 16) - d(17, 18)))};
   const Vec3 F = force_at(i);
   for (int a = 0; a < 3; ++a) m[a + 1] -= 0.5 * F[a];
   return m;
