@@ -21,8 +21,8 @@
 #include "migrations.hpp"
 #include "refine.hpp"
 #include "report.hpp"
-#include "store.hpp"
 #include "scene/two_disk_knobs.hpp"
+#include "store.hpp"
 
 using namespace settler::orchestrator;
 namespace fs = std::filesystem;
