@@ -3,7 +3,7 @@
 # exactly in the plane (no seed), so with the mirror symmetry kept it stays planar, and what it
 # does in the plane is the model's answer to the paper's steady Y. One run per variant, one
 # change at a time from the campaign's default, 30 000 steps at d_eq 8 (Y* ~150, ~5 min a run on
-# one core), classified; then one row per run: measured Re, the half ranges of both pitches and
+# one core; u_ref 0.02 three times that), classified; then one row per run: measured Re, the half ranges of both pitches and
 # the range of D* over the second half of the fall, |phi|, and the labels.
 #   bench/fig12-planar.sh OUTDIR [DEQ] [THREADS]
 set -euo pipefail
@@ -14,27 +14,33 @@ bin=${SETTLER_BUILD:-build}/cli/settler
 here=$(dirname "$0")
 mkdir -p "$out"
 steps=$(/usr/bin/python3 -c "print(int(30000 * $deq / 8))")
-for re in 100 90 80; do
-  "$bin" scene two-disk --istar 5.97e-3 --re "$re" --theta0 60 --d2 2.82 --deq "$deq" --tilt 0 \
-    --settle-cap 1 --steps "$steps" > "$out/base-re$re.json"
+# The builder's bases: Re 100, 90, 80 at u_ref 0.04, and Re 100 at u_ref 0.06 and 0.02 (the
+# same fall: the steps scale as 1 / u_ref).
+for base in "100 0.04" "90 0.04" "80 0.04" "100 0.06" "100 0.02"; do
+  set -- $base
+  n=$(/usr/bin/python3 -c "print(int($steps * 0.04 / $2))")
+  "$bin" scene two-disk --istar 5.97e-3 --re "$1" --theta0 60 --d2 2.82 --deq "$deq" --tilt 0 \
+    --settle-cap 1 --u-ref "$2" --steps "$n" > "$out/base-re$1-u$2.json" 2>/dev/null
 done
 # name=base:edit (s: the scene, f: its fidelity, c: its contacts); SETTLER_VARIANTS replaces it.
-variants="default=100:pass
-re_90=90:pass
-re_80=80:pass
-restitution_0.5=100:c['restitution']=0.5
-paper_contacts=100:c['handoff_body']=0; c['handoff_face']=0; c['handoff_wall']=0
-no_lubrication=100:c['lubrication']=False
-no_tank_force=100:s['tank_bottom']=False
-mrt_magic_q=100:f['mrt_magic_q']=True
-linear=100:f['interpolation']='linear'
-trt=100:f['collision']='trt'"
+variants="default=re100-u0.04:pass
+re_90=re90-u0.04:pass
+re_80=re80-u0.04:pass
+restitution_0.5=re100-u0.04:c['restitution']=0.5
+paper_contacts=re100-u0.04:c['handoff_body']=0; c['handoff_face']=0; c['handoff_wall']=0
+no_lubrication=re100-u0.04:c['lubrication']=False
+no_tank_force=re100-u0.04:s['tank_bottom']=False
+mrt_magic_q=re100-u0.04:f['mrt_magic_q']=True
+linear=re100-u0.04:f['interpolation']='linear'
+trt=re100-u0.04:f['collision']='trt'
+u_ref_0.06=re100-u0.06:pass
+u_ref_0.02=re100-u0.02:pass"
 runs=()
 while IFS= read -r line; do
   [ -n "$line" ] || continue
   name=${line%%=*} rest=${line#*=}
   base=${rest%%:*} edit=${rest#*:}
-  /usr/bin/python3 - "$out/base-re$base.json" "$out/$name.json" "$edit" <<'PY'
+  /usr/bin/python3 - "$out/base-$base.json" "$out/$name.json" "$edit" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1])); f, c = s["fidelity"], s["contacts"]
 exec(sys.argv[3])
