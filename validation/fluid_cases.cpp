@@ -143,11 +143,11 @@ ProfileError couette(int n, const CaseOptions& o) {
   });
 }
 
-DecayResult taylor_green(int n, const CaseOptions& o) {
+DecayResult taylor_green(int n, const CaseOptions& o, double u0_given) {
   FluidConfig c = base_config(o, {n, n, 1});
   const double nu = lattice::viscosity_from_tau(o.tau);
   const double k = 2 * std::numbers::pi / n;
-  const double u0 = 0.02 * 32.0 / n;
+  const double u0 = u0_given > 0 ? u0_given : 0.02 * 32.0 / n;
   return with_lattice(o, c, [&](auto& lat) {
     lat.initialize([&](int x, int y, int) {
       const double X = k * (x + 0.5), Y = k * (y + 0.5);

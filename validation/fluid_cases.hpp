@@ -43,8 +43,9 @@ struct DecayResult {
   int n = 0;
   double measured_rate = 0, expected_rate = 0, rel_error = 0;
 };
-// 2D Taylor-Green vortex in a periodic n x n box: velocity decays as exp(-nu k^2 t).
-DecayResult taylor_green(int n, const CaseOptions& o);
+// 2D Taylor-Green vortex in a periodic n x n box: velocity decays as exp(-nu k^2 t). Its
+// amplitude u0 scales as 0.64 / n (diffusive scaling) unless given.
+DecayResult taylor_green(int n, const CaseOptions& o, double u0 = 0);
 
 struct MassResult {
   double initial = 0, final = 0, max_abs_drift = 0;

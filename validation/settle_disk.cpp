@@ -182,7 +182,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember(enum_names(lattice::Precision{}).names()))
       ->capture_default_str();
   app.add_option("--collision", o.collision, "Collision operator")
-      ->check(CLI::IsMember({"bgk", "trt", "mrt"}))
+      ->check(CLI::IsMember(enum_names(lattice::CollisionKind{}).names()))
       ->capture_default_str();
   app.add_option("--interpolation", o.interpolation, "Bounce-back interpolation")
       ->check(CLI::IsMember({"simple", "linear", "quadratic"}))

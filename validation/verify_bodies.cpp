@@ -19,14 +19,17 @@ int main(int argc, char** argv) {
       quick ? std::vector<int>{12, 16, 24} : std::vector<int>{8, 12, 16, 24, 32};
   const int placements = quick ? 2 : 6;
   const double c = 0.125;
-  for (auto kind : {lattice::CollisionKind::trt, lattice::CollisionKind::mrt}) {
+  for (auto kind :
+       {lattice::CollisionKind::trt, lattice::CollisionKind::mrt, lattice::CollisionKind::rr}) {
     CaseOptions o;
     o.kind = kind;
+    const char* operator_name = kind == lattice::CollisionKind::trt   ? "TRT Lambda = 3/16"
+                                : kind == lattice::CollisionKind::mrt ? "MRT d'Humieres rates"
+                                                                      : "RR (bulk rate s_e 1.19)";
     fmt::print(
         "\n### Sphere array drag, c = {}, {}, tau = 0.8 (Zick & Homsy 1982: K = {})\n\n"
         "Error of K = F / (6 pi mu a U) over {} sub-cell placements of the sphere.\n\n",
-        c, kind == lattice::CollisionKind::trt ? "TRT Lambda = 3/16" : "MRT d'Humieres rates",
-        zick_homsy_simple_cubic(c), placements);
+        c, operator_name, zick_homsy_simple_cubic(c), placements);
     fmt::print("| bounce-back | ");
     for (int n : sizes) fmt::print("N = {} | ", n);
     fmt::print("order of the mean | seconds |\n|---|");
@@ -44,8 +47,8 @@ int main(int argc, char** argv) {
             std::fprintf(f,
                          "{\"case\": \"sphere array\", \"option\": \"%s/%s\", \"n\": %d, "
                          "\"error\": %.6e, \"seconds\": %.4f}\n",
-                         kind == lattice::CollisionKind::trt ? "trt" : "mrt",
-                         name_of(interp).c_str(), n, runs.back().mean_error, runs.back().seconds);
+                         name_of(kind).c_str(), name_of(interp).c_str(), n, runs.back().mean_error,
+                         runs.back().seconds);
             std::fclose(f);
           }
         for (const auto& r : runs.back().runs) balance = std::max(balance, std::abs(r.balance - 1));

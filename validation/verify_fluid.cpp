@@ -18,8 +18,8 @@ namespace {
 std::vector<CaseOptions> all_options() {
   std::vector<CaseOptions> v;
   for (auto p : {lattice::Precision::double_, lattice::Precision::single})
-    for (auto k :
-         {lattice::CollisionKind::bgk, lattice::CollisionKind::trt, lattice::CollisionKind::mrt}) {
+    for (auto k : {lattice::CollisionKind::bgk, lattice::CollisionKind::trt,
+                   lattice::CollisionKind::mrt, lattice::CollisionKind::rr}) {
       CaseOptions o;
       o.kind = k;
       o.precision = p;
@@ -98,6 +98,24 @@ int main(int argc, char** argv) {
       fmt::print("| {} | {} | {:.6e} | {:.6e} | {:.2e} |\n", o.label(), n, r.measured_rate,
                  r.expected_rate, r.rel_error);
     }
+
+  // The dissipation of an operator at wave numbers the lattice barely resolves, near tau 1/2,
+  // where a regularized operator is expected to add its own (hyper)viscosity: the measured decay
+  // rate over nu k^2 (1 = only the physical viscosity) with k = 2 pi / N.
+  fmt::print(
+      "\n### Taylor-Green at tau 0.505 (nu 1/600), u0 0.02: decay rate over nu k^2 against "
+      "the wavelength N\n\n| operator | N = 4 | N = 6 | N = 8 | N = 12 | N = 16 | N = 32 |\n"
+      "|---|---|---|---|---|---|---|\n");
+  for (auto o : all_options()) {
+    o.tau = 0.505;
+    fmt::print("| {} |", o.label());
+    for (int n : {4, 6, 8, 12, 16, 32}) {
+      const auto r = taylor_green(n, o, 0.02);
+      fmt::print(" {:.3f} |", r.measured_rate / r.expected_rate);
+    }
+    fmt::print("\n");
+    std::fflush(stdout);
+  }
 
   fmt::print(
       "\n### Mass in a closed lid-driven box, 16^3, tau = 0.55, 10^4 steps\n\n"

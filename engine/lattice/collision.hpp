@@ -1,4 +1,5 @@
-// Collision operators and their parameters: BGK, TRT and MRT (d'Humieres 2002), incompressible
+// Collision operators and their parameters: BGK, TRT, MRT (d'Humieres 2002) and recursive
+// regularized (rr: Malaspinas 2015, Coreixas et al. 2017; collision_rr.hpp), incompressible
 // form (paper eqs 2.3-2.5: rho0 = 1, the populations carry only delta-rho), Guo forcing (eq 2.2).
 //
 // Viscosity enters through tau: nu = cs^2 (tau - 1/2). The rates of the other moments are
@@ -11,17 +12,20 @@
 #include "common/enum_names.hpp"
 namespace settler::lattice {
 
-enum class CollisionKind { bgk, trt, mrt };
+enum class CollisionKind { bgk, trt, mrt, rr };
 
 inline const EnumNames<CollisionKind>& enum_names(CollisionKind) {
-  static const EnumNames<CollisionKind> t{
-      {CollisionKind::bgk, "bgk"}, {CollisionKind::trt, "trt"}, {CollisionKind::mrt, "mrt"}};
+  static const EnumNames<CollisionKind> t{{CollisionKind::bgk, "bgk"},
+                                          {CollisionKind::trt, "trt"},
+                                          {CollisionKind::mrt, "mrt"},
+                                          {CollisionKind::rr, "rr"}};
   return t;
 }
 
 // Relaxation rates of the non-hydrodynamic moments of d'Humieres et al. (2002), table 1 of the
 // D3Q19 model: energy e, energy square epsilon, heat flux q, the fourth-order pi moments and
-// the third-order m moments. The stress moments relax with 1/tau.
+// the third-order m moments. The stress moments relax with 1/tau. rr relaxes the trace of its
+// stress at s_e, so that both operators have one bulk viscosity.
 struct MrtRates {
   double s_e = 1.19;
   double s_eps = 1.4;

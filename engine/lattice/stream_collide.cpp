@@ -22,6 +22,7 @@
 #include <hwy/highway.h>
 
 #include "lattice/collision_ops.hpp"
+#include "lattice/collision_rr.hpp"
 #include "lattice/half_ops.hpp"
 #include "lattice/unroll.hpp"
 
@@ -164,6 +165,8 @@ void sweep(const StreamCollideArgs<T>& a, const Coef& coef) {
         }
         if constexpr (kKind == CollisionKind::mrt)
           simd::collide_mrt<kHasForce>(d, f, coef, Fc);
+        else if constexpr (kKind == CollisionKind::rr)
+          simd::collide_rr<kHasForce>(d, f, coef, Fc);
         else
           simd::collide_trt<kHasForce>(d, f, coef, Fc);
         if (edge) {
@@ -219,6 +222,8 @@ void stream_collide_any(const StreamCollideArgs<T>& a) {
     case CollisionKind::mrt:
       return dispatch_parity<T, CollisionKind::mrt>(
           a, simd::make_mrt_coef<C>(effective_mrt_rates(c), c.tau));
+    case CollisionKind::rr:
+      return dispatch_parity<T, CollisionKind::rr>(a, simd::make_rr_coef<C>(c.tau, c.mrt.s_e));
   }
 }
 

@@ -213,7 +213,8 @@ TEST(CollisionKernel, MrtWithAllRatesEqualIsBgk) {
 TEST(CollisionKernel, ConservesMassAndGainsMomentumF) {
   std::mt19937 rng(11);
   const Vec3 F{1e-4, 2e-4, -3e-4};
-  for (auto kind : {CollisionKind::bgk, CollisionKind::trt, CollisionKind::mrt}) {
+  for (auto kind :
+       {CollisionKind::bgk, CollisionKind::trt, CollisionKind::mrt, CollisionKind::rr}) {
     CollisionConfig c;
     c.kind = kind;
     const Vec19 f = random_state(rng);
@@ -223,6 +224,142 @@ TEST(CollisionKernel, ConservesMassAndGainsMomentumF) {
       double jf = 0, jg = 0;
       for (int q = 0; q < 19; ++q) jf += d3q19::kE[q][a] * f[q], jg += d3q19::kE[q][a] * g[q];
       EXPECT_NEAR(jg - jf, F[a], 1e-17) << settler::name_of(kind) << " axis " << a;
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The recursive regularized operator (collision_rr.hpp) against its definition, written here
+// with tensors and the Hermite polynomials of each direction instead of the kernel's per-pair
+// folding.
+namespace {
+
+using Mat3 = Eigen::Matrix3d;
+
+double H3(const d3q19::Vel& e, int a, int b, int c) {  // H_abc = e_a e_b e_c - cs^2 (sym)
+  auto dl = [](int i, int j) { return i == j ? 1.0 : 0.0; };
+  return e[a] * e[b] * e[c] - (e[a] * dl(b, c) + e[b] * dl(a, c) + e[c] * dl(a, b)) / 3.0;
+}
+
+// The triples (a, b, c) of the third-order coefficients D3Q19 carries: c_bba and c_cca.
+constexpr int kTriples[3][3] = {{0, 1, 2}, {1, 0, 2}, {2, 0, 1}};
+
+struct RrParts {
+  double drho;
+  Vec3 u, j;
+  Mat3 A;
+};
+
+RrParts rr_parts(const Vec19& f, const Vec3& F) {
+  RrParts r;
+  velocity(f, F, r.drho, r.u);
+  r.j = {r.u[0] - 0.5 * F[0], r.u[1] - 0.5 * F[1], r.u[2] - 0.5 * F[2]};
+  Mat3 Pi = Mat3::Zero();
+  for (int q = 0; q < 19; ++q)
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) Pi(a, b) += d3q19::kE[q][a] * d3q19::kE[q][b] * f[q];
+  Eigen::Vector3d u(r.u[0], r.u[1], r.u[2]);
+  r.A = Pi - (r.drho / 3) * Mat3::Identity() - u * u.transpose();
+  return r;
+}
+
+// The third-order coefficient c_bba: equilibrium u_b u_b u_a plus the kept a1_bba.
+double c3(const RrParts& r, double keep, int b, int a) {
+  const auto& u = r.u;
+  return u[b] * u[b] * u[a] + keep * (2 * u[b] * r.A(a, b) + u[a] * r.A(b, b));
+}
+
+Vec19 reference_rr(const Vec19& f, const Vec3& F, const CollisionConfig& c) {
+  const RrParts r = rr_parts(f, F);
+  const double w = 1 / c.tau, wb = c.mrt.s_e;
+  Eigen::Vector3d u(r.u[0], r.u[1], r.u[2]), Fv(F[0], F[1], F[2]);
+  const Mat3 S = u * Fv.transpose() + Fv * u.transpose();
+  const Mat3 I = Mat3::Identity();
+  auto dev = [&](const Mat3& m) {
+    Mat3 d = m - m.trace() / 3 * I;
+    return d;
+  };
+  const Mat3 N = (1 - w) * dev(r.A) + (1 - w / 2) * dev(S) +
+                 ((1 - wb) * r.A.trace() + (1 - wb / 2) * S.trace()) / 3 * I;
+  const Mat3 U = u * u.transpose() + N;
+  Vec19 out;
+  for (int q = 0; q < 19; ++q) {
+    const auto& e = d3q19::kE[q];
+    double h2 = -U.trace() / 3, ep = 0, h3 = 0;
+    for (int a = 0; a < 3; ++a) {
+      ep += e[a] * (r.j[a] + F[a]);
+      for (int b = 0; b < 3; ++b) h2 += e[a] * e[b] * U(a, b);
+    }
+    for (const auto& t : kTriples) {
+      const int a = t[0], b = t[1], cc = t[2];
+      const double P = H3(e, b, b, a) + H3(e, cc, cc, a), M = H3(e, b, b, a) - H3(e, cc, cc, a);
+      const double s = c3(r, 1 - w, b, a) + c3(r, 1 - w, cc, a);
+      const double d = c3(r, 1 - w, b, a) - c3(r, 1 - w, cc, a);
+      h3 += 3 * P * s + M * d;
+    }
+    out[q] = d3q19::weight(q) * (r.drho + 3 * ep + 4.5 * h2 + 4.5 * h3);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(RecursiveRegularized, MatchesItsDefinition) {
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 20; ++trial) {
+    CollisionConfig c;
+    c.kind = CollisionKind::rr;
+    c.tau = 0.5005 + 1.5 * (trial / 20.0);
+    c.mrt.s_e = 0.6 + 0.06 * trial;
+    const Vec3 F = trial % 2 ? Vec3{1e-4, -2e-4, 3e-5} : Vec3{0, 0, 0};
+    const Vec19 f = random_state(rng);
+    const Vec19 ref = reference_rr(f, F, c);
+    EXPECT_LT((kernel_collide<double>(f, F, c) - ref).cwiseAbs().maxCoeff(), 1e-15) << trial;
+    EXPECT_LT((kernel_collide<float>(f, F, c) - ref).cwiseAbs().maxCoeff(), 2e-8) << trial;
+  }
+}
+
+// The definition's claims, checked on the populations the kernel returns: mass kept, momentum
+// gains F, the second moments are BGK's when the bulk rate is BGK's, and each supported third
+// moment is the coefficient put in (so the lattice's non-orthogonal H_bba are weighted right).
+TEST(RecursiveRegularized, HasTheMomentsItClaims) {
+  std::mt19937 rng(9);
+  const Vec3 F{1e-4, 2e-4, -3e-4};
+  for (int trial = 0; trial < 10; ++trial) {
+    CollisionConfig c;
+    c.kind = CollisionKind::rr;
+    c.tau = 0.51 + 0.1 * trial;
+    c.mrt.s_e = 1 / c.tau;
+    const Vec19 f = random_state(rng);
+    const Vec19 g = kernel_collide<double>(f, F, c);
+    c.kind = CollisionKind::bgk;
+    const Vec19 bgk = kernel_collide<double>(f, F, c);
+    EXPECT_NEAR(g.sum(), f.sum(), 1e-17);
+    for (int a = 0; a < 3; ++a) {
+      double jf = 0, jg = 0;
+      for (int q = 0; q < 19; ++q) jf += d3q19::kE[q][a] * f[q], jg += d3q19::kE[q][a] * g[q];
+      EXPECT_NEAR(jg - jf, F[a], 1e-17) << "axis " << a;
+      for (int b = 0; b < 3; ++b) {
+        double pg = 0, pb = 0;
+        for (int q = 0; q < 19; ++q) {
+          const double ee = d3q19::kE[q][a] * d3q19::kE[q][b];
+          pg += ee * g[q], pb += ee * bgk[q];
+        }
+        EXPECT_NEAR(pg, pb, 1e-16) << "Pi " << a << b;
+      }
+    }
+    const RrParts r = rr_parts(f, F);
+    for (const auto& t : kTriples) {
+      const int a = t[0], b = t[1], cc = t[2];
+      double mp = 0, mm = 0;
+      for (int q = 0; q < 19; ++q) {
+        const auto& e = d3q19::kE[q];
+        mp += (H3(e, b, b, a) + H3(e, cc, cc, a)) * g[q];
+        mm += (H3(e, b, b, a) - H3(e, cc, cc, a)) * g[q];
+      }
+      const double keep = 1 - 1 / c.tau;
+      EXPECT_NEAR(mp, c3(r, keep, b, a) + c3(r, keep, cc, a), 1e-16) << "triple " << a;
+      EXPECT_NEAR(mm, c3(r, keep, b, a) - c3(r, keep, cc, a), 1e-16) << "triple " << a;
     }
   }
 }

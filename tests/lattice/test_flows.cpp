@@ -37,7 +37,10 @@ TEST_P(Flows, InletDrivenChannelConvergesAtSecondOrder) {
 
 TEST_P(Flows, CouetteIsExactToRoundOff) {
   const auto r = couette(16, options());
-  EXPECT_LT(r.l2, single() ? 2e-5 : 1e-10);
+  // rr alone is not exact: its rebuilt third moment (a1_xxz = 2 u_x A_xz, O(u Du)) is not the
+  // one BGK's own populations carry, which costs 5e-9 here.
+  const bool rr = options().kind == lattice::CollisionKind::rr;
+  EXPECT_LT(r.l2, single() ? 2e-5 : (rr ? 1e-8 : 1e-10));
 }
 
 TEST_P(Flows, TaylorGreenDecaysAtNuKSquared) {
@@ -57,7 +60,7 @@ TEST_P(Flows, ClosedBoxConservesMassOverTenThousandSteps) {
 INSTANTIATE_TEST_SUITE_P(
     AllOperatorsBothPrecisions, Flows,
     ::testing::Combine(::testing::Values(lattice::CollisionKind::bgk, lattice::CollisionKind::trt,
-                                         lattice::CollisionKind::mrt),
+                                         lattice::CollisionKind::mrt, lattice::CollisionKind::rr),
                        ::testing::Values(lattice::Precision::double_, lattice::Precision::single)),
     [](const auto& info) {
       return name_of(std::get<0>(info.param)) + "_" + name_of(std::get<1>(info.param));

@@ -143,5 +143,7 @@ INSTANTIATE_TEST_SUITE_P(
                       tilted("tilted_bgk", {{"collision", "bgk"}}),
                       tilted("tilted_float", {{"precision", "float"}}),
                       tilted("tilted_trt_float", {{"collision", "trt"}, {"precision", "float"}}),
-                      tilted("tilted_bgk_float", {{"collision", "bgk"}, {"precision", "float"}})),
+                      tilted("tilted_bgk_float", {{"collision", "bgk"}, {"precision", "float"}}),
+                      tilted("tilted_rr", {{"collision", "rr"}}),
+                      tilted("tilted_rr_float", {{"collision", "rr"}, {"precision", "float"}})),
     [](const auto& info) { return std::string(info.param.name); });
