@@ -254,6 +254,16 @@ class Section {
   Section& fidelity_knob() { return last().fidelity = true, *this; }
   Section& not_identity() { return last().identity = false, *this; }
   Section& baseline(json v) { return last().baseline = std::move(v), *this; }
+  // Runs `after` on the struct each time the key is read (a key that, given, turns off a rule
+  // that would otherwise choose its value).
+  Section& after_read(std::function<void(T&)> after) {
+    Param<T>& p = last();
+    p.read = [r = p.read, after](const json& v, const std::string& path, T& t, const Units& u) {
+      r(v, path, t, u);
+      after(t);
+    };
+    return *this;
+  }
 
   // Every key of `sub` (with its tags) as a key of this section, reaching the struct `sub`
   // fills through `at`: the sweep's top-level release keys fill its base job's parameters.

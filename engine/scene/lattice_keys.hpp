@@ -11,7 +11,9 @@ template <class T, class Collision, class Precision, class Interpolation>
 void declare_lattice_keys(params::Section<T>& s, Collision collision, Precision precision,
                           Interpolation interpolation) {
   s.choice("collision", collision,
-           "the collision operator: single (bgk), two (trt) or multiple (mrt) relaxation times")
+           "the collision operator: single (bgk), two (trt) or multiple (mrt) relaxation times, or "
+           "recursive regularized (rr: every non-hydrodynamic moment reset each step); a two-disk "
+           "point that does not give it runs rr above Re / d_eq 40, where MRT diverged")
       .choice("precision", precision,
               "the number format the populations are stored and computed in")
       .choice("interpolation", interpolation,

@@ -21,6 +21,10 @@
 
 namespace settler::scene {
 
+// MRT's largest stable cell Reynolds number in the stability map, rounded down: 42 ran, 62
+// diverged (a Fig 16 pair beside a wall, d_eq 12, quadratic rule; bench/stability_map.py).
+inline constexpr double kRrAboveCellRe = 40;
+
 struct TwoDiskParameters {
   double istar = 5.97e-3, re = 100, theta0 = 60, d2 = 2.82;  // d2 in d_eq
   double deq = 8, u_ref = 0.04, density_ratio = 1.2;
@@ -39,6 +43,11 @@ struct TwoDiskParameters {
   UntilSettled until_settled = kDefaultUntilSettled;
   int trajectory_every = 50, checkpoint_every = 10000, fields_every = 0;
   Fidelity fidelity;
+  // Above this cell Reynolds number (re / deq) a point whose collision key was not given runs
+  // the recursive regularized operator instead of fidelity.collision (resolve_collision in
+  // two_disk_knobs.hpp): MRT diverged there beside a wall (docs/ACCURACY.md, "Stability map").
+  // 0: off, as a given collision key, or a job's stored identity, sets it.
+  double rr_above_cell_re = kRrAboveCellRe;
 };
 
 Scene two_disk_scene(const TwoDiskParameters& p);  // throws std::invalid_argument naming the knob

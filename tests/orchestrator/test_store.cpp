@@ -967,3 +967,18 @@ TEST(Sweep, AVerifyJobSharesTheSweepsReleaseKeysWhereverTheyAreWritten) {
     EXPECT_EQ(a, b);
   }
 }
+
+TEST(Sweep, APointAboveCellReynolds40RunsRrUnlessTheSweepNamesItsOperator) {
+  json d = {
+      {"settler_sweep", 1},        {"name", "ops"},          {"istar", 0.137}, {"re", {30, 1000}},
+      {"fidelity", {{"deq", 12}}}, {"verify", {{"deq", 16}}}};
+  auto jobs = sweep_from_json(d).jobs();
+  ASSERT_EQ(jobs.size(), 4u);
+  for (const auto& j : jobs) {
+    const bool high = j.re / j.deq > 40;
+    EXPECT_EQ(json::parse(j.params()).value("collision", ""), high ? "rr" : "mrt") << j.re;
+  }
+  d["fidelity"]["collision"] = "mrt";
+  for (const auto& j : sweep_from_json(d).jobs())
+    EXPECT_EQ(json::parse(j.params()).value("collision", ""), "mrt") << j.re << " " << j.deq;
+}

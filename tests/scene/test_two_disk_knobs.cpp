@@ -87,3 +87,38 @@ TEST(TwoDiskKnobs, AStoredKeyOutOfPlaceIsRefusedNamingIt) {
   id["frobnicate"] = 1;
   EXPECT_THROW(scene::from_identity(id), FieldError);
 }
+
+// The operator rule: a point that does not name its collision runs rr above Re / d_eq 40
+// (MRT diverged there, docs/ACCURACY.md), MRT below it; a named collision, a preset's keys
+// given beside it and a stored identity keep what they say.
+TEST(TwoDiskKnobs, APointThatDoesNotNameItsOperatorRunsRrAboveCellReynolds40) {
+  auto read = [](json fidelity, double re) {
+    scene::TwoDiskParameters p;
+    p.re = re;
+    scene::two_disk_fidelity_table().read(fidelity, "fidelity", p);
+    scene::resolve_collision(p);
+    return p.fidelity.collision;
+  };
+  using K = lattice::CollisionKind;
+  EXPECT_EQ(read({{"deq", 12}}, 1000), K::rr);  // Fig 16: cell Re 83
+  EXPECT_EQ(read({{"deq", 12}}, 480), K::mrt);  // 40 itself
+  EXPECT_EQ(read({{"deq", 12}}, 400), K::mrt);
+  EXPECT_EQ(read({{"preset", "fine"}}, 1000), K::rr);
+  EXPECT_EQ(read({{"preset", "fine"}}, 255), K::mrt);
+  EXPECT_EQ(read({{"preset", "standard"}}, 400), K::rr);  // d_eq 8: 50
+  EXPECT_EQ(read({{"deq", 12}, {"collision", "mrt"}}, 1000), K::mrt);
+  EXPECT_EQ(read({{"preset", "fine"}, {"collision", "trt"}}, 1000), K::trt);
+  // Spent once resolved: the job's identity names rr, and reads back as rr with no rule left.
+  scene::TwoDiskParameters p;
+  p.re = 1000, p.deq = 12;
+  scene::resolve_collision(p);
+  EXPECT_EQ(p.rr_above_cell_re, 0);
+  const auto back = scene::from_identity(scene::identity_of(p));
+  EXPECT_EQ(back.fidelity.collision, K::rr);
+  EXPECT_EQ(back.rr_above_cell_re, 0);
+  // A job stored with MRT at Re 1000 stays MRT.
+  p.fidelity.collision = K::mrt;
+  auto stored = scene::from_identity(scene::identity_of(p));
+  scene::resolve_collision(stored);
+  EXPECT_EQ(stored.fidelity.collision, K::mrt);
+}
