@@ -67,7 +67,7 @@ void add_two_disk(CLI::App* scene) {
       ->capture_default_str();
   two->callback([p, flags] {
     flags->apply(*p);
-    scene::resolve_collision(*p);
+    scene::resolve_low_viscosity(*p);
     const auto s = scene::two_disk_scene(*p);
     bool stop = false;
     for (const auto& f : scene::check_validity(s, physical_memory())) {

@@ -319,7 +319,7 @@ std::vector<JobSpec> Sweep::jobs() const {
           JobSpec s;
           static_cast<scene::TwoDiskParameters&>(s) = *fidelity;
           s.istar = i, s.re = r, s.theta0 = t, s.d2 = d;
-          scene::resolve_collision(s);
+          scene::resolve_low_viscosity(s);
           out.push_back(s);
         }
   }

@@ -99,7 +99,7 @@ std::vector<HardCase> hard_cases() {
                [](double d, std::int64_t n) {
                  P p = base(d, n);
                  p.istar = 0.137, p.re = 62 * d;
-                 scene::resolve_collision(p);
+                 scene::resolve_low_viscosity(p);
                  auto s = scene::two_disk_scene(p);
                  s.shape.ny = static_cast<int>(std::lround(8 * d));
                  const double half_diagonal =

@@ -21,9 +21,13 @@
 
 namespace settler::scene {
 
-// MRT's largest stable cell Reynolds number in the stability map, rounded down: 42 ran, 62
-// diverged (a Fig 16 pair beside a wall, d_eq 12, quadratic rule; bench/stability_map.py).
-inline constexpr double kRrAboveCellRe = 40;
+// Above this cell Reynolds number (Re / d_eq) a point that does not name them runs the recursive
+// regularized operator and the linear rule (resolve_low_viscosity, two_disk_knobs.hpp). MRT's
+// largest stable one in the stability map, rounded down: 42 ran, 62 diverged in the bulk of the
+// wake (a Fig 16 pair beside a wall, d_eq 12, quadratic; bench/stability_map.py). With rr the
+// quadratic rule then diverged at a rim in the paper's box (Fig 16 and the thin pair at Re 700,
+// step ~11 300 at d_eq 12) where the linear one ran both (docs/ACCURACY.md, "Stability map").
+inline constexpr double kLowViscosityCellRe = 40;
 
 struct TwoDiskParameters {
   double istar = 5.97e-3, re = 100, theta0 = 60, d2 = 2.82;  // d2 in d_eq
@@ -43,11 +47,11 @@ struct TwoDiskParameters {
   UntilSettled until_settled = kDefaultUntilSettled;
   int trajectory_every = 50, checkpoint_every = 10000, fields_every = 0;
   Fidelity fidelity;
-  // Above this cell Reynolds number (re / deq) a point whose collision key was not given runs
-  // the recursive regularized operator instead of fidelity.collision (resolve_collision in
-  // two_disk_knobs.hpp): MRT diverged there beside a wall (docs/ACCURACY.md, "Stability map").
-  // 0: off, as a given collision key, or a job's stored identity, sets it.
-  double rr_above_cell_re = kRrAboveCellRe;
+  // The low-viscosity rules, each spent once resolved (0) and turned off by its own key given
+  // (or by a job's stored identity, which names both): above these cell Reynolds numbers the
+  // operator becomes rr and the bounce-back rule linear.
+  double rr_above_cell_re = kLowViscosityCellRe;
+  double linear_above_cell_re = kLowViscosityCellRe;
 };
 
 Scene two_disk_scene(const TwoDiskParameters& p);  // throws std::invalid_argument naming the knob

@@ -79,9 +79,9 @@ const Section<P>& two_disk_fidelity_table() {
                   {"enum", fidelity_preset_names()},
                   {"description",
                    "A fidelity preset (settler scene presets, docs/ACCURACY.md): survey "
-                   "d_eq 6, standard 8, fine 12, finer 16, paper 31.88; all MRT (rr above "
-                   "Re / d_eq 40 unless collision is given), quadratic, u_ref 0.04; fine and "
-                   "finer store in half, the others in float; keys given beside it win."}};
+                   "d_eq 6, standard 8, fine 12, finer 16, paper 31.88; all MRT and quadratic "
+                   "(rr and linear above Re / d_eq 40, each unless given), u_ref 0.04; fine "
+                   "and finer store in half, the others in float; keys given beside it win."}};
             }})
         .not_identity()
         .number("deq", &P::deq, Range::between(4, 64), "Cells per equivalent diameter.")
@@ -95,7 +95,9 @@ const Section<P>& two_disk_fidelity_table() {
         [](auto& p) -> auto& { return p.fidelity.interpolation; });
     s.select("collision").fidelity_knob().after_read([](P& p) { p.rr_above_cell_re = 0; });
     s.select("precision").fidelity_knob();
-    s.select("interpolation").fidelity_knob().baseline("quadratic");
+    s.select("interpolation").fidelity_knob().baseline("quadratic").after_read([](P& p) {
+      p.linear_above_cell_re = 0;
+    });
     s.boolean(
          "mrt_magic_q", [](auto& p) -> auto& { return p.fidelity.mrt_magic_q; },
          "MRT: tie s_q to tau (by trt_magic's Lambda) so that walls sit mid-link at any tau")
@@ -188,7 +190,7 @@ json identity_of(const P& p) {
 
 P from_identity(const json& identity) {
   P p;
-  p.rr_above_cell_re = 0;  // an identity names the operator the job ran
+  p.rr_above_cell_re = p.linear_above_cell_re = 0;  // an identity names what the job ran
   for (const auto& q : identity_table().params())
     if (q.baseline && q.read) q.read(*q.baseline, "params." + q.key, p, {});
   identity_table().read(identity, "params", p);
@@ -202,10 +204,13 @@ std::vector<std::string> two_disk_fidelity_keys() {
   return out;
 }
 
-void resolve_collision(P& p) {
-  if (p.rr_above_cell_re > 0 && p.re / p.deq > p.rr_above_cell_re)
+void resolve_low_viscosity(P& p) {
+  const double cell_re = p.re / p.deq;
+  if (p.rr_above_cell_re > 0 && cell_re > p.rr_above_cell_re)
     p.fidelity.collision = lattice::CollisionKind::rr;
-  p.rr_above_cell_re = 0;
+  if (p.linear_above_cell_re > 0 && cell_re > p.linear_above_cell_re)
+    p.fidelity.interpolation = coupling::Interpolation::linear;
+  p.rr_above_cell_re = p.linear_above_cell_re = 0;
 }
 
 void apply_preset(const FidelityPreset& preset, P& p) {

@@ -46,10 +46,11 @@ double normalised(double v);
 // The identity keys tagged as fidelity: an identity without them names the point itself.
 std::vector<std::string> two_disk_fidelity_keys();
 
-// The operator of a point whose collision key was not given, once its re and deq are known:
-// rr above rr_above_cell_re, fidelity.collision below it; the rule is then spent (0). Called
-// where a point's parameters are complete: a sweep's jobs, `settler scene two-disk`.
-void resolve_collision(TwoDiskParameters& p);
+// The low-viscosity rules once a point's re and deq are known: above its rule's cell Reynolds
+// number a point that did not name them gets collision rr and interpolation linear, below it
+// what it has; the rules are then spent (0). Called where a point's parameters are complete: a
+// sweep's jobs, `settler scene two-disk`.
+void resolve_low_viscosity(TwoDiskParameters& p);
 
 // A preset on a two-disk point: its d_eq and u_ref, and its lattice keys (presets.hpp's
 // overlay). Keys given beside a preset are read after it and win.

@@ -968,7 +968,7 @@ TEST(Sweep, AVerifyJobSharesTheSweepsReleaseKeysWhereverTheyAreWritten) {
   }
 }
 
-TEST(Sweep, APointAboveCellReynolds40RunsRrUnlessTheSweepNamesItsOperator) {
+TEST(Sweep, APointAboveCellReynolds40RunsRrAndTheLinearRuleUnlessTheSweepNamesThem) {
   json d = {
       {"settler_sweep", 1},        {"name", "ops"},          {"istar", 0.137}, {"re", {30, 1000}},
       {"fidelity", {{"deq", 12}}}, {"verify", {{"deq", 16}}}};
@@ -976,7 +976,9 @@ TEST(Sweep, APointAboveCellReynolds40RunsRrUnlessTheSweepNamesItsOperator) {
   ASSERT_EQ(jobs.size(), 4u);
   for (const auto& j : jobs) {
     const bool high = j.re / j.deq > 40;
-    EXPECT_EQ(json::parse(j.params()).value("collision", ""), high ? "rr" : "mrt") << j.re;
+    const json id = json::parse(j.params());
+    EXPECT_EQ(id.value("collision", ""), high ? "rr" : "mrt") << j.re;
+    EXPECT_EQ(id.value("interpolation", "quadratic"), high ? "linear" : "quadratic") << j.re;
   }
   d["fidelity"]["collision"] = "mrt";
   for (const auto& j : sweep_from_json(d).jobs())

@@ -88,37 +88,46 @@ TEST(TwoDiskKnobs, AStoredKeyOutOfPlaceIsRefusedNamingIt) {
   EXPECT_THROW(scene::from_identity(id), FieldError);
 }
 
-// The operator rule: a point that does not name its collision runs rr above Re / d_eq 40
-// (MRT diverged there, docs/ACCURACY.md), MRT below it; a named collision, a preset's keys
-// given beside it and a stored identity keep what they say.
-TEST(TwoDiskKnobs, APointThatDoesNotNameItsOperatorRunsRrAboveCellReynolds40) {
+// The low-viscosity rules: a point that does not name its operator and rule runs rr with the
+// linear rule above Re / d_eq 40 (MRT, then rr with the quadratic rule, diverged there:
+// docs/ACCURACY.md), what it has below; a named key, a preset's key given beside it and a
+// stored identity keep what they say, each key for itself.
+TEST(TwoDiskKnobs, APointThatNamesNeitherRunsRrAndTheLinearRuleAboveCellReynolds40) {
+  using K = lattice::CollisionKind;
+  using I = coupling::Interpolation;
   auto read = [](json fidelity, double re) {
     scene::TwoDiskParameters p;
     p.re = re;
     scene::two_disk_fidelity_table().read(fidelity, "fidelity", p);
-    scene::resolve_collision(p);
-    return p.fidelity.collision;
+    scene::resolve_low_viscosity(p);
+    return std::make_pair(p.fidelity.collision, p.fidelity.interpolation);
   };
-  using K = lattice::CollisionKind;
-  EXPECT_EQ(read({{"deq", 12}}, 1000), K::rr);  // Fig 16: cell Re 83
-  EXPECT_EQ(read({{"deq", 12}}, 480), K::mrt);  // 40 itself
-  EXPECT_EQ(read({{"deq", 12}}, 400), K::mrt);
-  EXPECT_EQ(read({{"preset", "fine"}}, 1000), K::rr);
-  EXPECT_EQ(read({{"preset", "fine"}}, 255), K::mrt);
-  EXPECT_EQ(read({{"preset", "standard"}}, 400), K::rr);  // d_eq 8: 50
-  EXPECT_EQ(read({{"deq", 12}, {"collision", "mrt"}}, 1000), K::mrt);
-  EXPECT_EQ(read({{"preset", "fine"}, {"collision", "trt"}}, 1000), K::trt);
-  // Spent once resolved: the job's identity names rr, and reads back as rr with no rule left.
+  EXPECT_EQ(read({{"deq", 12}}, 1000), std::make_pair(K::rr, I::linear));     // Fig 16: 83
+  EXPECT_EQ(read({{"deq", 12}}, 480), std::make_pair(K::mrt, I::quadratic));  // 40 itself
+  EXPECT_EQ(read({{"deq", 12}}, 400), std::make_pair(K::mrt, I::quadratic));
+  EXPECT_EQ(read({{"preset", "fine"}}, 1000), std::make_pair(K::rr, I::linear));
+  EXPECT_EQ(read({{"preset", "fine"}}, 255), std::make_pair(K::mrt, I::quadratic));
+  EXPECT_EQ(read({{"preset", "standard"}}, 400), std::make_pair(K::rr, I::linear));  // 50
+  EXPECT_EQ(read({{"deq", 12}, {"collision", "mrt"}}, 1000), std::make_pair(K::mrt, I::linear));
+  EXPECT_EQ(read({{"deq", 12}, {"interpolation", "quadratic"}}, 1000),
+            std::make_pair(K::rr, I::quadratic));
+  EXPECT_EQ(read({{"preset", "fine"}, {"collision", "trt"}, {"interpolation", "simple"}}, 1000),
+            std::make_pair(K::trt, I::simple));
+  // Spent once resolved: the job's identity names rr and linear, and reads back so.
   scene::TwoDiskParameters p;
   p.re = 1000, p.deq = 12;
-  scene::resolve_collision(p);
+  scene::resolve_low_viscosity(p);
   EXPECT_EQ(p.rr_above_cell_re, 0);
+  EXPECT_EQ(p.linear_above_cell_re, 0);
   const auto back = scene::from_identity(scene::identity_of(p));
   EXPECT_EQ(back.fidelity.collision, K::rr);
-  EXPECT_EQ(back.rr_above_cell_re, 0);
-  // A job stored with MRT at Re 1000 stays MRT.
-  p.fidelity.collision = K::mrt;
+  EXPECT_EQ(back.fidelity.interpolation, I::linear);
+  EXPECT_EQ(back.rr_above_cell_re + back.linear_above_cell_re, 0);
+  // A job stored with MRT and the quadratic rule at Re 1000 (its identity leaves the quadratic
+  // rule out: the baseline) stays so.
+  p.fidelity.collision = K::mrt, p.fidelity.interpolation = I::quadratic;
   auto stored = scene::from_identity(scene::identity_of(p));
-  scene::resolve_collision(stored);
+  scene::resolve_low_viscosity(stored);
   EXPECT_EQ(stored.fidelity.collision, K::mrt);
+  EXPECT_EQ(stored.fidelity.interpolation, I::quadratic);
 }
