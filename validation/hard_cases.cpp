@@ -44,6 +44,25 @@ scene::Scene two_disk(double deq, std::int64_t steps,
   return scene::two_disk_scene(p);
 }
 
+// The stability map's case (docs/ACCURACY.md, issue 37) at cell Re 62, where MRT diverged at
+// d_eq 12 in the bulk of the wake: the Fig 16 pair beside the x_lo wall, rims ~0.5 d_eq from it,
+// in a periodic section 8 d_eq tall; the operator and rule a point that names none gets.
+scene::Scene wall_pair(double d, std::int64_t n) {
+  auto p = base(d, n);
+  p.istar = 0.137, p.re = 62 * d;
+  scene::resolve_low_viscosity(p);
+  auto s = scene::two_disk_scene(p);
+  s.shape.ny = static_cast<int>(std::lround(8 * d));
+  const double half_diagonal = 0.5 * std::hypot(s.bodies[0].diameter, s.bodies[0].length);
+  const double y0 = s.bodies[1].initial.position.y();  // the leading disk's
+  for (auto& b : s.bodies) {
+    b.initial.position.x() = 0.5 * d + half_diagonal;
+    b.initial.position.y() += 0.3 * s.shape.ny - y0;
+  }
+  s.name += " (beside a wall)";
+  return s;
+}
+
 }  // namespace
 
 std::vector<HardCase> hard_cases() {
@@ -92,26 +111,8 @@ std::vector<HardCase> hard_cases() {
                  s.name += " (onto a wall)";
                  return s;
                }});
-  // The stability map's case (docs/ACCURACY.md, issue 37) at cell Re 62, where MRT diverged at
-  // d_eq 12 in the bulk of the wake: the Fig 16 pair beside the x_lo wall, rims ~0.5 d_eq from
-  // it, in a periodic section 8 d_eq tall; the operator as a point that names none gets (rr).
-  c.push_back({"wall-pair", "Fig 16 pair beside a side wall, Re / d_eq 62, 8 d_eq section",
-               [](double d, std::int64_t n) {
-                 P p = base(d, n);
-                 p.istar = 0.137, p.re = 62 * d;
-                 scene::resolve_low_viscosity(p);
-                 auto s = scene::two_disk_scene(p);
-                 s.shape.ny = static_cast<int>(std::lround(8 * d));
-                 const double half_diagonal =
-                     0.5 * std::hypot(s.bodies[0].diameter, s.bodies[0].length);
-                 const double y0 = s.bodies[1].initial.position.y();
-                 for (auto& b : s.bodies) {
-                   b.initial.position.x() = 0.5 * d + half_diagonal;
-                   b.initial.position.y() += 0.3 * s.shape.ny - y0;
-                 }
-                 s.name += " (beside a wall)";
-                 return s;
-               }});
+  c.push_back(
+      {"wall-pair", "Fig 16 pair beside a side wall, Re / d_eq 62, 8 d_eq section", wall_pair});
   // The paper's own thin disks (Figures 7 and 8: I* 5.97e-3, AR 0.1, Re 255).
   auto paper = [](P& p) { p.istar = 5.97e-3, p.re = 255; };
   c.push_back({"thinnest", "AR 0.1 (I* 5.97e-3, Re 255): 0.19 d_eq thick",
