@@ -160,6 +160,26 @@ TEST(Cli, SceneTwoDiskPrintsAReadableSceneOrNamesTheKnob) {
             0);
 }
 
+// Issue 37: Fig 16 with the fine preset and no --u-ref gets rr and the linear rule (Re / d_eq
+// 83, above the low-viscosity rules' 40), a named --collision or --interpolation keeps its
+// value, and below 40 the preset's MRT and quadratic rule stand.
+TEST(Cli, SceneTwoDiskChoosesRrAndTheLinearRuleAboveCellReynolds40UnlessNamed) {
+  const std::string fig16 = "scene two-disk --istar 1.37e-1 --re 1000 --theta0 60 --d2 2.82 ";
+  const auto fine = run_cli(fig16 + "--preset fine --steps 25000 --settle-cap 1");
+  ASSERT_EQ(fine.code, 0) << fine.output;
+  EXPECT_TRUE(contains(fine.output, "\"collision\": \"rr\"")) << fine.output.substr(0, 3000);
+  EXPECT_TRUE(contains(fine.output, "\"interpolation\": \"linear\""));
+  const auto named = run_cli(fig16 + "--preset fine --collision mrt --interpolation quadratic");
+  ASSERT_EQ(named.code, 0) << named.output;
+  EXPECT_TRUE(contains(named.output, "\"collision\": \"mrt\""));
+  EXPECT_TRUE(contains(named.output, "\"interpolation\": \"quadratic\""));
+  const auto low =
+      run_cli("scene two-disk --istar 1.37e-1 --re 400 --theta0 60 --d2 2.82 --preset fine");
+  ASSERT_EQ(low.code, 0) << low.output;
+  EXPECT_TRUE(contains(low.output, "\"collision\": \"mrt\""));
+  EXPECT_TRUE(contains(low.output, "\"interpolation\": \"quadratic\""));
+}
+
 // Issue 16: `settler scene presets` costs each preset's job from the builder's own scene: its
 // updates are its cells x steps, and its minutes the updates at the MLUPS and threads asked for.
 TEST(Cli, ScenePresetsCostEachJobFromItsCellsStepsAndSpeed) {
