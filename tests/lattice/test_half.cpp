@@ -172,10 +172,11 @@ TEST(Half, TheSweepsConversionsGiveTheScalarBitsOnEveryTarget) {
 namespace {
 
 template <class T>
-std::vector<double> shear_wave(int steps, std::uint64_t* hash = nullptr) {
+std::vector<double> shear_wave(int steps, std::uint64_t* hash = nullptr,
+                               CollisionKind kind = CollisionKind::mrt) {
   FluidConfig c;
   c.shape = {21, 10, 7};
-  c.collision.kind = CollisionKind::mrt;
+  c.collision.kind = kind;
   c.collision.tau = 0.56;
   c.force_field = true;
   for (int f : {2, 3}) c.boundaries.faces[std::size_t(f)].kind = FaceKind::wall;
@@ -213,6 +214,17 @@ TEST(Half, AHalfLatticeFollowsAFloatOneWithinTheFormatsRounding) {
   std::printf("largest moment difference from float after 30 steps: %.3g\n", es);
   EXPECT_LT(es, 2e-4);
   EXPECT_GT(es, 1e-7);  // and the storage really is 16 bits
+}
+
+// The same for the recursive regularized operator (issue 37), which writes every population
+// afresh from its moments instead of adding a change: half still follows float to its rounding.
+TEST(Half, AHalfLatticeUnderRrFollowsAFloatOneWithinTheFormatsRounding) {
+  const auto f = shear_wave<float>(30, nullptr, CollisionKind::rr);
+  const auto s = shear_wave<Fp16s>(30, nullptr, CollisionKind::rr);
+  double es = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) es = std::max(es, std::abs(s[i] - f[i]));
+  EXPECT_LT(es, 2e-4);
+  EXPECT_GT(es, 1e-7);
 }
 
 TEST(Half, EveryTargetStepsAHalfLatticeToTheSameBits) {
