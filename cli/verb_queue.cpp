@@ -204,7 +204,7 @@ void add_diagram(CLI::App& app) {
       return;
     }
     const json reference = *compare == "paper" ? orch::paper_reference() : read_document(*compare);
-    json rows;
+    std::vector<orch::ResultRow> rows;
     if (!results->empty()) {
       if (!campaign->empty()) throw CLI::ValidationError("--campaign", "not with --results");
       rows = orch::results_from_export(*results);
@@ -275,8 +275,9 @@ void add_export(CLI::App& app) {
   c->add_option("--out", *out, "File to write (default: standard output)");
   c->callback([=] {
     auto store = open_store(*state, false);
-    const json r = store->results(*campaign);
-    const std::string text = *format == "json" ? r.dump(2) + "\n" : orch::results_csv(r);
+    const auto r = store->results(*campaign);
+    const std::string text =
+        *format == "json" ? orch::to_json(r).dump(2) + "\n" : orch::results_csv(r);
     if (out->empty()) {
       std::fputs(text.c_str(), stdout);
       return;
@@ -334,11 +335,11 @@ void add_refine(CLI::App& app) {
 }
 
 // A stored result's labels as one line: "pattern 3 (0.60), multiple".
-std::string labels_text(const json& pattern, const json& regime, const json& confidence) {
-  return fmt::format(
-      "pattern {}{}, {}", pattern.is_number() ? pattern.dump() : analysis::kUnclassified,
-      confidence.is_number() ? fmt::format(" ({:.2f})", confidence.get<double>()) : "",
-      regime.is_string() ? regime.get<std::string>() : "?");
+std::string labels_text(analysis::Pattern pattern, const analysis::ContactLabel& regime,
+                        std::optional<double> confidence) {
+  return fmt::format("pattern {}{}, {}", pattern.text(),
+                     confidence ? fmt::format(" ({:.2f})", *confidence) : "",
+                     analysis::text_of(regime));
 }
 
 void add_reclassify(CLI::App& app) {
@@ -361,28 +362,31 @@ void add_reclassify(CLI::App& app) {
     std::vector<std::string> moved;
     int considered = 0, unreadable = 0;
     for (const auto& r : store->results(*campaign)) {
-      if (r["status"] != name_of(orch::JobState::done)) continue;  // only finished runs have labels
-      if (!*all && r["classifier_version"].get<int>() >= analysis::kClassifierVersion) continue;
+      if (!r.finished()) continue;  // only finished runs have labels
+      if (!*all && r.classifier_version >= analysis::kClassifierVersion) continue;
       ++considered;
-      const fs::path dir = orch::job_directory(*state, r["key"].get<std::string>());
+      const fs::path dir = orch::job_directory(*state, r.key);
       json cls;
       try {
         cls = run::classify_directory(dir, 0);
       } catch (const std::exception& e) {
         ++unreadable;
-        std::fprintf(stderr, "job %lld: left as it is: %s\n",
-                     static_cast<long long>(r["job"].get<std::int64_t>()), e.what());
+        std::fprintf(stderr, "job %lld: left as it is: %s\n", static_cast<long long>(r.job),
+                     e.what());
         continue;
       }
-      const std::string before =
-          labels_text(r["pattern"], r["contact_regime"], r["pattern_confidence"]);
-      const std::string after = labels_text(cls["pattern"], cls["contact_regime"],
-                                            cls["confidence"].value("pattern", json()));
-      if (r["pattern"] != cls["pattern"] || r["contact_regime"] != cls["contact_regime"])
-        moved.push_back(fmt::format("job {} (I* {}, Re {}): {} -> {}", r["job"].get<std::int64_t>(),
-                                    r["istar"].get<double>(), r["re"].get<double>(), before,
-                                    after));
-      changes.push_back({r["job"].get<std::int64_t>(), std::move(cls)});
+      const auto pattern = analysis::pattern_from_json(cls["pattern"]);
+      const auto regime = analysis::contact_from_json(cls["contact_regime"]);
+      const std::string before = labels_text(r.pattern, r.contact_regime, r.pattern_confidence);
+      const std::string after =
+          labels_text(pattern, regime,
+                      cls["confidence"].value("pattern", json()).is_number()
+                          ? std::optional<double>(cls["confidence"]["pattern"])
+                          : std::nullopt);
+      if (r.pattern != pattern || r.contact_regime != regime)
+        moved.push_back(
+            fmt::format("job {} (I* {}, Re {}): {} -> {}", r.job, r.istar, r.re, before, after));
+      changes.push_back({r.job, std::move(cls)});
     }
     store->relabel(changes);
     std::printf(

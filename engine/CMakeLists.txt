@@ -23,6 +23,7 @@ add_library(settler_engine
   contact/interaction_law.cpp
   coupling/body_coupling.cpp
   analysis/classifier.cpp
+  analysis/labels.cpp
   analysis/features.cpp
   analysis/flow_coefficients.cpp
   analysis/growth_rate.cpp

@@ -35,6 +35,7 @@ add_library(settler_orchestrator
   refine.cpp
   report.cpp
   resolution.cpp
+  result_row.cpp
   slurm_executor.cpp
   sqlite.cpp
   store.cpp

@@ -51,29 +51,30 @@ struct Tally {
   }
 };
 
-double number_or(const json& v, double fallback) {
-  return v.is_number() ? v.get<double>() : fallback;
+std::string deq_of(const ResultRow& row) {
+  const auto d = row.deq();
+  return d ? fmt::format("{:g}", *d) : std::string("unknown");
 }
 
-std::string deq_of(const json& row) {
-  if (row.contains("params") && row["params"].is_object() && row["params"].contains("deq"))
-    return fmt::format("{:g}", row["params"]["deq"].get<double>());
-  if (row.contains("deq") && row["deq"].is_number())
-    return fmt::format("{:g}", row["deq"].get<double>());
-  return "unknown";
+// A row's job and key as the comparison names them (null: an export without them).
+json row_job(const ResultRow& r) {
+  return r.job > 0 ? json(r.job) : json(nullptr);
+}
+json row_key(const ResultRow& r) {
+  return r.key.empty() ? json(nullptr) : json(r.key);
 }
 
 // A job key (the same scene and fidelity) run more than once, in one store or in several
 // exports, counts once: its last row, so a point rerun after a fix is scored on the rerun.
-json last_row_of_each_key(const json& all_results, int& superseded) {
+std::vector<ResultRow> last_row_of_each_key(const std::vector<ResultRow>& all_results,
+                                            int& superseded) {
   std::map<std::string, std::size_t> last_of_key;
   for (std::size_t i = 0; i < all_results.size(); ++i)
-    if (all_results[i].value("key", json()).is_string())
-      last_of_key[all_results[i]["key"].get<std::string>()] = i;
-  json results = json::array();
+    if (!all_results[i].key.empty()) last_of_key[all_results[i].key] = i;
+  std::vector<ResultRow> results;
   for (std::size_t i = 0; i < all_results.size(); ++i) {
-    const json& r = all_results[i];
-    if (r.value("key", json()).is_string() && last_of_key[r["key"].get<std::string>()] != i) {
+    const ResultRow& r = all_results[i];
+    if (!r.key.empty() && last_of_key[r.key] != i) {
       ++superseded;
       continue;
     }
@@ -89,16 +90,16 @@ struct Score {
 };
 
 // A finished row inside the entry: its labels, confidences and whether each agrees (counted).
-json scored_match(const json& e, const json& r, double re, const CompareOptions& o, Score& score) {
-  const json pattern = r.value("pattern", json(analysis::kUnclassified));
-  const json regime = r.value("contact_regime", json(analysis::kUnclassified));
-  const double pc = number_or(r.value("pattern_confidence", json()), 0);
-  const double cc = number_or(r.value("contact_confidence", json()), 0);
-  json m = {{"job", r.value("job", json())},
-            {"key", r.value("key", json())},
+json scored_match(const json& e, const ResultRow& r, double re, const CompareOptions& o,
+                  Score& score) {
+  const json pattern = analysis::to_json(r.pattern);
+  const json regime = analysis::to_json(r.contact_regime);
+  const double pc = r.pattern_confidence.value_or(0), cc = r.contact_confidence.value_or(0);
+  json m = {{"job", row_job(r)},
+            {"key", row_key(r)},
             {"deq", deq_of(r)},
             {"re_measured", re},
-            {"re_on_target", r.value("re_on_target", json())},
+            {"re_on_target", r.re_on_target ? json(*r.re_on_target) : json(nullptr)},
             {"pattern", pattern},
             {"contact_regime", regime},
             {"pattern_confidence", pc},
@@ -123,7 +124,8 @@ json scored_match(const json& e, const json& r, double re, const CompareOptions&
 
 // One reference entry against the rows: the finished ones inside it, scored, and the
 // unfinished ones (diverged, failed, cancelled) whose target lies inside it.
-json compare_entry(const json& e, const json& results, const CompareOptions& o, Score& score) {
+json compare_entry(const json& e, const std::vector<ResultRow>& results, const CompareOptions& o,
+                   Score& score) {
   const double istar = e.at("istar");
   const auto theta = e.at("theta0");
   const bool point = e.at("kind") == "point";
@@ -133,29 +135,26 @@ json compare_entry(const json& e, const json& results, const CompareOptions& o, 
                  : re >= e.at("re_from").get<double>() && re <= e.at("re_to").get<double>();
   };
   for (const auto& r : results) {
-    const double ri = number_or(r.value("istar", json()), -1),
-                 th = number_or(r.value("theta0", json()), 60);
-    if (ri <= 0 || std::abs(ri / istar - 1) > o.istar_tolerance) continue;
-    if (th < theta.at(0).get<double>() - 1e-9 || th > theta.at(1).get<double>() + 1e-9) continue;
-    const std::string status = r.value("status", "");
-    if (status != name_of(JobState::done)) {
-      if (status != name_of(JobState::diverged) && status != name_of(JobState::failed) &&
-          status != name_of(JobState::cancelled))
+    if (r.istar <= 0 || std::abs(r.istar / istar - 1) > o.istar_tolerance) continue;
+    if (r.theta0 < theta.at(0).get<double>() - 1e-9 || r.theta0 > theta.at(1).get<double>() + 1e-9)
+      continue;
+    if (!r.finished()) {
+      if (r.status != JobState::diverged && r.status != JobState::failed &&
+          r.status != JobState::cancelled)
         continue;  // queued or running: neither a result nor a failure yet
       // Not compared, but listed by its target Re, so that an entry whose runs all diverged
       // does not read as one nobody tried.
-      const double target = number_or(r.value("re", json()), -1);
-      if (target > 0 && inside(target))
-        unfinished.push_back({{"job", r.value("job", json())},
-                              {"key", r.value("key", json())},
+      if (r.re > 0 && inside(r.re))
+        unfinished.push_back({{"job", row_job(r)},
+                              {"key", row_key(r)},
                               {"deq", deq_of(r)},
-                              {"status", status},
-                              {"steps", r.value("steps", json())},
-                              {"re_target", target}});
+                              {"status", name_of(r.status)},
+                              {"steps", r.steps ? json(*r.steps) : json(nullptr)},
+                              {"re_target", r.re}});
       continue;
     }
-    if (!r.contains("re_measured") || !r["re_measured"].is_number()) continue;
-    const double re = r["re_measured"];
+    if (!r.re_measured) continue;
+    const double re = *r.re_measured;
     if (inside(re)) matches.push_back(scored_match(e, r, re, o, score));
   }
   json out = {{"id", e["id"]},
@@ -176,10 +175,10 @@ json compare_entry(const json& e, const json& results, const CompareOptions& o, 
 
 }  // namespace
 
-json compare_with_reference(const json& reference, const json& all_results,
+json compare_with_reference(const json& reference, const std::vector<ResultRow>& all_results,
                             const CompareOptions& o) {
   int superseded = 0;
-  const json results = last_row_of_each_key(all_results, superseded);
+  const auto results = last_row_of_each_key(all_results, superseded);
   Score score;
   json entries = json::array();
   int matched_entries = 0, unfinished_only = 0;
@@ -329,7 +328,9 @@ json rows_from_csv(const fs::path& p) {
         row[k] = nullptr;
         continue;
       }
-      if (k == "status" || k == "contact_regime" || k == "key" ||
+      // Text however it reads (a commit or a hash may be all digits).
+      if (k == "status" || k == "contact_regime" || k == "key" || k == "commit" ||
+          k == "scene_hash" || k == "resolution" ||
           (k == "pattern" && f[i] == analysis::kUnclassified)) {
         row[k] = f[i];
         continue;
@@ -361,12 +362,22 @@ json rows_from_file(const fs::path& p) {
   return j;
 }
 
+// The file's rows as result rows; a row that is not one is refused, naming the file and field.
+std::vector<ResultRow> result_rows_of(const json& rows, const fs::path& p) {
+  try {
+    return result_rows_from_json(rows, "results");
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(p.string() + ": " + e.what());
+  }
+}
+
 }  // namespace
 
-json results_from_export(const fs::path& path) {
-  if (!fs::is_directory(path)) return rows_from_file(path);
+std::vector<ResultRow> results_from_export(const fs::path& path) {
+  if (!fs::is_directory(path)) return result_rows_of(rows_from_file(path), path);
   // A folder: its JSON exports, or its CSV ones if it has none (both would count rows twice).
-  json rows = json::array();
+  // Other JSON files there (benchmark figures beside the results) are not exports: left out.
+  std::vector<ResultRow> rows;
   std::vector<fs::path> files;
   for (const char* ext : {".json", ".csv"}) {
     for (const auto& f : fs::directory_iterator(path))
@@ -375,8 +386,17 @@ json results_from_export(const fs::path& path) {
   }
   if (files.empty()) throw std::runtime_error(path.string() + ": no *.json or *.csv export in it");
   std::sort(files.begin(), files.end());
-  for (const auto& f : files)
-    for (auto& r : rows_from_file(f)) rows.push_back(std::move(r));
+  for (const auto& f : files) {
+    json j;
+    try {
+      j = rows_from_file(f);
+    } catch (const std::runtime_error&) {
+      if (f.extension() == ".csv") throw;
+      continue;  // a JSON document that is not an array of rows: not an export
+    }
+    if (!j.empty() && !looks_like_result_row(j[0])) continue;
+    for (auto& r : result_rows_of(j, f)) rows.push_back(std::move(r));
+  }
   return rows;
 }
 

@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/classifier.hpp"
+#include "result_row.hpp"
 
 namespace settler::orchestrator {
 
@@ -34,14 +35,16 @@ struct CompareOptions {
 
 // results: rows as Store::results() or `settler export --format json` give them.
 nlohmann::json compare_with_reference(const nlohmann::json& reference,
-                                      const nlohmann::json& results,
+                                      const std::vector<ResultRow>& results,
                                       const CompareOptions& options = {});
 // matched_only: leave out the entries no job matches, finished or not (counted in one line
 // instead).
 std::string comparison_text(const nlohmann::json& comparison, bool matched_only = false);
 
 // Result rows from an export: a JSON file (settler export --format json), a CSV file (settler
-// export), or a folder: every *.json and *.csv in it. Throws std::runtime_error naming the file.
-nlohmann::json results_from_export(const std::filesystem::path& path);
+// export), or a folder: every *.json export in it (other JSON documents, such as benchmark
+// figures, left out), else every *.csv. Throws std::runtime_error naming the file (and the
+// field, for a row that is not a result row).
+std::vector<ResultRow> results_from_export(const std::filesystem::path& path);
 
 }  // namespace settler::orchestrator

@@ -85,31 +85,23 @@ class LabelModels {
   std::map<std::string, Eigen::Vector3d> beta_;
 };
 
-std::string label_text(const json& v) {
-  return v.is_string() ? v.get<std::string>() : v.dump();
-}
-
-double confidence_of(const json& r, const char* key) {
-  const json c = r.value(key, json());
-  return c.is_number() ? c.get<double>() : 1.0;
-}
-
 }  // namespace
 
-std::vector<Proposal> propose_refinement(const json& results) {
+std::vector<Proposal> propose_refinement(const std::vector<ResultRow>& results) {
   using Plane = std::pair<double, double>;           // (theta0, d2)
   std::map<Plane, std::vector<Labelled>> panels[2];  // patterns, contact regimes
   std::set<std::tuple<double, double, double, double>> present;
   for (const auto& r : results) {
-    const double i = r.at("istar"), re = r.at("re"), t = r.at("theta0"), d = r.at("d2");
+    const double i = r.istar, re = r.re, t = r.theta0, d = r.d2;
     present.insert({i, re, t, d});
-    if (r.value("status", "") != name_of(JobState::done)) continue;
-    const std::string p = label_text(r.value("pattern", json(analysis::kUnclassified)));
-    const std::string c = r.value("contact_regime", analysis::kUnclassified);
-    if (p != analysis::kUnclassified)
-      panels[0][{t, d}].push_back({i, re, "pattern " + p, confidence_of(r, "pattern_confidence")});
-    if (c != analysis::kUnclassified)
-      panels[1][{t, d}].push_back({i, re, "contact " + c, confidence_of(r, "contact_confidence")});
+    if (!r.finished()) continue;
+    // A label without a confidence (an old export) counts as sure.
+    if (r.pattern.classified())
+      panels[0][{t, d}].push_back(
+          {i, re, "pattern " + r.pattern.text(), r.pattern_confidence.value_or(1.0)});
+    if (r.contact_regime)
+      panels[1][{t, d}].push_back({i, re, "contact " + analysis::text_of(r.contact_regime),
+                                   r.contact_confidence.value_or(1.0)});
   }
   // One proposal per point: its highest uncertainty over the panels, every reason kept.
   std::map<std::tuple<double, double, double, double>, Proposal> by_point;

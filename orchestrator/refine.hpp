@@ -17,6 +17,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "result_row.hpp"
+
 namespace settler::orchestrator {
 
 struct Proposal {
@@ -28,7 +30,7 @@ struct Proposal {
 // results: Store::results() rows (istar, re, theta0, d2, status, pattern, contact_regime,
 // pattern_confidence, contact_confidence). Unfinished results take no part, unclassified
 // labels none in their panel; points already present are not proposed. Most uncertain first.
-std::vector<Proposal> propose_refinement(const nlohmann::json& results);
+std::vector<Proposal> propose_refinement(const std::vector<ResultRow>& results);
 
 // A sweep document (schema/sweep.schema.json) that queues the proposals, with the fidelity and
 // run settings of the campaign's own sweep.

@@ -209,33 +209,23 @@ std::string status_table(const json& s) {
   return out;
 }
 
-namespace {
-
-std::string text_or_empty(const json& v) {
-  return v.is_string() ? csv_field(v.get<std::string>()) : std::string();
-}
-
-}  // namespace
-
-std::string results_csv(const json& results) {
+std::string results_csv(const std::vector<ResultRow>& results) {
   std::string out =
       "job,key,istar,re,theta0,d2,status,re_measured,pattern,contact_regime,pattern_confidence,"
       "contact_confidence,steps,seconds,re_on_target,deq,resolution,commit,scene_hash,"
       "classifier_version,rebuildable\n";
-  auto num = [](const json& v) { return v.is_null() ? std::string() : v.dump(); };
+  // A value as the JSON export writes it; empty where the row has none.
+  auto num = [](const auto& v) { return v ? json(*v).dump() : std::string(); };
+  auto text = [](const std::optional<std::string>& v) { return v ? csv_field(*v) : std::string(); };
   for (const auto& r : results)
     out += fmt::format(
-        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r["job"].get<long>(),
-        r["key"].get<std::string>(), r["istar"].dump(), r["re"].dump(), r["theta0"].dump(),
-        r["d2"].dump(), csv_field(r["status"].get<std::string>()), num(r["re_measured"]),
-        r["pattern"].is_string() ? r["pattern"].get<std::string>() : r["pattern"].dump(),
-        csv_field(r["contact_regime"].get<std::string>()), num(r["pattern_confidence"]),
-        num(r["contact_confidence"]), num(r["steps"]), num(r["seconds"]),
-        r.value("re_on_target", json()).is_null() ? std::string() : r["re_on_target"].dump(),
-        num(r.value("params", json::object()).value("deq", json())),
-        r.contains("resolution") ? r["resolution"]["state"].get<std::string>() : std::string(),
-        text_or_empty(r.value("commit", json())), text_or_empty(r.value("scene_hash", json())),
-        num(r.value("classifier_version", json())), num(r.value("rebuildable", json())));
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.job, r.key,
+        json(r.istar).dump(), json(r.re).dump(), json(r.theta0).dump(), json(r.d2).dump(),
+        csv_field(name_of(r.status)), num(r.re_measured), r.pattern.text(),
+        csv_field(analysis::text_of(r.contact_regime)), num(r.pattern_confidence),
+        num(r.contact_confidence), num(r.steps), num(r.seconds), num(r.re_on_target), num(r.deq()),
+        r.resolution ? std::string(name_of(r.resolution->state)) : std::string(), text(r.commit),
+        text(r.scene_hash), r.classifier_version, num(r.rebuildable));
   return out;
 }
 
@@ -244,13 +234,10 @@ std::string diagram_text(Store& store, const std::string& campaign) {
   std::map<std::int64_t, std::string> label;
   for (const auto& r : store.results(campaign)) {
     // The regime's initial (E, M, S, N), '?' for none decided.
-    const auto regime =
-        enum_names(analysis::ContactRegime{}).find(r["contact_regime"].get<std::string>());
-    const char c = regime ? char(std::toupper(name_of(*regime)[0])) : '?';
-    const std::string p = r["pattern"].is_number() ? r["pattern"].dump() : "?";
-    label[r["job"].get<std::int64_t>()] = r["status"] == name_of(JobState::diverged)
-                                              ? "x"
-                                              : fmt::format("{} {}", p, std::string(1, c));
+    const char c = r.contact_regime ? char(std::toupper(name_of(*r.contact_regime)[0])) : '?';
+    const std::string p = r.pattern.classified() ? r.pattern.text() : "?";
+    label[r.job] =
+        r.status == JobState::diverged ? "x" : fmt::format("{} {}", p, std::string(1, c));
   }
   std::map<std::pair<double, double>, std::map<std::pair<double, double>, std::string>> planes;
   for (const auto& j : store.jobs(campaign)) {

@@ -17,7 +17,7 @@ namespace settler::orchestrator {
 nlohmann::json status(Store& store, const std::filesystem::path& state, int cores);
 std::string status_table(const nlohmann::json& status);
 
-std::string results_csv(const nlohmann::json& results);
+std::string results_csv(const std::vector<ResultRow>& results);
 
 // The phase diagram as text, one grid per (theta0, d2): I* down, Re across, each cell the
 // pattern and contact regime of a finished job ("3/multiple" as "3 M"), or its state ("." queued,

@@ -1,6 +1,5 @@
 // The resolution check (see resolution.hpp).
 #include "resolution.hpp"
-#include "analysis/classifier.hpp"
 #include "scene/two_disk_knobs.hpp"
 
 #include <algorithm>
@@ -22,15 +21,15 @@ std::string point_of(json params) {
 }
 
 // Whether two labels agree; null where either is missing.
-json agree(const json& a, const json& b) {
-  auto labelled = [](const json& v) { return !(v.is_string() && v == analysis::kUnclassified); };
-  if (!labelled(a) || !labelled(b)) return nullptr;
+template <class L>
+std::optional<bool> agree(const L& a, const L& b, bool labelled_a, bool labelled_b) {
+  if (!labelled_a || !labelled_b) return std::nullopt;
   return a == b;
 }
 
 }  // namespace
 
-void add_resolution_checks(json& rows, const std::vector<JobRow>& jobs) {
+void add_resolution_checks(std::vector<ResultRow>& rows, const std::vector<JobRow>& jobs) {
   struct Member {
     double deq;
     std::int64_t job;
@@ -40,37 +39,37 @@ void add_resolution_checks(json& rows, const std::vector<JobRow>& jobs) {
     const json p = json::parse(j.params);
     points[point_of(p)].push_back({p.value("deq", 0.0), j.id});
   }
-  std::map<std::int64_t, const json*> by_job;
-  for (const auto& r : rows) by_job[r["job"].get<std::int64_t>()] = &r;
-  std::map<std::int64_t, json> checks;
+  std::map<std::int64_t, const ResultRow*> by_job;
+  for (const auto& r : rows) by_job[r.job] = &r;
+  std::map<std::int64_t, ResolutionCheck> checks;
+  using State = ResolutionCheck::State;
   for (auto& [_, members] : points) {
     std::sort(members.begin(), members.end(),
               [](const Member& a, const Member& b) { return a.deq < b.deq; });
     if (members.size() < 2 || members.front().deq == members.back().deq) continue;
     const Member &coarse = members.front(), &fine = members.back();
-    json c = {{"deq", {coarse.deq, fine.deq}},
-              {"jobs", {coarse.job, fine.job}},
-              {"pattern", nullptr},
-              {"contact_regime", nullptr}};
+    ResolutionCheck c;
+    c.deq = {coarse.deq, fine.deq};
+    c.jobs = {coarse.job, fine.job};
     const auto a = by_job.find(coarse.job), b = by_job.find(fine.job);
     if (a == by_job.end() || b == by_job.end()) {
-      c["state"] = "pending";
-    } else if ((*a->second)["status"] != name_of(JobState::done) ||
-               (*b->second)["status"] != name_of(JobState::done)) {
-      c["state"] = "not_comparable";
+      c.state = State::pending;
+    } else if (!a->second->finished() || !b->second->finished()) {
+      c.state = State::not_comparable;
     } else {
-      c["pattern"] = agree((*a->second)["pattern"], (*b->second)["pattern"]);
-      c["contact_regime"] = agree((*a->second)["contact_regime"], (*b->second)["contact_regime"]);
-      const bool any = !c["pattern"].is_null() || !c["contact_regime"].is_null();
-      const bool differ = c["pattern"] == false || c["contact_regime"] == false;
-      c["state"] = !any ? "not_comparable" : differ ? "unstable" : "stable";
+      const ResultRow &x = *a->second, &y = *b->second;
+      c.pattern = agree(x.pattern, y.pattern, x.pattern.classified(), y.pattern.classified());
+      c.contact_regime = agree(x.contact_regime, y.contact_regime, x.contact_regime.has_value(),
+                               y.contact_regime.has_value());
+      const bool any = c.pattern || c.contact_regime;
+      const bool differ = c.pattern == false || c.contact_regime == false;
+      c.state = !any ? State::not_comparable : differ ? State::unstable : State::stable;
     }
     checks[coarse.job] = c;
     checks[fine.job] = c;
   }
   for (auto& r : rows)
-    if (const auto it = checks.find(r["job"].get<std::int64_t>()); it != checks.end())
-      r["resolution"] = it->second;
+    if (const auto it = checks.find(r.job); it != checks.end()) r.resolution = it->second;
 }
 
 }  // namespace settler::orchestrator

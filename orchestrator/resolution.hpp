@@ -12,13 +12,13 @@
 
 namespace settler::orchestrator {
 
-// Adds "resolution" to every result row whose point was run (or queued) at more than one d_eq:
+// Sets `resolution` of every result row whose point was run (or queued) at more than one d_eq:
 //   {"state": "stable" | "unstable" | "pending" | "not_comparable",
 //    "pattern": true | false | null, "contact_regime": true | false | null  (agree; null:
 //      a label missing on either side), "deq": [coarse, fine], "jobs": [coarse id, fine id]}
 // stable: every panel labelled on both sides agrees; unstable: one disagrees; pending: the
 // other job has no result yet; not_comparable: it did not finish, or neither panel is labelled
 // on both sides. jobs: the campaign's jobs (for the ones without a result).
-void add_resolution_checks(nlohmann::json& rows, const std::vector<JobRow>& jobs);
+void add_resolution_checks(std::vector<ResultRow>& rows, const std::vector<JobRow>& jobs);
 
 }  // namespace settler::orchestrator

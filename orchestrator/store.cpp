@@ -18,6 +18,38 @@ using nlohmann::json;
 
 namespace {
 
+// The label columns of a result, from result.json's labels and its classification's
+// confidences. A label the tables do not know is stored as not decided (a result written by
+// another build), so that one row can never make the whole table unreadable.
+struct StoredLabels {
+  std::optional<std::int64_t> pattern;
+  std::string contact_regime;
+  std::optional<double> pattern_confidence, contact_confidence;
+};
+
+StoredLabels stored_labels(const json& result, const json& classification) {
+  StoredLabels l;
+  try {
+    const auto p = analysis::pattern_from_json(result.value("pattern", json()));
+    if (p.classified()) l.pattern = p.number();
+  } catch (const std::invalid_argument&) {
+  }
+  analysis::ContactLabel c;
+  try {
+    c = analysis::contact_from_json(result.value("contact_regime", json()));
+  } catch (const std::invalid_argument&) {
+  }
+  l.contact_regime = analysis::text_of(c);
+  const json conf =
+      classification.is_object() ? classification.value("confidence", json()) : json();
+  if (conf.is_object()) {
+    if (conf.value("pattern", json()).is_number()) l.pattern_confidence = conf["pattern"];
+    if (conf.value("contact_regime", json()).is_number())
+      l.contact_confidence = conf["contact_regime"];
+  }
+  return l;
+}
+
 constexpr const char* kJobColumns =
     "j.id, j.key, j.params, j.state, j.message, j.istar, j.re, j.theta0, j.d2, j.threads, "
     "j.priority, j.attempts, j.failures, j.max_failures, j.cancel_requested, j.pid, "
@@ -214,22 +246,13 @@ void Store::finish(std::int64_t id, const Outcome& o) {
       return r.contains(k) && r[k].is_number() ? std::optional<double>(r[k].get<double>())
                                                : std::nullopt;
     };
-    std::optional<std::int64_t> pattern;
-    if (r.contains("pattern") && r["pattern"].is_number_integer()) pattern = r["pattern"];
-    std::optional<double> pc, cc;
-    if (r.contains("classification") && r["classification"].contains("confidence")) {
-      const auto& c = r["classification"]["confidence"];
-      if (c.contains("pattern")) pc = c["pattern"].get<double>();
-      if (c.contains("contact_regime")) cc = c["contact_regime"].get<double>();
-    }
+    const StoredLabels l = stored_labels(r, r.value("classification", json::object()));
     Statement res(db_,
                   "INSERT INTO results (job_id, status, re_measured, pattern, contact_regime, "
                   "pattern_confidence, contact_confidence, steps, seconds, result, "
                   "classifier_version) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
-    res.bind(1, id).bind(2, name_of(next)).bind(3, num("re_measured")).bind(4, pattern);
-    res.bind(5, r.value("contact_regime", std::string(analysis::kUnclassified)))
-        .bind(6, pc)
-        .bind(7, cc);
+    res.bind(1, id).bind(2, name_of(next)).bind(3, num("re_measured")).bind(4, l.pattern);
+    res.bind(5, l.contact_regime).bind(6, l.pattern_confidence).bind(7, l.contact_confidence);
     std::optional<std::int64_t> steps;
     if (r.contains("steps") && r["steps"].is_number_integer()) steps = r["steps"];
     res.bind(8, steps).bind(9, num("seconds")).bind(10, r.dump());
@@ -397,14 +420,14 @@ std::vector<std::int64_t> Store::out_of_window(int minute) {
   return out;
 }
 
-json Store::results(const std::string& campaign) {
-  json rows = result_rows(campaign, 0);
+std::vector<ResultRow> Store::results(const std::string& campaign) {
+  auto rows = result_rows(campaign, 0);
   add_resolution_checks(rows, jobs(campaign));
   return rows;
 }
 
-std::optional<json> Store::result(std::int64_t job) {
-  json rows = result_rows("", job);
+std::optional<ResultRow> Store::result(std::int64_t job) {
+  auto rows = result_rows("", job);
   if (rows.empty()) return std::nullopt;
   return rows[0];
 }
@@ -475,7 +498,7 @@ std::int64_t Store::last_event_id() {
   return q.integer(0);
 }
 
-json Store::result_rows(const std::string& campaign, std::int64_t job) {
+std::vector<ResultRow> Store::result_rows(const std::string& campaign, std::int64_t job) {
   Statement s(db_,
               "SELECT j.id, j.key, j.params, j.istar, j.re, j.theta0, j.d2, r.status, "
               "r.re_measured, r.pattern, r.contact_regime, r.pattern_confidence, "
@@ -487,35 +510,34 @@ json Store::result_rows(const std::string& campaign, std::int64_t job) {
               "campaigns c ON c.id = cj.campaign_id WHERE c.name = ?1)) AND (?2 = 0 OR j.id = ?2) "
               "ORDER BY j.id");
   s.bind(1, campaign).bind(2, job);
-  json out = json::array();
-  auto opt = [&](int i) { return s.is_null(i) ? json(nullptr) : json(s.real(i)); };
-  while (s.step())
-    out.push_back(
-        {{"job", s.integer(0)},
-         {"key", s.text(1)},
-         {"params", json::parse(s.text(2))},
-         {"istar", s.real(3)},
-         {"re", s.real(4)},
-         {"theta0", s.real(5)},
-         {"d2", s.real(6)},
-         {"status", s.text(7)},
-         {"re_measured", opt(8)},
-         {"pattern", s.is_null(9) ? json(analysis::kUnclassified) : json(s.integer(9))},
-         {"contact_regime", s.text(10)},
-         {"pattern_confidence", opt(11)},
-         {"contact_confidence", opt(12)},
-         {"steps", s.is_null(13) ? json(nullptr) : json(s.integer(13))},
-         {"seconds", opt(14)},
-         // Whether the run landed within its target's tolerance (null: not known,
-         // a result from before runs said so).
-         {"re_on_target", s.is_null(15) ? json(nullptr) : json(s.integer(15) != 0)},
-         // The code and the scene behind the row (null: a result from before).
-         {"commit", s.is_null(16) ? json(nullptr) : json(s.text(16))},
-         // Built from a dirty tree (or outside a checkout): no commit rebuilds it.
-         {"rebuildable", s.is_null(16) ? json(nullptr) : json(rebuildable_commit(s.text(16)))},
-         {"scene_hash", s.is_null(17) ? json(nullptr) : json(s.text(17))},
-         // The classifier that gave the labels (0: one from before versions).
-         {"classifier_version", s.integer(18)}});
+  std::vector<ResultRow> out;
+  auto real = [&](int i) { return s.is_null(i) ? std::nullopt : std::optional<double>(s.real(i)); };
+  auto text = [&](int i) {
+    return s.is_null(i) ? std::nullopt : std::optional<std::string>(s.text(i));
+  };
+  while (s.step()) {
+    ResultRow r;
+    r.job = s.integer(0);
+    r.key = s.text(1);
+    r.params = json::parse(s.text(2));
+    r.istar = s.real(3), r.re = s.real(4), r.theta0 = s.real(5), r.d2 = s.real(6);
+    r.status = enum_from_name<JobState>(s.text(7), "results.status");
+    r.re_measured = real(8);
+    if (!s.is_null(9)) r.pattern = analysis::Pattern::row(int(s.integer(9)));
+    r.contact_regime = analysis::contact_from_text(s.text(10));
+    r.pattern_confidence = real(11), r.contact_confidence = real(12);
+    if (!s.is_null(13)) r.steps = s.integer(13);
+    r.seconds = real(14);
+    // Whether the run landed within its target's tolerance (null: a result from before runs
+    // said so), and the code and scene behind the row (null: from before).
+    if (!s.is_null(15)) r.re_on_target = s.integer(15) != 0;
+    r.commit = text(16);
+    // Built from a dirty tree (or outside a checkout): no commit rebuilds it.
+    if (r.commit) r.rebuildable = rebuildable_commit(*r.commit);
+    r.scene_hash = text(17);
+    r.classifier_version = int(s.integer(18));
+    out.push_back(std::move(r));
+  }
   return out;
 }
 
@@ -539,21 +561,12 @@ void Store::relabel(const std::vector<Relabel>& changes) {
     if (c.contains("features")) r["features"] = c["features"];
     c.erase("features");
     r["classification"] = c;
-    std::optional<std::int64_t> pattern;
-    if (r.contains("pattern") && r["pattern"].is_number_integer()) pattern = r["pattern"];
-    std::optional<double> pc, cc;
-    if (c.contains("confidence")) {
-      if (c["confidence"].contains("pattern")) pc = c["confidence"]["pattern"].get<double>();
-      if (c["confidence"].contains("contact_regime"))
-        cc = c["confidence"]["contact_regime"].get<double>();
-    }
+    const StoredLabels l = stored_labels(r, c);
     Statement up(db_,
                  "UPDATE results SET pattern = ?2, contact_regime = ?3, pattern_confidence = ?4, "
                  "contact_confidence = ?5, result = ?6, classifier_version = ?7 WHERE job_id = ?1");
-    up.bind(1, x.job).bind(2, pattern);
-    up.bind(3, r.value("contact_regime", std::string(analysis::kUnclassified)))
-        .bind(4, pc)
-        .bind(5, cc);
+    up.bind(1, x.job).bind(2, l.pattern);
+    up.bind(3, l.contact_regime).bind(4, l.pattern_confidence).bind(5, l.contact_confidence);
     up.bind(6, r.dump()).bind(7, std::int64_t(classifier_version_of(r))).run();
   }
   t.commit();

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "job_state.hpp"
+#include "result_row.hpp"
 #include "sqlite.hpp"
 #include "sweep.hpp"
 
@@ -103,8 +104,8 @@ class Store {
   std::vector<std::int64_t> out_of_window(int minute_of_day);
 
   // Results with their parameters and labels (for export, refine and the diagram).
-  nlohmann::json results(const std::string& campaign = "");
-  std::optional<nlohmann::json> result(std::int64_t job);  // one row of results(), if stored
+  std::vector<ResultRow> results(const std::string& campaign = "");
+  std::optional<ResultRow> result(std::int64_t job);  // one row of results(), if stored
   // The whole result.json as stored (relabelled by settler reclassify where it was), if stored.
   std::optional<nlohmann::json> result_document(std::int64_t job);
   // New labels for stored results, all in one transaction (settler reclassify): each result's
@@ -135,7 +136,7 @@ class Store {
 
  private:
   void event(std::int64_t job, JobState state, const std::string& detail);
-  nlohmann::json result_rows(const std::string& campaign, std::int64_t job);  // job 0: all
+  std::vector<ResultRow> result_rows(const std::string& campaign, std::int64_t job);  // 0: all
   Db db_;
 };
 

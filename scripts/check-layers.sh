@@ -5,7 +5,7 @@
 #  - job states have one name table (orchestrator/job_state.hpp; run statuses in
 #    engine/run/run_status.hpp): no state name as a string literal elsewhere in the code, the
 #    SQL migrations, docs and tests excepted;
-#  - an undecided label has one spelling, analysis::kUnclassified (engine/analysis/classifier.hpp):
+#  - an undecided label has one spelling, analysis::kUnclassified (engine/analysis/labels.hpp):
 #    the word is not written as a literal elsewhere in the code.
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -25,14 +25,14 @@ if [ -n "$hits" ]; then
   echo "$hits"; fail=1
 fi
 hits=$(grep -rnE '"unclassified"' --include=*.cpp --include=*.hpp "${code[@]}" |
-       grep -vE '^engine/analysis/classifier\.hpp:' | grep -vE '^[^:]+:[0-9]+:\s*//')
+       grep -vE '^engine/analysis/labels\.(hpp|cpp):' | grep -vE '^[^:]+:[0-9]+:\s*//')
 if [ -n "$hits" ]; then
   echo "the undecided label written as a literal (use analysis::kUnclassified):"
   echo "$hits"; fail=1
 fi
 hits=$(grep -rnE "[\"'](enduring|multiple|single)[\"']" \
          --include=*.cpp --include=*.hpp --include=*.js --include=*.html "${code[@]}" |
-       grep -vE '^engine/analysis/classifier\.hpp:' | grep -vE '^[^:]+:[0-9]+:\s*//')
+       grep -vE '^engine/analysis/labels\.(hpp|cpp):' | grep -vE '^[^:]+:[0-9]+:\s*//')
 if [ -n "$hits" ]; then
   echo "contact regimes written as literals (use analysis::ContactRegime and name_of):"
   echo "$hits"; fail=1

@@ -59,7 +59,8 @@ settler_test(test_analysis analysis/test_observables.cpp analysis/test_classifie
              analysis/test_motion.cpp analysis/test_signal.cpp analysis/test_growth_rate.cpp)
 set_source_files_properties(analysis/test_observables.cpp analysis/test_classifier.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 settler_test(test_orchestrator orchestrator/test_store.cpp orchestrator/test_reference.cpp
-  orchestrator/test_compare.cpp orchestrator/test_committed_keys.cpp)
+  orchestrator/test_compare.cpp orchestrator/test_committed_keys.cpp
+  orchestrator/test_result_row.cpp)
 target_link_libraries(test_orchestrator PRIVATE settler_orchestrator)
 target_compile_definitions(test_orchestrator PRIVATE SETTLER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 settler_test(test_daemon orchestrator/test_daemon.cpp)

@@ -23,7 +23,7 @@ using nlohmann::json;
 
 json diagram_points(orch::Store& store, const std::string& campaign) {
   std::map<std::int64_t, json> results;
-  for (auto& r : store.results(campaign)) results[r["job"].get<std::int64_t>()] = r;
+  for (const auto& r : store.results(campaign)) results[r.job] = orch::to_json(r);
   json points = json::array();
   for (const auto& j : store.jobs(campaign)) {
     json p = {{"job", j.id},
@@ -121,7 +121,8 @@ std::string plot_grid(const std::vector<std::string>& plots) {
 
 std::string job_card(orch::Store& store, const fs::path& state, const orch::JobRow& j,
                      const json& row) {
-  const json result = store.result(j.id).value_or(json());
+  const auto row_of_job = store.result(j.id);
+  const json result = row_of_job ? orch::to_json(*row_of_job) : json();
   const json stored = store.result_document(j.id).value_or(json());
   const fs::path dir = readable_job_directory(state, j.key);
   const auto parts = job_parts(result, stored, dir);
@@ -155,10 +156,11 @@ std::string job_card(orch::Store& store, const fs::path& state, const orch::JobR
 }
 
 std::string campaign_section(orch::Store& store, const fs::path& state, const std::string& name) {
-  const json results = store.results(name);
+  const auto rows = store.results(name);
+  const json results = orch::to_json(rows);
   std::map<std::int64_t, json> by_job;
   for (const auto& r : results) by_job[r["job"].get<std::int64_t>()] = r;
-  const json cmp = orch::compare_with_reference(orch::paper_reference(), results);
+  const json cmp = orch::compare_with_reference(orch::paper_reference(), rows);
   // Rows no commit rebuilds (a dirty tree, or no checkout), listed where they are counted.
   std::string unrebuildable;
   for (const auto& r : results)

@@ -334,7 +334,7 @@ void add_job_routes(HttpServer& s, const Context& ctx) {
     const auto j = with_job(ctx, req);
     auto& store = store_for(ctx.state);
     json out = job_json(j);
-    if (const auto r = store.result(j.id)) out["result"] = *r;
+    if (const auto r = store.result(j.id)) out["result"] = orch::to_json(*r);
     json attempts = json::array();
     for (const auto& a : store.attempts(j.id))
       attempts.push_back({{"number", a.number},
@@ -503,7 +503,8 @@ void add_page_routes(HttpServer& s, const Context& ctx) {
     auto& store = store_for(ctx.state);
     const auto j = id ? store.job(*id) : std::nullopt;
     if (!j) return reply_html(res, not_found_page("no job " + req.matches[1]), 404);
-    const json result = store.result(*id).value_or(json());
+    const auto row = store.result(*id);
+    const json result = row ? orch::to_json(*row) : json();
     reply_html(res,
                job_page(*j, result, store.result_document(*id).value_or(json()), job_dir(ctx, *j)));
   });

@@ -284,7 +284,7 @@ void label_with_nearest_row(Classification& c, std::vector<std::string>& why) {
     if (cost < best_cost - 1e-12 || (std::abs(cost - best_cost) <= 1e-12 && d.size() < best_count))
       best = &r, best_cost = cost, best_count = d.size();
   }
-  c.pattern = best->number;
+  c.pattern = Pattern::row(best->number);
   c.pattern_name = best->description;
   const auto d = disagreements(c, *best);
   double agreeing = 1, overturned = 1;
@@ -319,7 +319,7 @@ Classification classify(const Features& f, const Thresholds& t) {
   c.motion = motion(f, t);
   c.contact = contact(f, t);
   c.orientation = orientation(f, t);
-  c.contact_regime = c.contact.value;
+  c.contact_regime = contact_from_text(c.contact.value, "contact");
   c.contact_confidence = c.contact.confidence;
   c.pattern_name = kUnclassified;
   std::vector<std::string> why;
@@ -346,9 +346,9 @@ nlohmann::json to_json(const Classification& c) {
                 {"provisional", x.provisional}};
   };
   return {
-      {"pattern", c.pattern > 0 ? json(c.pattern) : json(kUnclassified)},
+      {"pattern", to_json(c.pattern)},
       {"pattern_name", c.pattern_name},
-      {"contact_regime", c.contact_regime},
+      {"contact_regime", to_json(c.contact_regime)},
       {"confidence", {{"pattern", c.pattern_confidence}, {"contact_regime", c.contact_confidence}}},
       {"reason", c.reason},
       {"classifier_version", kClassifierVersion},

@@ -22,24 +22,9 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/features.hpp"
-#include "common/enum_names.hpp"
+#include "analysis/labels.hpp"
 
 namespace settler::analysis {
-
-// The one spelling of a label not decided (a pattern or a contact regime): the only place the
-// word is written as a literal (scripts/check-layers.sh refuses it elsewhere).
-inline constexpr const char* kUnclassified = "unclassified";
-
-// Figure 20b's four contact regimes, with their one name table: the only place their words
-// are written as literals (scripts/check-layers.sh refuses them elsewhere).
-enum class ContactRegime { enduring, multiple, single, none };
-inline const EnumNames<ContactRegime>& enum_names(ContactRegime) {
-  static const EnumNames<ContactRegime> t{{ContactRegime::enduring, "enduring"},
-                                          {ContactRegime::multiple, "multiple"},
-                                          {ContactRegime::single, "single"},
-                                          {ContactRegime::none, "none"}};
-  return t;
-}
 
 // The classifier's version, stored with every label: raise it with any change that can move a
 // label (a threshold, a decision, a row of Table C1), so that `settler reclassify` relabels the
@@ -54,16 +39,16 @@ inline constexpr int kClassifierVersion = 2;
 inline constexpr double kLowConfidence = 0.5;
 
 struct Decision {
-  std::string value;  // "unclassified" when it cannot be made
+  std::string value;  // kUnclassified when it cannot be made
   double confidence = 0;
   std::string why;
   bool provisional = false;  // a best guess of a run too short to be sure (confidence < 0.5)
 };
 
 struct Classification {
-  int pattern = 0;  // 1..10, 0: unclassified
+  Pattern pattern;  // Table C1's row, or not decided
   std::string pattern_name;
-  std::string contact_regime;  // enduring | multiple | single | none | unclassified
+  ContactLabel contact_regime;  // or not decided
   double pattern_confidence = 0, contact_confidence = 0;
   std::string reason;    // why unclassified, unsure or not exact (empty for a settled exact match)
   bool settled = false;  // every decision made and none provisional

@@ -91,11 +91,11 @@ double line_angle(double psi) {
 }
 
 void expect_pattern(const analysis::Classification& c, int pattern, const char* regime) {
-  EXPECT_EQ(c.pattern, pattern) << c.reason << " | dynamics " << c.dynamics.value << " ("
-                                << c.dynamics.why << "), motion " << c.motion.value << " ("
-                                << c.motion.why << "), contact " << c.contact.value << " ("
-                                << c.contact.why << "), orientation " << c.orientation.value;
-  EXPECT_EQ(c.contact_regime, regime) << c.contact.why;
+  EXPECT_EQ(c.pattern.number(), pattern)
+      << c.reason << " | dynamics " << c.dynamics.value << " (" << c.dynamics.why << "), motion "
+      << c.motion.value << " (" << c.motion.why << "), contact " << c.contact.value << " ("
+      << c.contact.why << "), orientation " << c.orientation.value;
+  EXPECT_EQ(text_of(c.contact_regime), regime) << c.contact.why;
   EXPECT_GE(c.pattern_confidence, 0.5);
   EXPECT_LE(c.pattern_confidence, 1.0);
   EXPECT_TRUE(c.reason.empty()) << c.reason;
@@ -231,10 +231,10 @@ TEST(Classifier, ALateSecondContactMakesTheContactsMultiple) {
   Synthetic s = single_then_steady(3, 2);
   s.contacts.push_back({85.0, 85.5});
   const auto c = classify(s);
-  EXPECT_EQ(c.contact_regime, "multiple") << c.contact.why;
+  EXPECT_EQ(text_of(c.contact_regime), "multiple") << c.contact.why;
   // Steady with multiple contacts is no row of Table C1: the nearest row overturns the
   // contact decision (1 and 4 both do, at equal cost: the lower number), below 0.5.
-  EXPECT_EQ(c.pattern, 1);
+  EXPECT_EQ(c.pattern.number(), 1);
   EXPECT_EQ(c.disagreeing, std::vector<std::string>{"contact"});
   EXPECT_LT(c.pattern_confidence, 0.5);
   EXPECT_GT(c.pattern_confidence, 0);
@@ -253,9 +253,9 @@ TEST(Classifier, TheNearestRowOverturnsTheDecisionTheRunIsLeastSureOf) {
   const auto c = classify(s);
   ASSERT_EQ(c.dynamics.value, "periodic");
   ASSERT_EQ(c.contact.value, "none");
-  EXPECT_EQ(c.pattern, 2);
+  EXPECT_EQ(c.pattern.number(), 2);
   EXPECT_EQ(c.disagreeing, std::vector<std::string>{"contact"});
-  EXPECT_EQ(c.contact_regime, "none");  // the contact regime still stands on its own
+  EXPECT_EQ(text_of(c.contact_regime), "none");  // the contact regime still stands on its own
   // Overturning a firm decision (confidence 1) leaves the least confidence there is.
   EXPECT_NEAR(c.pattern_confidence, 0.05, 1e-12);
 }
@@ -313,7 +313,7 @@ void expect_provisional(const analysis::Classification& c, const analysis::Decis
   EXPECT_NE(d.why.find(why), std::string::npos) << d.why;
   EXPECT_NE(d.why.find("run longer"), std::string::npos) << d.why;
   EXPECT_FALSE(c.settled);
-  EXPECT_GT(c.pattern, 0);  // labelled all the same, with the nearest row
+  EXPECT_GT(c.pattern.number(), 0);  // labelled all the same, with the nearest row
   EXPECT_LT(c.pattern_confidence, 0.5);
   EXPECT_NE(c.reason.find(why), std::string::npos) << c.reason;
 }
@@ -324,8 +324,8 @@ TEST(Classifier, ASlowDriftThatIsNotPeriodicIsLabelledProvisionally) {
   const auto c = classify(s);
   // The settled amplitude is small; the drift is what keeps it from steady.
   expect_provisional(c, c.dynamics, "steady", "slow drift");
-  EXPECT_EQ(c.pattern, 4);
-  EXPECT_EQ(c.contact_regime, "single");  // the contact regime still stands on its own
+  EXPECT_EQ(c.pattern.number(), 4);
+  EXPECT_EQ(text_of(c.contact_regime), "single");  // the contact regime still stands on its own
 }
 
 TEST(Classifier, ASteadyObliqueDriftIsSteady) {
@@ -342,7 +342,7 @@ TEST(Classifier, APeriodicSwingThatHasNotSettledIsLabelledProvisionally) {
   };
   const auto c = classify(s);
   expect_provisional(c, c.dynamics, "periodic", "not settled");
-  EXPECT_EQ(c.pattern, 2);
+  EXPECT_EQ(c.pattern.number(), 2);
   // Nearer the limit, nearer 0.5: a swing growing less between the halves.
   Synthetic slower = s;
   slower.theta = [](int b, double y) {
@@ -364,14 +364,14 @@ TEST(Classifier, ARunTooShortToTellIsNotLabelled) {
   s.rows = 60;  // 15 d_eq in all, 7.5 after the transient
   s.contacts = {{2.0, 14.75}};
   const auto c = classify(s);
-  EXPECT_EQ(c.pattern, 0);
+  EXPECT_EQ(c.pattern.number(), 0);
   EXPECT_NE(c.reason.find("too short"), std::string::npos) << c.reason;
   Synthetic tiny = steady_enduring();
   tiny.rows = 1;
   tiny.contacts.clear();
   const auto t = classify(tiny);
-  EXPECT_EQ(t.pattern, 0);
-  EXPECT_EQ(t.contact_regime, "unclassified");
+  EXPECT_EQ(t.pattern.number(), 0);
+  EXPECT_EQ(text_of(t.contact_regime), "unclassified");
   EXPECT_FALSE(t.settled);
   EXPECT_FALSE(c.settled);
 }
@@ -382,7 +382,7 @@ TEST(Classifier, DisksStillClosingInAreContactFreeOnlyProvisionally) {
   const auto c = classify(s);
   expect_provisional(c, c.contact, "none", "close in");
   EXPECT_LT(c.contact_confidence, 0.5);
-  EXPECT_EQ(c.pattern, 6);
+  EXPECT_EQ(c.pattern.number(), 6);
 }
 
 TEST(Classifier, AContactThatBeganLateAndLastsIsEnduringOnlyProvisionally) {
@@ -391,7 +391,7 @@ TEST(Classifier, AContactThatBeganLateAndLastsIsEnduringOnlyProvisionally) {
   const auto c = classify(s);
   expect_provisional(c, c.contact, "enduring", "lasts to the end");
   EXPECT_NEAR(c.contact.confidence, 0.45 * 0.6 / 0.8, 0.02);  // 60 % of the 80 % it needs
-  EXPECT_EQ(c.pattern, 1);
+  EXPECT_EQ(c.pattern.number(), 1);
   // After earlier contacts, a lasting one is more likely one more of them.
   s.contacts = {{20.0, 21.0}, {70.0, 99.75}};
   const auto m = classify(s);
@@ -401,7 +401,7 @@ TEST(Classifier, AContactThatBeganLateAndLastsIsEnduringOnlyProvisionally) {
 TEST(Classifier, AShortContactAtTheEndAfterSeveralIsIntermittent) {
   Synthetic s = periodic_multiple(false);
   s.contacts.push_back({99.5, 99.75});
-  EXPECT_EQ(classify(s).contact_regime, "multiple");
+  EXPECT_EQ(text_of(classify(s).contact_regime), "multiple");
 }
 
 TEST(Classifier, EpisodesSampledAtOutputRowsSayCanMissContactsAndCapTheConfidence) {
@@ -409,7 +409,7 @@ TEST(Classifier, EpisodesSampledAtOutputRowsSayCanMissContactsAndCapTheConfidenc
   const auto logged = classify(s);
   s.logged = false;
   const auto c = classify(s);
-  EXPECT_EQ(c.contact_regime, "enduring");
+  EXPECT_EQ(text_of(c.contact_regime), "enduring");
   EXPECT_LE(c.contact_confidence, 0.75);
   EXPECT_LT(c.contact_confidence, logged.contact_confidence);
   EXPECT_NE(c.contact.why.find("may be missed"), std::string::npos) << c.contact.why;

@@ -57,6 +57,7 @@ json row(int job, double istar, double re, json pattern, const std::string& regi
          double confidence = 0.9, double theta0 = 60, const std::string& status = "done") {
   return {{"job", job},
           {"istar", istar},
+          {"re", re},  // the target (every stored row has one)
           {"theta0", theta0},
           {"status", status},
           {"re_measured", re},
@@ -89,7 +90,7 @@ TEST(Compare, AgreeingDisagreeingAndUnmatchedWithTheEdgesOfCloseEnough) {
       row(8, 6.88e-2, 300, 9, "none"),                             // another I*: no entry
       row(9, 5.97e-3, 100, 1, "enduring", 0.9, 5),                 // theta0 5: outside 30-80
       row(10, 5.97e-3, 100, 1, "enduring", 0.9, 60, "diverged")};  // not finished
-  const json c = compare_with_reference(reference(), rows);
+  const json c = compare_with_reference(reference(), result_rows_from_json(rows));
   ASSERT_TRUE(match(c, "p", 1));
   EXPECT_EQ((*match(c, "p", 1))["pattern_agrees"], true);
   EXPECT_EQ((*match(c, "p", 2))["pattern_agrees"], false);
@@ -135,7 +136,7 @@ TEST(Compare, RunsThatDidNotFinishAreListedUnderTheirTargetAndNotCounted) {
   no_re.erase("re_measured");  // finished without a measured Re: not compared
   const json rows = {
       diverged, elsewhere, failed, running, no_istar, no_re, row(1, 5.97e-3, 101, 1, "enduring")};
-  const json c = compare_with_reference(reference(), rows);
+  const json c = compare_with_reference(reference(), result_rows_from_json(rows));
   for (const auto& e : c.at("entries")) {
     const json& unfinished = e.at("not_finished");
     if (e["id"] == "lonely") {
@@ -178,7 +179,8 @@ TEST(Compare, AJobKeyRunAgainCountsOnceByItsLastRow) {
   json other = row(2, 5.97e-3, 98, 1, "enduring");    // another key at the point
   before["key"] = after["key"] = "k1";
   other["key"] = "k2";
-  const json c = compare_with_reference(reference(), json{before, other, after});
+  const json c =
+      compare_with_reference(reference(), result_rows_from_json(json{before, other, after}));
   EXPECT_EQ(c["totals"]["patterns"]["compared"], 2);
   EXPECT_EQ(c["totals"]["patterns"]["agree"], 1);
   EXPECT_EQ(c["totals"]["rows_superseded"], 1);
@@ -212,12 +214,12 @@ TEST(Compare, AStoresResultsAndItsExportsScoreAlike) {
              {"classification", {{"confidence", {{"pattern", 0.8}, {"contact_regime", 0.9}}}}}};
     store.finish(j->id, o);
   }
-  const json rows = store.results("c");
+  const auto rows = store.results("c");
   const json ref = paper_reference();
   const json from_store = compare_with_reference(ref, rows);
   EXPECT_GT(from_store["totals"]["patterns"]["compared"].get<int>(), 0);
   // The JSON export and the CSV export read back to the same totals.
-  std::ofstream(dir / "results.json") << rows.dump(1);
+  std::ofstream(dir / "results.json") << to_json(rows).dump(1);
   std::ofstream(dir / "results.csv") << results_csv(rows);
   const json from_json = compare_with_reference(ref, results_from_export(dir / "results.json"));
   const json from_csv = compare_with_reference(ref, results_from_export(dir / "results.csv"));

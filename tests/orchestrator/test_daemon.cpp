@@ -648,7 +648,7 @@ TEST(Reclassify, RelabelsTheResultsOfAnOlderClassifierAndNothingElse) {
       << file_text(dir / "serve.log");
   ::kill(daemon, SIGTERM);
   EXPECT_EQ(exit_code(daemon), 0);
-  const json fresh = store.results()[0];
+  const json fresh = to_json(store.results())[0];
   EXPECT_EQ(fresh["classifier_version"], settler::analysis::kClassifierVersion);
   const auto row = [&](const char* sql) {
     Statement st(store.db_for_tests(), sql);
@@ -673,7 +673,7 @@ TEST(Reclassify, RelabelsTheResultsOfAnOlderClassifierAndNothingElse) {
   EXPECT_NE(out.find("reclassified 1 of 1"), std::string::npos) << out;
   EXPECT_NE(out.find("1 label(s) moved"), std::string::npos) << out;
   EXPECT_NE(out.find("pattern 7 (0.99), enduring ->"), std::string::npos) << out;
-  const json now = store.results()[0];
+  const json now = to_json(store.results())[0];
   for (const char* k : {"pattern", "contact_regime", "pattern_confidence", "contact_confidence",
                         "classifier_version", "re_measured", "steps", "key"})
     EXPECT_EQ(now[k], fresh[k]) << k;

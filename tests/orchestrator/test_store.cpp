@@ -375,7 +375,7 @@ TEST(Store, AResultIsStoredExactlyOnce) {
   EXPECT_EQ(store.job(j->id)->state, settler::orchestrator::JobState::done);
   EXPECT_EQ(count(store.db_for_tests(), "SELECT COUNT(*) FROM results"), 1);
   EXPECT_EQ(count(store.db_for_tests(), "SELECT COUNT(*) FROM events WHERE state = 'done'"), 1);
-  const auto r = store.results();
+  const json r = to_json(store.results());
   ASSERT_EQ(r.size(), 1u);
   EXPECT_EQ(r[0]["pattern"], 4);
   EXPECT_EQ(r[0]["contact_regime"], "single");
@@ -400,7 +400,8 @@ TEST(Store, WhetherARunLandedOnItsTargetIsInTheRowsAndTheExport) {
                    {"scene_hash", on ? "00000000000000aa" : "00000000000000bb"},
                    {"code", {{"version", "0.1.0"}, {"commit", on ? "abc123" : "abc123-dirty"}}}}));
   }
-  const auto r = store.results();
+  const auto rows = store.results();
+  const json r = to_json(rows);
   ASSERT_EQ(r.size(), 2u);
   EXPECT_EQ(r[0]["re_on_target"], true);
   EXPECT_EQ(r[1]["re_on_target"], false);
@@ -410,7 +411,7 @@ TEST(Store, WhetherARunLandedOnItsTargetIsInTheRowsAndTheExport) {
   EXPECT_EQ(r[0]["rebuildable"], true);
   EXPECT_EQ(r[1]["rebuildable"], false);
   // Each exported row names its fidelity, the code and the scene behind it.
-  const std::string csv = settler::orchestrator::results_csv(r);
+  const std::string csv = settler::orchestrator::results_csv(rows);
   EXPECT_NE(
       csv.find(",re_on_target,deq,resolution,commit,scene_hash,classifier_version,rebuildable\n"),
       std::string::npos)
@@ -610,7 +611,7 @@ TEST(Refine, ProposesPointsBetweenNeighboursThatDisagree) {
   add(0.01, 400, 2, "multiple");
   add(0.1, 100, 1, "enduring");
   add(0.1, 400, 1, "enduring");
-  const auto p = propose_refinement(results);
+  const auto p = propose_refinement(result_rows_from_json(results));
   // Only between (0.01, 100)-(0.01, 400) and (0.01, 400)-(0.1, 400).
   ASSERT_EQ(p.size(), 2u);
   std::set<std::pair<double, double>> got;
@@ -623,9 +624,9 @@ TEST(Refine, ProposesPointsBetweenNeighboursThatDisagree) {
   // An unclassified pattern takes no part in the pattern panel; its contact regime still
   // bounds the contact panel, so both proposals stand.
   results[1]["pattern"] = "unclassified";
-  EXPECT_EQ(propose_refinement(results).size(), 2u);
+  EXPECT_EQ(propose_refinement(result_rows_from_json(results)).size(), 2u);
   results[1]["contact_regime"] = "unclassified";
-  EXPECT_TRUE(propose_refinement(results).empty());
+  EXPECT_TRUE(propose_refinement(result_rows_from_json(results)).empty());
 }
 
 // Issue 17: the README's default campaign had contact regimes single at Re 50 and none at
@@ -641,7 +642,7 @@ TEST(Refine, EachPanelIsRefinedOnItsOwnLabels) {
                        {"pattern", "unclassified"},
                        {"contact_regime", contact},
                        {"contact_confidence", 1.0}});
-  const auto p = propose_refinement(results);
+  const auto p = propose_refinement(result_rows_from_json(results));
   ASSERT_EQ(p.size(), 1u);
   EXPECT_DOUBLE_EQ(p[0].re, 77.46);
   EXPECT_NE(p[0].why.find("contact single"), std::string::npos) << p[0].why;
@@ -662,7 +663,7 @@ TEST(Refine, ProposalsAreRankedByHowUncertainTheFittedBoundaryIsThere) {
     for (double re : {10.0, 30.0, 100.0, 300.0, 1000.0}) add(i, re, re < 55 ? 1 : 2, 0.9);
   results.back()["pattern"] = 1;
   results.back()["pattern_confidence"] = 0.3;
-  const auto p = propose_refinement(results);
+  const auto p = propose_refinement(result_rows_from_json(results));
   ASSERT_EQ(p.size(), 4u);
   for (int k : {0, 1}) EXPECT_DOUBLE_EQ(p[k].re, 54.77) << p[k].why;
   for (int k : {2, 3}) EXPECT_NE(p[k].re, 54.77) << p[k].why;
@@ -676,7 +677,7 @@ TEST(Refine, ProposalsAreRankedByHowUncertainTheFittedBoundaryIsThere) {
   // Lower confidence, less pull: the outlier at full confidence makes its midpoints more
   // uncertain than at 0.3.
   results.back()["pattern_confidence"] = 1.0;
-  const auto sure = propose_refinement(results);
+  const auto sure = propose_refinement(result_rows_from_json(results));
   double u_low = 0, u_sure = 0;
   for (const auto& q : p) u_low += q.re == 547.7 ? q.uncertainty : 0;
   for (const auto& q : sure) u_sure += q.re == 547.7 ? q.uncertainty : 0;
@@ -871,7 +872,7 @@ TEST(Verify, ResultsSayWhetherAPointsLabelsAgreeAtBothResolutions) {
   finish(60, 6, 4, "none");
   finish(90, 4, 2, "multiple");
   std::map<std::pair<double, double>, json> by;
-  for (const auto& r : store.results("v")) by[{r["re"], r["params"]["deq"]}] = r;
+  for (const auto& r : to_json(store.results("v"))) by[{r["re"], r["params"]["deq"]}] = r;
   ASSERT_EQ(by.size(), 5u);
   auto at = [&](double re, double deq) { return by[{re, deq}]; };
   EXPECT_EQ(at(30, 4)["resolution"]["state"], "stable");
@@ -883,7 +884,7 @@ TEST(Verify, ResultsSayWhetherAPointsLabelsAgreeAtBothResolutions) {
   EXPECT_EQ(at(30, 4)["resolution"]["deq"], json({4.0, 6.0}));
   // A campaign without verify says nothing of resolution.
   store.submit(sweep_from_json(tiny_sweep("plain", {30})));
-  for (const auto& r : store.results("plain")) EXPECT_FALSE(r.contains("resolution"));
+  for (const auto& r : store.results("plain")) EXPECT_FALSE(r.resolution.has_value());
   // The export says it too.
   const std::string csv = results_csv(store.results("v"));
   EXPECT_NE(csv.find(",deq,resolution,"), std::string::npos);
