@@ -140,6 +140,9 @@ const Section<Fidelity>& fidelity_table() {
         .number("trt_magic", &Fidelity::trt_magic, Range::between(0.01, 10),
                 "TRT's magic parameter Lambda (MRT's too, with mrt_magic_q): 3/16 puts "
                 "bounce-back walls mid-link, 1/4 is the most stable for advection")
+        .number("bulk_rate", &Fidelity::bulk_rate, Range::between(0.05, 1.95),
+                "MRT's energy rate s_e and rr's trace rate: the bulk viscosity (2/9)(1/rate - "
+                "1/2); lower damps compression more")
         .choice("momentum_exchange", &Fidelity::exchange, "")
         .boolean("force_averaging", &Fidelity::force_averaging, "")
         .integer("impulse_relaxation", &Fidelity::impulse_relaxation, 1, 1000, "")
@@ -772,6 +775,7 @@ lattice::FluidConfig fluid_config(const Scene& s) {
   cfg.collision.tau = lattice::tau_from_viscosity(s.viscosity);
   cfg.collision.mrt_magic_q = s.fidelity.mrt_magic_q;
   cfg.collision.trt_magic = s.fidelity.trt_magic;
+  cfg.collision.mrt.s_e = s.fidelity.bulk_rate;
   for (int f = 0; f < 6; ++f) {
     cfg.boundaries.faces[f].kind = s.faces[f];
     cfg.boundaries.faces[f].velocity = s.face_flow[f].velocity;

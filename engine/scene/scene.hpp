@@ -48,6 +48,11 @@ struct Fidelity {
   // TRT's magic parameter Lambda (and MRT's, with mrt_magic_q): 3/16 puts bounce-back walls
   // mid-link; 1/4 is the most stable one for advection (Ginzburg et al. 2008).
   double trt_magic = 3.0 / 16.0;
+  // The bulk rate: MRT's energy rate s_e and rr's rate for the trace of the stress, so the bulk
+  // viscosity (2/9)(1/rate - 1/2) of both. Lower is more bulk viscosity: 0.5 (4.4x the default's)
+  // keeps rr stable at the rear of a falling pair at d_eq 16 where 1.19 and 0.8 diverge
+  // (docs/ACCURACY.md "Stability map").
+  double bulk_rate = 1.19;
   lattice::Precision precision = lattice::Precision::single;
   coupling::Interpolation interpolation = coupling::Interpolation::quadratic;
   coupling::MomentumExchange exchange = coupling::MomentumExchange::galilean;

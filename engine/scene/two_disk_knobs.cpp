@@ -110,6 +110,13 @@ const Section<P>& two_disk_fidelity_table() {
          "mid-link, 1/4 is the most stable for advection")
         .fidelity_knob()
         .baseline(0.1875);
+    s.number(
+         "bulk_rate", [](auto& p) -> auto& { return p.fidelity.bulk_rate; },
+         Range::between(0.05, 1.95),
+         "MRT's energy rate s_e and rr's trace rate: the bulk viscosity (2/9)(1/rate - 1/2); "
+         "0.5 keeps rr stable at a falling pair's rear surface at d_eq 16, cell Re 83")
+        .fidelity_knob()
+        .baseline(1.19);
     return s;
   }();
   return t;

@@ -3,7 +3,8 @@
 // these tables, with its range, its description and its tags (params::Param):
 //
 //   point     istar, re, theta0, d2
-//   fidelity  preset, deq, u_ref, collision, precision, interpolation, mrt_magic_q, trt_magic
+//   fidelity  preset, deq, u_ref, collision, precision, interpolation, mrt_magic_q, trt_magic,
+//             bulk_rate
 //   run       steps, checkpoint_every, trajectory_every
 //   release   re_control, tank_bottom, perturbation, until_settled
 //

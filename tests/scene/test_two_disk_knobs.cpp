@@ -3,6 +3,9 @@
 // reachable from a sweep, the identity and the CLI without a list written elsewhere.
 #include <gtest/gtest.h>
 
+#include "lattice/collision.hpp"
+#include "scene/scene.hpp"
+#include "scene/two_disk.hpp"
 #include "scene/two_disk_knobs.hpp"
 
 using namespace settler;
@@ -22,6 +25,7 @@ scene::TwoDiskParameters off_baseline() {
   p.fidelity.interpolation = coupling::Interpolation::linear;
   p.fidelity.mrt_magic_q = !p.fidelity.mrt_magic_q;
   p.fidelity.trt_magic = 0.25;
+  p.fidelity.bulk_rate = 0.5;
   p.re_control = true, p.tank_bottom = true;
   p.perturbation = {0.001, 0.01, 7};
   p.until_settled.cap = 3, p.until_settled.least = 0.5;
@@ -130,4 +134,30 @@ TEST(TwoDiskKnobs, APointThatNamesNeitherRunsRrAndTheLinearRuleAboveCellReynolds
   scene::resolve_low_viscosity(stored);
   EXPECT_EQ(stored.fidelity.collision, K::mrt);
   EXPECT_EQ(stored.fidelity.interpolation, I::quadratic);
+}
+
+// fidelity.bulk_rate sets one bulk viscosity for MRT (its energy rate s_e) and rr (its trace
+// rate), from a sweep's identity through the built scene to the lattice's rates; the scene
+// key reads back, and an out-of-range rate is refused naming the key.
+TEST(TwoDiskKnobs, TheBulkRateReachesTheLatticeFromTheIdentity) {
+  scene::TwoDiskParameters p;
+  p.deq = 6, p.re = 50;
+  p.fidelity.bulk_rate = 0.5;
+  const auto back = scene::from_identity(scene::identity_of(p));
+  EXPECT_DOUBLE_EQ(back.fidelity.bulk_rate, 0.5);
+  const scene::Scene s = scene::two_disk_scene(back);
+  const auto cfg = scene::fluid_config(s);
+  EXPECT_DOUBLE_EQ(cfg.collision.mrt.s_e, 0.5);
+  EXPECT_DOUBLE_EQ(lattice::effective_mrt_rates(cfg.collision).s_e, 0.5);
+  EXPECT_DOUBLE_EQ(scene::fluid_config(scene::scene_from_json(scene::to_json(s))).collision.mrt.s_e,
+                   0.5);
+  EXPECT_DOUBLE_EQ(scene::fluid_config(scene::two_disk_scene({})).collision.mrt.s_e, 1.19);
+  json id = scene::identity_of(p);
+  id["bulk_rate"] = 2.5;
+  try {
+    scene::from_identity(id);
+    FAIL() << "a bulk rate of 2.5 was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("bulk_rate"), std::string::npos) << e.what();
+  }
 }
