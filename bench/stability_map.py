@@ -5,6 +5,7 @@ axis 0.5 d_eq + its half-diagonal from the x_lo wall in a periodic section 8 d_e
 0.04, float, gravity scaled to the target Re (the Reynolds controller), no tank force.
 
   stability_map.py OUT DEQ "OP:RULE ..." "RE ..." [--istar I] [--threads N] [--steps S]
+                   [--set KEY=VALUE ...]   (more fidelity keys: refill=equilibrium, bulk_rate=0.5)
 
 For each OP:RULE the Re are run in rising order until the first that does not finish (the
 larger ones are then unstable too, and skipped); one row per run, then the map, on stdout."""
@@ -25,7 +26,16 @@ p.add_argument("--threads", default="1")
 p.add_argument("--steps", type=int, default=20000)
 p.add_argument("--u-ref", default="0.04")
 p.add_argument("--height", type=float, default=8.0, help="section height in d_eq")
+p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+               help="a fidelity key of the scene (repeatable); named in the run's name")
 a = p.parse_args()
+extra = {}
+for kv in a.set:
+    k, v = kv.split("=", 1)
+    try:
+        extra[k] = json.loads(v)
+    except ValueError:
+        extra[k] = v
 bin_ = os.path.join(os.environ.get("SETTLER_BUILD", "build"), "cli", "settler")
 os.makedirs(a.out, exist_ok=True)
 
@@ -58,11 +68,13 @@ def scene(op, rule, re):
         b["position"][0] = x
         b["position"][1] = b["position"][1] - y0 + 0.3 * ny
     s["output"]["slices"] = []
+    s["fidelity"].update(extra)
     return s
 
 
 def run(op, rule, re):
-    name = f"{op}-{rule}-deq{a.deq:g}-re{re:g}"
+    name = f"{op}-{rule}-deq{a.deq:g}-re{re:g}" + "".join(
+        f"-{k}-{v}" for k, v in sorted(extra.items()))
     d = os.path.join(a.out, name)
     path = d + ".json"
     json.dump(scene(op, rule, re), open(path, "w"), indent=1)

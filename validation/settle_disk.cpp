@@ -36,13 +36,15 @@ struct Options {
   std::string cover = "auto";
   std::string collision = "mrt", interpolation = "quadratic";
   std::string precision = "float";
+  std::string refill = "neighbour";
+  double bulk_rate = 1.19;
 };
 
 template <class T>
 int run(Options o) {
   auto& [deq, nu, g, ar, theta0, rho, re, u, average, steps, every, relaxation, tank_bottom,
-         double_precision, no_average, conventional, cover, collision, interpolation, precision] =
-      o;
+         double_precision, no_average, conventional, cover, collision, interpolation, precision,
+         refill, bulk_rate] = o;
   (void)double_precision;
   try {
     const double dc = deq * std::cbrt(2.0 / (3.0 * ar)), lc = ar * dc;
@@ -54,6 +56,7 @@ int run(Options o) {
     }
     lattice::FluidConfig cfg = validation::paper_domain(deq, nu);
     cfg.collision.kind = enum_from_name<lattice::CollisionKind>(collision, "collision");
+    cfg.collision.mrt.s_e = bulk_rate;
     if (steps <= 0) steps = int(std::lround(2 * cfg.shape.ny / (re > 0 ? u : 0.04)));
     const double weight = (rho - 1) * volume * g;
     if (tank_bottom) cfg.body_force = {0, weight / (double(cfg.shape.cells()) - volume), 0};
@@ -67,7 +70,8 @@ int run(Options o) {
         fluid, enum_from_name<coupling::Interpolation>(interpolation, "interpolation"),
         conventional ? coupling::MomentumExchange::conventional
                      : coupling::MomentumExchange::galilean,
-        relaxation, "bounce_back", enum_from_name<scene::CoverImpulses>(cover, "cover_impulses")));
+        relaxation, "bounce_back", enum_from_name<scene::CoverImpulses>(cover, "cover_impulses"),
+        true, enum_from_name<coupling::Refill>(refill, "refill")));
     loop.add(scene::make_walls<T>());
     loop.add(scene::make_collide_stream<T>());
     loop.add(scene::make_gravity_buoyancy<T>(Vec3(0, -g, 0), 1.0));
@@ -139,11 +143,12 @@ int run(Options o) {
         "\"re_cycles\": %.3f, "
         "\"u_t\": %.6f, \"spread\": %.5f, \"nu\": %.6f, \"g\": %.6e, \"deq\": %g, "
         "\"tank_bottom\": %s, \"steps\": %d, \"cells\": %lld, \"seconds\": %.2f, "
-        "\"collision\": \"%s\", \"interpolation\": \"%s\", \"precision\": \"%s\"}\n",
+        "\"collision\": \"%s\", \"interpolation\": \"%s\", \"precision\": \"%s\", "
+        "\"refill\": \"%s\", \"bulk_rate\": %g}\n",
         re, re_measured, cd, cd_clift, cd_cycles, cd_sem, cyc.cycles, cyc.period,
         cyc.mean * dc / nu, ut, spread, nu, g, deq, tank_bottom ? "true" : "false", steps,
         (long long)cfg.shape.cells(), secs, collision.c_str(), interpolation.c_str(),
-        precision.c_str());
+        precision.c_str(), refill.c_str(), bulk_rate);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "settler-settle-disk: %s\n", e.what());
     return 2;
@@ -157,8 +162,8 @@ int main(int argc, char** argv) {
   CLI::App app{"A single disk settling in the paper's domain (walls in x and z, periodic y)"};
   Options o;
   auto& [deq, nu, g, ar, theta0, rho, re, u, average, steps, every, relaxation, tank_bottom,
-         double_precision, no_average, conventional, cover, collision, interpolation, precision] =
-      o;
+         double_precision, no_average, conventional, cover, collision, interpolation, precision,
+         refill, bulk_rate] = o;
   app.add_option("--deq", deq, "Equivalent diameter in cells")->capture_default_str();
   app.add_option("--nu", nu, "Kinematic viscosity, lattice units")->capture_default_str();
   app.add_option("--g", g, "Gravity, lattice units")->capture_default_str();
@@ -191,6 +196,12 @@ int main(int argc, char** argv) {
   app.add_flag("--conventional", conventional, "Conventional momentum exchange (default Galilean)");
   app.add_option("--cover-impulses", cover, "Momentum of covered/uncovered cells: auto, on, off")
       ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->capture_default_str();
+  app.add_option("--refill", refill, "A cell the disk uncovers: neighbour (eq 2.14) or equilibrium")
+      ->check(CLI::IsMember(enum_names(coupling::Refill{}).names()))
+      ->capture_default_str();
+  app.add_option("--bulk-rate", bulk_rate, "MRT's s_e and rr's trace rate (the bulk viscosity)")
+      ->check(CLI::Range(0.05, 1.95))
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   if (double_precision) o.precision = "double";

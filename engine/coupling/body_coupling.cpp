@@ -156,7 +156,7 @@ void BodyCoupler<T>::refill(std::size_t index, const Vec3& centre, const body::R
   const double drho = count ? drho_sum / count : 0.0;
   std::array<double, d3q19::kQ> neq{};
   int tied = 0;
-  for (int q = 1; q < d3q19::kQ && count; ++q) {
+  for (int q = 1; q < d3q19::kQ && count && refill_ == Refill::neighbour; ++q) {
     if (!usable(q) || alignment[q] < best - kTie) continue;
     const std::size_t nb = neighbour(q);
     const auto m = fluid_.moments(nb);
@@ -164,7 +164,7 @@ void BodyCoupler<T>::refill(std::size_t index, const Vec3& centre, const body::R
     for (int k = 0; k < d3q19::kQ; ++k) neq[k] += double(fluid_.slot(k, nb)) - feq(k, m[0], unb);
     ++tied;
   }
-  if (!tied) ++stats_.refilled_without_neighbour;
+  if (!tied && refill_ == Refill::neighbour) ++stats_.refilled_without_neighbour;
   for (int q = 0; q < d3q19::kQ; ++q)
     fluid_.slot(q, index) = T(feq(q, drho, uw) + (tied ? neq[q] / tied : 0.0));
   ++stats_.refilled_cells;

@@ -54,6 +54,17 @@ inline const EnumNames<CoverImpulses>& enum_names(CoverImpulses) {
   return t;
 }
 
+// How a cell that a moving body uncovers is filled. neighbour: eq 2.14, the equilibrium at the
+// wall velocity plus the non-equilibrium of the neighbour along the outward normal (the paper);
+// equilibrium: that equilibrium alone. Near tau 1/2 the copied non-equilibrium is what blows up
+// at a falling pair's rear surface (docs/ACCURACY.md "Stability map", issue 37).
+enum class Refill { neighbour, equilibrium };
+inline const EnumNames<Refill>& enum_names(Refill) {
+  static const EnumNames<Refill> t{{Refill::neighbour, "neighbour"},
+                                   {Refill::equilibrium, "equilibrium"}};
+  return t;
+}
+
 using body::Wrench;
 
 struct Link {
@@ -98,6 +109,7 @@ class BodyCoupler {
   // default), each apply() puts the step's balance back into the fluid cells next to the body
   // as rest population: no momentum, and the fluid's mass kept to round-off.
   void set_conserve_mass(bool on) { conserve_mass_ = on; }
+  void set_refill(Refill r) { refill_ = r; }
 
  private:
   struct Cell {
@@ -122,6 +134,7 @@ class BodyCoupler {
   bool placed_ = false;                                 // update_geometry() has run once
   std::vector<std::pair<Vec3, body::Quat>> placed_at_;  // the poses it ran with last
   bool conserve_mass_ = true;
+  Refill refill_ = Refill::neighbour;
   std::vector<double> mass_debt_;         // per body: covered minus refilled since the last apply()
   std::vector<std::vector<Cell>> solid_;  // per body, cells covered now
   std::vector<std::uint64_t> solid_mark_;  // bit per padded cell: solid at the last update

@@ -26,7 +26,7 @@ std::unique_ptr<Effect<T>> bounce_back_for(const Assembly<T>& a) {
   const auto& f = a.scene.fidelity;
   return make_bounce_back<T>(a.fluid, f.interpolation, f.exchange, f.impulse_relaxation,
                              a.moving ? "bounce_back+refill" : "bounce_back", f.cover_impulses,
-                             f.conserve_mass);
+                             f.conserve_mass, f.refill);
 }
 
 template <class T>

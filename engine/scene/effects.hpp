@@ -36,13 +36,11 @@ std::unique_ptr<Effect<T>> make_walls(const std::string& name = "walls");
 // the lumps C_D 1.74, Galilean without 1.33, conventional with 1.36, Clift 1.17.
 using coupling::CoverImpulses;  // declared beside the exchange it depends on
 template <class T>
-std::unique_ptr<Effect<T>> make_bounce_back(lattice::FluidLattice<T>& fluid,
-                                            coupling::Interpolation interpolation,
-                                            coupling::MomentumExchange exchange,
-                                            int impulse_relaxation = 1,
-                                            const std::string& name = "bounce_back",
-                                            CoverImpulses cover = CoverImpulses::automatic,
-                                            bool conserve_mass = true);
+std::unique_ptr<Effect<T>> make_bounce_back(
+    lattice::FluidLattice<T>& fluid, coupling::Interpolation interpolation,
+    coupling::MomentumExchange exchange, int impulse_relaxation = 1,
+    const std::string& name = "bounce_back", CoverImpulses cover = CoverImpulses::automatic,
+    bool conserve_mass = true, coupling::Refill refill = coupling::Refill::neighbour);
 
 // (rho_s - rho_f) V g on every free body: the fluid carries no hydrostatic gradient. Gravity is
 // scaled by World::gravity_scale; tank_force, the tank bottom's uniform force density on the

@@ -143,6 +143,10 @@ const Section<Fidelity>& fidelity_table() {
         .number("bulk_rate", &Fidelity::bulk_rate, Range::between(0.05, 1.95),
                 "MRT's energy rate s_e and rr's trace rate: the bulk viscosity (2/9)(1/rate - "
                 "1/2); lower damps compression more")
+        .choice("refill", &Fidelity::refill,
+                "a cell a moving body uncovers: neighbour (eq 2.14: the equilibrium at the wall "
+                "velocity plus the non-equilibrium of the fluid neighbour along the outward "
+                "normal) or equilibrium (that equilibrium alone)")
         .choice("momentum_exchange", &Fidelity::exchange, "")
         .boolean("force_averaging", &Fidelity::force_averaging, "")
         .integer("impulse_relaxation", &Fidelity::impulse_relaxation, 1, 1000, "")

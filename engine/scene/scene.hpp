@@ -53,6 +53,9 @@ struct Fidelity {
   // keeps rr stable at the rear of a falling pair at d_eq 16 where 1.19 and 0.8 diverge
   // (docs/ACCURACY.md "Stability map").
   double bulk_rate = 1.19;
+  // How a cell a moving body uncovers is filled: the paper's eq 2.14 (neighbour) or the
+  // equilibrium alone (coupling/body_coupling.hpp).
+  coupling::Refill refill = coupling::Refill::neighbour;
   lattice::Precision precision = lattice::Precision::single;
   coupling::Interpolation interpolation = coupling::Interpolation::quadratic;
   coupling::MomentumExchange exchange = coupling::MomentumExchange::galilean;

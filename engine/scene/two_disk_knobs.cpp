@@ -117,6 +117,12 @@ const Section<P>& two_disk_fidelity_table() {
          "0.5 keeps rr stable at a falling pair's rear surface at d_eq 16, cell Re 83")
         .fidelity_knob()
         .baseline(1.19);
+    s.choice(
+         "refill", [](auto& p) -> auto& { return p.fidelity.refill; },
+         "a cell a moving body uncovers: neighbour (eq 2.14, the paper's) or equilibrium (no "
+         "copied non-equilibrium: stable at a falling pair's rear surface near tau 1/2)")
+        .fidelity_knob()
+        .baseline("neighbour");
     return s;
   }();
   return t;

@@ -4,7 +4,7 @@
 //
 //   point     istar, re, theta0, d2
 //   fidelity  preset, deq, u_ref, collision, precision, interpolation, mrt_magic_q, trt_magic,
-//             bulk_rate
+//             bulk_rate, refill
 //   run       steps, checkpoint_every, trajectory_every
 //   release   re_control, tank_bottom, perturbation, until_settled
 //
