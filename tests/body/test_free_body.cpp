@@ -22,13 +22,18 @@ struct Run {
   bool healthy = true;
 };
 
-Run throw_sphere(coupling::MomentumExchange exchange, int steps, bool cover_impulses = true) {
-  const int n = 16;
+// The periodic box both tests use: n^3 cells, MRT at tau 0.6.
+lattice::FluidConfig periodic_box(int n) {
   lattice::FluidConfig cfg;
   cfg.shape = {n, n, n};
   cfg.collision.kind = lattice::CollisionKind::mrt;
   cfg.collision.tau = 0.6;
-  lattice::FluidLattice<double> fluid(cfg);
+  return cfg;
+}
+
+Run throw_sphere(coupling::MomentumExchange exchange, int steps, bool cover_impulses = true) {
+  const int n = 16;
+  lattice::FluidLattice<double> fluid(periodic_box(n));
   fluid.initialize([](int, int, int) { return std::array<double, 4>{0, 0, 0, 0}; });
   body::Pose p;
   p.position = Vec3(8.3, 7.6, 8.1);
@@ -105,11 +110,7 @@ TEST(FreeBody, GalileanExchangeDepartsLittleAndBothReachTheCommonVelocity) {
 TEST(Refill, TheEquilibriumRuleFillsAnUncoveredCellWithTheWallsEquilibriumAlone) {
   for (auto rule : {coupling::Refill::neighbour, coupling::Refill::equilibrium}) {
     const int n = 16;
-    lattice::FluidConfig cfg;
-    cfg.shape = {n, n, n};
-    cfg.collision.kind = lattice::CollisionKind::mrt;
-    cfg.collision.tau = 0.6;
-    lattice::FluidLattice<double> fluid(cfg);
+    lattice::FluidLattice<double> fluid(periodic_box(n));
     fluid.initialize([&](int, int y, int) {
       return std::array<double, 4>{0, 0.03 * std::sin(2 * M_PI * y / n), 0, 0};
     });
