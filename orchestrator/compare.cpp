@@ -362,6 +362,16 @@ json rows_from_file(const fs::path& p) {
   return j;
 }
 
+// Whether a JSON file is a results export: an array (or {"results": array}) with a row shaped as
+// a result row. One that does not parse is an error, not a file to pass over.
+bool is_result_export(const fs::path& p) {
+  std::ifstream in(p);
+  json j = json::parse(in, nullptr, false);
+  if (j.is_discarded()) throw std::runtime_error(p.string() + ": not valid JSON");
+  if (j.is_object() && j.contains("results")) j = j["results"];
+  return j.is_array() && std::any_of(j.begin(), j.end(), looks_like_result_row);
+}
+
 // The file's rows as result rows; a row that is not one is refused, naming the file and field.
 std::vector<ResultRow> result_rows_of(const json& rows, const fs::path& p) {
   try {
@@ -387,15 +397,8 @@ std::vector<ResultRow> results_from_export(const fs::path& path) {
   if (files.empty()) throw std::runtime_error(path.string() + ": no *.json or *.csv export in it");
   std::sort(files.begin(), files.end());
   for (const auto& f : files) {
-    json j;
-    try {
-      j = rows_from_file(f);
-    } catch (const std::runtime_error&) {
-      if (f.extension() == ".csv") throw;
-      continue;  // a JSON document that is not an array of rows: not an export
-    }
-    if (!j.empty() && !looks_like_result_row(j[0])) continue;
-    for (auto& r : result_rows_of(j, f)) rows.push_back(std::move(r));
+    if (f.extension() == ".json" && !is_result_export(f)) continue;  // benchmark figures
+    for (auto& r : result_rows_of(rows_from_file(f), f)) rows.push_back(std::move(r));
   }
   return rows;
 }

@@ -1,6 +1,8 @@
 // The results row's JSON form (see result_row.hpp).
 #include "result_row.hpp"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 #include "common/field_error.hpp"
@@ -48,8 +50,13 @@ ResolutionCheck resolution_from_json(const json& j, const std::string& where) {
   c.pattern = optional_field<bool>(j, "pattern", where);
   c.contact_regime = optional_field<bool>(j, "contact_regime", where);
   const json deq = j.value("deq", json::array()), jobs = j.value("jobs", json::array());
-  if (deq.size() != 2 || jobs.size() != 2)
-    throw FieldError(where, "deq and jobs are pairs (coarse, fine)");
+  const auto pair_of = [&](const json& v, bool integers) {
+    return v.is_array() && v.size() == 2 && std::all_of(v.begin(), v.end(), [&](const json& x) {
+             return integers ? x.is_number_integer() : x.is_number();
+           });
+  };
+  if (!pair_of(deq, false)) throw FieldError(where + ".deq", "a pair of numbers (coarse, fine)");
+  if (!pair_of(jobs, true)) throw FieldError(where + ".jobs", "a pair of job ids (coarse, fine)");
   c.deq = {deq[0].get<double>(), deq[1].get<double>()};
   c.jobs = {jobs[0].get<std::int64_t>(), jobs[1].get<std::int64_t>()};
   return c;

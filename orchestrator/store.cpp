@@ -523,8 +523,16 @@ std::vector<ResultRow> Store::result_rows(const std::string& campaign, std::int6
     r.istar = s.real(3), r.re = s.real(4), r.theta0 = s.real(5), r.d2 = s.real(6);
     r.status = enum_from_name<JobState>(s.text(7), "results.status");
     r.re_measured = real(8);
-    if (!s.is_null(9)) r.pattern = analysis::Pattern::row(int(s.integer(9)));
-    r.contact_regime = analysis::contact_from_text(s.text(10));
+    // A label stored by an older build that the tables do not know reads as not decided, so
+    // that one row cannot make the table unreadable (settler reclassify relabels it).
+    try {
+      if (!s.is_null(9)) r.pattern = analysis::Pattern::row(int(s.integer(9)));
+    } catch (const std::invalid_argument&) {
+    }
+    try {
+      r.contact_regime = analysis::contact_from_text(s.text(10));
+    } catch (const std::invalid_argument&) {
+    }
     r.pattern_confidence = real(11), r.contact_confidence = real(12);
     if (!s.is_null(13)) r.steps = s.integer(13);
     r.seconds = real(14);

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "analysis/labels.hpp"
+#include "compare.hpp"
 #include "result_row.hpp"
 #include "store.hpp"
 #include "sweep.hpp"
@@ -96,6 +97,9 @@ TEST(ResultRows, ARowTheTypesRefuseNamesItsField) {
   EXPECT_NE(refused("status", "finished").find("results[1].status"), std::string::npos);
   EXPECT_NE(refused("istar", "big").find("results[1].istar"), std::string::npos);
   EXPECT_NE(refused("re_on_target", 1).find("results[1].re_on_target"), std::string::npos);
+  EXPECT_NE(refused("resolution", {{"state", "stable"}, {"deq", {12, "x"}}, {"jobs", {1, 2}}})
+                .find("results[1].resolution.deq"),
+            std::string::npos);
   json no_status = good;
   no_status.erase("status");
   EXPECT_THROW(result_row_from_json(no_status), std::invalid_argument);
@@ -123,11 +127,54 @@ TEST(ResultRows, AResultWithAnUnknownLabelIsStoredAsNotDecidedAndTheTableStaysRe
     o.result->update(labels);
     store.finish(j->id, o);
   }
-  const auto rows = store.results();
+  auto rows = store.results();
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_FALSE(rows[0].pattern.classified());
   EXPECT_FALSE(rows[0].contact_regime.has_value());
   EXPECT_EQ(rows[1].pattern, Pattern::row(2));
   EXPECT_EQ(rows[1].contact_regime, ContactRegime::multiple);
+  // A row an older build stored with such labels (before they were checked on the way in)
+  // reads as not decided too, and the other rows with it.
+  store.db_for_tests().exec(
+      "UPDATE results SET pattern = 42, contact_regime = 'glued' WHERE job_id = " +
+      std::to_string(rows[0].job));
+  rows = store.results();
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_FALSE(rows[0].pattern.classified());
+  EXPECT_FALSE(rows[0].contact_regime.has_value());
+  EXPECT_EQ(rows[1].pattern, Pattern::row(2));
+  fs::remove_all(dir);
+}
+
+// A folder of exports (as docs/results): benchmark figures beside the exports are passed over,
+// a truncated export is an error naming the file, and an export with a bad row names the row.
+TEST(ResultRows, AFolderOfExportsReadsItsExportsAndRefusesABrokenOne) {
+  const fs::path dir = fs::temp_directory_path() / "settler-test-export-folder";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const json row = {{"job", 1},  {"key", "k"},       {"istar", 0.1},
+                    {"re", 100}, {"status", "done"}, {"pattern", 3}};
+  std::ofstream(dir / "a-export.json") << json::array({row, row}).dump();
+  std::ofstream(dir / "b-bench.json") << json::array({{{"mlups", 700}, {"size", 160}}}).dump();
+  EXPECT_EQ(results_from_export(dir).size(), 2u);
+  std::ofstream(dir / "c-truncated.json") << R"([{"job": 1, "status": "do)";
+  try {
+    results_from_export(dir);
+    FAIL() << "a truncated export was passed over";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("c-truncated.json"), std::string::npos) << e.what();
+  }
+  fs::remove(dir / "c-truncated.json");
+  json bad = row;
+  bad["contact_regime"] = "glued";
+  std::ofstream(dir / "d-bad.json") << json::array({row, bad}).dump();
+  try {
+    results_from_export(dir);
+    FAIL() << "a bad row was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("d-bad.json: results[1].contact_regime"),
+              std::string::npos)
+        << e.what();
+  }
   fs::remove_all(dir);
 }
