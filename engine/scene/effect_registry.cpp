@@ -47,7 +47,11 @@ std::unique_ptr<Effect<T>> reynolds_control_for(const Assembly<T>& a) {
 template <class T>
 std::unique_ptr<Effect<T>> gravity_buoyancy_for(const Assembly<T>& a) {
   if (!a.free || !(a.scene.gravity.norm() > 0)) return nullptr;
-  return make_gravity_buoyancy<T>(a.scene.gravity, 1.0, a.fluid.config().body_force);
+  // The lattice's force is the scene's own plus the tank bottom's; only the latter follows gravity.
+  const auto& own = a.scene.fluid_acceleration;
+  lattice::Vec3 tank = a.fluid.config().body_force;
+  for (int k = 0; k < 3; ++k) tank[k] -= own[k];
+  return make_gravity_buoyancy<T>(a.scene.gravity, 1.0, tank, {own.x(), own.y(), own.z()});
 }
 
 template <class T>

@@ -163,6 +163,8 @@ class BounceBack final : public Effect<T> {
             {"mass_links", st.mass_links},
             {"mass_returned", st.mass_returned},
             {"links", st.links_by_order[0] + st.links_by_order[1] + st.links_by_order[2]},
+            {"links_by_order", st.links_by_order},
+            {"refilled_cells", st.refilled_cells},
             {"solid_cells", st.solid_cells}};
   }
   void run(Stage stage, World<T>& w) override {
@@ -247,8 +249,9 @@ class BounceBack final : public Effect<T> {
 template <class T>
 class GravityBuoyancy final : public Effect<T> {
  public:
-  GravityBuoyancy(const body::Vec3& g, double rho_f, const lattice::Vec3& tank_force)
-      : g_(g), rho_f_(rho_f), tank_force_(tank_force) {}
+  GravityBuoyancy(const body::Vec3& g, double rho_f, const lattice::Vec3& tank_force,
+                  const lattice::Vec3& fluid_force)
+      : g_(g), rho_f_(rho_f), tank_force_(tank_force), fluid_force_(fluid_force) {}
   std::string name() const override { return "gravity_buoyancy"; }
   unsigned stages() const override { return kGeometry | kForces; }
   void run(Stage stage, World<T>& w) override {
@@ -271,14 +274,16 @@ class GravityBuoyancy final : public Effect<T> {
     const bool tank = tank_force_[0] != 0 || tank_force_[1] != 0 || tank_force_[2] != 0;
     if (tank && w.gravity_scale != applied_scale_) {
       applied_scale_ = w.gravity_scale;
-      w.fluid.set_uniform_force({tank_force_[0] * applied_scale_, tank_force_[1] * applied_scale_,
-                                 tank_force_[2] * applied_scale_});
+      lattice::Vec3 f;
+      for (int k = 0; k < 3; ++k) f[k] = fluid_force_[k] + tank_force_[k] * applied_scale_;
+      w.fluid.set_uniform_force(f);
     }
   }
 
   body::Vec3 g_;
   double rho_f_;
   lattice::Vec3 tank_force_;
+  lattice::Vec3 fluid_force_;  // the scene's own force on the fluid, which gravity does not scale
   double applied_scale_ = 1;
 };
 
@@ -368,8 +373,9 @@ std::unique_ptr<Effect<T>> make_bounce_back(lattice::FluidLattice<T>& fluid,
 }
 template <class T>
 std::unique_ptr<Effect<T>> make_gravity_buoyancy(const body::Vec3& g, double rho_f,
-                                                 const lattice::Vec3& tank_force) {
-  return std::make_unique<GravityBuoyancy<T>>(g, rho_f, tank_force);
+                                                 const lattice::Vec3& tank_force,
+                                                 const lattice::Vec3& fluid_force) {
+  return std::make_unique<GravityBuoyancy<T>>(g, rho_f, tank_force, fluid_force);
 }
 template <class T>
 std::unique_ptr<Effect<T>> make_integrate_bodies(bool average, double max_surface_speed,
@@ -399,8 +405,8 @@ std::vector<contact::Wall> domain_walls(const lattice::FluidConfig& cfg) {
   template std::unique_ptr<Effect<T>> make_bounce_back<T>(                                 \
       lattice::FluidLattice<T>&, coupling::Interpolation, coupling::MomentumExchange, int, \
       const std::string&, CoverImpulses, bool, coupling::Refill);                          \
-  template std::unique_ptr<Effect<T>> make_gravity_buoyancy<T>(const body::Vec3&, double,  \
-                                                               const lattice::Vec3&);      \
+  template std::unique_ptr<Effect<T>> make_gravity_buoyancy<T>(                            \
+      const body::Vec3&, double, const lattice::Vec3&, const lattice::Vec3&);              \
   template std::unique_ptr<Effect<T>> make_integrate_bodies<T>(                            \
       bool, double, std::shared_ptr<contact::ContactModel>);
 SETTLER_INSTANTIATE(float)

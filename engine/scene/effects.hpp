@@ -44,10 +44,12 @@ std::unique_ptr<Effect<T>> make_bounce_back(
 
 // (rho_s - rho_f) V g on every free body: the fluid carries no hydrostatic gradient. Gravity is
 // scaled by World::gravity_scale; tank_force, the tank bottom's uniform force density on the
-// fluid at scale 1 (scene.tank_bottom; zero without), follows the same scale.
+// fluid at scale 1 (scene.tank_bottom; zero without), follows the same scale; fluid_force, the
+// scene's own force on the fluid (scene.fluid.acceleration), is added unscaled.
 template <class T>
 std::unique_ptr<Effect<T>> make_gravity_buoyancy(const body::Vec3& g, double fluid_density,
-                                                 const lattice::Vec3& tank_force = {});
+                                                 const lattice::Vec3& tank_force = {},
+                                                 const lattice::Vec3& fluid_force = {});
 
 // Newton-Euler for free and prescribed bodies. With averaging, the hydrodynamic force used is
 // the mean of this step's and the last step's, which damps the added-mass instability of

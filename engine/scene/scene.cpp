@@ -416,38 +416,75 @@ Param<Scene> domain_param() {
           }};
 }
 
+// fluid.acceleration and fluid.velocity, converted from SI like gravity and a body's velocity,
+// and held to the lattice's limits: its uniform force (FluidLattice::set_uniform_force) and
+// its Mach number (check_validity's mach_max), on the start already.
+void read_fluid_motion(const json& fl, const std::string& path, Scene& s, const Units& u) {
+  const auto vec = [&](const char* key, Quantity q) {
+    body::Vec3 v = body::Vec3::Zero();
+    if (!fl.contains(key)) return v;
+    v = params::read_vec3(fl[key], path + "." + key);
+    for (int k = 0; k < 3; ++k) v[k] = u.to_lattice(q, v[k]);
+    return v;
+  };
+  s.fluid_acceleration = vec("acceleration", Quantity::acceleration);
+  s.fluid_velocity = vec("velocity", Quantity::velocity);
+  if (!(s.fluid_acceleration.cwiseAbs().maxCoeff() < 1e-2))
+    refuse(path + ".acceleration", fmt::format("{:.3g} in lattice units: each component below 1e-2",
+                                               s.fluid_acceleration.cwiseAbs().maxCoeff()));
+  if (!(s.fluid_velocity.norm() < 0.3))
+    refuse(path + ".velocity",
+           fmt::format("{:.3g} cells per step: at most 0.3 (Ma 0.52), the lattice is "
+                       "compressible beyond",
+                       s.fluid_velocity.norm()));
+}
+
 Param<Scene> fluid_param() {
-  return {"fluid", true,
-          [](const json& fl, const std::string& path, Scene& s, const Units& u) {
-            if (!fl.is_object()) refuse(path, "must be an object");
-            params::only_keys(fl, path, {"viscosity", "density"});
-            if (!fl.contains("viscosity")) refuse(path + ".viscosity", "missing (a number: > 0)");
-            if (u.si) {
-              // nu_SI dt / dx^2: the lattice viscosity that tau gave, by the choice of dt.
-              s.viscosity = params::read_number(fl["viscosity"], path + ".viscosity",
-                                                Range::above(0).up_to(1e6)) *
-                            u.dt / (u.dx * u.dx);
-            } else {
-              s.viscosity = params::read_number(fl["viscosity"], path + ".viscosity",
-                                                Range::above(0).up_to(10).in("lattice units"));
-              if (fl.contains("density") &&
-                  params::read_number(fl["density"], path + ".density", Range::any()) != 1)
-                refuse(path + ".density", "must be 1 (lattice units)");
-            }
-          },
-          [](const Scene& s) {
-            return json{{"viscosity", s.viscosity}, {"density", 1.0}};
-          },
-          [](const Scene&) {
-            return json{
-                {"type", "object"},
-                {"additionalProperties", false},
-                {"required", {"viscosity"}},
-                {"properties",
-                 {{"viscosity", {{"type", "number"}, {"exclusiveMinimum", 0}}},
-                  {"density",
-                   {{"type", "number"}, {"description", "lattice: 1; si: kg/m^3 (required)"}}}}}};
-          }};
+  return {
+      "fluid", true,
+      [](const json& fl, const std::string& path, Scene& s, const Units& u) {
+        if (!fl.is_object()) refuse(path, "must be an object");
+        params::only_keys(fl, path, {"viscosity", "density", "acceleration", "velocity"});
+        if (!fl.contains("viscosity")) refuse(path + ".viscosity", "missing (a number: > 0)");
+        if (u.si) {
+          // nu_SI dt / dx^2: the lattice viscosity that tau gave, by the choice of dt.
+          s.viscosity = params::read_number(fl["viscosity"], path + ".viscosity",
+                                            Range::above(0).up_to(1e6)) *
+                        u.dt / (u.dx * u.dx);
+        } else {
+          s.viscosity = params::read_number(fl["viscosity"], path + ".viscosity",
+                                            Range::above(0).up_to(10).in("lattice units"));
+          if (fl.contains("density") &&
+              params::read_number(fl["density"], path + ".density", Range::any()) != 1)
+            refuse(path + ".density", "must be 1 (lattice units)");
+        }
+        read_fluid_motion(fl, path, s, u);
+      },
+      [](const Scene& s) {
+        // Zero by default: a job's scene identity leaves out what equals the default scene's,
+        // so scenes written before these keys existed keep their hashes.
+        const auto& a = s.fluid_acceleration;
+        const auto& v = s.fluid_velocity;
+        return json{{"viscosity", s.viscosity},
+                    {"density", 1.0},
+                    {"acceleration", {a.x(), a.y(), a.z()}},
+                    {"velocity", {v.x(), v.y(), v.z()}}};
+      },
+      [](const Scene&) {
+        return json{
+            {"type", "object"},
+            {"additionalProperties", false},
+            {"required", {"viscosity"}},
+            {"properties",
+             {{"viscosity", {{"type", "number"}, {"exclusiveMinimum", 0}}},
+              {"density",
+               {{"type", "number"}, {"description", "lattice: 1; si: kg/m^3 (required)"}}},
+              {"acceleration", vec3_schema("a uniform force per unit mass on the fluid (lattice "
+                                           "or m/s^2), e.g. the mean pressure gradient of a "
+                                           "channel")},
+              {"velocity",
+               vec3_schema("the fluid's uniform velocity at the start (lattice or m/s)")}}}};
+      }};
 }
 
 // A face: a kind's name, or {"kind", "velocity" (walls and inlets), "delta_rho" (outlets)}.
@@ -780,6 +817,7 @@ lattice::FluidConfig fluid_config(const Scene& s) {
   cfg.collision.mrt_magic_q = s.fidelity.mrt_magic_q;
   cfg.collision.trt_magic = s.fidelity.trt_magic;
   cfg.collision.mrt.s_e = s.fidelity.bulk_rate;
+  cfg.body_force = {s.fluid_acceleration.x(), s.fluid_acceleration.y(), s.fluid_acceleration.z()};
   for (int f = 0; f < 6; ++f) {
     cfg.boundaries.faces[f].kind = s.faces[f];
     cfg.boundaries.faces[f].velocity = s.face_flow[f].velocity;

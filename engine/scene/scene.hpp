@@ -136,7 +136,11 @@ struct Scene {
   std::string name;
   SiFrame si;  // on only for scenes read from SI documents
   lattice::GridShape shape;
-  double viscosity = 0;                      // lattice units
+  double viscosity = 0;  // lattice units
+  // A uniform acceleration of the fluid (a force density, rho_f = 1: a mean pressure gradient
+  // driving a channel or an array) and the fluid's uniform velocity at the start.
+  body::Vec3 fluid_acceleration = body::Vec3::Zero();
+  body::Vec3 fluid_velocity = body::Vec3::Zero();
   std::array<lattice::FaceKind, 6> faces{};  // per face: periodic (default), wall, ...
   std::array<FaceFlow, 6> face_flow{};       // per face: moving wall, inflow, outlet pressure
   body::Vec3 gravity = body::Vec3::Zero();

@@ -22,7 +22,7 @@ lattice::FluidConfig config_with_tank(const Scene& s) {
       if (b.motion == body::Motion::free) weight += (b.density - 1) * v * s.gravity;
     }
     const body::Vec3 f = -weight / (double(s.shape.cells()) - solid);
-    cfg.body_force = {f.x(), f.y(), f.z()};
+    for (int k = 0; k < 3; ++k) cfg.body_force[k] += f[k];
   }
   return cfg;
 }
@@ -97,7 +97,8 @@ bool wants_contacts(const Scene& s) {
 template <class T>
 Simulation<T>::Simulation(const Scene& scene)
     : scene_(scene), fluid_(config_with_tank(scene)), loop_(fluid_, bodies_) {
-  fluid_.initialize([](int, int, int) { return std::array<double, 4>{0, 0, 0, 0}; });
+  const body::Vec3 u = scene.fluid_velocity;
+  fluid_.initialize([u](int, int, int) { return std::array<double, 4>{0, u.x(), u.y(), u.z()}; });
   bool moving = false, free = false;
   for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
     const BodySpec& spec = scene.bodies[i];

@@ -417,3 +417,43 @@ TEST(Scene, AnSiBoxRoundedToCellsIsWarnedOfAndTheConversionIsKept) {
   lattice["domain"] = {{"cells", {8, 8, 8}}};
   EXPECT_FALSE(scene::to_json(scene::scene_from_json(lattice)).contains("si_frame"));
 }
+
+// fluid.acceleration and fluid.velocity: lattice units as given, SI converted like gravity and
+// a body's velocity; a start the lattice cannot carry is refused naming the key.
+TEST(Scene, TheFluidsAccelerationAndVelocityReadInEitherUnits) {
+  json d = minimal();
+  d["fluid"]["acceleration"] = {1e-6, 0, 0};
+  d["fluid"]["velocity"] = {0, 0.02, 0};
+  const auto s = scene::scene_from_json(d);
+  EXPECT_EQ(s.fluid_acceleration, body::Vec3(1e-6, 0, 0));
+  EXPECT_EQ(s.fluid_velocity, body::Vec3(0, 0.02, 0));
+  EXPECT_EQ(scene::fluid_config(s).body_force[0], 1e-6);
+  const json si = {{"settler_scene", 1},
+                   {"units", {{"system", "si"}, {"dx", 1e-3}, {"tau", 0.8}}},
+                   {"fluid",
+                    {{"viscosity", 1e-6},
+                     {"density", 1000},
+                     {"acceleration", {0, 0, 1e-4}},
+                     {"velocity", {1e-4, 0, 0}}}},
+                   {"domain", {{"cells", {8, 8, 8}}}},
+                   {"run", {{"steps", 1}}}};
+  const auto t = scene::scene_from_json(si);
+  const double dt = 1e-3 * 1e-3 * (0.3 / 3) / 1e-6;                     // dx^2 nu_lattice / nu_SI
+  EXPECT_NEAR(t.fluid_acceleration.z(), 1e-4 * dt * dt / 1e-3, 1e-15);  // 1e-3 lattice
+  EXPECT_NEAR(t.fluid_velocity.x(), 1e-4 * dt / 1e-3, 1e-15);           // 0.01 lattice
+  d["fluid"]["velocity"] = {0.4, 0, 0};
+  try {
+    scene::scene_from_json(d);
+    ADD_FAILURE() << "a fluid at 0.4 cells per step was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("scene.fluid.velocity", 0), 0u) << e.what();
+  }
+  d["fluid"]["velocity"] = {0, 0, 0};
+  d["fluid"]["acceleration"] = {0, 0.02, 0};
+  try {
+    scene::scene_from_json(d);
+    ADD_FAILURE() << "a fluid force of 0.02 was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("scene.fluid.acceleration", 0), 0u) << e.what();
+  }
+}

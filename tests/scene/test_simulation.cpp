@@ -80,6 +80,35 @@ TEST(Simulation, TwoFreeDisksGetContactsAndTheTankBottomBalancesTheirWeight) {
   EXPECT_EQ(scene::Simulation<float>(s).contacts(), nullptr);
 }
 
+// fluid.acceleration and fluid.velocity (issue 39: the validation cases as scenes): the fluid's
+// own force is added to the tank bottom's, and only the tank bottom's follows gravity's scale
+// (the Reynolds controller's); the fluid starts at the given velocity.
+TEST(Simulation, TheFluidsOwnForceAddsToTheTankBottomsAndGravitysScaleLeavesIt) {
+  auto s = make(
+      json::array({disk("lead", 15)}), json::object(),
+      {{"tank_bottom", true},
+       {"fluid",
+        {{"viscosity", 0.05}, {"acceleration", {2e-6, 0, -1e-6}}, {"velocity", {0.01, 0, 0.02}}}}});
+  scene::Simulation<double> sim(s);
+  const double v = 3.14159265358979323846 / 4 * 64 * 1.6;
+  const double tank = 0.2 * v * 1e-5 / (20.0 * 40 * 20 - v);
+  auto f = sim.fluid().config().body_force;
+  EXPECT_NEAR(f[0], 2e-6, 1e-18);
+  EXPECT_NEAR(f[1], tank, 1e-18);
+  EXPECT_NEAR(f[2], -1e-6, 1e-18);
+  // The populations start at the equilibrium of that velocity (the reported velocity takes off
+  // half a step of the force, as it does for every forced cell).
+  const auto m = sim.fluid().macroscopic_at(3, 5, 7);
+  EXPECT_NEAR(m[1] + 0.5 * f[0], 0.01, 1e-12);
+  EXPECT_NEAR(m[3] + 0.5 * f[2], 0.02, 1e-12);
+  sim.loop().world().gravity_scale = 0.5;  // as the controller sets it for a step
+  sim.step();
+  f = sim.fluid().config().body_force;
+  EXPECT_NEAR(f[0], 2e-6, 1e-18);
+  EXPECT_NEAR(f[1], 0.5 * tank, 1e-18);
+  EXPECT_NEAR(f[2], -1e-6, 1e-18);
+}
+
 // Issue 21: contacts "auto" is on when a body can come within the model's reach of a wall or
 // another body during the run. (It gave one free body, or a body driven into a wall, neither
 // lubrication nor solid contact.)
