@@ -6,7 +6,12 @@
 #    engine/run/run_status.hpp): no state name as a string literal elsewhere in the code, the
 #    SQL migrations, docs and tests excepted;
 #  - an undecided label has one spelling, analysis::kUnclassified (engine/analysis/labels.hpp):
-#    the word is not written as a literal elsewhere in the code.
+#    the word is not written as a literal elsewhere in the code;
+#  - one way to assemble a run (issue 39): a step loop (scene::StepLoop) is built by
+#    engine/scene/simulation.cpp alone, and nothing outside engine/ moves bodies beside a fluid
+#    step; validation, benchmarks and tests build scenes and run scene::Simulation. The one
+#    exception is the coupler's own momentum test (tests/body/test_free_body.cpp), which adds
+#    the coupler's cover impulses by hand to check them.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 fail=0
@@ -44,9 +49,23 @@ if [ -n "$hits" ]; then
   echo "a run directory's file names written as literals (use io::RunDirectory):"
   echo "$hits"; fail=1
 fi
+hits=$(grep -rnE 'StepLoop<' --include=*.cpp --include=*.hpp "${code[@]}" tests |
+       grep -vE '^engine/scene/(effect\.hpp|effects\.(hpp|cpp)|simulation\.(hpp|cpp)):' |
+       grep -vE '^[^:]+:[0-9]+:\s*//')
+if [ -n "$hits" ]; then
+  echo "a step loop assembled outside engine/scene/simulation.cpp (build a scene and run scene::Simulation):"
+  echo "$hits"; fail=1
+fi
+for f in $(grep -rlE '\.advance\(' --include=*.cpp orchestrator cli web validation bench tests); do
+  [ "$f" = tests/body/test_free_body.cpp ] && continue
+  if grep -qE '(\.step\(\)|collide_stream\(|BodyCoupler<)' "$f"; then
+    echo "$f: moves bodies beside the fluid by hand (build a scene and run scene::Simulation)"
+    fail=1
+  fi
+done
 if ! out=$(python3 scripts/long_functions.py 5); then
   echo "more functions over 80 lines than the five allowed (split one before adding one):"
   echo "$out"; fail=1
 fi
-[ $fail -eq 0 ] && echo "layers: the store owns its SQL; state names, contact regimes, the undecided label and a run directory's files come from their tables"
+[ $fail -eq 0 ] && echo "layers: the store owns its SQL; state names, contact regimes, the undecided label and a run directory's files come from their tables; one step loop, scene::Simulation's"
 exit $fail

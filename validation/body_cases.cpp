@@ -8,7 +8,7 @@
 
 #include <fmt/format.h>
 
-#include "scene/effects.hpp"
+#include "scene/simulation.hpp"
 
 namespace settler::validation {
 
@@ -26,15 +26,43 @@ double zick_homsy_simple_cubic(double c) {
 
 namespace {
 
-// The periodic cube of the array cases, driven by a uniform force on the fluid.
-lattice::FluidConfig array_config(int n, const CaseOptions& o, const lattice::Vec3& force) {
-  lattice::FluidConfig cfg;
-  cfg.shape = {n, n, n};
-  cfg.collision.kind = o.kind;
-  cfg.collision.tau = o.tau;
-  cfg.collision.trt_magic = o.trt_magic;
-  cfg.body_force = force;
-  return cfg;
+// The periodic cube of the array cases as a scene, driven by a uniform force on the fluid (the
+// mean pressure gradient), with the case's operator and coupling knobs and every other at the
+// scene's default: run by scene::Simulation, the step a campaign runs.
+scene::Scene array_scene(int n, const CaseOptions& o, const body::Vec3& force) {
+  scene::Scene sc;
+  sc.name = "periodic sphere array";
+  sc.shape = {n, n, n};
+  sc.viscosity = lattice::viscosity_from_tau(o.tau);
+  sc.fluid_acceleration = force;  // rho_f = 1: the force density
+  sc.steps = 1;
+  auto& f = sc.fidelity;
+  f.collision = o.kind;
+  f.trt_magic = o.trt_magic;
+  f.precision = o.precision;
+  f.exchange = o.conventional_exchange ? coupling::MomentumExchange::conventional
+                                       : coupling::MomentumExchange::galilean;
+  f.impulse_relaxation = o.impulse_relaxation;
+  return sc;
+}
+
+scene::BodySpec array_sphere(double a, double density, const body::Vec3& at, body::Motion m) {
+  scene::BodySpec b;
+  b.name = "sphere";
+  b.shape = "sphere";
+  b.diameter = 2 * a;
+  b.density = density;
+  b.initial.position = at;
+  b.motion = m;
+  return b;
+}
+
+// The bounce-back effect's report (links by order, refilled cells) from a simulation.
+template <class T>
+nlohmann::json bounce_back_report(scene::Simulation<T>& sim) {
+  for (const auto& e : sim.loop().timings())
+    if (e.name.rfind("bounce_back", 0) == 0) return e.report;
+  throw std::logic_error("the scene has no bounce-back effect");
 }
 
 // Radius of the sphere of solid fraction c in a cube of edge n.
@@ -48,17 +76,13 @@ DragResult run_drag(int n, double c, coupling::Interpolation interp, const CaseO
   const double nu = lattice::viscosity_from_tau(o.tau);
   const double a = array_radius(n, c);
   const double g = 1e-7;  // force density on the fluid: U ~ 1e-4, Re ~ 1e-3
-  const lattice::FluidConfig cfg = array_config(n, o, {g, 0, 0});
-  lattice::FluidLattice<T> fluid(cfg);
-  fluid.initialize([](int, int, int) { return std::array<double, 4>{0, 0, 0, 0}; });
-
-  std::vector<body::RigidBody> bodies;
-  body::Pose pose;
-  pose.position = body::Vec3(0.5 * n, 0.5 * n, 0.5 * n) + offset;
-  bodies.emplace_back(std::make_shared<body::Sphere>(2 * a), 1.0, pose, body::Motion::fixed);
-  coupling::BodyCoupler<T> coupler(fluid, interp);
-  coupler.update_geometry(bodies);  // a fixed body: geometry once, no refilling
-  std::vector<coupling::Wrench> w;
+  scene::Scene sc = array_scene(n, o, {g, 0, 0});
+  sc.fidelity.interpolation = interp;
+  sc.bodies.push_back(
+      array_sphere(a, 1.0, body::Vec3(0.5 * n, 0.5 * n, 0.5 * n) + offset, body::Motion::fixed));
+  scene::Simulation<T> sim(sc);
+  auto& fluid = sim.fluid();
+  const auto& hydro = sim.loop().world().hydro;
 
   DragResult r;
   r.n = n;
@@ -69,10 +93,9 @@ DragResult run_drag(int n, double c, coupling::Interpolation interp, const CaseO
   double last = 0;
   long s = 0;
   for (; s < max_steps; ++s) {
-    coupler.apply(bodies, w);
-    fluid.step();
+    sim.step();
     if (s % 200 == 199) {
-      const double f = w[0].force.x();
+      const double f = hydro[0].force.x();
       if (std::abs(f - last) < 1e-8 * std::abs(f)) break;
       last = f;
     }
@@ -86,7 +109,7 @@ DragResult run_drag(int n, double c, coupling::Interpolation interp, const CaseO
       for (int x = 0; x < n; ++x)
         if (fluid.is_fluid(x, y, z)) usum += fluid.macroscopic_at(x, y, z)[1], ++fluid_cells;
   const double U = usum / (double(n) * n * n);  // superficial velocity
-  const double F = w[0].force.x();
+  const double F = hydro[0].force.x();
   // Zick & Homsy drive the array by a mean pressure gradient G, which also acts on the sphere's
   // own volume: the force per sphere is G L^3. A body force g on the fluid alone gives the same
   // flow (G = g) but puts only g V_fluid on the sphere, so the comparable drag is F L^3/V_fluid.
@@ -94,7 +117,8 @@ DragResult run_drag(int n, double c, coupling::Interpolation interp, const CaseO
   r.k = drag / (6 * std::numbers::pi * nu * a * U);
   r.rel_error = std::abs(r.k - r.k_ref) / r.k_ref;
   r.balance = F / (g * double(fluid_cells));
-  for (int i = 0; i < 3; ++i) r.links[i] = coupler.stats().links_by_order[i];
+  const auto links = bounce_back_report(sim).at("links_by_order");
+  for (int i = 0; i < 3; ++i) r.links[i] = std::size_t(links[i]);
   return r;
 }
 
@@ -144,34 +168,23 @@ MovingDragResult run_moving(int n, double c, double v, const CaseOptions& o) {
   const double nu = lattice::viscosity_from_tau(o.tau);
   const double a = array_radius(n, c);
   const double g = 1e-7;
-  const lattice::FluidConfig cfg = array_config(n, o, {g, 0, 0});
-  lattice::FluidLattice<T> fluid(cfg);
-  fluid.initialize([v](int, int, int) { return std::array<double, 4>{0, v, 0, 0}; });
-  const body::Vec3 x0(0.5 * n + 0.3, 0.5 * n + 0.1, 0.5 * n - 0.2);
-  body::Pose pose;
-  pose.position = x0;
-  pose.velocity = body::Vec3(v, 0, 0);
-  std::vector<body::RigidBody> bodies;
-  bodies.emplace_back(std::make_shared<body::Sphere>(2 * a), 1.0, pose, body::Motion::prescribed);
-  bodies[0].set_trajectory([x0, v](double t) {
-    body::Pose p;
-    p.position = x0 + body::Vec3(v * t, 0, 0);
-    p.velocity = body::Vec3(v, 0, 0);
-    return p;
-  });
-  coupling::BodyCoupler<T> coupler(fluid, coupling::Interpolation::quadratic);
-  std::vector<coupling::Wrench> w;
+  // The sphere moves at v along x through fluid that starts at v: in its frame, the fixed array.
+  scene::Scene sc = array_scene(n, o, {g, 0, 0});
+  sc.fluid_velocity = body::Vec3(v, 0, 0);
+  scene::BodySpec sphere = array_sphere(
+      a, 1.0, body::Vec3(0.5 * n + 0.3, 0.5 * n + 0.1, 0.5 * n - 0.2), body::Motion::prescribed);
+  sphere.initial.velocity = body::Vec3(v, 0, 0);
+  sc.bodies.push_back(sphere);
+  scene::Simulation<T> sim(sc);
+  auto& fluid = sim.fluid();
+  const auto& hydro = sim.loop().world().hydro;
   const long settle = static_cast<long>(3.0 * n * n / nu), average = static_cast<long>(20.0 / v);
   double force_sum = 0, urel_sum = 0, fluid_sum = 0;
-  coupler.update_geometry(bodies);
   const double m0 = fluid.total_mass();
   for (long s = 0; s < settle + average; ++s) {
-    coupler.update_geometry(bodies);
-    coupler.apply(bodies, w);
-    fluid.step();
-    for (auto& b : bodies) b.advance(body::Vec3::Zero(), body::Vec3::Zero(), 1.0, double(s));
+    sim.step();
     if (s >= settle) {
-      force_sum += w[0].force.x();
+      force_sum += hydro[0].force.x();
       if (s % 50 == 0) {
         double u = 0;
         std::size_t cells = 0;
@@ -193,7 +206,7 @@ MovingDragResult run_moving(int n, double c, double v, const CaseOptions& o) {
   r.rel_difference = std::abs(r.k_moving - r.k_fixed) / r.k_fixed;
   r.travelled = v * double(average);
   r.mass_drift = (fluid.total_mass() - m0) / (double(n) * n * n);
-  r.refilled = coupler.stats().refilled_cells;
+  r.refilled = std::size_t(bounce_back_report(sim).at("refilled_cells"));
   r.healthy = fluid.check_health().ok;
   return r;
 }
@@ -210,31 +223,39 @@ SettlingResult run_settling(int n, double c, double rr, bool average, const Case
   const double nu = lattice::viscosity_from_tau(o.tau);
   const double gf = 1e-5;  // force density the fluid receives: Re ~ 0.1, as the fixed case
   const double g = gf * (double(n) * n * n - vs) / ((rr - 1.0) * vs);
-  // The fluid is pushed up by gf; gravity pulls the sphere down along -y.
-  const lattice::FluidConfig cfg = array_config(n, o, {0, gf, 0});
-  lattice::FluidLattice<T> fluid(cfg);
-  fluid.initialize([](int, int, int) { return std::array<double, 4>{0, 0, 0, 0}; });
-  std::vector<body::RigidBody> bodies;
-  body::Pose pose;
-  pose.position = body::Vec3(0.5 * n + 0.21, 0.5 * n, 0.5 * n - 0.13);
-  bodies.emplace_back(std::make_shared<body::Sphere>(2 * a), rr, pose, body::Motion::free);
-
-  scene::StepLoop<T> loop(fluid, bodies);
-  loop.add(scene::make_bounce_back<T>(fluid, coupling::Interpolation::quadratic,
-                                      o.conventional_exchange
-                                          ? coupling::MomentumExchange::conventional
-                                          : coupling::MomentumExchange::galilean,
-                                      o.impulse_relaxation));
-  loop.add(scene::make_walls<T>());
-  loop.add(scene::make_collide_stream<T>());
-  loop.add(scene::make_gravity_buoyancy<T>(body::Vec3(0, -g, 0), 1.0));
-  loop.add(scene::make_integrate_bodies<T>(average));
-  r.effects = loop.active_effects();
+  // As a scene run by scene::Simulation, the step a campaign runs: gravity pulls the sphere down
+  // along -y and the tank bottom pushes the fluid up by gf, the balance of the buoyant weight.
+  scene::Scene sc;
+  sc.name = "settling sphere in a periodic array";
+  sc.shape = {n, n, n};
+  sc.viscosity = nu;
+  sc.gravity = body::Vec3(0, -g, 0);
+  sc.tank_bottom = true;
+  sc.steps = 1;
+  scene::BodySpec sphere;
+  sphere.name = "sphere";
+  sphere.shape = "sphere";
+  sphere.diameter = 2 * a;
+  sphere.density = rr;
+  sphere.initial.position = body::Vec3(0.5 * n + 0.21, 0.5 * n, 0.5 * n - 0.13);
+  sc.bodies.push_back(sphere);
+  auto& f = sc.fidelity;
+  f.collision = o.kind;
+  f.trt_magic = o.trt_magic;
+  f.precision = o.precision;
+  f.exchange = o.conventional_exchange ? coupling::MomentumExchange::conventional
+                                       : coupling::MomentumExchange::galilean;
+  f.impulse_relaxation = o.impulse_relaxation;
+  f.force_averaging = average;
+  scene::Simulation<T> sim(sc);
+  auto& fluid = sim.fluid();
+  auto& bodies = sim.bodies();
+  r.effects = sim.active_effects();
 
   const long settle = static_cast<long>(4.0 * n * n / nu), average_steps = 6000;
   double urel = 0, vsum = 0, y0 = 0;
   for (long s = 0; s < settle + average_steps; ++s) {
-    loop.step();
+    sim.step();
     if (s % 100 == 0) {
       const auto h = fluid.check_health(0.3);
       if (!h.ok || !bodies[0].pose().velocity.allFinite()) {

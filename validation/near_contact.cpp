@@ -7,7 +7,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "scene/effects.hpp"
+#include "scene/simulation.hpp"
 #include "stokes_resistance.hpp"
 
 namespace settler::validation {
@@ -69,34 +69,38 @@ ApproachRun run_approach(const ApproachSetup& s) {
   const double gap0 = s.start_gap * a;
   const int nz = pair ? int(std::lround(4 * half_height + gap0 + 8 * a))
                       : int(std::lround(half_height + gap0 + 8 * a));
-  lattice::FluidConfig cfg;
-  cfg.shape = {side, side, nz};
-  cfg.collision.kind = lattice::CollisionKind::mrt;
-  cfg.collision.tau = s.tau;
-  cfg.collision.mrt_magic_q = s.magic_q;
-  if (!pair) {
-    cfg.boundaries.faces[lattice::z_lo].kind = lattice::FaceKind::wall;
-    cfg.boundaries.faces[lattice::z_hi].kind = lattice::FaceKind::wall;
-  }
+  // The approach as a scene, run by scene::Simulation as a campaign's step is: prescribed bodies
+  // at constant velocity, the contact model with the setup's hand-offs and no solid contact.
+  scene::Scene sc;
+  sc.name = "approach " + approach_name(s.kind);
+  sc.shape = {side, side, nz};
+  if (!pair) sc.faces[lattice::z_lo] = sc.faces[lattice::z_hi] = lattice::FaceKind::wall;
   run.shape = {side, side, nz};
-  lattice::FluidLattice<float> fluid(cfg);
-  fluid.initialize([](int, int, int) { return std::array<double, 4>{0, 0, 0, 0}; });
   run.viscosity = lattice::viscosity_from_tau(s.tau);
+  sc.viscosity = run.viscosity;
+  sc.fidelity.mrt_magic_q = s.magic_q;
+  sc.fidelity.interpolation =
+      settler::enum_from_name<coupling::Interpolation>(s.interpolation, "interpolation");
+  sc.fidelity.force_averaging = false;
+  sc.contacts.mode = scene::ContactsMode::on;
+  sc.contacts.handoff_body = sc.contacts.handoff_wall = s.handoff_cells;
+  sc.contacts.handoff_face = s.face_handoff_cells;
+  sc.contacts.lubrication = s.lubrication;
+  sc.contacts.solid_contact = false;
 
   // A generic lateral place (not on a lattice symmetry), the approach along z.
   const double cx = 0.5 * side + 0.13, cy = 0.5 * side + 0.29;
   const double mid = 0.5 * nz + 0.37;
-  std::vector<body::RigidBody> bodies;
   auto add = [&](double z0, double v) {
-    Pose p;
-    p.position = Vec3(cx, cy, z0);
-    p.velocity = Vec3(0, 0, v);
-    bodies.emplace_back(shape, 1.2, p, body::Motion::prescribed);
-    bodies.back().set_trajectory([=](double t) {
-      Pose q = p;
-      q.position.z() = z0 + v * t;
-      return q;
-    });
+    scene::BodySpec b;
+    b.name = "body " + std::to_string(sc.bodies.size());
+    b.shape = sphere ? "sphere" : "cylinder";
+    b.diameter = sphere ? 2 * a : s.size;
+    b.length = sphere ? 0 : s.aspect * s.size;
+    b.motion = body::Motion::prescribed;
+    b.initial.position = Vec3(cx, cy, z0);
+    b.initial.velocity = Vec3(0, 0, v);
+    sc.bodies.push_back(b);
   };
   if (pair) {
     // Closing at 2U while both drift up at 2U: the gap's centre crosses a cell of the lattice
@@ -109,32 +113,20 @@ ApproachRun run_approach(const ApproachSetup& s) {
   } else {
     add(half_height + gap0, -s.speed);
   }
+  sc.steps = 1;
+  scene::Simulation<float> sim(sc);
+  auto& fluid = sim.fluid();
+  const contact::ContactModel* model = sim.contacts();
 
-  contact::ContactSettings cs;
-  cs.walls = scene::domain_walls(cfg);
-  cs.pair.viscosity = cs.wall.viscosity = run.viscosity;
-  cs.pair.handoff_cells = cs.wall.handoff_cells = s.handoff_cells;
-  cs.pair.face_handoff_cells = cs.wall.face_handoff_cells = s.face_handoff_cells;
-  cs.pair.lubrication = cs.wall.lubrication = s.lubrication;
-  cs.pair.solid_contact = cs.wall.solid_contact = false;
-  auto model = std::make_shared<contact::ContactModel>(cs);
-  scene::StepLoop<float> loop(fluid, bodies);
-  loop.add(scene::make_bounce_back<float>(
-      fluid, settler::enum_from_name<coupling::Interpolation>(s.interpolation, "interpolation"),
-      coupling::MomentumExchange::galilean));
-  loop.add(scene::make_walls<float>());
-  loop.add(scene::make_collide_stream<float>());
-  loop.add(scene::make_integrate_bodies<float>(false, 0.25, model));
-
-  const int mover = int(bodies.size()) - 1;  // above the wall, or the pair's upper one
+  const int mover = int(sc.bodies.size()) - 1;  // above the wall, or the pair's upper one
   const double closing = pair ? 2 * s.speed : s.speed;
   const auto steps = std::int64_t((gap0 - s.end_gap * a) / closing);
   const auto t0 = std::chrono::steady_clock::now();
   for (std::int64_t k = 0; k < steps; ++k) {
     ApproachStep st;
     st.gap = gap0 - closing * double(k);
-    loop.step();
-    const auto& hydro = loop.world().hydro;
+    sim.step();
+    const auto& hydro = sim.loop().world().hydro;
     st.resolved = pair ? 0.5 * (hydro[1].force.z() - hydro[0].force.z()) : hydro[mover].force.z();
     for (const auto& r : model->records())
       if (r.b == mover) st.lubrication += r.lubrication.z();

@@ -7,21 +7,27 @@
 
 namespace settler::validation {
 
-lattice::FluidConfig paper_domain(double deq, double nu) {
-  lattice::FluidConfig cfg;
-  cfg.shape = scene::paper_shape(deq);
-  cfg.collision.kind = lattice::CollisionKind::mrt;
-  cfg.collision.tau = lattice::tau_from_viscosity(nu);
-  const auto faces = scene::paper_faces();
-  for (int f = 0; f < 6; ++f) cfg.boundaries.faces[f].kind = faces[f];
-  return cfg;
+scene::Scene paper_scene(double deq, double nu, std::int64_t steps) {
+  scene::Scene s;
+  s.name = "the paper's box, d_eq " + std::to_string(deq);
+  s.shape = scene::paper_shape(deq);
+  s.faces = scene::paper_faces();
+  s.viscosity = nu;
+  s.steps = steps;
+  return s;
 }
 
-body::Pose paper_release(const lattice::FluidConfig& cfg, double below_top, double theta0) {
-  body::Pose p;
-  p.position = body::Vec3(0.5 * cfg.shape.nx, cfg.shape.ny - below_top, 0.5 * cfg.shape.nz);
-  p.orientation = scene::pitch_orientation(theta0);
-  return p;
+scene::BodySpec paper_disk(const scene::Scene& s, const std::string& name, double dc, double lc,
+                           double rho, double below_top, double theta0) {
+  scene::BodySpec b;
+  b.name = name;
+  b.shape = "cylinder";
+  b.diameter = dc;
+  b.length = lc;
+  b.density = rho;
+  b.initial.position = body::Vec3(0.5 * s.shape.nx, s.shape.ny - below_top, 0.5 * s.shape.nz);
+  b.initial.orientation = scene::pitch_orientation(theta0);
+  return b;
 }
 
 double pitch_degrees(const body::RigidBody& b) {

@@ -6,14 +6,18 @@
 #pragma once
 
 #include "body/rigid_body.hpp"
-#include "lattice/fluid_lattice.hpp"
+#include "scene/scene.hpp"
 
 namespace settler::validation {
 
-lattice::FluidConfig paper_domain(double deq, double nu);
+// The box as a scene (no bodies, no gravity yet, every fidelity knob at the scene's default):
+// the programs add their bodies and knobs and run it with scene::Simulation, as a campaign runs.
+scene::Scene paper_scene(double deq, double nu, std::int64_t steps);
 
-// A disk's pose released at rest `below_top` cells under the top of the domain, pitch theta0.
-body::Pose paper_release(const lattice::FluidConfig& cfg, double below_top, double theta0_deg);
+// A free disk (diameter dc, length lc, rho_s / rho_f) released at rest `below_top` cells under
+// the top of the scene's box, at pitch theta0.
+scene::BodySpec paper_disk(const scene::Scene& s, const std::string& name, double dc, double lc,
+                           double rho, double below_top, double theta0_deg);
 
 // Pitch of a disk from its axis, degrees (the paper's theta, analysis::pitch_degrees).
 double pitch_degrees(const body::RigidBody& b);

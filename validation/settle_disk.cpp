@@ -18,10 +18,14 @@
 #include <cstdio>
 #include <numbers>
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include "analysis/signal.hpp"
 #include "body/drag_correlation.hpp"
 #include "paper_setup.hpp"
-#include "scene/effects.hpp"
+
+#include "scene/simulation.hpp"
+#include "scene/two_disk.hpp"
 
 using namespace settler;
 using body::Vec3;
@@ -31,13 +35,14 @@ namespace {
 struct Options {
   double deq = 8, nu = 0.01, g = 2e-3, ar = 0.1, theta0 = 60, rho = 1.2, re = 0, u = 0.04;
   double average = 0.4;
-  int steps = 8000, every = 1000, relaxation = 1;
+  int steps = 8000, every = 1000;
+  int relaxation = scene::Fidelity{}.impulse_relaxation;  // the campaigns' 16
   bool tank_bottom = false, double_precision = false, no_average = false, conventional = false;
   std::string cover = "auto";
   std::string collision = "mrt", interpolation = "quadratic";
   std::string precision = "float";
   std::string refill = "neighbour";
-  double bulk_rate = 1.19;
+  double bulk_rate = scene::Fidelity{}.bulk_rate;
 };
 
 template <class T>
@@ -54,34 +59,39 @@ int run(Options o) {
       nu = choice.nu;
       g = choice.g;
     }
-    lattice::FluidConfig cfg = validation::paper_domain(deq, nu);
-    cfg.collision.kind = enum_from_name<lattice::CollisionKind>(collision, "collision");
-    cfg.collision.mrt.s_e = bulk_rate;
-    if (steps <= 0) steps = int(std::lround(2 * cfg.shape.ny / (re > 0 ? u : 0.04)));
+    const auto shape = scene::paper_shape(deq);
+    if (steps <= 0) steps = int(std::lround(2 * shape.ny / (re > 0 ? u : 0.04)));
     const double weight = (rho - 1) * volume * g;
-    if (tank_bottom) cfg.body_force = {0, weight / (double(cfg.shape.cells()) - volume), 0};
-    lattice::FluidLattice<T> fluid(cfg);
-    fluid.initialize([](int, int, int) { return std::array<double, 4>{0, 0, 0, 0}; });
-    std::vector<body::RigidBody> bodies;
-    const body::Pose p = validation::paper_release(cfg, 6.27 * deq, theta0);
-    bodies.emplace_back(std::make_shared<body::Cylinder>(dc, lc), rho, p);
-    scene::StepLoop<T> loop(fluid, bodies);
-    loop.add(scene::make_bounce_back<T>(
-        fluid, enum_from_name<coupling::Interpolation>(interpolation, "interpolation"),
-        conventional ? coupling::MomentumExchange::conventional
-                     : coupling::MomentumExchange::galilean,
-        relaxation, "bounce_back", enum_from_name<scene::CoverImpulses>(cover, "cover_impulses"),
-        true, enum_from_name<coupling::Refill>(refill, "refill")));
-    loop.add(scene::make_walls<T>());
-    loop.add(scene::make_collide_stream<T>());
-    loop.add(scene::make_gravity_buoyancy<T>(Vec3(0, -g, 0), 1.0));
-    loop.add(scene::make_integrate_bodies<T>(!no_average));
+    // The disk's fall as a scene, run by scene::Simulation: the step a campaign runs, with the
+    // fidelity knobs this program offers and every other one at the scene's default.
+    scene::Scene sc = validation::paper_scene(deq, nu, steps);
+    sc.gravity = Vec3(0, -g, 0);
+    sc.tank_bottom = tank_bottom;
+    sc.bodies.push_back(validation::paper_disk(sc, "disk", dc, lc, rho, 6.27 * deq, theta0));
+    auto& f = sc.fidelity;
+    f.collision = enum_from_name<lattice::CollisionKind>(collision, "collision");
+    f.precision = enum_from_name<lattice::Precision>(precision, "precision");
+    f.interpolation = enum_from_name<coupling::Interpolation>(interpolation, "interpolation");
+    f.exchange = conventional ? coupling::MomentumExchange::conventional
+                              : coupling::MomentumExchange::galilean;
+    f.impulse_relaxation = relaxation;
+    f.cover_impulses = enum_from_name<scene::CoverImpulses>(cover, "cover_impulses");
+    f.refill = enum_from_name<coupling::Refill>(refill, "refill");
+    f.bulk_rate = bulk_rate;
+    f.force_averaging = !no_average;
+    scene::Simulation<T> sim(sc);
+    auto& fluid = sim.fluid();
+    const auto& cfg = fluid.config();
+    auto& bodies = sim.bodies();
+    const body::Pose p = sc.bodies[0].initial;
     std::printf(
-        "grid %d x %d x %d, nu %.5f, tau %.4f, g %.3e, d_c %.2f, l_c %.2f, %s, MRT%s, relaxation "
-        "%d, cover impulses %s%s%s\n\n",
+        "grid %d x %d x %d, nu %.5f, tau %.4f, g %.3e, d_c %.2f, l_c %.2f, %s, %s%s, relaxation "
+        "%d, cover impulses %s%s%s\n  effects: %s\n\n",
         cfg.shape.nx, cfg.shape.ny, cfg.shape.nz, nu, cfg.collision.tau, g, dc, lc,
-        precision.c_str(), tank_bottom ? ", tank bottom" : "", relaxation, cover.c_str(),
-        no_average ? ", no force averaging" : "", conventional ? ", conventional exchange" : "");
+        precision.c_str(), collision.c_str(), tank_bottom ? ", tank bottom" : "", relaxation,
+        cover.c_str(), no_average ? ", no force averaging" : "",
+        conventional ? ", conventional exchange" : "",
+        fmt::format("{}", fmt::join(sim.active_effects(), ", ")).c_str());
     std::printf(
         "| step | y | z - z0 | x - x0 | u_y | Re (d_c) | theta (deg) |\n"
         "|---|---|---|---|---|---|---|\n");
@@ -91,7 +101,7 @@ int run(Options o) {
     std::vector<double> fall_speed;  // over the averaged window, for its whole-cycle mean
     const auto t0 = std::chrono::steady_clock::now();
     for (int s = 1; s <= steps; ++s) {
-      loop.step();
+      sim.step();
       const auto& q = bodies[0].pose();
       if (s > first_averaged) {
         const double uy = -q.velocity.y();

@@ -14,7 +14,8 @@
 #include <numbers>
 
 #include "paper_setup.hpp"
-#include "scene/effects.hpp"
+#include "scene/simulation.hpp"
+#include "scene/two_disk.hpp"
 
 using namespace settler;
 using body::Vec3;
@@ -55,27 +56,26 @@ int main(int argc, char** argv) {
     const double dc = deq * std::cbrt(2.0 / (3.0 * ar)), lc = ar * dc;
     // Re on d_eq; the Clift drag is on d_c, at Re_dc = Re d_c / d_eq.
     const auto fluid_choice = validation::fluid_for_reynolds(re * dc / deq, u, dc, deq, rho);
-    lattice::FluidConfig cfg = validation::paper_domain(deq, fluid_choice.nu);
-    lattice::FluidLattice<float> fluid(cfg);
-    fluid.initialize([](int, int, int) { return std::array<double, 4>{0, 0, 0, 0}; });
-    auto shape = std::make_shared<body::Cylinder>(dc, lc);
-    std::vector<body::RigidBody> bodies;
-    bodies.emplace_back(shape, rho, validation::paper_release(cfg, 6.27 * deq, theta0));
-    bodies.emplace_back(shape, rho, validation::paper_release(cfg, (6.27 + d2) * deq, theta0));
-    contact::ContactSettings cs;
-    cs.walls = scene::domain_walls(cfg);
-    cs.pair.viscosity = cs.wall.viscosity = fluid_choice.nu;
-    cs.pair.restitution = cs.wall.restitution = restitution;
-    cs.pair.contact_steps = cs.wall.contact_steps = contact_steps;
-    auto contacts = std::make_shared<contact::ContactModel>(cs);
-    scene::StepLoop<float> loop(fluid, bodies);
-    loop.add(scene::make_bounce_back<float>(
-        fluid, coupling::Interpolation::quadratic, coupling::MomentumExchange::galilean, relaxation,
-        "bounce_back", enum_from_name<scene::CoverImpulses>(cover, "cover_impulses")));
-    loop.add(scene::make_walls<float>());
-    loop.add(scene::make_collide_stream<float>());
-    loop.add(scene::make_gravity_buoyancy<float>(Vec3(0, -fluid_choice.g, 0), 1.0));
-    loop.add(scene::make_integrate_bodies<float>(average, 0.25, contacts));
+    // The pair as a scene, run by scene::Simulation: the step a campaign runs (its contact model
+    // with the scene's hand-offs and squeeze film), with this program's knobs.
+    scene::Scene sc = validation::paper_scene(deq, fluid_choice.nu, steps);
+    sc.gravity = Vec3(0, -fluid_choice.g, 0);
+    sc.bodies.push_back(validation::paper_disk(sc, "leading", dc, lc, rho, 6.27 * deq, theta0));
+    sc.bodies.push_back(
+        validation::paper_disk(sc, "trailing", dc, lc, rho, (6.27 + d2) * deq, theta0));
+    sc.contacts.mode = scene::ContactsMode::on;
+    sc.contacts.restitution = restitution;
+    sc.contacts.contact_steps = contact_steps;
+    sc.fidelity.force_averaging = average;
+    sc.fidelity.impulse_relaxation = relaxation;
+    sc.fidelity.cover_impulses = enum_from_name<scene::CoverImpulses>(cover, "cover_impulses");
+    scene::Simulation<float> sim(sc);
+    auto& fluid = sim.fluid();
+    const auto& cfg = fluid.config();
+    auto& bodies = sim.bodies();
+    const contact::ContactModel* contacts = sim.contacts();
+    const contact::ContactSettings& cs = contacts->settings();
+    const auto shape = scene::make_shape(sc.bodies[0]);
     std::printf(
         "grid %d x %d x %d, AR %.3f, d_c %.2f, l_c %.2f, nu %.5f, tau %.4f, g %.3e, float, MRT\n\n",
         cfg.shape.nx, cfg.shape.ny, cfg.shape.nz, ar, dc, lc, fluid_choice.nu, cfg.collision.tau,
@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
     bool was_in_range = false;
     const auto t0 = std::chrono::steady_clock::now();
     for (int s = 1; s <= steps; ++s) {
-      loop.step();
+      sim.step();
       double gap = NAN, force = 0;
       bool touching = false, near = false;
       for (const auto& r : contacts->records())
@@ -131,7 +131,7 @@ int main(int argc, char** argv) {
                   bodies[lead].pose().position.y(), bodies[1 - lead].pose().position.y(), gap,
                   validation::pitch_degrees(bodies[lead]),
                   validation::pitch_degrees(bodies[1 - lead]), force,
-                  loop.world().hydro[1 - lead].force.y(), touching ? "yes" : "no",
+                  sim.loop().world().hydro[1 - lead].force.y(), touching ? "yes" : "no",
                   contacts->last_substeps());
       std::fflush(stdout);
     }

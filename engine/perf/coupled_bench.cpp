@@ -5,14 +5,13 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <nlohmann/json.hpp>
-#include <numbers>
 
 #include <fmt/format.h>
 
-#include "lattice/stream_collide.hpp"
-#include "scene/effects.hpp"
+#include "scene/simulation.hpp"
+#include "scene/two_disk.hpp"
+#include "scene/two_disk_knobs.hpp"
 
 namespace settler::perf {
 
@@ -27,44 +26,23 @@ double median(std::vector<double> v) {
 
 template <class T>
 void bench(const CoupledBenchOptions& o, CoupledBenchReport& r) {
-  const double deq = o.deq;
-  lattice::FluidConfig cfg;
-  cfg.shape = {int(std::lround(9.4 * deq)), int(std::lround(37.6 * deq)),
-               int(std::lround(9.4 * deq))};
-  cfg.collision.kind = lattice::CollisionKind::mrt;
-  cfg.collision.tau = 0.52;
-  for (int f : {lattice::x_lo, lattice::x_hi, lattice::z_lo, lattice::z_hi})
-    cfg.boundaries.faces[f].kind = lattice::FaceKind::wall;
-  r.shape = cfg.shape;
-  lattice::FluidLattice<T> fluid(cfg);
-  fluid.initialize([](int, int, int) { return std::array<double, 4>{0, 0, 0, 0}; });
-
-  // Two AR = 0.1 disks of the paper's set-up, axes 60 degrees from y towards z.
-  const double ar = 0.1, dc = deq * std::cbrt(2.0 / (3.0 * ar)), lc = ar * dc;
-  const double theta0 = 60.0 * std::numbers::pi / 180.0;
-  const double lx = cfg.shape.nx, ly = cfg.shape.ny, lz = cfg.shape.nz;
-  std::vector<body::RigidBody> bodies;
-  for (double y : {ly - 6.27 * deq, ly - 6.27 * deq - 2.82 * deq}) {
-    body::Pose p;
-    p.position = body::Vec3(0.5 * lx, y, 0.5 * lz);
-    p.orientation =
-        body::Quat(Eigen::AngleAxisd(theta0 - 0.5 * std::numbers::pi, body::Vec3::UnitX()));
-    bodies.emplace_back(std::make_shared<body::Cylinder>(dc, lc), 1.2, p);
-  }
-  const double g = 2e-4;  // disks start moving at once, so every step updates the geometry
-
-  scene::StepLoop<T> fluid_only(fluid, bodies);
-  fluid_only.add(scene::make_walls<T>());
-  fluid_only.add(scene::make_collide_stream<T>());
-  scene::StepLoop<T> coupled(fluid, bodies);
-  coupled.add(scene::make_bounce_back<T>(fluid, coupling::Interpolation::quadratic,
-                                         coupling::MomentumExchange::galilean));
-  coupled.add(scene::make_walls<T>());
-  coupled.add(scene::make_collide_stream<T>());
-  coupled.add(scene::make_gravity_buoyancy<T>(body::Vec3(0, -g, 0), 1.0));
-  coupled.add(scene::make_integrate_bodies<T>(false));
-
-  for (int s = 0; s < 3; ++s) coupled.step();  // warm-up, bodies in place
+  // The thin pair of Fig 12 as a campaign builds it, assembled by scene::Simulation: what is
+  // timed is the step production runs, with every effect the scene calls for.
+  scene::TwoDiskParameters p;
+  p.deq = o.deq;
+  p.fidelity.precision = o.precision;
+  scene::resolve_low_viscosity(p);
+  scene::Simulation<T> sim(scene::two_disk_scene(p));
+  auto& fluid = sim.fluid();
+  r.shape = fluid.config().shape;
+  const auto coupled = [&] { sim.step(); };
+  // The fluid's own step: the walls' pass and the sweep, as the walls and collide_stream effects
+  // run them.
+  const auto fluid_only = [&] {
+    fluid.apply_domain_boundaries();
+    fluid.collide_stream();
+  };
+  for (int s = 0; s < 3; ++s) coupled();  // warm-up, bodies in place
   std::vector<double> fl, fl_pass, cp, sw;
   const auto time_ms = [&](auto&& one_step) {
     const auto t0 = Clock::now();
@@ -77,10 +55,10 @@ void bench(const CoupledBenchOptions& o, CoupledBenchReport& r) {
     // in the boundary pass (as before issue 16) and in the sweep, and the coupled step.
     fluid.set_walls_in_sweep(false);
     sw.push_back(time_ms([&] { fluid.collide_stream(); }));
-    fl_pass.push_back(time_ms([&] { fluid_only.step(); }));
+    fl_pass.push_back(time_ms(fluid_only));
     fluid.set_walls_in_sweep(true);
-    fl.push_back(time_ms([&] { fluid_only.step(); }));
-    cp.push_back(time_ms([&] { coupled.step(); }));
+    fl.push_back(time_ms(fluid_only));
+    cp.push_back(time_ms(coupled));
   }
   r.sweep_only_ms = median(sw);
   r.fluid_step_pass_ms = median(fl_pass);
@@ -88,7 +66,7 @@ void bench(const CoupledBenchOptions& o, CoupledBenchReport& r) {
   r.fluid_step_ms = median(fl);
   r.coupled_step_ms = median(cp);
   r.ratio = r.coupled_step_ms / r.fluid_step_ms;
-  r.effects = coupled.timings();
+  r.effects = sim.loop().timings();
   const auto h = fluid.check_health(0.3);
   if (!h.ok) throw std::runtime_error("coupled benchmark went unstable: " + h.message());
 }

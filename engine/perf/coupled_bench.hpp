@@ -1,7 +1,8 @@
 // `settler bench coupled`: what two moving disks add to the fluid step, on the paper's set-up.
 //
-// The domain of section 3 (9.4 x 37.6 x 9.4 d_eq, walls in x and z, periodic in y) with two
-// AR = 0.1 disks at theta0 = 60 deg, d2 = 2.82 d_eq apart, free and falling. Rounds of
+// Fig 12's point as `settler scene two-disk --deq D` builds it (the section 3 box, 9.4 x 37.6 x
+// 9.4 d_eq, walls in x and z, periodic in y; two AR 0.1 disks at theta0 60 deg, d2 2.82 d_eq
+// apart, free and falling at Re 100), assembled by scene::Simulation as a run is. Rounds of
 // fluid-only steps (walls + sweep) alternate with rounds of full coupled steps on the same
 // lattice; the report gives both, their ratio (the bar of issue 3 is 1.15 at d_eq = 16) and the
 // seconds of every effect. Rounds of the sweep alone (no wall work) and of the fluid step with

@@ -3,6 +3,8 @@
 // does not converge regularly, and the momentum-exchange force balances the driving force.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "body_cases.hpp"
 
 using namespace settler;
@@ -42,6 +44,9 @@ TEST(SphereArrayDrag, TranslatingSphereFeelsTheFixedDrag) {
     EXPECT_GE(r.travelled, 20.0);
     EXPECT_GT(r.refilled, 1000u);
     EXPECT_LT(r.rel_difference, 0.02) << r.k_moving << " vs " << r.k_fixed;
-    EXPECT_LT(std::abs(r.mass_drift), 1e-4);
+    EXPECT_LT(std::abs(r.mass_drift), 1e-12);  // the scene's mass return: round-off
+    std::printf("%s: K moving %.4f, fixed %.4f (%.2f %%), %zu cells refilled, mass drift %.1e\n",
+                name_of(kind).c_str(), r.k_moving, r.k_fixed, 100 * r.rel_difference, r.refilled,
+                r.mass_drift);
   }
 }

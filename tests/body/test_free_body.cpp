@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "coupling/body_coupling.hpp"
+#include "scene/simulation.hpp"
 
 using namespace settler;
 using body::Vec3;
@@ -31,17 +32,32 @@ lattice::FluidConfig periodic_box(int n) {
   return cfg;
 }
 
+// The sphere as a scene run by scene::Simulation, the step a campaign runs: no force averaging
+// and the cover impulses handed over at once, so that the momentum balance is step by step.
 Run throw_sphere(coupling::MomentumExchange exchange, int steps, bool cover_impulses = true) {
   const int n = 16;
-  lattice::FluidLattice<double> fluid(periodic_box(n));
-  fluid.initialize([](int, int, int) { return std::array<double, 4>{0, 0, 0, 0}; });
-  body::Pose p;
-  p.position = Vec3(8.3, 7.6, 8.1);
-  p.velocity = Vec3(0.05, 0.02, -0.01);
-  p.angular_velocity = Vec3(0, 0, 0.002);
-  std::vector<body::RigidBody> bodies;
-  bodies.emplace_back(std::make_shared<body::Sphere>(5.0), 3.0, p);
-  coupling::BodyCoupler<double> coupler(fluid, coupling::Interpolation::quadratic, exchange);
+  scene::Scene sc;
+  sc.shape = {n, n, n};
+  sc.viscosity = lattice::viscosity_from_tau(0.6);
+  sc.steps = steps;
+  scene::BodySpec ball;
+  ball.name = "ball";
+  ball.shape = "sphere";
+  ball.diameter = 5.0;
+  ball.density = 3.0;
+  ball.initial.position = Vec3(8.3, 7.6, 8.1);
+  ball.initial.velocity = Vec3(0.05, 0.02, -0.01);
+  ball.initial.angular_velocity = Vec3(0, 0, 0.002);
+  sc.bodies.push_back(ball);
+  auto& f = sc.fidelity;
+  f.precision = lattice::Precision::double_;
+  f.exchange = exchange;
+  f.cover_impulses = cover_impulses ? coupling::CoverImpulses::on : coupling::CoverImpulses::off;
+  f.impulse_relaxation = 1;
+  f.force_averaging = false;
+  scene::Simulation<double> sim(sc);
+  auto& fluid = sim.fluid();
+  auto& bodies = sim.bodies();
   auto total = [&] {
     Vec3 P = bodies[0].mass() * bodies[0].pose().velocity;
     for (int z = 0; z < n; ++z)
@@ -57,21 +73,16 @@ Run throw_sphere(coupling::MomentumExchange exchange, int steps, bool cover_impu
   };
   const Vec3 P0 = total();
   Run r;
-  std::vector<coupling::Wrench> w;
   for (int s = 0; s < steps; ++s) {
-    coupler.update_geometry(bodies);
-    coupler.apply(bodies, w);
-    fluid.step();
-    const auto& imp = coupler.impulses()[0];
-    const double k = cover_impulses ? 1.0 : 0.0;
-    bodies[0].advance(w[0].force + k * imp.force, w[0].torque + k * imp.torque, 1.0, s);
+    sim.step();
     if (s % 20 == 0) r.max_drift = std::max(r.max_drift, (total() - P0).norm() / P0.norm());
   }
   r.final_velocity = bodies[0].pose().velocity;
   // All of the box moves together in the end: fluid mass n^3 (rho0 = 1) minus the body's volume.
   const double fluid_mass = double(n) * n * n - bodies[0].shape().volume();
   r.common_velocity = P0 / (bodies[0].mass() + fluid_mass);
-  r.refilled = coupler.stats().refilled_cells;
+  for (const auto& e : sim.loop().timings())
+    if (e.name == "bounce_back+refill") r.refilled = e.report.at("refilled_cells");
   r.healthy = fluid.check_health().ok;
   return r;
 }

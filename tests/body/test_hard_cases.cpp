@@ -8,19 +8,28 @@
 
 #include <cmath>
 
+#include <nlohmann/json.hpp>
+
 #include "scene/effects.hpp"
+#include "scene/simulation.hpp"
 
 using namespace settler;
 using body::Vec3;
+using nlohmann::json;
 
 namespace {
 
-lattice::FluidConfig periodic_box(int n, double tau) {
-  lattice::FluidConfig c;
-  c.shape = {n, n, n};
-  c.collision.kind = lattice::CollisionKind::mrt;
-  c.collision.tau = tau;
-  return c;
+// A periodic box of n^3 cells at tau with one free body, as a scene document: the cases run
+// the step a campaign runs (scene::Simulation), with every fidelity default but those given.
+scene::Scene periodic_box(int n, double tau, const json& body, const json& fidelity,
+                          const json& gravity = {0, 0, 0}) {
+  return scene::scene_from_json({{"settler_scene", 1},
+                                 {"domain", {{"cells", {n, n, n}}}},
+                                 {"fluid", {{"viscosity", lattice::viscosity_from_tau(tau)}}},
+                                 {"gravity", gravity},
+                                 {"fidelity", fidelity},
+                                 {"bodies", json::array({body})},
+                                 {"run", {{"steps", 1}}}});
 }
 
 struct Outcome {
@@ -30,28 +39,24 @@ struct Outcome {
 
 // A disk (AR 0.1, d_eq 8: 1.5 cells thick) free in a periodic box, given a push and a spin.
 Outcome run_disk(double tau, const Vec3& v, const Vec3& w, int steps, bool average) {
-  lattice::FluidLattice<double> fluid(periodic_box(32, tau));
-  fluid.initialize([](int, int, int) { return std::array<double, 4>{0, 0, 0, 0}; });
-  std::vector<body::RigidBody> bodies;
-  body::Pose p;
-  p.position = Vec3(16.1, 15.8, 16.3);
-  p.velocity = v;
-  p.angular_velocity = w;
-  p.orientation = body::Quat(Eigen::AngleAxisd(0.5, Vec3::UnitX()));
-  bodies.emplace_back(std::make_shared<body::Cylinder>(15.05, 1.505), 1.2, p);
-  scene::StepLoop<double> loop(fluid, bodies);
-  loop.add(scene::make_bounce_back<double>(fluid, coupling::Interpolation::quadratic,
-                                           coupling::MomentumExchange::galilean));
-  loop.add(scene::make_walls<double>());
-  loop.add(scene::make_collide_stream<double>());
-  loop.add(scene::make_integrate_bodies<double>(average));
+  const body::Quat q(Eigen::AngleAxisd(0.5, Vec3::UnitX()));
+  const json disk = {{"name", "disk"},
+                     {"shape", {{"diameter", 15.05}, {"length", 1.505}}},
+                     {"density", 1.2},
+                     {"position", {16.1, 15.8, 16.3}},
+                     {"orientation", {q.w(), q.x(), q.y(), q.z()}},
+                     {"velocity", {v.x(), v.y(), v.z()}},
+                     {"angular_velocity", {w.x(), w.y(), w.z()}}};
+  scene::Simulation<double> sim(
+      periodic_box(32, tau, disk, {{"precision", "double"}, {"force_averaging", average}}));
+  auto& fluid = sim.fluid();
   const double m0 = fluid.total_mass();
   Outcome o;
   for (int s = 0; s < steps; ++s) {
-    loop.step();
+    sim.step();
     if (s % 50 == 49) {
       const auto h = fluid.check_health(0.3);
-      o.healthy = o.healthy && h.ok && bodies[0].pose().velocity.allFinite();
+      o.healthy = o.healthy && h.ok && sim.bodies()[0].pose().velocity.allFinite();
       o.max_speed = std::max(o.max_speed, h.max_speed);
     }
   }
@@ -62,17 +67,14 @@ Outcome run_disk(double tau, const Vec3& v, const Vec3& w, int steps, bool avera
 }  // namespace
 
 TEST(HardCases, BodyTooFastForTheLatticeIsStoppedWithAMessage) {
-  lattice::FluidLattice<double> fluid(periodic_box(16, 0.8));
-  fluid.initialize([](int, int, int) { return std::array<double, 4>{0, 0, 0, 0}; });
-  std::vector<body::RigidBody> bodies;
-  body::Pose p;
-  p.position = Vec3(8, 8, 8);
-  bodies.emplace_back(std::make_shared<body::Sphere>(4.0), 1.5, p);
-  scene::StepLoop<double> loop(fluid, bodies);
-  loop.add(scene::make_gravity_buoyancy<double>(Vec3(0, -0.5, 0), 1.0));  // absurd gravity
-  loop.add(scene::make_integrate_bodies<double>(false));
+  const json sphere = {{"name", "ball"},
+                       {"shape", {{"kind", "sphere"}, {"diameter", 4.0}}},
+                       {"density", 1.5},
+                       {"position", {8, 8, 8}}};
+  scene::Simulation<double> sim(
+      periodic_box(16, 0.8, sphere, {{"precision", "double"}}, {0, -0.5, 0}));  // absurd gravity
   try {
-    for (int s = 0; s < 10; ++s) loop.step();
+    for (int s = 0; s < 10; ++s) sim.step();
     ADD_FAILURE() << "a body at several cells per step was not stopped";
   } catch (const scene::BodyTooFast& e) {
     const std::string m = e.what();
@@ -89,7 +91,7 @@ TEST(HardCases, LightThinDiskAtTauCloseToOneHalf) {
   const auto o = run_disk(0.51, push, Vec3::Zero(), 1500, true);
   EXPECT_TRUE(o.healthy);
   EXPECT_LT(o.max_speed, 0.1);
-  EXPECT_LT(o.mass_drift, 1e-4);
+  EXPECT_LT(o.mass_drift, 1e-12);  // the scene's mass return (fidelity.conserve_mass): 1e-19
 }
 
 TEST(HardCases, FastSpinningThinDiskStaysBounded) {
@@ -97,7 +99,7 @@ TEST(HardCases, FastSpinningThinDiskStaysBounded) {
   const auto o = run_disk(0.6, Vec3::Zero(), Vec3(0.1 / 7.5, 0, 0), 1500, true);
   EXPECT_TRUE(o.healthy);
   EXPECT_LT(o.max_speed, 0.15);
-  // Refilling as the rim sweeps cells does not conserve mass exactly: measured 2.3e-4 per cell
-  // over these 1500 steps.
-  EXPECT_LT(o.mass_drift, 1e-3);
+  // Refilling as the rim sweeps cells takes and gives mass; the scene's mass return puts it back
+  // (1e-20 per cell over these 1500 steps; 2.3e-4 without it).
+  EXPECT_LT(o.mass_drift, 1e-12);
 }

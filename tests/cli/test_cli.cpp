@@ -109,8 +109,10 @@ TEST(Cli, BadInputIsRefusedByName) {
 TEST(Cli, CoupledBenchReportsTheRatioAndTheEffects) {
   const auto r = run_cli("bench coupled --deq 6 --repeat 1 --steps 2 --json");
   ASSERT_EQ(r.code, 0) << r.output;
-  for (const char* key : {"\"fluid_step_ms\"", "\"coupled_step_ms\"", "\"ratio\"",
-                          "\"bounce_back\"", "\"collide_stream\"", "\"walls\""})
+  // The step a campaign runs (scene::Simulation's effects, by their instance names).
+  for (const char* key :
+       {"\"fluid_step_ms\"", "\"coupled_step_ms\"", "\"ratio\"", "\"bounce_back+refill\"",
+        "\"collide_stream\"", "\"periodic+walls\"", "\"contacts+integrate_bodies\""})
     EXPECT_TRUE(contains(r.output, key)) << key;
   const auto bad = run_cli("bench coupled --deq 2");
   EXPECT_NE(bad.code, 0);

@@ -7,13 +7,15 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <stdexcept>
 
-#include "scene/effects.hpp"
+#include <nlohmann/json.hpp>
+
+#include "scene/simulation.hpp"
 
 using namespace settler;
 using namespace settler::contact;
-using body::Pose;
-using body::Vec3;
+using nlohmann::json;
 
 namespace {
 
@@ -23,61 +25,55 @@ struct Approach {
   int first_in_range = -1;
 };
 
+// The scene: walls at z, periodic x and y, tau 0.8, the paper's contact model (hand-offs 0, so
+// eps0 is its layer's; no squeeze film), run by scene::Simulation as a campaign is.
 Approach drive(bool towards_wall) {
   const double v = -0.002, dc = 12, lc = 3, rc = 1.5;
-  lattice::FluidConfig cfg;
-  cfg.shape = {32, 32, towards_wall ? 20 : 28};
-  cfg.collision.kind = lattice::CollisionKind::mrt;
-  cfg.collision.tau = 0.8;
-  cfg.boundaries.faces[lattice::z_lo].kind = lattice::FaceKind::wall;
-  cfg.boundaries.faces[lattice::z_hi].kind = lattice::FaceKind::wall;
-  lattice::FluidLattice<double> fluid(cfg);
-  fluid.initialize([](int, int, int) { return std::array<double, 4>{0, 0, 0, 0}; });
-  const double nu = lattice::viscosity_from_tau(cfg.collision.tau);
-  auto shape = std::make_shared<body::Cylinder>(dc, lc);
   // The surface the disk approaches: the wall at z = 0 (half a cell below node 0, which sits
   // at z = 0.5) or the fixed disk's top face.
   const double target = towards_wall ? 0.0 : 8.0 + 0.5 * lc;
   const double gap0 = 2.0, z0 = target + gap0 + 0.5 * lc;
-  std::vector<body::RigidBody> bodies;
-  if (!towards_wall) {
-    Pose lower;
-    lower.position = Vec3(15.7, 16.2, 8.0);
-    bodies.emplace_back(shape, 1.2, lower, body::Motion::fixed);
-  }
-  Pose start;
-  start.position = Vec3(15.7, 16.2, z0);
-  start.velocity = Vec3(0, 0, v);
-  bodies.emplace_back(shape, 1.2, start, body::Motion::prescribed);
-  bodies.back().set_trajectory([=](double t) {
-    Pose p = start;
-    p.position.z() = z0 + v * t;
-    return p;
-  });
-  ContactSettings cs;
-  cs.walls = scene::domain_walls(cfg);
-  cs.pair.viscosity = cs.wall.viscosity = nu;  // rho_f = 1
-  auto model = std::make_shared<ContactModel>(cs);
-  scene::StepLoop<double> loop(fluid, bodies);
-  loop.add(scene::make_bounce_back<double>(fluid, coupling::Interpolation::quadratic,
-                                           coupling::MomentumExchange::galilean));
-  loop.add(scene::make_walls<double>());
-  loop.add(scene::make_collide_stream<double>());
-  loop.add(scene::make_integrate_bodies<double>(false, 0.25, model));
+  const json shape = {{"diameter", dc}, {"length", lc}};
+  json bodies = json::array();
+  if (!towards_wall)
+    bodies.push_back({{"name", "lower"},
+                      {"shape", shape},
+                      {"density", 1.2},
+                      {"position", {15.7, 16.2, 8.0}},
+                      {"motion", "fixed"}});
+  bodies.push_back({{"name", "mover"},
+                    {"shape", shape},
+                    {"density", 1.2},
+                    {"position", {15.7, 16.2, z0}},
+                    {"velocity", {0, 0, v}},
+                    {"motion", "prescribed"}});
+  scene::Simulation<double> sim(scene::scene_from_json(
+      {{"settler_scene", 1},
+       {"domain", {{"cells", {32, 32, towards_wall ? 20 : 28}}}},
+       {"fluid", {{"viscosity", lattice::viscosity_from_tau(0.8)}}},
+       {"boundaries", {{"z_lo", "wall"}, {"z_hi", "wall"}}},
+       {"fidelity", {{"precision", "double"}, {"force_averaging", false}}},
+       {"contacts", {{"handoff_body", 0}, {"handoff_wall", 0}, {"handoff_face", 0}}},
+       {"bodies", bodies},
+       {"run", {{"steps", 1}}}}));
+  auto& fluid = sim.fluid();
+  if (!sim.contacts()) throw std::logic_error("the scene built no contact model");
+  const ContactModel& model = *sim.contacts();
+  const ContactSettings& cs = model.settings();
   const Partner partner = towards_wall ? Partner::wall : Partner::body;
   const LawSettings& law = towards_wall ? cs.wall : cs.pair;
   const double r_star = towards_wall ? rc : 0.5 * rc;
-  const int mover = int(bodies.size()) - 1;
+  const int mover = int(sim.bodies().size()) - 1;
   Approach a;
   const int steps = int(gap0 / -v) - 5;  // stop just short of solid contact
   for (int s = 0; s < steps; ++s) {
-    loop.step();
+    sim.step();
     double lub = 0;
-    for (const auto& r : model->records())
+    for (const auto& r : model.records())
       if (r.b == mover) lub += r.lubrication.z();
     // What the model should have applied: eq 2.15 at each sub-step's exact gap, trapezoid mean.
     double expected = 0;
-    const int n = model->last_substeps();
+    const int n = model.last_substeps();
     for (int k = 0; k <= n && n > 0; ++k) {
       const double gap = gap0 + v * (s + double(k) / n);
       const double w = (k == 0 || k == n ? 0.5 : 1.0) / n;
@@ -87,7 +83,7 @@ Approach drive(bool towards_wall) {
     a.gap.push_back(gap0 + v * (s + 0.5));
     a.lubrication.push_back(lub);
     a.expected.push_back(expected);
-    a.total.push_back(loop.world().hydro[mover].force.z() + lub);
+    a.total.push_back(sim.loop().world().hydro[mover].force.z() + lub);
   }
   EXPECT_TRUE(fluid.check_health().ok);
   return a;

@@ -754,6 +754,25 @@ TEST(Sweep, TheSchemaDocumentsExactlyTheFieldsTheReaderTakesAndTheExamplesRead) 
   }
 }
 
+// Issue 37: every point of the paper's diagram is accepted, with the file's own fidelity (d_eq
+// 12) and with the fine preset, the low-viscosity points (Re / d_eq above 40) through rr and the
+// linear rule; refusing one would name it and its knob.
+TEST(Sweep, EveryPointOfThePapersDiagramIsAcceptedWithItsOwnFidelityAndTheFinePreset) {
+  for (const char* f : {"paper-diagram.json", "paper-diagram-verify.json"}) {
+    std::ifstream e(std::string(SETTLER_SOURCE_DIR "/examples/") + f);
+    ASSERT_TRUE(e) << f;
+    json d = json::parse(e);
+    EXPECT_NO_THROW(sweep_from_json(d)) << f;
+    d["fidelity"] = {{"preset", "fine"}};
+    try {
+      const auto s = sweep_from_json(d);
+      EXPECT_GE(s.jobs().size(), d["points"].size()) << f;
+    } catch (const std::exception& x) {
+      ADD_FAILURE() << f << " with the fine preset: " << x.what();
+    }
+  }
+}
+
 TEST(Sweep, TheCommittedSchemaIsTheOneTheReaderTablesGive) {
   std::ifstream in(SETTLER_SOURCE_DIR "/schema/sweep.schema.json");
   ASSERT_TRUE(in);
