@@ -225,28 +225,13 @@ SettlingResult run_settling(int n, double c, double rr, bool average, const Case
   const double g = gf * (double(n) * n * n - vs) / ((rr - 1.0) * vs);
   // As a scene run by scene::Simulation, the step a campaign runs: gravity pulls the sphere down
   // along -y and the tank bottom pushes the fluid up by gf, the balance of the buoyant weight.
-  scene::Scene sc;
+  scene::Scene sc = array_scene(n, o, body::Vec3::Zero());
   sc.name = "settling sphere in a periodic array";
-  sc.shape = {n, n, n};
-  sc.viscosity = nu;
   sc.gravity = body::Vec3(0, -g, 0);
   sc.tank_bottom = true;
-  sc.steps = 1;
-  scene::BodySpec sphere;
-  sphere.name = "sphere";
-  sphere.shape = "sphere";
-  sphere.diameter = 2 * a;
-  sphere.density = rr;
-  sphere.initial.position = body::Vec3(0.5 * n + 0.21, 0.5 * n, 0.5 * n - 0.13);
-  sc.bodies.push_back(sphere);
-  auto& f = sc.fidelity;
-  f.collision = o.kind;
-  f.trt_magic = o.trt_magic;
-  f.precision = o.precision;
-  f.exchange = o.conventional_exchange ? coupling::MomentumExchange::conventional
-                                       : coupling::MomentumExchange::galilean;
-  f.impulse_relaxation = o.impulse_relaxation;
-  f.force_averaging = average;
+  sc.bodies.push_back(
+      array_sphere(a, rr, body::Vec3(0.5 * n + 0.21, 0.5 * n, 0.5 * n - 0.13), body::Motion::free));
+  sc.fidelity.force_averaging = average;
   scene::Simulation<T> sim(sc);
   auto& fluid = sim.fluid();
   auto& bodies = sim.bodies();
