@@ -76,6 +76,13 @@ const std::vector<EffectRegistration<T>>& effect_registry() {
   return registry;
 }
 
+const std::vector<EffectOrder>& effect_order_rules() {
+  static const std::vector<EffectOrder> rules = {
+      {"reynolds_control", "gravity_buoyancy", "the gravity scale of the step", "no gravity"},
+  };
+  return rules;
+}
+
 void check_effect_list(const std::vector<EffectTiming>& effects, bool moving) {
   std::set<std::string> names;
   std::vector<std::string> sweeps, integrators;
@@ -93,19 +100,21 @@ void check_effect_list(const std::vector<EffectTiming>& effects, bool moving) {
   if (integrators.size() > 1)
     throw std::logic_error(
         fmt::format("two effects integrate the bodies: {} and {}", integrators[0], integrators[1]));
-  // The controller sets the scale gravity reads in the same stage: it must come first.
   const auto at = [&](const char* name) {
     for (std::size_t i = 0; i < effects.size(); ++i)
       if (effects[i].name == name) return int(i);
     return -1;
   };
-  if (const int control = at("reynolds_control"); control >= 0) {
-    const int gravity = at("gravity_buoyancy");
-    if (gravity < 0)
-      throw std::logic_error("reynolds_control scales gravity, but the scene has no gravity");
-    if (gravity < control)
+  for (const auto& rule : effect_order_rules()) {
+    const int first = at(rule.first);
+    if (first < 0) continue;
+    const int then = at(rule.then);
+    if (then < 0)
+      throw std::logic_error(fmt::format("{} sets {}, but the scene has {} (no {})", rule.first,
+                                         rule.what, rule.then_absent, rule.then));
+    if (then < first)
       throw std::logic_error(
-          "reynolds_control must run before gravity_buoyancy, which reads the scale it sets");
+          fmt::format("{} must run before {}, which reads {}", rule.first, rule.then, rule.what));
   }
   if (moving && integrators.empty())
     throw std::logic_error(

@@ -6,7 +6,8 @@
 // The assembled list is then checked before the first step, with messages: no effect twice,
 // exactly one fused sweep, at most one integrator (stage integrate), and one wherever a body
 // moves, since a free or prescribed body nobody integrates would silently stand still; the
-// Reynolds controller needs gravity_buoyancy after it (it sets the scale that one reads).
+// Reynolds controller needs gravity_buoyancy after it (it sets the scale that one reads): the
+// ordering rules are data (effect_order_rules), each naming what one effect hands the next.
 #pragma once
 
 #include <memory>
@@ -38,6 +39,16 @@ struct EffectRegistration {
 
 template <class T>
 const std::vector<EffectRegistration<T>>& effect_registry();
+
+// An ordering rule of the list, as data: `first` writes something that `then` reads within the
+// same stage, so where `first` is in a list, `then` must be there too, and after it.
+struct EffectOrder {
+  const char* first;
+  const char* then;
+  const char* what;         // what first hands then, for the messages
+  const char* then_absent;  // what a scene without `then` lacks, in the user's words
+};
+const std::vector<EffectOrder>& effect_order_rules();
 
 // Throws std::logic_error naming what is wrong with an assembled effect list.
 void check_effect_list(const std::vector<EffectTiming>& effects, bool moving);

@@ -216,6 +216,17 @@ TEST(EffectList, TheReynoldsControllerNeedsGravityAfterIt) {
   EXPECT_NE(refusal({control, sweep, integrate}).find("no gravity"), std::string::npos);
   EXPECT_NE(refusal({gravity, control, sweep, integrate}).find("before gravity_buoyancy"),
             std::string::npos);
+  // The rule is data of the registry, naming registered effects in the registry's own order.
+  const auto& registry = scene::effect_registry<float>();
+  const auto index = [&](const std::string& name) {
+    for (std::size_t i = 0; i < registry.size(); ++i)
+      if (registry[i].name == name) return int(i);
+    return -1;
+  };
+  for (const auto& rule : scene::effect_order_rules()) {
+    EXPECT_GE(index(rule.first), 0) << rule.first;
+    EXPECT_GT(index(rule.then), index(rule.first)) << rule.first << " then " << rule.then;
+  }
 }
 
 TEST(EffectList, AListThatCannotRunIsRefusedWithItsReason) {
