@@ -10,8 +10,8 @@
 #  - one way to assemble a run (issue 39): a step loop (scene::StepLoop) is built by
 #    engine/scene/simulation.cpp alone, and nothing outside engine/ moves bodies beside a fluid
 #    step; validation, benchmarks and tests build scenes and run scene::Simulation. The one
-#    exception is the coupler's own momentum test (tests/body/test_free_body.cpp), which adds
-#    the coupler's cover impulses by hand to check them.
+#    exception is the coupler's refill unit test (tests/body/test_refill.cpp), which moves a
+#    body once between two coupler updates to read what the refill wrote.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 fail=0
@@ -49,15 +49,19 @@ if [ -n "$hits" ]; then
   echo "a run directory's file names written as literals (use io::RunDirectory):"
   echo "$hits"; fail=1
 fi
-hits=$(grep -rnE 'StepLoop<' --include=*.cpp --include=*.hpp "${code[@]}" tests |
+# A StepLoop constructed: a declaration with arguments (template arguments deduced or not) or a
+# temporary. A reference to a simulation's own loop (sim.loop()) is not one.
+ctor='\bStepLoop(<[^>]*>)?[[:space:]]+[A-Za-z_][A-Za-z0-9_]*[[:space:]]*[({]|\bStepLoop(<[^>]*>)?[({]'
+hits=$(grep -rnE "$ctor" --include=*.cpp --include=*.hpp "${code[@]}" tests |
        grep -vE '^engine/scene/(effect\.hpp|effects\.(hpp|cpp)|simulation\.(hpp|cpp)):' |
        grep -vE '^[^:]+:[0-9]+:\s*//')
 if [ -n "$hits" ]; then
   echo "a step loop assembled outside engine/scene/simulation.cpp (build a scene and run scene::Simulation):"
   echo "$hits"; fail=1
 fi
-for f in $(grep -rlE '\.advance\(' --include=*.cpp orchestrator cli web validation bench tests); do
-  [ "$f" = tests/body/test_free_body.cpp ] && continue
+for f in $(grep -rlE '(\.|->)advance\(' --include=*.cpp --include=*.hpp orchestrator cli web \
+             validation bench tests); do
+  [ "$f" = tests/body/test_refill.cpp ] && continue
   if grep -qE '(\.step\(\)|collide_stream\(|BodyCoupler<)' "$f"; then
     echo "$f: moves bodies beside the fluid by hand (build a scene and run scene::Simulation)"
     fail=1

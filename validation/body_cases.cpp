@@ -169,6 +169,9 @@ MovingDragResult run_moving(int n, double c, double v, const CaseOptions& o) {
   const double a = array_radius(n, c);
   const double g = 1e-7;
   // The sphere moves at v along x through fluid that starts at v: in its frame, the fixed array.
+  // As a scene it follows the case's exchange and impulse relaxation, and the force read is the
+  // body's hydrodynamic force as the integrator gets it, with any released cover impulses: none
+  // with the Galilean exchange the callers use (the hand loop before read the coupler's wrench).
   scene::Scene sc = array_scene(n, o, {g, 0, 0});
   sc.fluid_velocity = body::Vec3(v, 0, 0);
   scene::BodySpec sphere = array_sphere(

@@ -63,7 +63,10 @@ int run(Options o) {
     if (steps <= 0) steps = int(std::lround(2 * shape.ny / (re > 0 ? u : 0.04)));
     const double weight = (rho - 1) * volume * g;
     // The disk's fall as a scene, run by scene::Simulation: the step a campaign runs, with the
-    // fidelity knobs this program offers and every other one at the scene's default.
+    // fidelity knobs this program offers and every other one at the scene's default. With the
+    // box's walls the scene gets the contact model, which acts only once the disk comes within
+    // its reach of a wall (the program's own loop had none; at Re_dc 100 the fall is the same
+    // row by row).
     scene::Scene sc = validation::paper_scene(deq, nu, steps);
     sc.gravity = Vec3(0, -g, 0);
     sc.tank_bottom = tank_bottom;

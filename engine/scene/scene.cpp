@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "scene/presets.hpp"
+#include "scene/two_disk.hpp"  // ValidityLimits
 
 namespace settler::scene {
 
@@ -432,59 +433,60 @@ void read_fluid_motion(const json& fl, const std::string& path, Scene& s, const 
   if (!(s.fluid_acceleration.cwiseAbs().maxCoeff() < 1e-2))
     refuse(path + ".acceleration", fmt::format("{:.3g} in lattice units: each component below 1e-2",
                                                s.fluid_acceleration.cwiseAbs().maxCoeff()));
-  if (!(s.fluid_velocity.norm() < 0.3))
+  const double mach = s.fluid_velocity.norm() * std::sqrt(3.0);  // c_s = 1/sqrt(3) cells a step
+  if (!(mach <= ValidityLimits{}.mach_max))
     refuse(path + ".velocity",
-           fmt::format("{:.3g} cells per step: at most 0.3 (Ma 0.52), the lattice is "
-                       "compressible beyond",
-                       s.fluid_velocity.norm()));
+           fmt::format("Ma {:.3g} ({:.3g} cells per step): at most Ma {} (check_validity's limit: "
+                       "the lattice is compressible beyond)",
+                       mach, s.fluid_velocity.norm(), ValidityLimits{}.mach_max));
 }
 
 Param<Scene> fluid_param() {
-  return {
-      "fluid", true,
-      [](const json& fl, const std::string& path, Scene& s, const Units& u) {
-        if (!fl.is_object()) refuse(path, "must be an object");
-        params::only_keys(fl, path, {"viscosity", "density", "acceleration", "velocity"});
-        if (!fl.contains("viscosity")) refuse(path + ".viscosity", "missing (a number: > 0)");
-        if (u.si) {
-          // nu_SI dt / dx^2: the lattice viscosity that tau gave, by the choice of dt.
-          s.viscosity = params::read_number(fl["viscosity"], path + ".viscosity",
-                                            Range::above(0).up_to(1e6)) *
-                        u.dt / (u.dx * u.dx);
-        } else {
-          s.viscosity = params::read_number(fl["viscosity"], path + ".viscosity",
-                                            Range::above(0).up_to(10).in("lattice units"));
-          if (fl.contains("density") &&
-              params::read_number(fl["density"], path + ".density", Range::any()) != 1)
-            refuse(path + ".density", "must be 1 (lattice units)");
-        }
-        read_fluid_motion(fl, path, s, u);
-      },
-      [](const Scene& s) {
-        // Zero by default: a job's scene identity leaves out what equals the default scene's,
-        // so scenes written before these keys existed keep their hashes.
-        const auto& a = s.fluid_acceleration;
-        const auto& v = s.fluid_velocity;
-        return json{{"viscosity", s.viscosity},
-                    {"density", 1.0},
-                    {"acceleration", {a.x(), a.y(), a.z()}},
-                    {"velocity", {v.x(), v.y(), v.z()}}};
-      },
-      [](const Scene&) {
-        return json{
-            {"type", "object"},
-            {"additionalProperties", false},
-            {"required", {"viscosity"}},
-            {"properties",
-             {{"viscosity", {{"type", "number"}, {"exclusiveMinimum", 0}}},
-              {"density",
-               {{"type", "number"}, {"description", "lattice: 1; si: kg/m^3 (required)"}}},
-              {"acceleration", vec3_schema("a uniform force per unit mass on the fluid (lattice "
-                                           "or m/s^2), e.g. the mean pressure gradient of a "
-                                           "channel")},
-              {"velocity",
-               vec3_schema("the fluid's uniform velocity at the start (lattice or m/s)")}}}};
-      }};
+  return {"fluid", true,
+          [](const json& fl, const std::string& path, Scene& s, const Units& u) {
+            if (!fl.is_object()) refuse(path, "must be an object");
+            params::only_keys(fl, path, {"viscosity", "density", "acceleration", "velocity"});
+            if (!fl.contains("viscosity")) refuse(path + ".viscosity", "missing (a number: > 0)");
+            if (u.si) {
+              // nu_SI dt / dx^2: the lattice viscosity that tau gave, by the choice of dt.
+              s.viscosity = params::read_number(fl["viscosity"], path + ".viscosity",
+                                                Range::above(0).up_to(1e6)) *
+                            u.dt / (u.dx * u.dx);
+            } else {
+              s.viscosity = params::read_number(fl["viscosity"], path + ".viscosity",
+                                                Range::above(0).up_to(10).in("lattice units"));
+              if (fl.contains("density") &&
+                  params::read_number(fl["density"], path + ".density", Range::any()) != 1)
+                refuse(path + ".density", "must be 1 (lattice units)");
+            }
+            read_fluid_motion(fl, path, s, u);
+          },
+          [](const Scene& s) {
+            // Zero by default: a job's scene identity leaves out what equals the default scene's,
+            // so scenes written before these keys existed keep their hashes.
+            const auto& a = s.fluid_acceleration;
+            const auto& v = s.fluid_velocity;
+            return json{{"viscosity", s.viscosity},
+                        {"density", 1.0},
+                        {"acceleration", {a.x(), a.y(), a.z()}},
+                        {"velocity", {v.x(), v.y(), v.z()}}};
+          },
+          [](const Scene&) {
+            return json{
+                {"type", "object"},
+                {"additionalProperties", false},
+                {"required", {"viscosity"}},
+                {"properties",
+                 {{"viscosity", {{"type", "number"}, {"exclusiveMinimum", 0}}},
+                  {"density",
+                   {{"type", "number"}, {"description", "lattice: 1; si: kg/m^3 (required)"}}},
+                  {"acceleration",
+                   vec3_schema("a uniform force per unit mass on the fluid cells only (lattice or "
+                               "m/s^2; each component below 1e-2 in lattice units): drives a "
+                               "channel or an array; bodies do not feel it")},
+                  {"velocity", vec3_schema("the fluid's uniform velocity at the start (lattice or "
+                                           "m/s; at most Ma 0.3)")}}}};
+          }};
 }
 
 // A face: a kind's name, or {"kind", "velocity" (walls and inlets), "delta_rho" (outlets)}.

@@ -137,8 +137,9 @@ struct Scene {
   SiFrame si;  // on only for scenes read from SI documents
   lattice::GridShape shape;
   double viscosity = 0;  // lattice units
-  // A uniform acceleration of the fluid (a force density, rho_f = 1: a mean pressure gradient
-  // driving a channel or an array) and the fluid's uniform velocity at the start.
+  // A uniform acceleration of the fluid cells (a force density, rho_f = 1), driving a channel or
+  // an array; unlike a pressure gradient it puts no force on a body. And the fluid's uniform
+  // velocity at the start.
   body::Vec3 fluid_acceleration = body::Vec3::Zero();
   body::Vec3 fluid_velocity = body::Vec3::Zero();
   std::array<lattice::FaceKind, 6> faces{};  // per face: periodic (default), wall, ...

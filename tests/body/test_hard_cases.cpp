@@ -91,7 +91,7 @@ TEST(HardCases, LightThinDiskAtTauCloseToOneHalf) {
   const auto o = run_disk(0.51, push, Vec3::Zero(), 1500, true);
   EXPECT_TRUE(o.healthy);
   EXPECT_LT(o.max_speed, 0.1);
-  EXPECT_LT(o.mass_drift, 1e-12);  // the scene's mass return (fidelity.conserve_mass): 1e-19
+  EXPECT_LT(o.mass_drift, 1e-12);  // the coupler's mass return (issue 21): 1e-19
 }
 
 TEST(HardCases, FastSpinningThinDiskStaysBounded) {
@@ -99,7 +99,8 @@ TEST(HardCases, FastSpinningThinDiskStaysBounded) {
   const auto o = run_disk(0.6, Vec3::Zero(), Vec3(0.1 / 7.5, 0, 0), 1500, true);
   EXPECT_TRUE(o.healthy);
   EXPECT_LT(o.max_speed, 0.15);
-  // Refilling as the rim sweeps cells takes and gives mass; the scene's mass return puts it back
-  // (1e-20 per cell over these 1500 steps; 2.3e-4 without it).
+  // Refilling as the rim sweeps cells takes and gives mass; the coupler's mass return (issue 21)
+  // puts it back: 1e-20 per cell over these 1500 steps (2.3e-4 before it, when this bound was
+  // set).
   EXPECT_LT(o.mass_drift, 1e-12);
 }

@@ -441,10 +441,10 @@ TEST(Scene, TheFluidsAccelerationAndVelocityReadInEitherUnits) {
   const double dt = 1e-3 * 1e-3 * (0.3 / 3) / 1e-6;                     // dx^2 nu_lattice / nu_SI
   EXPECT_NEAR(t.fluid_acceleration.z(), 1e-4 * dt * dt / 1e-3, 1e-15);  // 1e-3 lattice
   EXPECT_NEAR(t.fluid_velocity.x(), 1e-4 * dt / 1e-3, 1e-15);           // 0.01 lattice
-  d["fluid"]["velocity"] = {0.4, 0, 0};
+  d["fluid"]["velocity"] = {0, 0, 0.18};  // Ma 0.31: past check_validity's 0.3
   try {
     scene::scene_from_json(d);
-    ADD_FAILURE() << "a fluid at 0.4 cells per step was accepted";
+    ADD_FAILURE() << "a fluid at Ma 0.31 was accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()).rfind("scene.fluid.velocity", 0), 0u) << e.what();
   }
