@@ -138,7 +138,7 @@ TEST(Cli, SceneTwoDiskPrintsAReadableSceneOrNamesTheKnob) {
   EXPECT_EQ(bad.code, 2);
   EXPECT_TRUE(contains(bad.output, "raise d_eq")) << bad.output;
   EXPECT_NE(run_cli("scene two-disk --istar 5.97e-3 --re 100 --theta0 60").code, 0);  // no --d2
-  // A fidelity preset (DESIGN.md's --preset P); --deq beside it wins.
+  // A fidelity preset (--preset P, engine/scene/presets.hpp); --deq beside it wins.
   const auto survey =
       run_cli("scene two-disk --istar 2.86e-2 --re 30 --theta0 60 --d2 2.82 --preset survey");
   ASSERT_EQ(survey.code, 0) << survey.output;
