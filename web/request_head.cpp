@@ -193,9 +193,13 @@ HeadRead read_request_head(std::string_view bytes, const HeadLimits& limits) {
   std::string bad;
   const std::size_t end = head_end(b.substr(0, limits.max_head_bytes), bad);
   if (!bad.empty()) return refuse(400, bad);
-  // A request line already too long for its target is refused as that, whole or not.
+  // A request line already too long for its target is refused as that, whole or not. A CR at
+  // the end of the bytes so far may begin the line's CRLF: it is not counted into the line, or
+  // the same line would be refused while its LF is on the way and waited for once it came.
   const std::size_t line_end = b.find("\r\n");
-  if ((line_end == std::string_view::npos ? b.size() : line_end) > limits.max_path_bytes + 64)
+  const std::size_t line_so_far =
+      line_end != std::string_view::npos ? line_end : b.size() - (b.ends_with('\r') ? 1 : 0);
+  if (line_so_far > limits.max_path_bytes + 64)
     return refuse(414, fmt::format("the path is longer than the {} bytes this server reads",
                                    limits.max_path_bytes));
   if (end == 0) {

@@ -111,3 +111,19 @@ TEST(RequestHead, TheLimitsAreHeld) {
   // HTTP/1.0 needs no Host.
   EXPECT_EQ(read("GET / HTTP/1.0\r\n\r\n", l).status, HeadRead::kComplete);
 }
+
+// Found by fuzz_request_head (CI, 2026-12-24): a request line exactly at the early limit
+// (max_path_bytes + 64 bytes) whose CR had arrived without its LF was refused, and the same
+// bytes with the LF were waited for: a slow client was refused for its timing. The CR that may
+// begin the line's CRLF is not counted into the line.
+TEST(RequestHead, TheEarlyLengthLimitDoesNotCountTheCrOfALineEnd) {
+  HeadLimits l;
+  l.max_path_bytes = 50;
+  const std::string line = "GET /" + std::string(50 + 64 - 5, 'a');  // 114 bytes: at the limit
+  ASSERT_EQ(line.size(), 114u);
+  EXPECT_EQ(read(line, l).status, HeadRead::kIncomplete);
+  EXPECT_EQ(read(line + "\r", l).status, HeadRead::kIncomplete);
+  EXPECT_EQ(read(line + "\r\n", l).status, HeadRead::kIncomplete);
+  EXPECT_EQ(refused(line + "a", l), 414);         // one byte past it, the line is too long
+  EXPECT_EQ(refused(line + "\r\n\r\n", l), 400);  // whole: not 'METHOD /path HTTP/1.1'
+}
