@@ -1,6 +1,7 @@
 // `settler scene two-disk`: the paper's set-up as a scene document on stdout, after the
 // validity limits (warnings and errors on stderr; an error means no scene and exit code 2).
-// `settler scene presets`: the fidelity presets; `settler scene schema`: the JSON Schemas.
+// `settler scene presets`: the fidelity presets; `settler scene effects`: the effects and the
+// keys each reads; `settler scene schema`: the JSON Schemas.
 #include <unistd.h>
 
 #include <cstdio>
@@ -8,6 +9,7 @@
 
 #include "estimate.hpp"
 #include "input.hpp"
+#include "scene/effect_registry.hpp"
 #include "scene/presets.hpp"
 #include "scene/refinement.hpp"
 #include "scene/scene.hpp"
@@ -121,6 +123,26 @@ void add_presets(CLI::App* scene) {
   });
 }
 
+// `scene effects`: the registry in its order, each effect with the scene keys it reads.
+void add_effects(CLI::App* scene) {
+  auto* list = scene->add_subcommand(
+      "effects", "The effects a step can hold, in their order, with the scene keys each reads");
+  list->callback([] {
+    for (const auto& r : scene::effect_registry<float>()) {
+      std::printf("%s\n", r.name);
+      for (const char* key : r.knobs) {
+        const auto s = scene::scene_key_schema(key);
+        std::string what = s.value("description", "");
+        if (what.size() > 88) what = what.substr(0, 85) + "...";
+        std::printf("  %-28s %s\n", key, what.c_str());
+      }
+    }
+    std::printf(
+        "\nA scene gets an effect only when it needs it (docs/ARCHITECTURE.md, \"An effect\"); "
+        "`settler run` writes the ones it ran, with their seconds, to result.json.\n");
+  });
+}
+
 void add_schema(CLI::App* scene) {
   // The JSON Schemas, from the readers' own tables (schema/*.schema.json are these; a test
   // keeps them equal, scripts/write-schemas.sh rewrites them).
@@ -142,6 +164,7 @@ void add_scene(CLI::App& app) {
   scene->require_subcommand(1);
   add_two_disk(scene);
   add_presets(scene);
+  add_effects(scene);
   add_schema(scene);
 }
 

@@ -8,6 +8,7 @@ add_library(settler_engine
   run/settle_watch.cpp
   run/stability.cpp
   scene/effect_registry.cpp
+  scene/contacts.cpp
   scene/effects.cpp
   scene/perturbation.cpp
   scene/presets.cpp

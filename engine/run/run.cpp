@@ -26,6 +26,7 @@
 #include "run/settle_watch.hpp"
 #include "run/stability.hpp"
 #include "scene/refinement.hpp"
+#include "scene/reynolds_control.hpp"
 #include "scene/simulation.hpp"
 
 namespace settler::run {
@@ -378,18 +379,6 @@ json effects_report(scene::Simulation<T>& sim) {
   return effects;
 }
 
-// The gravity scale the labels' forces are scaled by: the controller's mean after its early
-// fall where it ran, else the scale at the end.
-template <class T>
-double label_gravity_scale(scene::Simulation<T>& sim) {
-  double scale = sim.loop().world().gravity_scale;
-  for (const auto& e : sim.loop().timings())
-    if (e.report.is_object() && e.report.contains("gravity_scale_after_fast") &&
-        e.report["gravity_scale_after_fast"].is_object())
-      scale = double(e.report["gravity_scale_after_fast"]["mean"]);
-  return scale;
-}
-
 struct Measured {
   double re = NAN, settling_speed = NAN;
 };
@@ -489,12 +478,12 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
   const json effects = effects_report(sim);
   // The gravity the bodies fell under at the end (the Reynolds controller may have scaled it),
   // and its mean after the controller's early fall, which scales the forces for the labels.
-  const body::Vec3 gravity = sim.loop().world().gravity_scale * s.gravity;
-  const double label_scale = label_gravity_scale(sim);
+  const auto& handed = sim.loop().world().shared.template get<scene::GravityScale>();
+  const body::Vec3 gravity = handed.now * s.gravity;
+  const double label_scale = std::isfinite(handed.window_mean) ? handed.window_mean : handed.now;
   const body::Vec3 window_gravity = label_scale * s.gravity;
   const auto& trajectory = out.trajectory();
-  const Measured m = write_observables(s, sim, trajectory, window_gravity, o.out);
-  const double re = m.re, settling_speed = m.settling_speed;
+  const auto [re, settling_speed] = write_observables(s, sim, trajectory, window_gravity, o.out);
   r.json = {
       {"status", name_of(r.status)},
       {"message", r.message},

@@ -11,13 +11,16 @@
 //   boundaries  ghost and solid source slots for the coming sweep; hydrodynamic force
 //   sweep       the fused stream-collide
 //   levels      a refined run's coarser levels catch up with the finest one (refinement)
-//   forces      forces on bodies besides the fluid's (gravity, lubrication, contact)
-//   integrate   bodies advance
+//   forces      forces on bodies besides the fluid's (gravity)
+//   integrate   bodies advance (with lubrication and contact in sub-steps where the scene has
+//               the contacts effect)
 #pragma once
 
+#include <any>
 #include <map>
 #include <memory>
 #include <string>
+#include <typeindex>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -40,6 +43,30 @@ inline constexpr Stage kStageOrder[] = {kGeometry, kBoundaries, kSweep,
                                         kLevels,   kForces,     kIntegrate};
 const char* stage_name(Stage s);
 
+// What one effect hands others during a step (issue 39): each kind is a type declared beside
+// the effect that produces it, naming its value and what it holds before its producer first
+// runs (so a scene without the producer reads that), e.g.
+//   struct GravityScale { using Value = double; static Value initial() { return 1; } };
+// A reader includes the producer's header and asks for the kind; no other effect sees it.
+class SharedState {
+ public:
+  template <class Kind>
+  typename Kind::Value& get() {
+    std::any& slot = slots_[std::type_index(typeid(Kind))];
+    if (!slot.has_value()) slot = typename Kind::Value(Kind::initial());
+    return std::any_cast<typename Kind::Value&>(slot);
+  }
+  template <class Kind>
+  const typename Kind::Value& get() const {
+    static const typename Kind::Value initial = Kind::initial();
+    const auto it = slots_.find(std::type_index(typeid(Kind)));
+    return it == slots_.end() ? initial : std::any_cast<const typename Kind::Value&>(it->second);
+  }
+
+ private:
+  std::map<std::type_index, std::any> slots_;
+};
+
 // Everything an effect may read or change during a step.
 template <class T>
 struct World {
@@ -48,13 +75,7 @@ struct World {
   std::vector<coupling::Wrench> hydro;     // from the fluid, this step
   std::vector<coupling::Wrench> external;  // from everything else, this step
   double time = 0;                         // lattice time at the start of the step
-  // The scene's gravity is multiplied by this (the Reynolds controller sets it; 1 otherwise).
-  double gravity_scale = 1;
-  // Where `fluid` lies in the bodies' coordinates, and how many times it moved: set by the
-  // refinement effect (a refined run's finest level is a window that follows the bodies) and
-  // read by bounce-back; a uniform run's lattice is the whole domain and never moves.
-  coupling::LatticeFrame frame;
-  std::uint64_t frame_moves = 0;
+  SharedState shared;                      // what effects hand each other, by kind
 };
 
 // What effects carry from one step to the next, by name, for checkpoints.
@@ -86,12 +107,17 @@ template <class T>
 class StepLoop {
  public:
   StepLoop(lattice::FluidLattice<T>& fluid, std::vector<body::RigidBody>& bodies)
-      : world_{fluid, bodies, {}, {}, 0.0, 1.0, {}, 0} {}
+      : world_{fluid, bodies, {}, {}, 0.0, {}} {}
 
-  void add(std::unique_ptr<Effect<T>> effect);
+  // `id` keys the effect's memory in checkpoints (its registration's name, which stays when the
+  // instance's name says more, as "periodic+walls" does; empty: the instance's name); `former`,
+  // the keys older checkpoints used for it, which restore reads where `id` is absent.
+  void add(std::unique_ptr<Effect<T>> effect, std::string id = {},
+           std::vector<std::string> former = {});
   void step();
   World<T>& world() { return world_; }
   std::vector<std::string> active_effects() const;
+  const std::vector<std::unique_ptr<Effect<T>>>& effects() const { return effects_; }
   std::vector<EffectTiming> timings() const;
   void save(State& s) const;     // every effect's memory, and the lattice time
   void restore(const State& s);  // throws std::runtime_error if the effects differ
@@ -99,6 +125,8 @@ class StepLoop {
  private:
   World<T> world_;
   std::vector<std::unique_ptr<Effect<T>>> effects_;
+  std::vector<std::string> ids_;
+  std::vector<std::vector<std::string>> former_;
   std::vector<double> seconds_;
 };
 

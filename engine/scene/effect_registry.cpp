@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "scene/contacts.hpp"
 #include "scene/effects.hpp"
 #include "scene/refinement.hpp"
 #include "scene/reynolds_control.hpp"
@@ -61,10 +62,17 @@ std::unique_ptr<Effect<T>> gravity_buoyancy_for(const Assembly<T>& a) {
 }
 
 template <class T>
-std::unique_ptr<Effect<T>> integrate_bodies_for(const Assembly<T>& a) {
-  if (!a.moving) return nullptr;
+std::unique_ptr<Effect<T>> contacts_for(const Assembly<T>& a) {
+  if (!a.moving || !a.contacts) return nullptr;
   const auto& f = a.scene.fidelity;
-  return make_integrate_bodies<T>(f.force_averaging, f.max_surface_speed, a.contacts);
+  return std::make_unique<ContactIntegrator<T>>(a.scene, f.force_averaging, f.max_surface_speed);
+}
+
+template <class T>
+std::unique_ptr<Effect<T>> integrate_bodies_for(const Assembly<T>& a) {
+  if (!a.moving || a.contacts) return nullptr;
+  const auto& f = a.scene.fidelity;
+  return make_integrate_bodies<T>(f.force_averaging, f.max_surface_speed);
 }
 
 }  // namespace
@@ -75,14 +83,31 @@ const std::vector<EffectRegistration<T>>& effect_registry() {
       // Gravity first: it sets the tank bottom's force on the fluid at the step's start, before
       // bounce-back's refilling reads the force (found by a resume test: a resumed run's first
       // refill saw the unscaled force).
-      {"reynolds_control", reynolds_control_for<T>},
-      {"gravity_buoyancy", gravity_buoyancy_for<T>},
+      {"reynolds_control", reynolds_control_for<T>, {"reynolds_control"}, {}},
+      {"gravity_buoyancy", gravity_buoyancy_for<T>, {"gravity", "tank_bottom"}, {}},
       // The refined box moves before bounce-back places the bodies' cells in it.
-      {"refinement", refinement_for<T>},
-      {"bounce_back", bounce_back_for<T>},
-      {"walls", walls_for<T>},
-      {"collide_stream", collide_stream_for<T>},
-      {"integrate_bodies", integrate_bodies_for<T>},
+      {"refinement", refinement_for<T>, {"fidelity.refinement"}, {}},
+      {"bounce_back",
+       bounce_back_for<T>,
+       {"fidelity.interpolation", "fidelity.momentum_exchange", "fidelity.impulse_relaxation",
+        "fidelity.cover_impulses", "fidelity.conserve_mass", "fidelity.refill"},
+       {}},
+      {"walls", walls_for<T>, {"boundaries"}, {}},
+      {"collide_stream",
+       collide_stream_for<T>,
+       {"fidelity.collision", "fidelity.precision", "fidelity.mrt_magic_q", "fidelity.trt_magic",
+        "fidelity.bulk_rate", "fluid"},
+       {}},
+      // One integrator: the contact model sub-steps the bodies with lubrication and contact;
+      // without it each body advances alone.
+      {"contacts",
+       contacts_for<T>,
+       {"contacts", "fidelity.force_averaging", "fidelity.max_surface_speed"},
+       {"contacts+integrate_bodies"}},
+      {"integrate_bodies",
+       integrate_bodies_for<T>,
+       {"fidelity.force_averaging", "fidelity.max_surface_speed"},
+       {}},
   };
   return registry;
 }

@@ -14,7 +14,6 @@
 #include <string>
 #include <vector>
 
-#include "contact/contact_model.hpp"
 #include "refine/two_level.hpp"
 #include "scene/effect.hpp"
 #include "scene/scene.hpp"
@@ -26,17 +25,24 @@ template <class T>
 struct Assembly {
   const Scene& scene;
   lattice::FluidLattice<T>& fluid;
-  bool moving = false;                              // a free or prescribed body
-  bool free = false;                                // a free body
-  std::shared_ptr<contact::ContactModel> contacts;  // the contact model, if the scene wants one
-  refine::TwoLevelLattice<T>* levels = nullptr;     // a refined run's levels (fluid is the fine)
+  bool moving = false;                           // a free or prescribed body
+  bool free = false;                             // a free body
+  bool contacts = false;                         // the scene wants the contact model
+  refine::TwoLevelLattice<T>* levels = nullptr;  // a refined run's levels (fluid is the fine)
 };
 
 template <class T>
 struct EffectRegistration {
+  // The effect's stable name: it keys the effect's memory in checkpoints, whatever its
+  // instance calls itself ("periodic+walls").
   const char* name;
   // The effect this scene needs, or nullptr when it needs none of this kind.
   std::unique_ptr<Effect<T>> (*make)(const Assembly<T>&);
+  // The scene keys it reads (a section "contacts" or a key "fidelity.refill"), in the scene's
+  // own tables (scene.cpp), which check and document them: `settler scene effects` lists them.
+  std::vector<const char*> knobs;
+  // What older checkpoints keyed its memory by, read where its name is absent.
+  std::vector<const char*> former;
 };
 
 template <class T>

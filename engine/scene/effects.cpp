@@ -1,6 +1,9 @@
 // The step loop and the effects of a scene (see effect.hpp, effects.hpp).
 #include "scene/effects.hpp"
 
+#include "scene/refinement.hpp"
+#include "scene/reynolds_control.hpp"
+
 #include <chrono>
 #include <stdexcept>
 
@@ -27,7 +30,11 @@ const char* stage_name(Stage s) {
 }
 
 template <class T>
-void StepLoop<T>::add(std::unique_ptr<Effect<T>> effect) {
+void StepLoop<T>::add(std::unique_ptr<Effect<T>> effect, std::string id,
+                      std::vector<std::string> former) {
+  ids_.push_back(id.empty() ? effect->name() : std::move(id));
+  if (effect->name() != ids_.back()) former.push_back(effect->name());
+  former_.push_back(std::move(former));
   effects_.push_back(std::move(effect));
   seconds_.push_back(0.0);
 }
@@ -54,41 +61,52 @@ std::vector<std::string> StepLoop<T>::active_effects() const {
   return names;
 }
 
-// Effects' memory is keyed by name ("effect/NAME/KEY"; names are unique in a loop), so a change
-// of the registry's order keeps old checkpoints readable. Checkpoints written before keyed it by
-// position too ("effectI/NAME/KEY"): restore reads those where the name-keyed form is absent.
+// Effects' memory is keyed by id ("effect/ID/KEY"; ids are unique in a loop), so neither a
+// change of the registry's order nor of an instance's name ("walls" to "periodic+walls")
+// moves it. Older checkpoints keyed it by the instance's name, or by position and name
+// ("effectI/NAME/KEY"): restore reads those where the id's form is absent.
 template <class T>
 void StepLoop<T>::save(State& s) const {
   s["loop/time"] = {world_.time};
   for (std::size_t i = 0; i < effects_.size(); ++i) {
     State own;
     effects_[i]->save(own);
-    for (auto& [key, value] : own)
-      s[fmt::format("effect/{}/{}", effects_[i]->name(), key)] = std::move(value);
-    s[fmt::format("effect/{}/seconds", effects_[i]->name())] = {seconds_[i]};
+    for (auto& [key, value] : own) s[fmt::format("effect/{}/{}", ids_[i], key)] = std::move(value);
+    s[fmt::format("effect/{}/seconds", ids_[i])] = {seconds_[i]};
   }
 }
+
+namespace {
+
+// The memory kept under "effect/KEY_NAME/" or, failing that, "effectI/KEY_NAME/".
+State effect_memory(const State& s, const std::string& name) {
+  State own;
+  const std::string prefix = "effect/" + name + "/";
+  for (const auto& [key, value] : s)
+    if (key.rfind(prefix, 0) == 0) own[key.substr(prefix.size())] = value;
+  if (!own.empty()) return own;
+  for (const auto& [key, value] : s) {
+    const std::size_t slash = key.find('/');
+    if (key.rfind("effect", 0) != 0 || slash == std::string::npos || slash == 6) continue;
+    if (key.find_first_not_of("0123456789", 6) != slash) continue;
+    if (key.compare(slash + 1, name.size() + 1, name + "/") != 0) continue;
+    own[key.substr(slash + name.size() + 2)] = value;
+  }
+  return own;
+}
+
+}  // namespace
 
 template <class T>
 void StepLoop<T>::restore(const State& s) {
   world_.time = s.at("loop/time").at(0);
   for (std::size_t i = 0; i < effects_.size(); ++i) {
-    const std::string name = effects_[i]->name();
-    State own;
-    const std::string prefix = "effect/" + name + "/";
-    for (const auto& [key, value] : s)
-      if (key.rfind(prefix, 0) == 0) own[key.substr(prefix.size())] = value;
-    if (own.empty())  // an older checkpoint: "effect<position>/NAME/KEY"
-      for (const auto& [key, value] : s) {
-        const std::size_t slash = key.find('/');
-        if (key.rfind("effect", 0) != 0 || slash == std::string::npos || slash == 6) continue;
-        if (key.find_first_not_of("0123456789", 6) != slash) continue;
-        if (key.compare(slash + 1, name.size() + 1, name + "/") != 0) continue;
-        own[key.substr(slash + name.size() + 2)] = value;
-      }
+    State own = effect_memory(s, ids_[i]);
+    for (std::size_t k = 0; own.empty() && k < former_[i].size(); ++k)
+      own = effect_memory(s, former_[i][k]);
     if (!own.count("seconds"))
-      throw std::runtime_error(
-          fmt::format("checkpoint: it holds no state of effect '{}' (a different scene?)", name));
+      throw std::runtime_error(fmt::format(
+          "checkpoint: it holds no state of effect '{}' (a different scene?)", ids_[i]));
     seconds_[i] = own["seconds"].at(0);
     effects_[i]->restore(own);
   }
@@ -171,9 +189,10 @@ class BounceBack final : public Effect<T> {
   }
   void run(Stage stage, World<T>& w) override {
     if (stage == kGeometry) {
-      if (w.frame_moves != frame_moves_) {
-        coupler_.reframe(w.frame, w.bodies);  // the lattice moved under the bodies
-        frame_moves_ = w.frame_moves;
+      const auto& window = w.shared.template get<FineWindow>();
+      if (window.moves != frame_moves_) {
+        coupler_.reframe(window.frame, w.bodies);  // the lattice moved under the bodies
+        frame_moves_ = window.moves;
       }
       if (!resume_poses_.empty()) {
         // A resumed run: rebuild the coupler's cells at the poses of its last update before
@@ -244,7 +263,7 @@ class BounceBack final : public Effect<T> {
 
  private:
   coupling::BodyCoupler<T> coupler_;
-  std::uint64_t frame_moves_ = 0;  // World::frame_moves the coupler has followed
+  std::uint64_t frame_moves_ = 0;  // the FineWindow's moves the coupler has followed
   int relaxation_;
   std::string name_;
   bool impulses_;
@@ -269,18 +288,18 @@ class GravityBuoyancy final : public Effect<T> {
     for (std::size_t b = 0; b < w.bodies.size(); ++b) {
       const auto& body = w.bodies[b];
       if (body.motion() != body::Motion::free) continue;
-      w.external[b].force +=
-          (body.density() - rho_f_) * body.shape().volume() * w.gravity_scale * g_;
+      w.external[b].force += (body.density() - rho_f_) * body.shape().volume() * scale(w) * g_;
     }
   }
 
  private:
+  static double scale(const World<T>& w) { return w.shared.template get<GravityScale>().now; }
   // The tank bottom's force on the fluid balances the weight under the gravity of this step
   // (set before the sweep, so a resumed run's first sweep sees what the unbroken one did).
   void apply_tank_bottom(World<T>& w) {
     const bool tank = tank_force_[0] != 0 || tank_force_[1] != 0 || tank_force_[2] != 0;
-    if (tank && w.gravity_scale != applied_scale_) {
-      applied_scale_ = w.gravity_scale;
+    if (tank && scale(w) != applied_scale_) {
+      applied_scale_ = scale(w);
       lattice::Vec3 f;
       for (int k = 0; k < 3; ++k) f[k] = fluid_force_[k] + tank_force_[k] * applied_scale_;
       w.fluid.set_uniform_force(f);
@@ -295,68 +314,16 @@ class GravityBuoyancy final : public Effect<T> {
 };
 
 template <class T>
-class IntegrateBodies final : public Effect<T> {
+class IntegrateBodies final : public BodyIntegrator<T> {
  public:
-  IntegrateBodies(bool average, double max_speed, std::shared_ptr<contact::ContactModel> contacts)
-      : average_(average), max_speed_(max_speed), contacts_(std::move(contacts)) {}
-  std::string name() const override {
-    return contacts_ ? "contacts+integrate_bodies" : "integrate_bodies";
-  }
-  unsigned stages() const override { return kIntegrate; }
-  void run(Stage, World<T>& w) override {
-    if (last_.size() != w.bodies.size()) last_ = w.hydro;
-    base_.resize(w.bodies.size());
-    for (std::size_t b = 0; b < w.bodies.size(); ++b) {
-      coupling::Wrench h = w.hydro[b];
-      if (average_) {
-        h.force = 0.5 * (h.force + last_[b].force);
-        h.torque = 0.5 * (h.torque + last_[b].torque);
-      }
-      base_[b] = {h.force + w.external[b].force, h.torque + w.external[b].torque};
-    }
-    if (contacts_) {
-      contacts_->advance(w.bodies, base_, w.time, 1.0);
-    } else {
-      for (std::size_t b = 0; b < w.bodies.size(); ++b)
-        w.bodies[b].advance(base_[b].force, base_[b].torque, 1.0, w.time);
-    }
-    for (std::size_t b = 0; b < w.bodies.size(); ++b) {
-      auto& body = w.bodies[b];
-      // Fastest point of the surface: translation plus rotation at the bounding radius.
-      const auto& p = body.pose();
-      const double speed =
-          p.velocity.norm() + p.angular_velocity.norm() * body.shape().bounding_radius();
-      if (!(speed <= max_speed_))
-        throw BodyTooFast(fmt::format(
-            "body {} at step {:.0f}: its surface moves {:.3g} cells per step (limit {}): lower the "
-            "velocity scale (gravity, or the lattice velocity budget of the scene) or raise the "
-            "resolution d_eq",
-            b, w.time, speed, max_speed_));
-    }
-    last_ = w.hydro;
-  }
-
-  void save(State& s) const override {
-    auto& r = s["last_hydro"];
-    for (const auto& w : last_)
-      for (const auto* v : {&w.force, &w.torque}) r.insert(r.end(), v->data(), v->data() + 3);
-    if (contacts_) s["contact_normals"] = contacts_->saved_normals();
-  }
-  void restore(const State& s) override {
-    const auto& r = s.at("last_hydro");
-    last_.assign(r.size() / 6, coupling::Wrench{});
-    for (std::size_t b = 0; b < last_.size(); ++b) {
-      last_[b].force = body::Vec3(r[6 * b], r[6 * b + 1], r[6 * b + 2]);
-      last_[b].torque = body::Vec3(r[6 * b + 3], r[6 * b + 4], r[6 * b + 5]);
-    }
-    if (contacts_) contacts_->restore_normals(s.at("contact_normals"));
-  }
+  using BodyIntegrator<T>::BodyIntegrator;
+  std::string name() const override { return "integrate_bodies"; }
 
  private:
-  bool average_;
-  double max_speed_;
-  std::shared_ptr<contact::ContactModel> contacts_;
-  std::vector<coupling::Wrench> last_, base_;
+  void advance(World<T>& w, const std::vector<coupling::Wrench>& loads) override {
+    for (std::size_t b = 0; b < w.bodies.size(); ++b)
+      w.bodies[b].advance(loads[b].force, loads[b].torque, 1.0, w.time);
+  }
 };
 
 }  // namespace
@@ -385,9 +352,54 @@ std::unique_ptr<Effect<T>> make_gravity_buoyancy(const body::Vec3& g, double rho
   return std::make_unique<GravityBuoyancy<T>>(g, rho_f, tank_force, fluid_force);
 }
 template <class T>
-std::unique_ptr<Effect<T>> make_integrate_bodies(bool average, double max_surface_speed,
-                                                 std::shared_ptr<contact::ContactModel> contacts) {
-  return std::make_unique<IntegrateBodies<T>>(average, max_surface_speed, std::move(contacts));
+std::unique_ptr<Effect<T>> make_integrate_bodies(bool average, double max_surface_speed) {
+  return std::make_unique<IntegrateBodies<T>>(average, max_surface_speed);
+}
+
+template <class T>
+void BodyIntegrator<T>::run(Stage, World<T>& w) {
+  if (last_.size() != w.bodies.size()) last_ = w.hydro;
+  loads_.resize(w.bodies.size());
+  for (std::size_t b = 0; b < w.bodies.size(); ++b) {
+    coupling::Wrench h = w.hydro[b];
+    if (average_) {
+      h.force = 0.5 * (h.force + last_[b].force);
+      h.torque = 0.5 * (h.torque + last_[b].torque);
+    }
+    loads_[b] = {h.force + w.external[b].force, h.torque + w.external[b].torque};
+  }
+  advance(w, loads_);
+  for (std::size_t b = 0; b < w.bodies.size(); ++b) {
+    auto& body = w.bodies[b];
+    // Fastest point of the surface: translation plus rotation at the bounding radius.
+    const auto& p = body.pose();
+    const double speed =
+        p.velocity.norm() + p.angular_velocity.norm() * body.shape().bounding_radius();
+    if (!(speed <= max_speed_))
+      throw BodyTooFast(fmt::format(
+          "body {} at step {:.0f}: its surface moves {:.3g} cells per step (limit {}): lower the "
+          "velocity scale (gravity, or the lattice velocity budget of the scene) or raise the "
+          "resolution d_eq",
+          b, w.time, speed, max_speed_));
+  }
+  last_ = w.hydro;
+}
+
+template <class T>
+void BodyIntegrator<T>::save(State& s) const {
+  auto& r = s["last_hydro"];
+  for (const auto& w : last_)
+    for (const auto* v : {&w.force, &w.torque}) r.insert(r.end(), v->data(), v->data() + 3);
+}
+
+template <class T>
+void BodyIntegrator<T>::restore(const State& s) {
+  const auto& r = s.at("last_hydro");
+  last_.assign(r.size() / 6, coupling::Wrench{});
+  for (std::size_t b = 0; b < last_.size(); ++b) {
+    last_[b].force = body::Vec3(r[6 * b], r[6 * b + 1], r[6 * b + 2]);
+    last_[b].torque = body::Vec3(r[6 * b + 3], r[6 * b + 4], r[6 * b + 5]);
+  }
 }
 
 std::vector<contact::Wall> domain_walls(const lattice::FluidConfig& cfg) {
@@ -414,8 +426,8 @@ std::vector<contact::Wall> domain_walls(const lattice::FluidConfig& cfg) {
       const std::string&, CoverImpulses, bool, coupling::Refill);                          \
   template std::unique_ptr<Effect<T>> make_gravity_buoyancy<T>(                            \
       const body::Vec3&, double, const lattice::Vec3&, const lattice::Vec3&);              \
-  template std::unique_ptr<Effect<T>> make_integrate_bodies<T>(                            \
-      bool, double, std::shared_ptr<contact::ContactModel>);
+  template class BodyIntegrator<T>;                                                        \
+  template std::unique_ptr<Effect<T>> make_integrate_bodies<T>(bool, double);
 SETTLER_INSTANTIATE(float)
 SETTLER_INSTANTIATE(double)
 SETTLER_INSTANTIATE(lattice::Fp16s)

@@ -4,7 +4,7 @@
 #include <memory>
 #include <stdexcept>
 
-#include "contact/contact_model.hpp"
+#include "contact/contact_model.hpp"  // contact::Wall
 #include "scene/effect.hpp"
 
 namespace settler::scene {
@@ -43,9 +43,10 @@ std::unique_ptr<Effect<T>> make_bounce_back(
     bool conserve_mass = true, coupling::Refill refill = coupling::Refill::neighbour);
 
 // (rho_s - rho_f) V g on every free body: the fluid carries no hydrostatic gradient. Gravity is
-// scaled by World::gravity_scale; tank_force, the tank bottom's uniform force density on the
-// fluid at scale 1 (scene.tank_bottom; zero without), follows the same scale; fluid_force, the
-// scene's own force on the fluid (scene.fluid.acceleration), is added unscaled.
+// scaled by the Reynolds controller's GravityScale (scene/reynolds_control.hpp); tank_force, the
+// tank bottom's uniform force density on the fluid at scale 1 (scene.tank_bottom; zero without),
+// follows the same scale; fluid_force, the scene's own force on the fluid
+// (scene.fluid.acceleration), is added unscaled.
 template <class T>
 std::unique_ptr<Effect<T>> make_gravity_buoyancy(const body::Vec3& g, double fluid_density,
                                                  const lattice::Vec3& tank_force = {},
@@ -60,13 +61,30 @@ struct BodyTooFast : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 //
-// With a contact model the effect is "contacts+integrate_bodies": lubrication and solid
-// contact join the integration, sub-stepped inside the fluid step (contact/contact_model.hpp),
-// and the model keeps what acted per pair for the trajectory output.
+// What every integrator shares: the loads of the step (that force and the external wrenches),
+// the advance (its own), the surface-speed check after it, and last step's hydrodynamic wrench
+// as its memory. integrate_bodies advances each body alone; contacts (scene/contacts.hpp)
+// advances them together in sub-steps with lubrication and solid contact.
 template <class T>
-std::unique_ptr<Effect<T>> make_integrate_bodies(
-    bool average_hydrodynamic_force, double max_surface_speed = 0.25,
-    std::shared_ptr<contact::ContactModel> contacts = nullptr);
+class BodyIntegrator : public Effect<T> {
+ public:
+  BodyIntegrator(bool average_hydrodynamic_force, double max_surface_speed)
+      : average_(average_hydrodynamic_force), max_speed_(max_surface_speed) {}
+  unsigned stages() const final { return kIntegrate; }
+  void run(Stage, World<T>& w) final;
+  void save(State& s) const override;
+  void restore(const State& s) override;
+
+ private:
+  virtual void advance(World<T>& w, const std::vector<coupling::Wrench>& loads) = 0;
+  bool average_;
+  double max_speed_;
+  std::vector<coupling::Wrench> last_, loads_;
+};
+
+template <class T>
+std::unique_ptr<Effect<T>> make_integrate_bodies(bool average_hydrodynamic_force,
+                                                 double max_surface_speed = 0.25);
 
 // The domain's wall faces as planes for the contact model. The coupling places node i at
 // i + 1/2 (cells span [i, i + 1)), and half-way bounce-back puts each wall half a cell outside

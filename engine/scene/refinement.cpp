@@ -186,9 +186,10 @@ class RefinementEffect final : public Effect<T> {
     if (stage == kGeometry) {
       if (resumed_) {
         // A resumed run: the window lies where the checkpoint's box put it.
-        w.frame = fine_frame(levels_.box(), levels_.coarse().config(),
-                             extent_of(scene_, w.bodies).centre());
-        ++w.frame_moves;
+        auto& window = w.shared.template get<FineWindow>();
+        window.frame = fine_frame(levels_.box(), levels_.coarse().config(),
+                                  extent_of(scene_, w.bodies).centre());
+        ++window.moves;
         resumed_ = false;
       }
       if (levels_.fine_phase() == 0) follow(w);
@@ -255,8 +256,9 @@ class RefinementEffect final : public Effect<T> {
     check_inside(levels_.box(), coarse, w.bodies);
     if (moved == 0) return;
     moves_ += moved;
-    w.frame = fine_frame(levels_.box(), coarse, e.centre());
-    ++w.frame_moves;
+    auto& window = w.shared.template get<FineWindow>();
+    window.frame = fine_frame(levels_.box(), coarse, e.centre());
+    ++window.moves;
   }
 
   const Scene& scene_;

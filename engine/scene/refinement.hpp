@@ -4,10 +4,10 @@
 // The scene is written at the resolution at the bodies, so bodies, contacts, gravity and the
 // Reynolds controller are those of a uniform run at that resolution; the step loop steps the
 // finest level (World::fluid), a window of the domain whose cells the bodies are coupled to
-// through World::frame. The coarse level, of half the resolution, covers the whole box with
-// its walls and periodic faces (refine::TwoLevelLattice). Each fine step:
+// through the FineWindow it hands on. The coarse level, of half the resolution, covers the whole
+// box with its walls and periodic faces (refine::TwoLevelLattice). Each fine step:
 //   geometry    at the start of a coarse step, the box follows the bodies by at most one coarse
-//               cell per axis; World::frame says where the window now lies (bounce-back
+//               cell per axis; the FineWindow says where the window now lies (bounce-back
 //               re-marks the bodies' cells there)
 //   boundaries  the shell's contents for the coming fine sweep (before_fine_step)
 //   levels      after it; every second fine step ends a coarse step: coalescence and the
@@ -25,6 +25,17 @@
 #include "scene/scene.hpp"
 
 namespace settler::scene {
+
+// What the effect hands on (World::shared): where World::fluid lies in the bodies' coordinates
+// and how many times it moved, which bounce-back follows. A uniform run's lattice is the whole
+// domain and never moves (no moves).
+struct FineWindow {
+  struct Value {
+    coupling::LatticeFrame frame;
+    std::uint64_t moves = 0;
+  };
+  static Value initial() { return {}; }
+};
 
 // The coarse level's configuration for a scene's lattice (written at the resolution at the
 // bodies): half the cells per axis, tau and forces scaled acoustically (the fine level that

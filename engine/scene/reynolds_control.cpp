@@ -37,7 +37,10 @@ class ReynoldsController final : public Effect<T> {
         highest_scale_ = std::max(highest_scale_, scale_);
         window_scale_sum_ += scale_, ++window_scale_steps_;
       }
-      w.gravity_scale = scale_;
+      auto& handed = w.shared.template get<GravityScale>();
+      handed.now = scale_;
+      if (window_scale_steps_ > 0)
+        handed.window_mean = window_scale_sum_ / double(window_scale_steps_);
       return;
     }
     if (fast || window_steps_ > 0) sample(w, fast);  // forces: this step's fluid force is in

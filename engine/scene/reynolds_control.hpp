@@ -21,17 +21,29 @@
 // thirds (docs/SCENES.md), so a gravity held from the early fall misses the window's mean; the
 // band keeps the window's gravity within a stated few per cent.
 //
-// Joins the geometry stage (it sets World::gravity_scale for the step, before gravity_buoyancy
+// Joins the geometry stage (it sets the GravityScale for the step, before gravity_buoyancy
 // reads it; a resumed run so sees the scale its unbroken twin did) and the forces stage (this
 // step's fluid force is known there) to sample.
 #pragma once
 
+#include <limits>
 #include <memory>
 
 #include "scene/effect.hpp"
 #include "scene/scene.hpp"
 
 namespace settler::scene {
+
+// What the controller hands on (World::shared): the factor on the scene's gravity for this
+// step, which gravity_buoyancy applies, and its mean since the early fall ended, which scales
+// the forces the labels read; 1 and none in a scene without a target.
+struct GravityScale {
+  struct Value {
+    double now = 1;
+    double window_mean = std::numeric_limits<double>::quiet_NaN();  // NaN: no window yet
+  };
+  static Value initial() { return {}; }
+};
 
 // nullptr when the scene asks for no target. Throws std::invalid_argument naming the field when
 // the scene cannot be controlled (no gravity, no free body).

@@ -165,14 +165,20 @@ const Section<Fidelity>& fidelity_table() {
                 "a cell a moving body uncovers: neighbour (eq 2.14: the equilibrium at the wall "
                 "velocity plus the non-equilibrium of the fluid neighbour along the outward "
                 "normal) or equilibrium (that equilibrium alone)")
-        .choice("momentum_exchange", &Fidelity::exchange, "")
-        .boolean("force_averaging", &Fidelity::force_averaging, "")
-        .integer("impulse_relaxation", &Fidelity::impulse_relaxation, 1, 1000, "")
+        .choice("momentum_exchange", &Fidelity::exchange,
+                "the force on a body from its links: galilean (Wen et al. 2014, the paper's) or "
+                "conventional (Ladd's)")
+        .boolean("force_averaging", &Fidelity::force_averaging,
+                 "move a body by the mean of this step's and the last step's fluid force (damps "
+                 "the added-mass instability of light bodies)")
+        .integer("impulse_relaxation", &Fidelity::impulse_relaxation, 1, 1000,
+                 "steps over which the momentum of covered and uncovered cells reaches the body")
         .choice("cover_impulses", &Fidelity::cover_impulses,
                 "momentum of covered and uncovered cells to the body: auto is on for the "
                 "conventional exchange, off for the Galilean-invariant one")
         .number("max_surface_speed", &Fidelity::max_surface_speed,
-                Range::between(1e-3, 1).in("cells per step"), "")
+                Range::between(1e-3, 1).in("cells per step"),
+                "the fastest a body's surface may move: a run past it stops (diverged)")
         .boolean("conserve_mass", &Fidelity::conserve_mass,
                  "put back, around a moving body, the fluid mass its covering and refilling "
                  "take (off: the fluid loses mass with every cell a body travels)")
@@ -204,7 +210,9 @@ Param<Contacts> layers_param(const char* key, contact::Layers Contacts::*m) {
 
 const Section<Contacts>& contacts_table() {
   static const Section<Contacts> t = [] {
-    Section<Contacts> s;
+    Section<Contacts> s(
+        "Lubrication and solid contact between bodies and with walls (docs/CONTACTS.md): the "
+        "effect 'contacts', which sub-steps the bodies within each fluid step.");
     s.choice("mode", &Contacts::mode,
              "auto: on when a body can come within the model's reach of a wall or another body "
              "during the run (a free body in a box with walls always can)")
@@ -492,6 +500,8 @@ Param<Scene> fluid_param() {
           [](const Scene&) {
             return json{
                 {"type", "object"},
+                {"description",
+                 "The fluid: its kinematic viscosity (so tau), and a uniform force and velocity"},
                 {"additionalProperties", false},
                 {"required", {"viscosity"}},
                 {"properties",
@@ -757,7 +767,8 @@ const Section<Scene>& scene_table() {
         .custom(domain_param())
         .custom(fluid_param())
         .custom(boundaries_param())
-        .vec3("gravity", &Scene::gravity, "", Quantity::acceleration)
+        .vec3("gravity", &Scene::gravity, "the acceleration of gravity on the bodies",
+              Quantity::acceleration)
         .boolean("tank_bottom", &Scene::tank_bottom,
                  "Balance the bodies' buoyant weight by a uniform upward force on the fluid, as "
                  "a deep tank's bottom would.")
@@ -799,6 +810,21 @@ Scene scene_from_json(const json& doc) {
              fmt::format("{} (allowed: 0 to {})", sl.index, n[sl.axis] - 1));
   }
   return s;
+}
+
+json scene_key_schema(const std::string& dotted) {
+  static const json schema = scene_schema();
+  const json* at = &schema;
+  std::size_t from = 0;
+  while (from <= dotted.size()) {
+    const std::size_t dot = std::min(dotted.find('.', from), dotted.size());
+    const std::string key = dotted.substr(from, dot - from);
+    if (!at->contains("properties") || !(*at)["properties"].contains(key))
+      throw std::out_of_range(fmt::format("scene.{}: no such key", dotted));
+    at = &(*at)["properties"][key];
+    from = dot + 1;
+  }
+  return *at;
 }
 
 json to_json(const Scene& s) {

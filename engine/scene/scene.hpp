@@ -175,6 +175,9 @@ Scene scene_from_json(const nlohmann::json& doc);
 nlohmann::json to_json(const Scene& s);  // always in lattice units, every key written
 // The JSON Schema of scene documents, from the same tables (schema/scene.schema.json is this).
 nlohmann::json scene_schema();
+// The schema of one key, by its dotted path ("contacts", "fidelity.refill"); throws
+// std::out_of_range naming the path for a key the scene document does not have.
+nlohmann::json scene_key_schema(const std::string& dotted);
 // Whether two scene documents mean the same run: compared as read, not as text, so a document
 // written before a key was added (and so without it) matches one that has its default.
 bool same_scene(const nlohmann::json& a, const nlohmann::json& b);

@@ -1,6 +1,7 @@
 // Composition of a scene's effects (see simulation.hpp).
 #include "scene/simulation.hpp"
 
+#include "scene/contacts.hpp"
 #include "scene/effect_registry.hpp"
 #include "scene/refinement.hpp"
 
@@ -38,61 +39,6 @@ body::Pose prescribed_pose(const body::Pose& start, double t) {
     p.orientation = body::Quat(Eigen::AngleAxisd(angle, start.angular_velocity.normalized())) *
                     start.orientation;
   return p;
-}
-
-namespace {
-
-// The model's reach for a body: the larger of the paper's eps0 R_c and the hand-off in cells,
-// with a cell to spare.
-double reach_of(const Scene& s, const BodySpec& b) {
-  const double rc = make_shape(b)->characteristic_size();
-  const double eps0 = std::max(s.contacts.body_layers.eps0, s.contacts.wall_layers.eps0);
-  return std::max({eps0 * rc, s.contacts.handoff_body, s.contacts.handoff_wall,
-                   s.contacts.handoff_face}) +
-         1;
-}
-
-// The least distance over t in [0, T] of |d0 + t v|.
-double least_distance(const body::Vec3& d0, const body::Vec3& v, double T) {
-  const double vv = v.squaredNorm();
-  const double t = vv > 0 ? std::clamp(-d0.dot(v) / vv, 0.0, T) : 0.0;
-  return (d0 + t * v).norm();
-}
-
-}  // namespace
-
-bool wants_contacts(const Scene& s) {
-  if (s.contacts.mode != ContactsMode::automatic) return s.contacts.mode == ContactsMode::on;
-  const auto walls = domain_walls(fluid_config(s));
-  int free = 0;
-  for (const auto& b : s.bodies) free += b.motion == body::Motion::free;
-  // A free body can go anywhere: it meets a wall if there is one, or another body.
-  if (free > 0 && (!walls.empty() || s.bodies.size() >= 2)) return true;
-  // Fixed and prescribed bodies move on straight lines (or not at all) over the run: whether
-  // their bounding spheres come within reach is known in advance.
-  const double T = double(s.steps);
-  for (std::size_t i = 0; i < s.bodies.size(); ++i) {
-    const BodySpec& b = s.bodies[i];
-    if (b.motion == body::Motion::fixed) continue;
-    const double rb = make_shape(b)->bounding_radius(), reach = reach_of(s, b);
-    const body::Vec3 p0 = b.initial.position, v = b.initial.velocity;
-    for (const auto& w : walls) {
-      const body::Vec3 n = w.normal.normalized();
-      // Distance to a plane is linear in t: its least value is at an end of the run.
-      const double d = std::min(n.dot(p0 - w.point), n.dot(p0 + T * v - w.point)) - rb;
-      if (d < reach) return true;
-    }
-    for (std::size_t j = 0; j < s.bodies.size(); ++j) {
-      if (j == i) continue;
-      const BodySpec& o = s.bodies[j];
-      const body::Vec3 vo =
-          o.motion == body::Motion::fixed ? body::Vec3::Zero() : o.initial.velocity;
-      const double apart = least_distance(o.initial.position - p0, vo - v, T) - rb -
-                           make_shape(o)->bounding_radius();
-      if (apart < std::max(reach, reach_of(s, o))) return true;
-    }
-  }
-  return false;
 }
 
 namespace {
@@ -136,8 +82,8 @@ Simulation<T>::Simulation(const Scene& scene)
     });
     body::Vec3 centre = body::Vec3::Zero();
     for (const auto& b : bodies_) centre += b.pose().position / double(bodies_.size());
-    loop_.world().frame = fine_frame(levels_->box(), levels_->coarse().config(), centre);
-    loop_.world().frame_moves = 1;
+    loop_.world().shared.template get<FineWindow>() = {
+        fine_frame(levels_->box(), levels_->coarse().config(), centre), 1};
   } else {
     fluid_.initialize([u](int, int, int) { return std::array<double, 4>{0, u.x(), u.y(), u.z()}; });
   }
@@ -146,28 +92,19 @@ Simulation<T>::Simulation(const Scene& scene)
     moving = moving || spec.motion != body::Motion::fixed;
     free = free || spec.motion == body::Motion::free;
   }
-  if (wants_contacts(scene)) {
-    contact::ContactSettings cs;
-    for (auto* law : {&cs.pair, &cs.wall}) {
-      law->viscosity = scene.viscosity;
-      law->restitution = scene.contacts.restitution;
-      law->contact_steps = scene.contacts.contact_steps;
-      law->lubrication = scene.contacts.lubrication;
-      law->solid_contact = scene.contacts.solid_contact;
-    }
-    cs.pair.handoff_cells = scene.contacts.handoff_body;
-    cs.wall.handoff_cells = scene.contacts.handoff_wall;
-    cs.pair.face_handoff_cells = cs.wall.face_handoff_cells = scene.contacts.handoff_face;
-    cs.pair.layers = scene.contacts.body_layers;
-    cs.wall.layers = scene.contacts.wall_layers;
-    cs.walls = domain_walls(fluid_config(scene));
-    contacts_ = std::make_shared<contact::ContactModel>(cs);
-  }
   // Every registered effect the scene needs, in the registry's order; then the list is checked.
-  const Assembly<T> assembly{scene_, fluid_, moving, free, contacts_, levels_.get()};
+  const Assembly<T> assembly{scene_, fluid_, moving, free, wants_contacts(scene), levels_.get()};
   for (const auto& r : effect_registry<T>())
-    if (auto e = r.make(assembly)) loop_.add(std::move(e));
+    if (auto e = r.make(assembly))
+      loop_.add(std::move(e), r.name, {r.former.begin(), r.former.end()});
   check_effect_list(loop_.timings(), moving);
+}
+
+template <class T>
+const contact::ContactModel* Simulation<T>::contacts() const {
+  for (const auto& e : loop_.effects())
+    if (const auto* c = dynamic_cast<const ContactIntegrator<T>*>(e.get())) return &c->model();
+  return nullptr;
 }
 
 template class Simulation<float>;

@@ -4,9 +4,10 @@
 //   boundaries   "periodic", "walls" or "periodic+walls", by what the faces hold
 //   bounce_back  only with bodies; "bounce_back+refill" when one of them moves
 //   gravity_buoyancy  only with gravity and a free body
-//   integrate_bodies  only with a free or prescribed body; "contacts+integrate_bodies" with the
-//                     contact model, which mode "auto" builds for two bodies or more when one
-//                     of them is free (pairs and walls), mode "on" always, "off" never
+//   integrate_bodies  only with a free or prescribed body and no contact model
+//   contacts     the contact model, which integrates the bodies in its sub-steps instead:
+//                mode "auto" builds it for two bodies or more when one of them is free (pairs
+//                and walls), mode "on" always, "off" never (scene/contacts.hpp)
 // Prescribed bodies move at their initial velocities. The tank bottom (scene.tank_bottom) is a
 // uniform upward force on the fluid that balances the free bodies' buoyant weight.
 //   refinement   only with fidelity.refinement.levels 2: the coarse level beside the finest
@@ -36,7 +37,8 @@ class Simulation {
   // A refined run's two levels; null in a uniform run.
   refine::TwoLevelLattice<T>* levels() { return levels_.get(); }
   std::vector<body::RigidBody>& bodies() { return bodies_; }
-  const contact::ContactModel* contacts() const { return contacts_.get(); }
+  // The contacts effect's model (what acted per pair, for the trajectory); null without one.
+  const contact::ContactModel* contacts() const;
   StepLoop<T>& loop() { return loop_; }
   std::vector<std::string> active_effects() const { return loop_.active_effects(); }
 
@@ -46,15 +48,8 @@ class Simulation {
   std::unique_ptr<refine::TwoLevelLattice<T>> levels_;  // a refined run's levels
   std::unique_ptr<lattice::FluidLattice<T>> uniform_;   // a uniform run's lattice
   lattice::FluidLattice<T>& fluid_;
-  std::shared_ptr<contact::ContactModel> contacts_;
   StepLoop<T> loop_;
 };
-
-// Whether the scene gets the contact model. "auto": when a body can come within the model's
-// reach of a wall or another body during the run: a free body in a box with a wall or with
-// another body always can; fixed and prescribed bodies move on straight lines, so whether they
-// come that close is known before the run (exposed for the tests of this rule).
-bool wants_contacts(const Scene& s);
 
 // Where a prescribed body is at time t: its initial velocities held (the scene's paths).
 body::Pose prescribed_pose(const body::Pose& start, double t);

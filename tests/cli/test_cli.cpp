@@ -112,7 +112,7 @@ TEST(Cli, CoupledBenchReportsTheRatioAndTheEffects) {
   // The step a campaign runs (scene::Simulation's effects, by their instance names).
   for (const char* key :
        {"\"fluid_step_ms\"", "\"coupled_step_ms\"", "\"ratio\"", "\"bounce_back+refill\"",
-        "\"collide_stream\"", "\"periodic+walls\"", "\"contacts+integrate_bodies\""})
+        "\"collide_stream\"", "\"periodic+walls\"", "\"contacts\""})
     EXPECT_TRUE(contains(r.output, key)) << key;
   const auto bad = run_cli("bench coupled --deq 2");
   EXPECT_NE(bad.code, 0);

@@ -11,6 +11,7 @@
 #include "refine/two_level.hpp"
 #include "refine_cases.hpp"
 #include "refined_bodies.hpp"
+#include "scene/reynolds_control.hpp"
 #include "scene/simulation.hpp"
 
 namespace settler {
@@ -405,7 +406,7 @@ TEST(RefinedBodies, TheRefinedSceneRunsTheRefinementEffectAndRefusesWhatItCannot
   EXPECT_NEAR(sim.levels()->coarse().config().collision.tau, 0.65, 1e-15);
   // The tank bottom's force follows gravity's scale (the Reynolds controller's) on both levels:
   // the coarse level's is twice the fine one's (a force density under acoustic scaling).
-  sim.loop().world().gravity_scale = 1.7;
+  sim.loop().world().shared.get<scene::GravityScale>().now = 1.7;
   for (int k = 0; k < 4; ++k) sim.step();
   const auto fine = sim.levels()->fine().config().body_force;
   const auto coarse = sim.levels()->coarse().config().body_force;

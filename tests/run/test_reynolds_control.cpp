@@ -9,6 +9,7 @@
 
 #include "io/trajectory.hpp"
 #include "run/run.hpp"
+#include "scene/reynolds_control.hpp"
 #include "scene/simulation.hpp"
 #include "scene/two_disk.hpp"
 
@@ -95,7 +96,7 @@ TEST(ReynoldsControl, TheTankBottomFollowsTheScaledGravity) {
   const auto base = sim.fluid().config().body_force;
   ASSERT_GT(base[1], 0);  // the tank bottom holds the fluid up against the sphere's weight
   for (int k = 0; k < 1000; ++k) sim.step();
-  const double scale = sim.loop().world().gravity_scale;
+  const double scale = sim.loop().world().shared.get<scene::GravityScale>().now;
   ASSERT_NE(scale, 1.0);
   EXPECT_DOUBLE_EQ(sim.fluid().config().body_force[1], base[1] * scale);
 }

@@ -80,9 +80,9 @@ TEST(Run, SmallSceneRunsToItsResults) {
   }
   std::vector<std::string> names;
   for (const auto& e : j["effects"]) names.push_back(e["name"]);
-  EXPECT_EQ(names, (std::vector<std::string>{"reynolds_control", "gravity_buoyancy",
-                                             "bounce_back+refill", "periodic+walls",
-                                             "collide_stream", "contacts+integrate_bodies"}));
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"reynolds_control", "gravity_buoyancy", "bounce_back+refill",
+                                      "periodic+walls", "collide_stream", "contacts"}));
   EXPECT_TRUE(j["re_measured"].is_number());
   EXPECT_GT(j["re_measured"].get<double>(), 0);  // falling
   EXPECT_EQ(j["parameters"]["istar"], 5.97e-3);

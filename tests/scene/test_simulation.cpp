@@ -3,8 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <set>
 
+#include "scene/contacts.hpp"
 #include "scene/effect_registry.hpp"
+#include "scene/refinement.hpp"
+#include "scene/reynolds_control.hpp"
 #include "scene/simulation.hpp"
 
 using namespace settler;
@@ -68,7 +73,7 @@ TEST(Simulation, TwoFreeDisksGetContactsAndTheTankBottomBalancesTheirWeight) {
   auto s = make(json::array({disk("lead", 15), disk("trail", 27)}), paper_faces,
                 {{"tank_bottom", true}});
   scene::Simulation<float> sim(s);
-  EXPECT_EQ(sim.active_effects().back(), "contacts+integrate_bodies");
+  EXPECT_EQ(sim.active_effects().back(), "contacts");
   ASSERT_NE(sim.contacts(), nullptr);
   EXPECT_EQ(sim.contacts()->settings().walls.size(), 4u);
   EXPECT_DOUBLE_EQ(sim.contacts()->settings().pair.viscosity, 0.05);
@@ -101,7 +106,7 @@ TEST(Simulation, TheFluidsOwnForceAddsToTheTankBottomsAndGravitysScaleLeavesIt) 
   const auto m = sim.fluid().macroscopic_at(3, 5, 7);
   EXPECT_NEAR(m[1] + 0.5 * f[0], 0.01, 1e-12);
   EXPECT_NEAR(m[3] + 0.5 * f[2], 0.02, 1e-12);
-  sim.loop().world().gravity_scale = 0.5;  // as the controller sets it for a step
+  sim.loop().world().shared.get<scene::GravityScale>().now = 0.5;  // as the controller sets it
   sim.step();
   f = sim.fluid().config().body_force;
   EXPECT_NEAR(f[0], 2e-6, 1e-18);
@@ -115,7 +120,7 @@ TEST(Simulation, TheFluidsOwnForceAddsToTheTankBottomsAndGravitysScaleLeavesIt) 
 TEST(ContactsAuto, AFreeBodyInABoxWithWallsGetsContacts) {
   scene::Simulation<float> sim(make(json::array({disk("a", 25)}), paper_faces));
   ASSERT_NE(sim.contacts(), nullptr);
-  EXPECT_EQ(sim.active_effects().back(), "contacts+integrate_bodies");
+  EXPECT_EQ(sim.active_effects().back(), "contacts");
   EXPECT_EQ(sim.contacts()->settings().walls.size(), 4u);
 }
 
@@ -193,8 +198,52 @@ TEST(EffectList, TheRegistryListsEveryEffectOnceInTheOrderTheyRun) {
   std::vector<std::string> names;
   for (const auto& e : r) names.push_back(e.name);
   EXPECT_EQ(names, (std::vector<std::string>{"reynolds_control", "gravity_buoyancy", "refinement",
-                                             "bounce_back", "walls", "collide_stream",
+                                             "bounce_back", "walls", "collide_stream", "contacts",
                                              "integrate_bodies"}));
+}
+
+// Each registration names the scene keys it reads, and they are the scene's keys: a renamed
+// key fails here. Every fidelity key but the preset, and the contacts and Reynolds-control
+// sections, belong to an effect (what `settler scene effects` prints).
+TEST(EffectList, EveryEffectsKnobsAreKeysOfTheSceneAndEveryFidelityKeyHasAnEffect) {
+  std::set<std::string> owned;
+  for (const auto& r : scene::effect_registry<float>())
+    for (const char* key : r.knobs) {
+      EXPECT_NO_THROW(scene::scene_key_schema(key)) << r.name << ": " << key;
+      owned.insert(key);
+    }
+  EXPECT_THROW(scene::scene_key_schema("fidelity.no_such_key"), std::out_of_range);
+  for (const auto& [key, _] : scene::scene_key_schema("fidelity")["properties"].items())
+    if (key != "preset") {
+      EXPECT_TRUE(owned.count("fidelity." + key)) << "fidelity." << key;
+    }
+  EXPECT_TRUE(owned.count("contacts"));
+  EXPECT_TRUE(owned.count("reynolds_control"));
+}
+
+// What one effect hands another is a kind declared beside its producer; a scene without the
+// producer reads the kind's initial value, and a reader cannot change what it reads.
+TEST(EffectList, SharedStateReadsTheProducersInitialValueUntilItRuns) {
+  scene::SharedState shared;
+  const auto& reader = shared;
+  EXPECT_EQ(reader.get<scene::GravityScale>().now, 1.0);
+  EXPECT_TRUE(std::isnan(reader.get<scene::GravityScale>().window_mean));
+  shared.get<scene::GravityScale>().now = 0.8;
+  EXPECT_EQ(reader.get<scene::GravityScale>().now, 0.8);
+  EXPECT_EQ(reader.get<scene::FineWindow>().moves, 0u);
+  // In a run: the controller hands on the scale of the step and, past its early fall, the
+  // mean the labels scale forces by: both what its report says.
+  auto s = make(json::array({disk("a", 25)}), json::object(),
+                {{"reynolds_control", {{"target", 5}, {"block", 0.5}}}, {"run", {{"steps", 100}}}});
+  scene::Simulation<double> sim(s);
+  for (int k = 0; k < 60; ++k) sim.step();  // past the early fall (40 steps)
+  const auto& handed = sim.loop().world().shared.get<scene::GravityScale>();
+  const auto timings = sim.loop().timings();
+  ASSERT_EQ(timings.front().name, "reynolds_control");
+  const auto& report = timings.front().report;
+  EXPECT_EQ(double(report["gravity_scale"]), handed.now);
+  ASSERT_TRUE(std::isfinite(handed.window_mean));
+  EXPECT_EQ(double(report["gravity_scale_after_fast"]["mean"]), handed.window_mean);
 }
 
 // The Reynolds controller sets the scale gravity_buoyancy reads: without it there is nothing to
@@ -251,6 +300,41 @@ TEST(EffectList, AListThatCannotRunIsRefusedWithItsReason) {
           "two effects integrate");
   refused({walls, sweep}, true, "stand still");
   refused({walls, sweep, {"idle", 0u, 0}}, false, "joins no stage");
+}
+
+// An effect's memory is keyed by its registration's name, not by what its instance calls
+// itself ("periodic+walls" by the faces, "bounce_back+refill" when a body moves); checkpoints
+// keyed by those names, and by the contact integrator's former name, still restore.
+TEST(StepLoop, AnEffectsMemoryIsKeyedByItsRegistrationAndFormerKeysStillRestore) {
+  const auto s = make(json::array({disk("a", 25), disk("b", 12)}), paper_faces);
+  scene::Simulation<float> a(s);
+  EXPECT_EQ(a.active_effects(), (Names{"gravity_buoyancy", "bounce_back+refill", "periodic+walls",
+                                       "collide_stream", "contacts"}));
+  for (int k = 0; k < 5; ++k) a.step();
+  scene::State saved;
+  a.loop().save(saved);
+  for (const char* id : {"walls", "bounce_back", "contacts"})
+    EXPECT_TRUE(saved.count(std::string("effect/") + id + "/seconds")) << id;
+  EXPECT_FALSE(saved.count("effect/periodic+walls/seconds"));
+  ASSERT_TRUE(saved.count("effect/contacts/contact_normals"));
+  // The keys of the checkpoints written before: instance names, and the contact model inside
+  // "contacts+integrate_bodies".
+  const std::map<std::string, std::string> before = {{"walls", "periodic+walls"},
+                                                     {"bounce_back", "bounce_back+refill"},
+                                                     {"contacts", "contacts+integrate_bodies"}};
+  scene::State old;
+  for (const auto& [key, value] : saved) {
+    std::string k = key;
+    for (const auto& [id, name] : before)
+      if (key.rfind("effect/" + id + "/", 0) == 0) k = "effect/" + name + key.substr(7 + id.size());
+    old[k] = value;
+  }
+  ASSERT_FALSE(old.count("effect/contacts/seconds"));
+  scene::Simulation<float> b(s);
+  ASSERT_NO_THROW(b.loop().restore(old));
+  scene::State again;
+  b.loop().save(again);
+  EXPECT_EQ(again, saved);
 }
 
 // Found in review: effect memory was keyed by position ("effect3/gravity_buoyancy/..."), so
