@@ -99,6 +99,16 @@ add_dependencies(test_slurm settler)
 
 # The seams between the layers (issue 18): a grep over the source tree.
 add_test(NAME layers COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check-layers.sh)
+# The key references are what the committed schemas give (scripts/write-schemas.sh writes both).
+foreach(doc scene sweep)
+  string(SUBSTRING ${doc} 0 1 first)
+  string(TOUPPER ${first} first)
+  string(SUBSTRING ${doc} 1 -1 rest)
+  add_test(NAME ${doc}_keys_reference COMMAND /usr/bin/python3
+           ${CMAKE_SOURCE_DIR}/scripts/schema_keys.py ${CMAKE_SOURCE_DIR}/schema/${doc}.schema.json
+           "${first}${rest} document keys" --check
+           ${CMAKE_SOURCE_DIR}/docs/reference/${doc}-keys.md)
+endforeach()
 
 # The bodies in the field snapshots' XDMF, read back with ElementTree and h5py (issue 19).
 add_test(NAME body_surfaces_xdmf COMMAND /usr/bin/python3
