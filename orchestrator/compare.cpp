@@ -51,9 +51,12 @@ struct Tally {
   }
 };
 
+// The resolution a comparison groups a row by: d_eq at the bodies, and a refined run's coarse
+// level beside it ("32/16").
 std::string deq_of(const ResultRow& row) {
-  const auto d = row.deq();
-  return d ? fmt::format("{:g}", *d) : std::string("unknown");
+  const auto d = row.deq(), c = row.coarse_deq();
+  if (!d) return "unknown";
+  return c ? fmt::format("{:g}/{:g}", *d, *c) : fmt::format("{:g}", *d);
 }
 
 // A row's job and key as the comparison names them (null: an export without them).

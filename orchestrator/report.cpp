@@ -212,20 +212,21 @@ std::string status_table(const json& s) {
 std::string results_csv(const std::vector<ResultRow>& results) {
   std::string out =
       "job,key,istar,re,theta0,d2,status,re_measured,pattern,contact_regime,pattern_confidence,"
-      "contact_confidence,steps,seconds,re_on_target,deq,resolution,commit,scene_hash,"
+      "contact_confidence,steps,seconds,re_on_target,deq,coarse_deq,resolution,commit,scene_hash,"
       "classifier_version,rebuildable\n";
   // A value as the JSON export writes it; empty where the row has none.
   auto num = [](const auto& v) { return v ? json(*v).dump() : std::string(); };
   auto text = [](const std::optional<std::string>& v) { return v ? csv_field(*v) : std::string(); };
   for (const auto& r : results)
-    out += fmt::format(
-        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.job, r.key,
-        json(r.istar).dump(), json(r.re).dump(), json(r.theta0).dump(), json(r.d2).dump(),
-        csv_field(name_of(r.status)), num(r.re_measured), r.pattern.text(),
-        csv_field(analysis::text_of(r.contact_regime)), num(r.pattern_confidence),
-        num(r.contact_confidence), num(r.steps), num(r.seconds), num(r.re_on_target), num(r.deq()),
-        r.resolution ? std::string(name_of(r.resolution->state)) : std::string(), text(r.commit),
-        text(r.scene_hash), r.classifier_version, num(r.rebuildable));
+    out +=
+        fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.job,
+                    r.key, json(r.istar).dump(), json(r.re).dump(), json(r.theta0).dump(),
+                    json(r.d2).dump(), csv_field(name_of(r.status)), num(r.re_measured),
+                    r.pattern.text(), csv_field(analysis::text_of(r.contact_regime)),
+                    num(r.pattern_confidence), num(r.contact_confidence), num(r.steps),
+                    num(r.seconds), num(r.re_on_target), num(r.deq()), num(r.coarse_deq()),
+                    r.resolution ? std::string(name_of(r.resolution->state)) : std::string(),
+                    text(r.commit), text(r.scene_hash), r.classifier_version, num(r.rebuildable));
   return out;
 }
 

@@ -70,6 +70,12 @@ std::optional<double> ResultRow::deq() const {
   return deq_column;
 }
 
+std::optional<double> ResultRow::coarse_deq() const {
+  if (params.is_object() && params.contains("coarse_deq") && params["coarse_deq"].is_number())
+    return params["coarse_deq"].get<double>();
+  return coarse_deq_column;
+}
+
 json to_json(const ResolutionCheck& c) {
   return {{"state", name_of(c.state)},
           {"pattern", or_null(c.pattern)},
@@ -143,6 +149,7 @@ ResultRow result_row_from_json(const json& j, const std::string& where) {
   if (j.contains("resolution") && j["resolution"].is_object())
     r.resolution = resolution_from_json(j["resolution"], where + ".resolution");
   r.deq_column = optional_field<double>(j, "deq", where);
+  r.coarse_deq_column = optional_field<double>(j, "coarse_deq", where);
   return r;
 }
 

@@ -56,9 +56,11 @@ struct ResultRow {
   int classifier_version = 0;  // 0: labelled before versions were recorded
   std::optional<ResolutionCheck> resolution;
   // d_eq from the params, or from a CSV export's own column (CSV rows carry no params).
-  std::optional<double> deq_column;
+  std::optional<double> deq_column, coarse_deq_column;
 
-  std::optional<double> deq() const;
+  std::optional<double> deq() const;  // at the bodies
+  // A refined run's coarse level's d_eq (fidelity.refinement); none for a uniform lattice.
+  std::optional<double> coarse_deq() const;
   bool finished() const { return status == JobState::done; }
 };
 

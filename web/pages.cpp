@@ -198,6 +198,16 @@ JobParts job_parts(const json& result, const json& stored, const fs::path& dir) 
   return {labels, reasons, plots};
 }
 
+std::string lattice_summary(const json& params) {
+  if (!params.is_object() || !params.contains("deq") || !params["deq"].is_number()) return "";
+  const double deq = params["deq"].get<double>();
+  if (params.contains("coarse_deq") && params["coarse_deq"].is_number())
+    return fmt::format(
+        "d_eq {:g} at the disks, in a box that follows them; {:g} outside (2 levels)", deq,
+        params["coarse_deq"].get<double>());
+  return fmt::format("d_eq {:g}, one level", deq);
+}
+
 std::string job_page(const orchestrator::JobRow& j, const json& result, const json& stored,
                      const fs::path& dir) {
   const auto [labels, reasons, plot_list] = job_parts(result, stored, dir);
@@ -235,14 +245,16 @@ std::string job_page(const orchestrator::JobRow& j, const json& result, const js
          fmt::format(
              R"(<h1>Job {}</h1>
 <table><tr><th>I*</th><td>{:g}</td><th>Re (target)</th><td>{:g}</td><th>theta0</th><td>{:g}</td>
-<th>d2</th><td>{:g}</td></tr></table>
+<th>d2</th><td>{:g}</td></tr>
+<tr><th>lattice</th><td colspan="7" id="lattice">{}</td></tr></table>
 <p>State <b id="state">{}</b>, attempt {}, failures {} {}</p>
 <h2>Labels</h2>{}{}
 <h2>Trajectories</h2><div id="plots">{}</div>
 <h2>Motion</h2>{}
 <h2>Files</h2><ul>{}</ul></body></html>)",
-             j.id, j.istar, j.re, j.theta0, j.d2, xml_escape(name_of(j.state)), j.attempts,
-             j.failures,
+             j.id, j.istar, j.re, j.theta0, j.d2,
+             xml_escape(lattice_summary(json::parse(j.params, nullptr, false))),
+             xml_escape(name_of(j.state)), j.attempts, j.failures,
              j.message.empty() ? "" : "<span class=\"why\">" + xml_escape(j.message) + "</span>",
              labels, reasons, plots, motion, files);
 }

@@ -412,13 +412,37 @@ TEST(Store, WhetherARunLandedOnItsTargetIsInTheRowsAndTheExport) {
   EXPECT_EQ(r[1]["rebuildable"], false);
   // Each exported row names its fidelity, the code and the scene behind it.
   const std::string csv = settler::orchestrator::results_csv(rows);
-  EXPECT_NE(
-      csv.find(",re_on_target,deq,resolution,commit,scene_hash,classifier_version,rebuildable\n"),
-      std::string::npos)
+  EXPECT_NE(csv.find(",re_on_target,deq,coarse_deq,resolution,commit,scene_hash,classifier_version,"
+                     "rebuildable\n"),
+            std::string::npos)
       << csv;
-  EXPECT_NE(csv.find(",true,4.0,,abc123,00000000000000aa,0,true\n"), std::string::npos) << csv;
-  EXPECT_NE(csv.find(",false,4.0,,abc123-dirty,00000000000000bb,0,false\n"), std::string::npos)
+  EXPECT_NE(csv.find(",true,4.0,,,abc123,00000000000000aa,0,true\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",false,4.0,,,abc123-dirty,00000000000000bb,0,false\n"), std::string::npos)
       << csv;
+}
+
+// Issue 36: a refined run's row carries d_eq at the bodies and its coarse level's beside it,
+// in both exports, and reads back from either.
+TEST(Store, ARefinedRowCarriesTheDeqAtTheBodiesAndTheCoarseOne) {
+  using settler::orchestrator::ResultRow;
+  ResultRow row;
+  row.job = 7;
+  row.status = settler::orchestrator::JobState::done;
+  row.params = {{"deq", 32.0}, {"coarse_deq", 16.0}};
+  EXPECT_EQ(row.deq(), 32.0);
+  EXPECT_EQ(row.coarse_deq(), 16.0);
+  const std::string csv = settler::orchestrator::results_csv({row});
+  EXPECT_NE(csv.find(",32.0,16.0,"), std::string::npos) << csv;
+  const json j = settler::orchestrator::to_json(std::vector<ResultRow>{row});
+  EXPECT_EQ(j[0]["params"]["coarse_deq"], 16.0);
+  // A CSV export's row has no params: its columns say the same.
+  const auto back = settler::orchestrator::result_rows_from_json(
+      json::array({{{"job", 7}, {"status", "done"}, {"deq", 32.0}, {"coarse_deq", 16.0}}}), "r");
+  EXPECT_EQ(back.at(0).deq(), 32.0);
+  EXPECT_EQ(back.at(0).coarse_deq(), 16.0);
+  ResultRow uniform;
+  uniform.params = {{"deq", 12.0}};
+  EXPECT_FALSE(uniform.coarse_deq().has_value());
 }
 
 TEST(BuildInfo, OnlyACleanCommitIsRebuildable) {

@@ -11,6 +11,7 @@
 #include "io/trajectory.hpp"
 #include "scene/two_disk.hpp"
 #include "seed.hpp"
+#include "pages.hpp"
 #include "server.hpp"
 #include "store.hpp"
 #include "svg.hpp"
@@ -386,6 +387,13 @@ TEST_F(Fixture, PagesForAPerson) {
        ++at)
     ++plots;
   EXPECT_EQ(plots, 5u);  // Z*, theta, phi, D*, F_L*
+  // The lattice it ran on (issue 36: a refined job names its levels).
+  EXPECT_NE(r->body.find("<td colspan=\"7\" id=\"lattice\">d_eq 8, one level</td>"),
+            std::string::npos)
+      << r->body;
+  EXPECT_EQ(settler::web::lattice_summary({{"deq", 32.0}, {"coarse_deq", 16.0}}),
+            "d_eq 32 at the disks, in a box that follows them; 16 outside (2 levels)");
+  EXPECT_EQ(settler::web::lattice_summary(json::object()), "");
   EXPECT_NE(r->body.find("fields/fields.xmf"), std::string::npos);
   // The classifier behind the labels (the seeded result is from before versions).
   EXPECT_NE(r->body.find("<td id=\"classifier\">before versions"), std::string::npos) << r->body;
