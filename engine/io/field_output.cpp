@@ -84,9 +84,15 @@ Region region_of(const lattice::GridShape& s, const SliceSpec* slice) {
   return r;
 }
 
+// Coordinates of cell centres: (origin + (i + 1/2) cell) dx.
+struct Placement {
+  std::array<double, 3> origin;
+  double cell, dx;
+};
+
 void write_region(hid_t file, const fs::path& path, const std::string& group,
                   const lattice::MacroFields& m, const std::vector<double>& w, const Region& r,
-                  double dx) {
+                  const Placement& at) {
   const auto d = r.dims();
   const std::size_t cells = d[0] * d[1] * d[2];
   std::vector<float> vel(3 * cells), vort(3 * cells), p(cells);
@@ -111,7 +117,8 @@ void write_region(hid_t file, const fs::path& path, const std::string& group,
   const char* axes[] = {"x", "y", "z"};
   for (int a = 0; a < 3; ++a) {
     std::vector<float> c;
-    for (int i = r.lo[a]; i < r.hi[a]; ++i) c.push_back(float((i + 0.5) * dx));
+    for (int i = r.lo[a]; i < r.hi[a]; ++i)
+      c.push_back(float((at.origin[a] + (i + 0.5) * at.cell) * at.dx));
     write_dataset(file, path, group + "/" + axes[a], {hsize_t(c.size())}, c);
   }
 }
@@ -185,15 +192,21 @@ fs::path FieldSeriesWriter::write(const lattice::MacroFields& m, std::uint64_t s
     write_attribute(file.id, "step", double(step));
     write_attribute(file.id, "time", time);
     const auto w = vorticity(m);
-    if (volume_) write_region(file.id, tmp, "/volume", m, w, region_of(m.shape, nullptr), dx_);
+    const Placement at{origin_, cell_, dx_};
+    if (volume_) write_region(file.id, tmp, "/volume", m, w, region_of(m.shape, nullptr), at);
     for (const auto& s : slices_)
-      write_region(file.id, tmp, fmt::format("/{}", s.name()), m, w, region_of(m.shape, &s), dx_);
+      write_region(file.id, tmp, fmt::format("/{}", s.name()), m, w, region_of(m.shape, &s), at);
     for (const auto& b : bodies) write_body(file.id, tmp, b, dx_);
     check(H5Fflush(file.id, H5F_SCOPE_GLOBAL), tmp, "flush");
   });
   entries_.push_back({name, step, time, !bodies.empty()});
   write_index(m.shape);
   return final_path;
+}
+
+void FieldSeriesWriter::set_grid(const std::array<double, 3>& origin, double cell) {
+  origin_ = origin;
+  cell_ = cell;
 }
 
 void FieldSeriesWriter::write_index(const lattice::GridShape& shape) const {

@@ -11,6 +11,7 @@
 // never leaves a half-written snapshot or index behind.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -58,6 +59,11 @@ class FieldSeriesWriter {
   void adopt_existing(std::uint64_t step);
   // The bodies every snapshot holds (a resumed run's adopted snapshots are indexed with them).
   void expect_bodies(const std::vector<BodySnapshot>& bodies);
+  // Where the next snapshots' lattice lies in the scene's cells: its cell (i, j, k) spans
+  // origin + cell * [i, i + 1) (a refined run's coarse level: cell 2; its fine level, a window
+  // that follows the bodies: its origin at each snapshot). Each file holds its coordinates, so
+  // a window that moves between snapshots is drawn where it was. Default: origin 0, cell 1.
+  void set_grid(const std::array<double, 3>& origin, double cell);
   std::size_t snapshots() const { return entries_.size(); }
 
  private:
@@ -78,6 +84,8 @@ class FieldSeriesWriter {
   bool volume_;
   std::vector<SliceSpec> slices_;
   double dx_;
+  std::array<double, 3> origin_{0, 0, 0};
+  double cell_ = 1;
   std::vector<Entry> entries_;
   std::vector<BodyGrid> bodies_;  // as the first write (or the run's scene) gave them
 };

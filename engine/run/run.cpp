@@ -150,20 +150,8 @@ class RunOutputs {
   RunOutputs(const scene::Scene& s, const RunOptions& o, scene::Simulation<T>& sim,
              std::int64_t steps, std::int64_t cap)
       : s_(s), o_(o), sim_(sim), steps_(steps), cap_(cap), trajectory_(body_names(s)) {
-    // A refined run's snapshots would hold its finest level only: until they hold every level
-    // (issue 36), none are written, and the run says so. Its checkpoints hold every level.
-    refined_ = sim.levels() != nullptr;
     updates_per_step_ = scene::cell_updates_per_step(s);
-    if (refined_ && s.output.fields_every > 0)
-      std::fprintf(stderr,
-                   "refined run: no field snapshots are written yet (they would hold the finest "
-                   "level only)\n");
-    if (s.output.fields_every > 0 && !refined_) {
-      fields_ = std::make_unique<io::FieldSeriesWriter>(o.out / "fields", "fields", s.output.volume,
-                                                        s.output.slices);
-      fs::create_directories(o.out / "fields");
-      fields_->expect_bodies(body_snapshots());
-    }
+    if (s.output.fields_every > 0) open_fields();
   }
 
   // On a resume: the simulation from the checkpoint, the outputs cut back to it; returns the
@@ -175,6 +163,7 @@ class RunOutputs {
       trajectory_.truncate_after(first - 1);
     }
     if (fields_ && first > 1) fields_->adopt_existing(std::uint64_t(first - 1));
+    if (coarse_fields_ && first > 1) coarse_fields_->adopt_existing(std::uint64_t(first - 1));
     return first;
   }
   void start_clock(std::int64_t first) {
@@ -194,12 +183,49 @@ class RunOutputs {
     } else if (k % (50 * std::int64_t(s_.output.trajectory_every)) == 0) {
       trajectory_.write(trajectory_path());
     }
-    if (fields_ && k % s_.output.fields_every == 0) {
-      lattice::MacroFields m;
-      sim_.fluid().macroscopic(m);
-      fields_->write(m, std::uint64_t(k), double(k), body_snapshots());
-    }
+    if (fields_ && k % s_.output.fields_every == 0) write_fields(k);
     report_progress(k);
+  }
+
+  // Field snapshots: fields.xmf, the finest level (where the bodies are, with their surfaces);
+  // a refined run's finest level is the box that follows them, written whole with its place at
+  // each snapshot, and its coarse level is coarse.xmf (the scene's volume and slices, at its
+  // cells of 2).
+  void open_fields() {
+    const fs::path dir = o_.out / "fields";
+    fs::create_directories(dir);
+    if (sim_.levels()) {
+      std::vector<io::SliceSpec> coarse_slices;
+      for (auto slice : s_.output.slices) coarse_slices.push_back({slice.axis, slice.index / 2});
+      coarse_fields_ =
+          std::make_unique<io::FieldSeriesWriter>(dir, "coarse", s_.output.volume, coarse_slices);
+      coarse_fields_->set_grid({0, 0, 0}, 2);
+      fields_ = std::make_unique<io::FieldSeriesWriter>(dir, "fields", true,
+                                                        std::vector<io::SliceSpec>{});
+    } else {
+      fields_ = std::make_unique<io::FieldSeriesWriter>(dir, "fields", s_.output.volume,
+                                                        s_.output.slices);
+    }
+    fields_->expect_bodies(body_snapshots());
+  }
+
+  void write_fields(std::int64_t k) {
+    lattice::MacroFields m;
+    if (auto* levels = sim_.levels()) {
+      levels->coarse().macroscopic(m);
+      coarse_fields_->write(m, std::uint64_t(k), double(k));
+      // The window in the periodic image the bodies' surfaces are drawn in.
+      const auto& window = sim_.loop().world().shared.template get<scene::FineWindow>();
+      body::Vec3 centre = body::Vec3::Zero();
+      for (const auto& b : sim_.bodies())
+        centre += b.pose().position / double(sim_.bodies().size());
+      const body::Vec3 shift = io::into_period(centre, periods());
+      fields_->set_grid({window.frame.origin[0] + shift[0], window.frame.origin[1] + shift[1],
+                         window.frame.origin[2] + shift[2]},
+                        1);
+    }
+    sim_.fluid().macroscopic(m);
+    fields_->write(m, std::uint64_t(k), double(k), body_snapshots());
   }
 
   // The bodies' surfaces and motion, for the field snapshots.
@@ -218,12 +244,15 @@ class RunOutputs {
   }
 
   // The domain's length along each periodic axis (0 along the others): pictures draw a body
-  // that has crossed a periodic face where the fluid is, not at its unwrapped position.
+  // that has crossed a periodic face where the fluid is, not at its unwrapped position. A
+  // refined run's domain is its coarse level's (the finest is a window of it).
   std::array<double, 3> periods() const {
-    const auto& n = sim_.fluid().shape();
+    const auto* levels = sim_.levels();
+    const auto& lattice = levels ? levels->coarse() : sim_.fluid();
+    const auto& n = lattice.shape();
     const int len[3] = {n.nx, n.ny, n.nz};
     std::array<double, 3> p{};
-    for (int a = 0; a < 3; ++a) p[a] = sim_.fluid().periodic(a) ? len[a] : 0.0;
+    for (int a = 0; a < 3; ++a) p[a] = lattice.periodic(a) ? len[a] * (levels ? 2.0 : 1.0) : 0.0;
     return p;
   }
 
@@ -299,8 +328,7 @@ class RunOutputs {
   scene::Simulation<T>& sim_;
   std::int64_t steps_, cap_, first_ = 1;
   io::Trajectory trajectory_;
-  std::unique_ptr<io::FieldSeriesWriter> fields_;
-  bool refined_ = false;
+  std::unique_ptr<io::FieldSeriesWriter> fields_, coarse_fields_;
   double updates_per_step_ = 0;  // every level's cell updates per step (MLUPS)
   std::chrono::steady_clock::time_point t0_, last_print_, last_file_;
 };

@@ -123,6 +123,29 @@ TEST(FieldSeries, WritesVolumeAndSlicesThatReadBack) {
   }
 }
 
+// Issue 36: a refined run's levels are placed in the scene's cells: the coarse level by its
+// cells of 2, the fine window by its origin at each snapshot (it moves with the bodies).
+TEST(FieldSeries, ALatticePlacedByItsOriginAndCellWritesThoseCoordinates) {
+  const auto dir = fresh_dir("fields-placed");
+  const lattice::GridShape s{4, 3, 2};
+  const auto m = rotation(s, {0.0, 0.0, 0.01});
+  io::FieldSeriesWriter writer(dir, "coarse", true, {{1, 2}});
+  writer.set_grid({10, -4, 30}, 2);
+  const auto first = writer.write(m, 2, 2.0);
+  writer.set_grid({12, -4, 30}, 2);  // moved by a cell of 2 along x
+  const auto second = writer.write(m, 4, 4.0);
+  hid_t f = H5Fopen(first.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  EXPECT_EQ(read_floats(f, "/volume/x"), (std::vector<float>{11, 13, 15, 17}));
+  EXPECT_EQ(read_floats(f, "/volume/y"), (std::vector<float>{-3, -1, 1}));
+  EXPECT_EQ(read_floats(f, "/slice_y2/y"), (std::vector<float>{1}));
+  EXPECT_EQ(read_floats(f, "/volume/z"), (std::vector<float>{31, 33}));
+  H5Fclose(f);
+  f = H5Fopen(second.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  EXPECT_EQ(read_floats(f, "/volume/x").front(), 13.0f);
+  H5Fclose(f);
+}
+
 TEST(FieldSeries, RefusesBadRequests) {
   const auto dir = fresh_dir("fields_bad");
   const auto m = rotation({4, 4, 4}, {0, 0, 0.01});

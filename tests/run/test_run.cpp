@@ -7,6 +7,7 @@
 #include <random>
 
 #include "common/build_info.hpp"
+#include "io/field_output.hpp"
 #include "io/trajectory.hpp"
 #include "run/checkpoint.hpp"
 #include "run/run.hpp"
@@ -418,6 +419,48 @@ TEST(Run, ResumeRefusesAnotherSceneOrNoCheckpoint) {
 // Issue 36: a refined run's checkpoint holds both levels, the box and, between the two fine steps
 // of a coarse step, the coupling's contents in flight; resumed at an odd step and at an even
 // one, it goes on bit for bit, its box moving as the uninterrupted run's did.
+// Issue 36: a refined run's snapshots hold both levels, each with its own index: fields.xmf
+// the fine box with the bodies, coarse.xmf the whole domain at its cells of 2 (its slices at
+// the coarse cell of the scene's); a resume keeps both series.
+TEST(Run, ARefinedRunWritesFieldSnapshotsOfBothLevels) {
+  scene::TwoDiskParameters p;
+  p.istar = 2.86e-2;
+  p.re = 20;
+  p.deq = 4;
+  p.steps = 60;
+  p.until_settled = {};
+  p.fields_every = 20;
+  p.checkpoint_every = 30;
+  p.fidelity.refinement.levels = 2;
+  const auto s = scene::two_disk_scene(p);
+  ASSERT_FALSE(s.output.slices.empty());
+  run::RunOptions o;
+  o.progress = false;
+  o.out = scratch("refined-fields");
+  o.steps = 31;
+  ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
+  o.steps = 0;
+  o.resume = true;
+  ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
+  const auto text = [](const fs::path& f) {
+    std::ifstream in(f);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const auto count = [](const std::string& t, const std::string& needle) {
+    int n = 0;
+    for (std::size_t at = 0; (at = t.find(needle, at)) != std::string::npos; ++at) ++n;
+    return n;
+  };
+  const std::string fine = text(o.out / "fields" / "fields.xmf");
+  const std::string coarse = text(o.out / "fields" / "coarse.xmf");
+  EXPECT_EQ(count(fine, "<Grid Name=\"volume_"), 3) << fine;  // steps 20, 40, 60
+  EXPECT_GT(count(fine, "body_"), 0) << fine;                 // with the disks' surfaces
+  io::SliceSpec coarse_slice{s.output.slices[0].axis, s.output.slices[0].index / 2};
+  EXPECT_EQ(count(coarse, "<Grid Name=\"" + coarse_slice.name() + "_"), 3) << coarse;
+  for (const char* f : {"fields_000000060.h5", "coarse_000000020.h5", "coarse_000000060.h5"})
+    EXPECT_TRUE(fs::exists(o.out / "fields" / f)) << f;
+}
+
 TEST(Run, ARefinedRunResumesBitForBitAtAnOddAndAnEvenStep) {
   scene::TwoDiskParameters p;
   p.istar = 2.86e-2;
