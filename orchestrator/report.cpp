@@ -67,8 +67,7 @@ json status(Store& store, const fs::path& state, int cores) {
               {"d2", j.d2},  {"attempt", j.attempts}, {"threads", j.threads}};
     // The resolution tells apart a point's runs at two fidelities (a sweep's "verify").
     const json params = json::parse(j.params, nullptr, false);
-    if (params.is_object() && params.contains("deq") && params["deq"].is_number())
-      r["deq"] = params["deq"];
+    if (const auto deq = lattice_deqs(params)) r["deq"] = deq->at_bodies;
     std::ifstream in(io::RunDirectory{job_directory(state, j.key)}.progress());
     double left = 1;
     if (in) {

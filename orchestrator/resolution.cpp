@@ -37,7 +37,8 @@ void add_resolution_checks(std::vector<ResultRow>& rows, const std::vector<JobRo
   std::map<std::string, std::vector<Member>> points;
   for (const auto& j : jobs) {
     const json p = json::parse(j.params);
-    points[point_of(p)].push_back({p.value("deq", 0.0), j.id});
+    const auto deq = lattice_deqs(p);  // a refined job's is the d_eq at its disks
+    points[point_of(p)].push_back({deq ? deq->at_bodies : 0.0, j.id});
   }
   std::map<std::int64_t, const ResultRow*> by_job;
   for (const auto& r : rows) by_job[r.job] = &r;

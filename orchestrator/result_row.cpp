@@ -64,16 +64,26 @@ ResolutionCheck resolution_from_json(const json& j, const std::string& where) {
 
 }  // namespace
 
+// A job's params (its identity) give the coarsest level's d_eq and, for a refined job,
+// refine_levels 2: the disks are then on the level of twice that d_eq.
 std::optional<double> ResultRow::deq() const {
-  if (params.is_object() && params.contains("deq") && params["deq"].is_number())
-    return params["deq"].get<double>();
+  if (const auto d = lattice_deqs(params)) return d->at_bodies;
   return deq_column;
 }
 
 std::optional<double> ResultRow::coarse_deq() const {
-  if (params.is_object() && params.contains("coarse_deq") && params["coarse_deq"].is_number())
-    return params["coarse_deq"].get<double>();
+  if (const auto d = lattice_deqs(params)) return d->coarse;
   return coarse_deq_column;
+}
+
+std::optional<LatticeDeqs> lattice_deqs(const json& params) {
+  if (!params.is_object() || !params.contains("deq") || !params["deq"].is_number())
+    return std::nullopt;
+  const double deq = params["deq"].get<double>();
+  const bool refined = params.contains("refine_levels") && params["refine_levels"].is_number() &&
+                       params["refine_levels"].get<double>() >= 2;
+  if (!refined) return LatticeDeqs{deq, std::nullopt};
+  return LatticeDeqs{2 * deq, deq};
 }
 
 json to_json(const ResolutionCheck& c) {

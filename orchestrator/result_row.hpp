@@ -64,6 +64,14 @@ struct ResultRow {
   bool finished() const { return status == JobState::done; }
 };
 
+// The d_eq at the disks and, for a refined job, the coarse level's beside it, from a job's params
+// (its identity: deq, the coarsest level's, and refine_levels); none without a deq.
+struct LatticeDeqs {
+  double at_bodies;
+  std::optional<double> coarse;
+};
+std::optional<LatticeDeqs> lattice_deqs(const nlohmann::json& params);
+
 nlohmann::json to_json(const ResolutionCheck& c);
 nlohmann::json to_json(const ResultRow& r);
 nlohmann::json to_json(const std::vector<ResultRow>& rows);

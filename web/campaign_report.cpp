@@ -87,7 +87,8 @@ std::string cost_table(const json& results) {
   };
   std::map<double, Cost> by_deq;
   for (const auto& r : results) {
-    const double deq = r.value("params", json::object()).value("deq", 0.0);
+    const auto at = orchestrator::lattice_deqs(r.value("params", json::object()));
+    const double deq = at ? at->at_bodies : 0.0;
     Cost& c = by_deq[deq];
     ++c.jobs;
     c.steps += r["steps"].is_number() ? r["steps"].get<double>() : 0;

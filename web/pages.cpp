@@ -3,6 +3,7 @@
 #include "io/run_directory.hpp"
 
 #include "job_files.hpp"
+#include "result_row.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -199,13 +200,13 @@ JobParts job_parts(const json& result, const json& stored, const fs::path& dir) 
 }
 
 std::string lattice_summary(const json& params) {
-  if (!params.is_object() || !params.contains("deq") || !params["deq"].is_number()) return "";
-  const double deq = params["deq"].get<double>();
-  if (params.contains("coarse_deq") && params["coarse_deq"].is_number())
+  const auto deq = orchestrator::lattice_deqs(params);
+  if (!deq) return "";
+  if (deq->coarse)
     return fmt::format(
-        "d_eq {:g} at the disks, in a box that follows them; {:g} outside (2 levels)", deq,
-        params["coarse_deq"].get<double>());
-  return fmt::format("d_eq {:g}, one level", deq);
+        "d_eq {:g} at the disks, in a box that follows them; {:g} outside (2 levels)",
+        deq->at_bodies, *deq->coarse);
+  return fmt::format("d_eq {:g}, one level", deq->at_bodies);
 }
 
 std::string job_page(const orchestrator::JobRow& j, const json& result, const json& stored,

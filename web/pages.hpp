@@ -31,9 +31,9 @@ struct JobParts {
 };
 JobParts job_parts(const nlohmann::json& result, const nlohmann::json& stored,
                    const std::filesystem::path& dir);
-// The lattice a job's params describe, for its page: "d_eq 12, one level", or for a refined
-// job "d_eq 32 at the disks, in a box that follows them; 16 outside (2 levels)"; "" without
-// a d_eq.
+// The lattice a job's params (its identity) describe, for its page: "d_eq 12, one level", or
+// for a refined job (deq 16, refine_levels 2) "d_eq 32 at the disks, in a box that follows them;
+// 16 outside (2 levels)"; "" without a d_eq.
 std::string lattice_summary(const nlohmann::json& params);
 
 std::string campaign_page(const nlohmann::json& status,

@@ -41,7 +41,8 @@ struct BodySnapshot {
 
 class FieldSeriesWriter {
  public:
-  // dx and origin convert cell indices to the coordinates written (lattice units by default).
+  // dx converts the coordinates written to their unit (lattice units by default); set_grid
+  // places the lattice in the scene's cells.
   FieldSeriesWriter(std::filesystem::path dir, std::string prefix, bool volume,
                     std::vector<SliceSpec> slices, double dx = 1.0);
 

@@ -4,6 +4,7 @@
 #include "io/atomic_file.hpp"
 #include "io/run_directory.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -196,7 +197,12 @@ class RunOutputs {
     fs::create_directories(dir);
     if (sim_.levels()) {
       std::vector<io::SliceSpec> coarse_slices;
-      for (auto slice : s_.output.slices) coarse_slices.push_back({slice.axis, slice.index / 2});
+      for (auto slice : s_.output.slices) {  // two scene planes can share a coarse one
+        const io::SliceSpec c{slice.axis, slice.index / 2};
+        if (std::none_of(coarse_slices.begin(), coarse_slices.end(),
+                         [&](const io::SliceSpec& o) { return o.name() == c.name(); }))
+          coarse_slices.push_back(c);
+      }
       coarse_fields_ =
           std::make_unique<io::FieldSeriesWriter>(dir, "coarse", s_.output.volume, coarse_slices);
       coarse_fields_->set_grid({0, 0, 0}, 2);
@@ -216,10 +222,7 @@ class RunOutputs {
       coarse_fields_->write(m, std::uint64_t(k), double(k));
       // The window in the periodic image the bodies' surfaces are drawn in.
       const auto& window = sim_.loop().world().shared.template get<scene::FineWindow>();
-      body::Vec3 centre = body::Vec3::Zero();
-      for (const auto& b : sim_.bodies())
-        centre += b.pose().position / double(sim_.bodies().size());
-      const body::Vec3 shift = io::into_period(centre, periods());
+      const body::Vec3 shift = refined_shift();
       fields_->set_grid({window.frame.origin[0] + shift[0], window.frame.origin[1] + shift[1],
                          window.frame.origin[2] + shift[2]},
                         1);
@@ -237,10 +240,21 @@ class RunOutputs {
     for (std::size_t i = 0; i < bodies.size(); ++i) {
       out.push_back({names.at(i), int(i), body::surface_mesh(bodies[i]), bodies[i].pose().velocity,
                      bodies[i].pose().angular_velocity});
-      const body::Vec3 shift = io::into_period(bodies[i].pose().position, period);
+      // A refined run's bodies all move by their window's shift, so that a pair straddling a
+      // periodic face is drawn inside the window that holds its fluid.
+      const body::Vec3 shift =
+          sim_.levels() ? refined_shift() : io::into_period(bodies[i].pose().position, period);
       for (auto& p : out.back().surface.points) p += shift;
     }
     return out;
+  }
+
+  // A refined run's shift into the domain's periodic image: that of the bodies' centre, which
+  // the fine window is centred on.
+  body::Vec3 refined_shift() const {
+    body::Vec3 centre = body::Vec3::Zero();
+    for (const auto& b : sim_.bodies()) centre += b.pose().position / double(sim_.bodies().size());
+    return io::into_period(centre, periods());
   }
 
   // The domain's length along each periodic axis (0 along the others): pictures draw a body

@@ -8,8 +8,9 @@
 // integrate_bodies, and the list's check refuses both. What acted, per pair and wall, is kept
 // for the trajectory (Simulation::contacts()).
 //
-// When: the scene's contacts.mode: "on" always, "off" never, "auto" when a body can come within
-// the model's reach of a wall or another body during the run (wants_contacts).
+// When: where a body moves (fixed bodies alone never touch), as the scene's contacts.mode says:
+// "on" always, "off" never, "auto" when a body can come within the model's reach of a wall or
+// another body during the run (wants_contacts).
 #pragma once
 
 #include <memory>

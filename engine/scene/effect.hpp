@@ -46,7 +46,9 @@ const char* stage_name(Stage s);
 // What one effect hands others during a step (issue 39): each kind is a type declared beside
 // the effect that produces it, naming its value and what it holds before its producer first
 // runs (so a scene without the producer reads that), e.g.
-//   struct GravityScale { using Value = double; static Value initial() { return 1; } };
+//   struct Scale { using Value = double; static Value initial() { return 1; } };
+// (reynolds_control.hpp's GravityScale, refinement.hpp's FineWindow). A producer with memory
+// hands its kinds on again after a restore (Effect::resumed).
 // A reader includes the producer's header and asks for the kind; no other effect sees it.
 class SharedState {
  public:
@@ -92,6 +94,9 @@ class Effect {
   // a resumed run continues bit for bit. Keys are the effect's own; the loop prefixes them.
   virtual void save(State&) const {}
   virtual void restore(const State&) {}
+  // After restore: hand on again what the effect hands others (World::shared is not in
+  // checkpoints), so that a resumed run that steps no further reads what its twin did.
+  virtual void resumed(World<T>&) {}
   // What the effect did, for result.json (null: nothing to say).
   virtual nlohmann::json report() const { return nullptr; }
 };

@@ -109,6 +109,7 @@ void StepLoop<T>::restore(const State& s) {
           "checkpoint: it holds no state of effect '{}' (a different scene?)", ids_[i]));
     seconds_[i] = own["seconds"].at(0);
     effects_[i]->restore(own);
+    effects_[i]->resumed(world_);
   }
 }
 

@@ -37,14 +37,13 @@ class ReynoldsController final : public Effect<T> {
         highest_scale_ = std::max(highest_scale_, scale_);
         window_scale_sum_ += scale_, ++window_scale_steps_;
       }
-      auto& handed = w.shared.template get<GravityScale>();
-      handed.now = scale_;
-      if (window_scale_steps_ > 0)
-        handed.window_mean = window_scale_sum_ / double(window_scale_steps_);
+      hand_on(w);
       return;
     }
     if (fast || window_steps_ > 0) sample(w, fast);  // forces: this step's fluid force is in
   }
+
+  void resumed(World<T>& w) override { hand_on(w); }
 
   void save(State& s) const override {
     s["memory"] = {scale_,
@@ -98,6 +97,14 @@ class ReynoldsController final : public Effect<T> {
  private:
   std::int64_t blocks(double lengths, double length) const {
     return std::max<std::int64_t>(8, std::llround(lengths * length / u_target_));
+  }
+
+  // The scale of this step and, once the window opened, its mean (what the labels scale by).
+  void hand_on(World<T>& w) const {
+    auto& handed = w.shared.template get<GravityScale>();
+    handed.now = scale_;
+    if (window_scale_steps_ > 0)
+      handed.window_mean = window_scale_sum_ / double(window_scale_steps_);
   }
 
   void start_window() {

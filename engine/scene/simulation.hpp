@@ -7,7 +7,7 @@
 //   integrate_bodies  only with a free or prescribed body and no contact model
 //   contacts     the contact model, which integrates the bodies in its sub-steps instead:
 //                mode "auto" builds it for two bodies or more when one of them is free (pairs
-//                and walls), mode "on" always, "off" never (scene/contacts.hpp)
+//                and walls), mode "on" wherever a body moves, "off" never (scene/contacts.hpp)
 // Prescribed bodies move at their initial velocities. The tank bottom (scene.tank_bottom) is a
 // uniform upward force on the fluid that balances the free bodies' buoyant weight.
 //   refinement   only with fidelity.refinement.levels 2: the coarse level beside the finest

@@ -428,13 +428,12 @@ TEST(Store, ARefinedRowCarriesTheDeqAtTheBodiesAndTheCoarseOne) {
   ResultRow row;
   row.job = 7;
   row.status = settler::orchestrator::JobState::done;
-  row.params = {{"deq", 32.0}, {"coarse_deq", 16.0}};
+  // As the store keeps a refined job's identity: the coarse level's d_eq and the levels.
+  row.params = {{"deq", 16.0}, {"refine_levels", 2}};
   EXPECT_EQ(row.deq(), 32.0);
   EXPECT_EQ(row.coarse_deq(), 16.0);
   const std::string csv = settler::orchestrator::results_csv({row});
   EXPECT_NE(csv.find(",32.0,16.0,"), std::string::npos) << csv;
-  const json j = settler::orchestrator::to_json(std::vector<ResultRow>{row});
-  EXPECT_EQ(j[0]["params"]["coarse_deq"], 16.0);
   // A CSV export's row has no params: its columns say the same.
   const auto back = settler::orchestrator::result_rows_from_json(
       json::array({{{"job", 7}, {"status", "done"}, {"deq", 32.0}, {"coarse_deq", 16.0}}}), "r");
@@ -930,8 +929,8 @@ TEST(Verify, ResultsSayWhetherAPointsLabelsAgreeAtBothResolutions) {
   for (const auto& r : store.results("plain")) EXPECT_FALSE(r.resolution.has_value());
   // The export says it too.
   const std::string csv = results_csv(store.results("v"));
-  EXPECT_NE(csv.find(",deq,resolution,"), std::string::npos);
-  EXPECT_NE(csv.find(",4.0,unstable,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",deq,coarse_deq,resolution,"), std::string::npos);
+  EXPECT_NE(csv.find(",4.0,,unstable,"), std::string::npos) << csv;
 }
 
 TEST(Status, LongCampaignNamesAreShownWholeAndRunningJobsWithTheirResolution) {

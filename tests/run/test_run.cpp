@@ -416,9 +416,6 @@ TEST(Run, ResumeRefusesAnotherSceneOrNoCheckpoint) {
   EXPECT_THROW(run::run_scene(s, o), std::runtime_error);
 }
 
-// Issue 36: a refined run's checkpoint holds both levels, the box and, between the two fine steps
-// of a coarse step, the coupling's contents in flight; resumed at an odd step and at an even
-// one, it goes on bit for bit, its box moving as the uninterrupted run's did.
 // Issue 36: a refined run's snapshots hold both levels, each with its own index: fields.xmf
 // the fine box with the bodies, coarse.xmf the whole domain at its cells of 2 (its slices at
 // the coarse cell of the scene's); a resume keeps both series.
@@ -461,6 +458,9 @@ TEST(Run, ARefinedRunWritesFieldSnapshotsOfBothLevels) {
     EXPECT_TRUE(fs::exists(o.out / "fields" / f)) << f;
 }
 
+// Issue 36: a refined run's checkpoint holds both levels, the box and, between the two fine steps
+// of a coarse step, the coupling's contents in flight; resumed at an odd step and at an even
+// one, it goes on bit for bit, its box moving as the uninterrupted run's did.
 TEST(Run, ARefinedRunResumesBitForBitAtAnOddAndAnEvenStep) {
   scene::TwoDiskParameters p;
   p.istar = 2.86e-2;

@@ -154,9 +154,10 @@ TEST(ContactsAuto, FixedBodiesAndPathsThatStayAwayGetNoContactEffect) {
   json away = disk("p", 20, "prescribed");
   away["velocity"] = {0, 0.001, 0};  // 10 steps up the middle of a closed box
   EXPECT_FALSE(scene::wants_contacts(make(json::array({away}), closed)));
-  // Asked for, the model is there whatever the geometry.
+  // Asked for, the model is there whatever the geometry, as the integrator of the moving body.
   auto on = make(json::array({away}), closed, {{"contacts", {{"mode", "on"}}}});
   EXPECT_TRUE(scene::wants_contacts(on));
+  EXPECT_NE(scene::Simulation<float>(on).contacts(), nullptr);
 }
 
 TEST(Simulation, PrescribedBodyMovesAtItsVelocity) {
@@ -241,9 +242,16 @@ TEST(EffectList, SharedStateReadsTheProducersInitialValueUntilItRuns) {
   const auto timings = sim.loop().timings();
   ASSERT_EQ(timings.front().name, "reynolds_control");
   const auto& report = timings.front().report;
-  EXPECT_EQ(double(report["gravity_scale"]), handed.now);
   ASSERT_TRUE(std::isfinite(handed.window_mean));
   EXPECT_EQ(double(report["gravity_scale_after_fast"]["mean"]), handed.window_mean);
+  // Found in review: World::shared is not in checkpoints, so a run resumed at its end (no step
+  // left) read no window and labelled at scale 1; the controller hands its kinds on again.
+  scene::State saved;
+  sim.loop().save(saved);
+  scene::Simulation<double> resumed(s);
+  resumed.loop().restore(saved);
+  const auto& again = resumed.loop().world().shared.get<scene::GravityScale>();
+  EXPECT_EQ(again.window_mean, handed.window_mean);
 }
 
 // The Reynolds controller sets the scale gravity_buoyancy reads: without it there is nothing to

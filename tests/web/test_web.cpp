@@ -9,9 +9,9 @@
 #include "common/build_info.hpp"
 #include "compare.hpp"
 #include "io/trajectory.hpp"
+#include "pages.hpp"
 #include "scene/two_disk.hpp"
 #include "seed.hpp"
-#include "pages.hpp"
 #include "server.hpp"
 #include "store.hpp"
 #include "svg.hpp"
@@ -391,7 +391,7 @@ TEST_F(Fixture, PagesForAPerson) {
   EXPECT_NE(r->body.find("<td colspan=\"7\" id=\"lattice\">d_eq 8, one level</td>"),
             std::string::npos)
       << r->body;
-  EXPECT_EQ(settler::web::lattice_summary({{"deq", 32.0}, {"coarse_deq", 16.0}}),
+  EXPECT_EQ(settler::web::lattice_summary({{"deq", 16.0}, {"refine_levels", 2}}),
             "d_eq 32 at the disks, in a box that follows them; 16 outside (2 levels)");
   EXPECT_EQ(settler::web::lattice_summary(json::object()), "");
   EXPECT_NE(r->body.find("fields/fields.xmf"), std::string::npos);
