@@ -36,8 +36,13 @@ std::unique_ptr<Effect<T>> bounce_back_for(const Assembly<T>& a) {
                              f.conserve_mass, f.refill);
 }
 
+// A refined run's domain faces are its coarse level's, which fills them within its own step;
+// the fine window's faces touch only its shell, which the refinement fills and no fluid cell
+// streams from the ghosts beyond: a boundary pass there was a tenth of the run's time for
+// nothing (measured at Fig 12, 32/16).
 template <class T>
 std::unique_ptr<Effect<T>> walls_for(const Assembly<T>& a) {
+  if (a.levels) return nullptr;
   return make_walls<T>(boundary_name(a.scene));
 }
 

@@ -431,5 +431,32 @@ TEST(RefinedBodies, TheRefinedSceneRunsTheRefinementEffectAndRefusesWhatItCannot
   EXPECT_THROW(scene::Simulation<float>{fixed}, std::invalid_argument);
 }
 
+// A refined run's fine window has no boundary pass: its faces touch only the shell, which the
+// refinement fills, and nothing streams from the ghosts beyond. Held by running the same scene
+// with the pass put back where it ran before (last of the boundaries stage): bit for bit alike.
+TEST(RefinedBodies, TheFineWindowNeedsNoBoundaryPass) {
+  validation::CaseOptions o;
+  auto s = validation::falling_sphere_scene(6, 40, o);
+  s.fidelity.refinement.levels = 2;
+  scene::Simulation<float> without(s), with(s);
+  for (const auto& name : without.active_effects())
+    EXPECT_TRUE(name.find("periodic") == std::string::npos &&
+                name.find("walls") == std::string::npos)
+        << name;
+  with.loop().add(scene::make_walls<float>("periodic"));
+  for (int k = 0; k < 40; ++k) without.step(), with.step();
+  EXPECT_EQ(without.bodies()[0].pose().position, with.bodies()[0].pose().position);
+  EXPECT_EQ(without.bodies()[0].pose().velocity, with.bodies()[0].pose().velocity);
+  const auto& a = without.levels()->fine();
+  const auto& b = with.levels()->fine();
+  const auto& n = a.shape();
+  for (int z = 0; z < n.nz; z += 3)
+    for (int y = 0; y < n.ny; y += 3)
+      for (int x = 0; x < n.nx; x += 3)
+        ASSERT_EQ(a.macroscopic_at(x, y, z), b.macroscopic_at(x, y, z))
+            << x << " " << y << " " << z;
+  EXPECT_EQ(without.levels()->coarse().total_mass(), with.levels()->coarse().total_mass());
+}
+
 }  // namespace
 }  // namespace settler
