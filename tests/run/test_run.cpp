@@ -45,6 +45,31 @@ scene::Scene checkpointed_pair() {
   return s;
 }
 
+// The AR 1/3 pair (I* 2.86e-2) at Re 20 on a coarse lattice (d_eq 4), `steps` long, with a
+// fixed length: the resume and snapshot tests' set-up (section 3's box).
+scene::TwoDiskParameters coarse_pair(std::int64_t steps) {
+  scene::TwoDiskParameters p;
+  p.istar = 2.86e-2;
+  p.re = 20;
+  p.deq = 4;
+  p.steps = steps;
+  p.until_settled = {};
+  return p;
+}
+
+// The scene run into `out` as far as `stop_after` steps, then resumed from its checkpoint to
+// the end, as a killed and restarted job would be.
+void run_then_resume(const scene::Scene& s, const fs::path& out, std::int64_t stop_after) {
+  run::RunOptions o;
+  o.progress = false;
+  o.out = out;
+  o.steps = stop_after;
+  ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
+  o.steps = 0;
+  o.resume = true;
+  ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
+}
+
 nlohmann::json read_json(const fs::path& p) {
   std::ifstream in(p);
   return nlohmann::json::parse(in);
@@ -331,25 +356,16 @@ TEST(Run, AnotherScenesCheckpointIsSetAsideAndTheRejectionIsKept) {
 // normalised its orientation again, which moves a unit quaternion by an ulp at some steps; a
 // checkpoint's pose (and the coupler's temporary move at a resume) is now put back exactly.
 TEST(Run, AResumeIsBitExactWhereRenormalisingTheOrientationWouldMoveIt) {
-  scene::TwoDiskParameters p;
-  p.istar = 2.86e-2;
-  p.re = 20;
-  p.deq = 4;
-  p.steps = 1100;
+  auto p = coarse_pair(1100);
   p.trajectory_every = 1;
   p.checkpoint_every = 1024;
-  p.until_settled = {};
   const auto s = scene::two_disk_scene(p);
   run::RunOptions o;
   o.progress = false;
   o.out = scratch("orientation-straight");
   ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
   o.out = scratch("orientation-resumed");
-  o.steps = 1025;
-  ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
-  o.steps = 0;
-  o.resume = true;
-  ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
+  run_then_resume(s, o.out, 1025);
   EXPECT_EQ(read_json(o.out / "result.json")["resumed_from"], 1024);
   const auto a =
       io::Trajectory::read(o.out.parent_path() / "orientation-straight" / "trajectory.h5");
@@ -420,25 +436,14 @@ TEST(Run, ResumeRefusesAnotherSceneOrNoCheckpoint) {
 // the fine box with the bodies, coarse.xmf the whole domain at its cells of 2 (its slices at
 // the coarse cell of the scene's); a resume keeps both series.
 TEST(Run, ARefinedRunWritesFieldSnapshotsOfBothLevels) {
-  scene::TwoDiskParameters p;
-  p.istar = 2.86e-2;
-  p.re = 20;
-  p.deq = 4;
-  p.steps = 60;
-  p.until_settled = {};
+  auto p = coarse_pair(60);
   p.fields_every = 20;
   p.checkpoint_every = 30;
   p.fidelity.refinement.levels = 2;
   const auto s = scene::two_disk_scene(p);
   ASSERT_FALSE(s.output.slices.empty());
-  run::RunOptions o;
-  o.progress = false;
-  o.out = scratch("refined-fields");
-  o.steps = 31;
-  ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
-  o.steps = 0;
-  o.resume = true;
-  ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
+  const fs::path out = scratch("refined-fields");
+  run_then_resume(s, out, 31);
   const auto text = [](const fs::path& f) {
     std::ifstream in(f);
     return std::string(std::istreambuf_iterator<char>(in), {});
@@ -448,27 +453,22 @@ TEST(Run, ARefinedRunWritesFieldSnapshotsOfBothLevels) {
     for (std::size_t at = 0; (at = t.find(needle, at)) != std::string::npos; ++at) ++n;
     return n;
   };
-  const std::string fine = text(o.out / "fields" / "fields.xmf");
-  const std::string coarse = text(o.out / "fields" / "coarse.xmf");
+  const std::string fine = text(out / "fields" / "fields.xmf");
+  const std::string coarse = text(out / "fields" / "coarse.xmf");
   EXPECT_EQ(count(fine, "<Grid Name=\"volume_"), 3) << fine;  // steps 20, 40, 60
   EXPECT_GT(count(fine, "body_"), 0) << fine;                 // with the disks' surfaces
   io::SliceSpec coarse_slice{s.output.slices[0].axis, s.output.slices[0].index / 2};
   EXPECT_EQ(count(coarse, "<Grid Name=\"" + coarse_slice.name() + "_"), 3) << coarse;
   for (const char* f : {"fields_000000060.h5", "coarse_000000020.h5", "coarse_000000060.h5"})
-    EXPECT_TRUE(fs::exists(o.out / "fields" / f)) << f;
+    EXPECT_TRUE(fs::exists(out / "fields" / f)) << f;
 }
 
 // Issue 36: a refined run's checkpoint holds both levels, the box and, between the two fine steps
 // of a coarse step, the coupling's contents in flight; resumed at an odd step and at an even
 // one, it goes on bit for bit, its box moving as the uninterrupted run's did.
 TEST(Run, ARefinedRunResumesBitForBitAtAnOddAndAnEvenStep) {
-  scene::TwoDiskParameters p;
-  p.istar = 2.86e-2;
-  p.re = 20;
-  p.deq = 4;
-  p.steps = 400;
+  auto p = coarse_pair(400);
   p.trajectory_every = 1;
-  p.until_settled = {};
   p.fidelity.refinement.levels = 2;
   const auto straight_dir = scratch("refined-straight");
   for (const int at : {201, 200}) {
