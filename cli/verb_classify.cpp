@@ -1,7 +1,7 @@
 // `settler classify DIR`: re-analyses a finished (or interrupted) run from DIR/scene.json and
 // DIR/trajectory.h5 and prints its features, labels and confidence as JSON (stdout). Exit 0
-// when it could be analysed (a label may still be "unclassified", with the reason), 2 when the
-// directory is not a readable run. --until STEP labels the run as it stood after STEP.
+// when it could be analysed (a label may still be unclassified, with the reason), 2 when
+// the directory is not a readable run. --until STEP labels the run as it stood after STEP.
 #include <cstdio>
 #include <memory>
 #include <string>

@@ -10,7 +10,7 @@
 
 namespace settler::web {
 
-// points: rows of {job, istar, re, re_measured, pattern (1..10 or "unclassified"),
+// points: rows of {job, istar, re, re_measured, pattern (1..10 or kUnclassified),
 // contact_regime, state}. Finished points sit at their measured Re (the target where there is
 // none); unfinished ones are drawn hollow at the target Re.
 // reference: the paper's diagram as data (schema/reference/paper-diagram.json), drawn beneath

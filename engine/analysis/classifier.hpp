@@ -12,8 +12,8 @@
 // The pattern is the Table C1 row the decisions are nearest to (docs/CLASSIFIER.md): matched
 // exactly, its confidence is the weakest decision's; otherwise below 0.5, with the decisions
 // it overturns named. Only a run too short to tell (or one that did not finish) is
-// "unclassified". The contact regime stands on its own decision. `settled`: no decision is
-// provisional (what `settle` in a scene waits for).
+// unclassified (kUnclassified). The contact regime stands on its own decision. `settled`: no
+// decision is provisional (what `settle` in a scene waits for).
 #pragma once
 
 #include <string>
@@ -61,7 +61,7 @@ Classification classify(const Features& f, const Thresholds& t = {});
 // Table C1's row for a pattern number (1..10): its description.
 std::string pattern_description(int pattern);
 
-// {"pattern": 1..10 or "unclassified", "pattern_name", "contact_regime", "confidence",
+// {"pattern": 1..10 or kUnclassified, "pattern_name", "contact_regime", "confidence",
 //  "reason", "decisions", "classifier_version"} (what result.json and `settler classify` hold,
 //  beside the features).
 nlohmann::json to_json(const Classification& c);

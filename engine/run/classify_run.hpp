@@ -26,15 +26,15 @@ double equivalent_diameter(const scene::Scene& s);
 // or nothing when they can.
 std::optional<std::string> not_classifiable(const scene::Scene& s);
 
-// Runs that are not two free bodies settling under gravity are "unclassified", with the reason.
-// gravity_scale: what the run's gravity was scaled by (the Reynolds controller's mean over its
-// window; result.json has it as gravity_window_mean), so forces are scaled by the buoyant
-// weight the bodies fell under.
+// Runs that are not two free bodies settling under gravity are unclassified
+// (analysis::kUnclassified), with the reason. gravity_scale: what the run's gravity was scaled by
+// (the Reynolds controller's mean over its window; result.json has it as gravity_window_mean), so
+// forces are scaled by the buoyant weight the bodies fell under.
 nlohmann::json classify_trajectory(const scene::Scene& s, const io::Trajectory& t,
                                    double gravity_scale = 1);
 
 // A run that did not finish ("diverged", "failed", "interrupted") gets no label: its pattern
-// and contact regime become "unclassified" with the status as the reason; the decisions and
+// and contact regime become unclassified with the status as the reason; the decisions and
 // features stay, so one can see where it stood.
 void withhold_unless_done(nlohmann::json& classification, std::optional<RunStatus> run_status);
 
