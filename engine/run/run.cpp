@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <fstream>
 #include <numbers>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -237,13 +238,14 @@ class RunOutputs {
     const auto names = body_names(s_);
     const auto& bodies = sim_.bodies();
     const auto period = periods();
+    // A refined run's bodies all move by their window's shift, so that a pair straddling a
+    // periodic face is drawn inside the window that holds its fluid.
+    const auto window_shift = sim_.levels() ? std::optional(refined_shift()) : std::nullopt;
     for (std::size_t i = 0; i < bodies.size(); ++i) {
       out.push_back({names.at(i), int(i), body::surface_mesh(bodies[i]), bodies[i].pose().velocity,
                      bodies[i].pose().angular_velocity});
-      // A refined run's bodies all move by their window's shift, so that a pair straddling a
-      // periodic face is drawn inside the window that holds its fluid.
       const body::Vec3 shift =
-          sim_.levels() ? refined_shift() : io::into_period(bodies[i].pose().position, period);
+          window_shift ? *window_shift : io::into_period(bodies[i].pose().position, period);
       for (auto& p : out.back().surface.points) p += shift;
     }
     return out;
