@@ -375,18 +375,14 @@ void add_reclassify(CLI::App& app) {
                      e.what());
         continue;
       }
-      const auto pattern = analysis::pattern_from_json(cls["pattern"]);
-      const auto regime = analysis::contact_from_json(cls["contact_regime"]);
+      auto labels = run::RunLabels::of_classification(std::move(cls));
       const std::string before = labels_text(r.pattern, r.contact_regime, r.pattern_confidence);
       const std::string after =
-          labels_text(pattern, regime,
-                      cls["confidence"].value("pattern", json()).is_number()
-                          ? std::optional<double>(cls["confidence"]["pattern"])
-                          : std::nullopt);
-      if (r.pattern != pattern || r.contact_regime != regime)
+          labels_text(labels.pattern, labels.contact, labels.pattern_confidence());
+      if (r.pattern != labels.pattern || r.contact_regime != labels.contact)
         moved.push_back(
             fmt::format("job {} (I* {}, Re {}): {} -> {}", r.job, r.istar, r.re, before, after));
-      changes.push_back({r.job, std::move(cls)});
+      changes.push_back({r.job, std::move(labels)});
     }
     store->relabel(changes);
     std::printf(

@@ -5,6 +5,7 @@ add_library(settler_engine
   run/flow_report.cpp
   run/instability.cpp
   run/run.cpp
+  run/run_record.cpp
   run/settle_watch.cpp
   run/stability.cpp
   scene/effect_registry.cpp

@@ -69,12 +69,11 @@ int local_minute() {
   return tm.tm_hour * 60 + tm.tm_min;
 }
 
-std::optional<json> read_json(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) return std::nullopt;
+// The record a worker left in `dir`, if it left a readable one.
+std::optional<run::RunRecord> record_in(const fs::path& dir) {
   try {
-    return json::parse(in);
-  } catch (const json::parse_error&) {
+    return run::read_run_record(dir);
+  } catch (const std::invalid_argument&) {
     return std::nullopt;
   }
 }
@@ -214,14 +213,13 @@ void Daemon::recover() {
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
       if (process_alive(*j.pid)) ::kill(pid_t(*j.pid), SIGKILL);
     }
-    const auto r = read_json(io::RunDirectory{dir}.result());
-    const auto status =
-        r ? enum_names(run::RunStatus{}).find(r->value("status", "")) : std::nullopt;
+    const auto r = record_in(dir);
+    const auto status = r ? std::optional(r->status) : std::nullopt;
     Outcome o;
     if (status == run::RunStatus::done || status == run::RunStatus::diverged) {
       o.kind = status == run::RunStatus::done ? AttemptEnd::done : AttemptEnd::diverged;
       o.result = r;
-      o.message = r->value("message", "");
+      o.message = r->message;
     } else {
       o.kind = AttemptEnd::lost;
       o.message = "the daemon stopped while it ran; resumes from its checkpoint";
@@ -285,7 +283,13 @@ void Daemon::ingest(const Exit& e) {
   const auto j = store_->job(e.job);
   if (!j) return;
   const fs::path dir = job_directory(o_.state, j->key);
-  const auto r = read_json(io::RunDirectory{dir}.result());
+  std::optional<run::RunRecord> r;
+  std::string unreadable;  // why the worker's record cannot be read
+  try {
+    r = run::read_run_record(dir);
+  } catch (const std::invalid_argument& e) {
+    unreadable = e.what();
+  }
   Outcome o;
   o.exit_code = e.exit_code;
   o.signal = e.signal;
@@ -293,22 +297,22 @@ void Daemon::ingest(const Exit& e) {
     o.kind = AttemptEnd::killed;
     o.message =
         fmt::format("the worker was killed by signal {} ({})", e.signal, strsignal(e.signal));
-  } else if (e.exit_code == run::kExitDone && r &&
-             r->value("status", "") == name_of(run::RunStatus::done)) {
+  } else if (e.exit_code == run::kExitDone && r && r->status == run::RunStatus::done) {
     o.kind = AttemptEnd::done;
     o.result = r;
-  } else if (e.exit_code == run::kExitDiverged && r &&
-             r->value("status", "") == name_of(run::RunStatus::diverged)) {
+  } else if (e.exit_code == run::kExitDiverged && r && r->status == run::RunStatus::diverged) {
     o.kind = AttemptEnd::diverged;
     o.result = r;
-    o.message = r->value("message", "");
+    o.message = r->message;
   } else if (e.exit_code == run::kExitInterrupted) {
     o.kind = AttemptEnd::interrupted;
     o.message = "drained: checkpointed and stopped";
   } else {
     o.kind = AttemptEnd::failed;
-    o.message =
-        fmt::format("exit {}: {}", e.exit_code, log_tail(dir / "log.txt", log_start_[e.job]));
+    o.message = unreadable.empty() ? fmt::format("exit {}: {}", e.exit_code,
+                                                 log_tail(dir / "log.txt", log_start_[e.job]))
+                                   : fmt::format("exit {}: the worker's record is unreadable: {}",
+                                                 e.exit_code, unreadable);
     // A resume that failed may have met a damaged checkpoint: the retry starts afresh.
     if (resumed_[e.job] && fs::exists(io::RunDirectory{dir}.checkpoint()))
       fs::rename(io::RunDirectory{dir}.checkpoint(), io::RunDirectory{dir}.refused_checkpoint());
@@ -333,8 +337,8 @@ void Daemon::ingest(const Exit& e) {
   const auto after = store_->job(e.job);
   std::string labels;
   if (o.result)
-    labels = fmt::format(": pattern {}, contact {}", o.result->value("pattern", json("?")).dump(),
-                         o.result->value("contact_regime", "?"));
+    labels = fmt::format(": pattern {}, contact {}", o.result->labels.pattern.text(),
+                         analysis::text_of(o.result->labels.contact));
   log(fmt::format("job {}: {} -> {}{}{}", e.job, name_of(o.kind),
                   after ? name_of(after->state) : "?", labels,
                   o.kind == AttemptEnd::failed ? " (" + o.message.substr(0, 200) + ")" : ""));

@@ -93,8 +93,8 @@ QueueBenchReport run_queue_bench(const QueueBenchOptions& o) {
       Outcome out;
       out.kind = AttemptEnd::done;
       out.exit_code = 0;
-      out.result = sample_result(int(k));
-      if (k == 0) r.result_bytes = double(out.result->dump().size());
+      out.result = run::run_record_from_json(sample_result(int(k)));
+      if (k == 0) r.result_bytes = double(run::to_json(*out.result).dump().size());
       store.finish(claimed[k], out);
     }
     r.finish_seconds = since(t);

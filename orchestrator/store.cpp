@@ -18,35 +18,21 @@ using nlohmann::json;
 
 namespace {
 
-// The label columns of a result, from result.json's labels and its classification's
-// confidences. A label the tables do not know is stored as not decided (a result written by
-// another build), so that one row can never make the whole table unreadable.
+// The label columns of a result, from its record's labels (a label the tables do not know
+// reads as not decided: run/run_record.hpp), so that one row can never make the whole table
+// unreadable.
 struct StoredLabels {
   std::optional<std::int64_t> pattern;
   std::string contact_regime;
   std::optional<double> pattern_confidence, contact_confidence;
 };
 
-StoredLabels stored_labels(const json& result, const json& classification) {
+StoredLabels stored_labels(const run::RunLabels& labels) {
   StoredLabels l;
-  try {
-    const auto p = analysis::pattern_from_json(result.value("pattern", json()));
-    if (p.classified()) l.pattern = p.number();
-  } catch (const std::invalid_argument&) {
-  }
-  analysis::ContactLabel c;
-  try {
-    c = analysis::contact_from_json(result.value("contact_regime", json()));
-  } catch (const std::invalid_argument&) {
-  }
-  l.contact_regime = analysis::text_of(c);
-  const json conf =
-      classification.is_object() ? classification.value("confidence", json()) : json();
-  if (conf.is_object()) {
-    if (conf.value("pattern", json()).is_number()) l.pattern_confidence = conf["pattern"];
-    if (conf.value("contact_regime", json()).is_number())
-      l.contact_confidence = conf["contact_regime"];
-  }
+  if (labels.pattern.classified()) l.pattern = labels.pattern.number();
+  l.contact_regime = analysis::text_of(labels.contact);
+  l.pattern_confidence = labels.pattern_confidence();
+  l.contact_confidence = labels.contact_confidence();
   return l;
 }
 
@@ -241,22 +227,16 @@ void Store::finish(std::int64_t id, const Outcome& o) {
     next = failures < j.max_failures ? JobState::queued : JobState::failed;
   }
   if ((next == JobState::done || next == JobState::diverged) && o.result) {
-    const json& r = *o.result;
-    auto num = [&](const char* k) -> std::optional<double> {
-      return r.contains(k) && r[k].is_number() ? std::optional<double>(r[k].get<double>())
-                                               : std::nullopt;
-    };
-    const StoredLabels l = stored_labels(r, r.value("classification", json::object()));
+    const run::RunRecord& r = *o.result;
+    const StoredLabels l = stored_labels(r.labels);
     Statement res(db_,
                   "INSERT INTO results (job_id, status, re_measured, pattern, contact_regime, "
                   "pattern_confidence, contact_confidence, steps, seconds, result, "
                   "classifier_version) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
-    res.bind(1, id).bind(2, name_of(next)).bind(3, num("re_measured")).bind(4, l.pattern);
+    res.bind(1, id).bind(2, name_of(next)).bind(3, r.re_measured).bind(4, l.pattern);
     res.bind(5, l.contact_regime).bind(6, l.pattern_confidence).bind(7, l.contact_confidence);
-    std::optional<std::int64_t> steps;
-    if (r.contains("steps") && r["steps"].is_number_integer()) steps = r["steps"];
-    res.bind(8, steps).bind(9, num("seconds")).bind(10, r.dump());
-    res.bind(11, std::int64_t(classifier_version_of(r)));
+    res.bind(8, r.steps).bind(9, r.seconds).bind(10, run::to_json(r).dump());
+    res.bind(11, std::int64_t(r.labels.classifier_version()));
     res.run();
   }
   const bool final = next != JobState::queued;
@@ -432,11 +412,15 @@ std::optional<ResultRow> Store::result(std::int64_t job) {
   return rows[0];
 }
 
-std::optional<json> Store::result_document(std::int64_t job) {
+std::optional<run::RunRecord> Store::result_document(std::int64_t job) {
   Statement q(db_, "SELECT result FROM results WHERE job_id = ?1");
   q.bind(1, job);
   if (!q.step()) return std::nullopt;
-  return json::parse(q.text(0), nullptr, false);
+  try {
+    return run::run_record_from_json(json::parse(q.text(0)));
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
 }
 
 std::pair<double, int> Store::mean_seconds() {
@@ -549,33 +533,20 @@ std::vector<ResultRow> Store::result_rows(const std::string& campaign, std::int6
   return out;
 }
 
-int classifier_version_of(const json& result) {
-  const auto c = result.find("classification");
-  if (c == result.end() || !c->is_object()) return 0;
-  const auto v = c->find("classifier_version");
-  return v != c->end() && v->is_number_integer() ? v->get<int>() : 0;
-}
-
 void Store::relabel(const std::vector<Relabel>& changes) {
   Transaction t(db_);
   for (const auto& x : changes) {
-    Statement get(db_, "SELECT result FROM results WHERE job_id = ?1");
-    get.bind(1, x.job);
-    if (!get.step()) continue;
-    json r = json::parse(get.text(0));
-    json c = x.classification;
-    for (const char* k : {"pattern", "pattern_name", "contact_regime"})
-      if (c.contains(k)) r[k] = c[k];
-    if (c.contains("features")) r["features"] = c["features"];
-    c.erase("features");
-    r["classification"] = c;
-    const StoredLabels l = stored_labels(r, c);
+    auto r = result_document(x.job);
+    if (!r) continue;
+    r->labels = x.labels;
+    const StoredLabels l = stored_labels(r->labels);
     Statement up(db_,
                  "UPDATE results SET pattern = ?2, contact_regime = ?3, pattern_confidence = ?4, "
                  "contact_confidence = ?5, result = ?6, classifier_version = ?7 WHERE job_id = ?1");
     up.bind(1, x.job).bind(2, l.pattern);
     up.bind(3, l.contact_regime).bind(4, l.pattern_confidence).bind(5, l.contact_confidence);
-    up.bind(6, r.dump()).bind(7, std::int64_t(classifier_version_of(r))).run();
+    up.bind(6, run::to_json(*r).dump()).bind(7, std::int64_t(r->labels.classifier_version()));
+    up.run();
   }
   t.commit();
 }

@@ -16,6 +16,7 @@
 
 #include "job_state.hpp"
 #include "result_row.hpp"
+#include "run/run_record.hpp"
 #include "sqlite.hpp"
 #include "sweep.hpp"
 
@@ -66,11 +67,8 @@ struct Outcome {
   AttemptEnd kind = AttemptEnd::failed;
   int exit_code = -1, signal = 0;
   std::string message;
-  std::optional<nlohmann::json> result;  // result.json, for done and diverged
+  std::optional<run::RunRecord> result;  // result.json, for done and diverged
 };
-
-// The classifier version a result.json's labels come from (0: written before versions).
-int classifier_version_of(const nlohmann::json& result);
 
 class Store {
  public:
@@ -107,14 +105,15 @@ class Store {
   std::vector<ResultRow> results(const std::string& campaign = "");
   std::optional<ResultRow> result(std::int64_t job);  // one row of results(), if stored
   // The whole result.json as stored (relabelled by settler reclassify where it was), if stored.
-  std::optional<nlohmann::json> result_document(std::int64_t job);
+  // A document that is not a record (another program's edit) reads as none.
+  std::optional<run::RunRecord> result_document(std::int64_t job);
   // New labels for stored results, all in one transaction (settler reclassify): each result's
   // pattern, contact regime, confidences, classification and features, and its
-  // classifier_version, from `classification` (what run::classify_directory gives); nothing
+  // classifier_version, from `labels` (of what run::classify_directory gives); nothing
   // else of the row changes.
   struct Relabel {
     std::int64_t job;
-    nlohmann::json classification;
+    run::RunLabels labels;
   };
   void relabel(const std::vector<Relabel>& changes);
   // Mean wall seconds of the stored results and how many there are (for ETAs): a result's cell

@@ -49,6 +49,15 @@ if [ -n "$hits" ]; then
   echo "a run directory's file names written as literals (use io::RunDirectory):"
   echo "$hits"; fail=1
 fi
+# result.json is read and written as a run::RunRecord (engine/run/run_record.cpp) only: the
+# job page reads its bytes through the web's file guard, the hard cases scan its bytes for NaN.
+hits=$(grep -rnE 'RunDirectory[^;]*\.result\(\)|\brun\.result\(\)' --include=*.cpp --include=*.hpp "${code[@]}" |
+       grep -vE '^engine/run/run_record\.cpp:|^web/pages\.cpp:|^validation/hard_cases\.cpp:' |
+       grep -vE '^[^:]+:[0-9]+:\s*//')
+if [ -n "$hits" ]; then
+  echo "result.json opened outside engine/run/run_record.cpp (use run::read_run_record):"
+  echo "$hits"; fail=1
+fi
 # A StepLoop constructed: a declaration with arguments (template arguments deduced or not) or a
 # temporary. A reference to a simulation's own loop (sim.loop()) is not one.
 ctor='\bStepLoop(<[^>]*>)?[[:space:]]+[A-Za-z_][A-Za-z0-9_]*[[:space:]]*[({]|\bStepLoop(<[^>]*>)?[({]'
@@ -71,5 +80,5 @@ if ! out=$(python3 scripts/long_functions.py 5); then
   echo "more functions over 80 lines than the five allowed (split one before adding one):"
   echo "$out"; fail=1
 fi
-[ $fail -eq 0 ] && echo "layers: the store owns its SQL; state names, contact regimes, the undecided label and a run directory's files come from their tables; one step loop, scene::Simulation's"
+[ $fail -eq 0 ] && echo "layers: the store owns its SQL; state names, contact regimes, the undecided label and a run directory's files come from their tables; result.json is a RunRecord; one step loop, scene::Simulation's"
 exit $fail

@@ -52,7 +52,8 @@ set_source_files_properties(scene/test_scene.cpp scene/test_simulation.cpp
   scene/test_two_disk.cpp scene/test_perturbation.cpp scene/test_mirror_symmetry.cpp
   scene/test_periodic_crossing.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 settler_test(test_run run/test_run.cpp run/test_reynolds_control.cpp run/test_settle_watch.cpp
-  run/test_flow_scenes.cpp run/test_mass_conservation.cpp)
+  run/test_flow_scenes.cpp run/test_mass_conservation.cpp run/test_run_record.cpp)
+target_compile_definitions(test_run PRIVATE SETTLER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 settler_test(test_hard_cases run/test_hard_cases.cpp)
 settler_test(test_instability run/test_instability.cpp)
 target_compile_definitions(test_instability PRIVATE SETTLER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -170,8 +170,8 @@ HardCaseOutcome run_hard_case(const HardCase& c, double deq, std::int64_t steps,
   fs::remove_all(out);
   fs::create_directories(out);
   const auto r = run::run_scene(s, ro);
-  o.result = r.json;
-  o.seconds = r.json.value("seconds", 0.0);
+  o.result = run::to_json(r.record);
+  o.seconds = r.record.seconds.value_or(0.0);
   o.outcome = r.status == run::RunStatus::done ? "bounded" : name_of(r.status);
   o.message = r.message;
   const io::RunDirectory run{out};

@@ -80,19 +80,17 @@ std::string agreement_table(const json& cmp) {
 }
 
 // What the runs cost: jobs, mean steps and hours per d_eq.
-std::string cost_table(const json& results) {
+std::string cost_table(const std::vector<orch::ResultRow>& results) {
   struct Cost {
     int jobs = 0;
     double steps = 0, seconds = 0;
   };
   std::map<double, Cost> by_deq;
   for (const auto& r : results) {
-    const auto at = orchestrator::lattice_deqs(r.value("params", json::object()));
-    const double deq = at ? at->at_bodies : 0.0;
-    Cost& c = by_deq[deq];
+    Cost& c = by_deq[r.deq().value_or(0.0)];
     ++c.jobs;
-    c.steps += r["steps"].is_number() ? r["steps"].get<double>() : 0;
-    c.seconds += r["seconds"].is_number() ? r["seconds"].get<double>() : 0;
+    c.steps += double(r.steps.value_or(0));
+    c.seconds += r.seconds.value_or(0.0);
   }
   std::string s =
       "<table><tr><th>d_eq</th><th>finished jobs</th><th>mean steps</th><th>hours (all "
@@ -121,12 +119,10 @@ std::string plot_grid(const std::vector<std::string>& plots) {
 }
 
 std::string job_card(orch::Store& store, const fs::path& state, const orch::JobRow& j,
-                     const json& row) {
-  const auto row_of_job = store.result(j.id);
-  const json result = row_of_job ? orch::to_json(*row_of_job) : json();
-  const json stored = store.result_document(j.id).value_or(json());
+                     const std::optional<orch::ResultRow>& row) {
+  const auto stored = store.result_document(j.id);
   const fs::path dir = readable_job_directory(state, j.key);
-  const auto parts = job_parts(result, stored, dir);
+  const auto parts = job_parts(row, stored, dir);
   std::string motion = "<p class=\"why\">No trajectory.</p>";
   try {
     std::vector<std::string> names;
@@ -134,14 +130,13 @@ std::string job_card(orch::Store& store, const fs::path& state, const orch::JobR
   } catch (const std::exception& e) {
     motion = "<p class=\"why\">The motion cannot be drawn: " + xml_escape(e.what()) + "</p>";
   }
-  const json commit = row.value("commit", json());
-  const bool rebuildable = row.value("rebuildable", json()) == json(true);
-  const std::string code = commit.is_string()
-                               ? xml_escape(commit.get<std::string>()) +
-                                     (rebuildable ? ""
+  const auto commit = row ? row->commit : std::nullopt;
+  const bool rebuildable = row && row->rebuildable == true;
+  const std::string code =
+      commit ? xml_escape(*commit) + (rebuildable ? ""
                                                   : " <span class=\"dirty\">(not a clean commit: "
                                                     "no checkout rebuilds it)</span>")
-                               : std::string("-");
+             : std::string("-");
   return fmt::format(
       R"(<div class="card" id="job-{0}"><h2>Job {0}: I* {1:g}, Re {2:g}, theta0 {3:g}, d2 {4:g}</h2>
 <table><tr><th>state</th><td>{5}</td><th>measured Re</th><td>{6}</td></tr>
@@ -149,26 +144,24 @@ std::string job_card(orch::Store& store, const fs::path& state, const orch::JobR
 <tr><th>fidelity</th><td colspan="3"><code>{9}</code></td></tr></table>
 <div class="motion"><div>{10}{11}</div><div><h3>Motion</h3>{12}</div></div>{13}</div>)",
       j.id, j.istar, j.re, j.theta0, j.d2, xml_escape(name_of(j.state)),
-      number(row.value("re_measured", json()), "{:.1f}"), code,
-      xml_escape(row.value("scene_hash", json()).is_string() ? row["scene_hash"].get<std::string>()
-                                                             : "-"),
+      row && row->re_measured ? fmt::format("{:.1f}", *row->re_measured) : std::string("-"), code,
+      xml_escape(row && row->scene_hash ? *row->scene_hash : std::string("-")),
       xml_escape(fidelity_of(json::parse(j.params))), parts.labels, parts.reasons, motion,
       plot_grid(parts.plots));
 }
 
 std::string campaign_section(orch::Store& store, const fs::path& state, const std::string& name) {
   const auto rows = store.results(name);
-  const json results = orch::to_json(rows);
-  std::map<std::int64_t, json> by_job;
-  for (const auto& r : results) by_job[r["job"].get<std::int64_t>()] = r;
+  std::map<std::int64_t, orch::ResultRow> by_job;
+  for (const auto& r : rows) by_job[r.job] = r;
   const json cmp = orch::compare_with_reference(orch::paper_reference(), rows);
   // Rows no commit rebuilds (a dirty tree, or no checkout), listed where they are counted.
   std::string unrebuildable;
-  for (const auto& r : results)
-    if (r.value("rebuildable", json()) == json(false))
-      unrebuildable += fmt::format("{}<a href=\"#job-{}\">job {}</a> ({})",
-                                   unrebuildable.empty() ? "" : ", ", r["job"].get<long>(),
-                                   r["job"].get<long>(), xml_escape(r.value("commit", "")));
+  for (const auto& r : rows)
+    if (r.rebuildable == false)
+      unrebuildable +=
+          fmt::format("{}<a href=\"#job-{}\">job {}</a> ({})", unrebuildable.empty() ? "" : ", ",
+                      r.job, r.job, xml_escape(r.commit.value_or("")));
   if (!unrebuildable.empty())
     unrebuildable =
         "<p class=\"dirty\">From builds that no commit rebuilds: " + unrebuildable + ".</p>";
@@ -178,7 +171,8 @@ std::string campaign_section(orch::Store& store, const fs::path& state, const st
     const auto it = by_job.find(j.id);  // none yet for a job without a result
     // One job's malformed files cost its card, not the report.
     try {
-      cards += job_card(store, state, j, it != by_job.end() ? it->second : json::object());
+      cards +=
+          job_card(store, state, j, it != by_job.end() ? std::optional(it->second) : std::nullopt);
     } catch (const std::exception& e) {
       cards += fmt::format(
           "<div class=\"card\" id=\"job-{0}\"><h2>Job {0}</h2><p class=\"dirty\">This job's "
@@ -197,11 +191,11 @@ Figure 20 of Liu et al.</p>
 <pre>{5}</pre>
 <h2>What the runs cost</h2>{6}
 {7}</section>)",
-      xml_escape(name), jobs.size(), results.size(),
+      xml_escape(name), jobs.size(), rows.size(),
       diagram_svg(diagram_points(store, name), "campaign " + name, orch::paper_reference(),
                   "#job-"),
-      agreement_table(cmp), xml_escape(orch::comparison_text(cmp, true)), cost_table(results),
-      cards, unrebuildable);
+      agreement_table(cmp), xml_escape(orch::comparison_text(cmp, true)), cost_table(rows), cards,
+      unrebuildable);
 }
 
 }  // namespace

@@ -118,44 +118,58 @@ if (window.EventSource) {{
                      options, svg, list, last_event);
 }
 
-JobParts job_parts(const json& result, const json& stored, const fs::path& dir) {
+namespace {
+
+// A finished job's labels as a table, from its result row.
+std::string labels_table(const orchestrator::ResultRow& row) {
+  const auto optional = [](const std::optional<double>& v, const char* f) {
+    return number(v ? json(*v) : json(), f);
+  };
+  return fmt::format(
+      "<table><tr><th>pattern</th><td id=\"pattern\">{}</td></tr><tr><th>contact regime</th>"
+      "<td id=\"regime\">{}</td></tr><tr><th>confidence</th><td>pattern {}, contact {}</td></tr>"
+      "<tr><th>measured Re</th><td>{}</td></tr><tr><th>status</th>"
+      "<td>{}</td></tr><tr><th>seconds</th><td>{}</td></tr><tr><th>classifier</th><td "
+      "id=\"classifier\">{}</td></tr></table>",
+      xml_escape(row.pattern.text()), xml_escape(analysis::text_of(row.contact_regime)),
+      optional(row.pattern_confidence, "{:.2f}"), optional(row.contact_confidence, "{:.2f}"),
+      optional(row.re_measured, "{:.1f}"), xml_escape(name_of(row.status)),
+      optional(row.seconds, "{:.0f}"),
+      row.classifier_version > 0 ? fmt::format("version {}", row.classifier_version)
+                                 : std::string("before versions (settler reclassify relabels it)"));
+}
+
+// The classifier's reason and decisions as a list ("" when it said nothing).
+std::string reasons_list(const run::RunLabels& labels) {
+  const auto& c = labels.classification;
+  if (c.empty()) return "";
+  std::string out = "<ul class=\"why\">";
+  if (c.contains("reason") && c["reason"].is_string() && !c["reason"].get<std::string>().empty())
+    out += "<li>" + xml_escape(c["reason"]) + "</li>";
+  if (c.contains("decisions") && c["decisions"].is_object())
+    for (const auto& [k, d] : c["decisions"].items())
+      out += fmt::format("<li>{}: <b>{}</b> ({:.2f}): {}</li>", k, xml_escape(d.value("value", "")),
+                         d.value("confidence", 0.0), xml_escape(d.value("why", "")));
+  return out + "</ul>";
+}
+
+}  // namespace
+
+JobParts job_parts(const std::optional<orchestrator::ResultRow>& row,
+                   const std::optional<run::RunRecord>& stored, const fs::path& dir) {
   std::string labels = "<p>Not finished yet.</p>";
   std::string reasons;
-  json full = stored.is_object() ? stored : json();
-  if (const auto text =
-          full.is_null() ? read_plain_file(io::RunDirectory{dir}.result()) : std::nullopt) {
+  std::optional<run::RunRecord> full = stored;
+  // Read as any file the pages serve (no links, a size cap: web/job_files.hpp).
+  if (const auto text = full ? std::nullopt : read_plain_file(io::RunDirectory{dir}.result())) {
     try {
-      full = json::parse(*text);
-    } catch (const std::exception&) {
+      full = run::run_record_from_json(json::parse(*text));
+    } catch (const std::exception&) {  // an unreadable record: no reasons to show
     }
   }
-  if (!result.is_null()) {
-    labels = fmt::format(
-        "<table><tr><th>pattern</th><td id=\"pattern\">{}</td></tr><tr><th>contact regime</th>"
-        "<td id=\"regime\">{}</td></tr><tr><th>confidence</th><td>pattern {}, contact {}</td></tr>"
-        "<tr><th>measured Re</th><td>{}</td></tr><tr><th>status</th>"
-        "<td>{}</td></tr><tr><th>seconds</th><td>{}</td></tr><tr><th>classifier</th><td "
-        "id=\"classifier\">{}</td></tr></table>",
-        xml_escape(result["pattern"].dump()), xml_escape(result.value("contact_regime", "?")),
-        number(result.value("pattern_confidence", json()), "{:.2f}"),
-        number(result.value("contact_confidence", json()), "{:.2f}"),
-        number(result["re_measured"], "{:.1f}"), xml_escape(result.value("status", "?")),
-        number(result["seconds"], "{:.0f}"),
-        result.value("classifier_version", 0) > 0
-            ? fmt::format("version {}", result.value("classifier_version", 0))
-            : std::string("before versions (settler reclassify relabels it)"));
-    if (full.contains("classification")) {
-      const auto& c = full["classification"];
-      reasons += "<ul class=\"why\">";
-      if (c.contains("reason") && !c["reason"].get<std::string>().empty())
-        reasons += "<li>" + xml_escape(c["reason"]) + "</li>";
-      if (c.contains("decisions"))
-        for (const auto& [k, d] : c["decisions"].items())
-          reasons += fmt::format("<li>{}: <b>{}</b> ({:.2f}): {}</li>", k,
-                                 xml_escape(d.value("value", "")), d.value("confidence", 0.0),
-                                 xml_escape(d.value("why", "")));
-      reasons += "</ul>";
-    }
+  if (row) {
+    labels = labels_table(*row);
+    if (full) reasons = reasons_list(full->labels);
   }
   // Plots of the observables against Y*, one entry each (a title and its SVG).
   std::vector<std::string> plots;
@@ -209,9 +223,10 @@ std::string lattice_summary(const json& params) {
   return fmt::format("d_eq {:g}, one level", deq->at_bodies);
 }
 
-std::string job_page(const orchestrator::JobRow& j, const json& result, const json& stored,
-                     const fs::path& dir) {
-  const auto [labels, reasons, plot_list] = job_parts(result, stored, dir);
+std::string job_page(const orchestrator::JobRow& j,
+                     const std::optional<orchestrator::ResultRow>& row,
+                     const std::optional<run::RunRecord>& stored, const fs::path& dir) {
+  const auto [labels, reasons, plot_list] = job_parts(row, stored, dir);
   std::string plots;
   for (const auto& p : plot_list) plots += p;
   if (plots.empty()) plots = "<p>No observables yet.</p>";

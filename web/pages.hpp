@@ -19,18 +19,20 @@ namespace settler::web {
 std::string diagram_page(const std::string& svg,
                          const std::vector<orchestrator::CampaignRow>& campaigns,
                          const std::string& selected, long last_event);
-// result: the store's row; stored: the result.json the store holds (its labels are the ones a
-// reclassify wrote; the job directory's file keeps the run's own), else null.
-std::string job_page(const orchestrator::JobRow& job, const nlohmann::json& result,
-                     const nlohmann::json& stored, const std::filesystem::path& dir);
+// row: the store's result row (none: not finished); stored: the record the store holds (its labels
+// are the ones a reclassify wrote; the job directory's file keeps the run's own), else the
+// directory's.
+std::string job_page(const orchestrator::JobRow& job,
+                     const std::optional<orchestrator::ResultRow>& row,
+                     const std::optional<run::RunRecord>& stored, const std::filesystem::path& dir);
 // A finished job's labels (a table), the reasons for them (a list) and its plots against Y*:
 // the job page's and the report's card's (web/campaign_report.hpp).
 struct JobParts {
   std::string labels, reasons;
   std::vector<std::string> plots;  // each "<h3>title</h3><svg>...</svg>"; empty: no observables
 };
-JobParts job_parts(const nlohmann::json& result, const nlohmann::json& stored,
-                   const std::filesystem::path& dir);
+JobParts job_parts(const std::optional<orchestrator::ResultRow>& row,
+                   const std::optional<run::RunRecord>& stored, const std::filesystem::path& dir);
 // The lattice a job's params (its identity) describe, for its page: "d_eq 12, one level", or
 // for a refined job (deq 16, refine_levels 2) "d_eq 32 at the disks, in a box that follows them;
 // 16 outside (2 levels)"; "" without a d_eq.

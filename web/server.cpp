@@ -503,10 +503,7 @@ void add_page_routes(HttpServer& s, const Context& ctx) {
     auto& store = store_for(ctx.state);
     const auto j = id ? store.job(*id) : std::nullopt;
     if (!j) return reply_html(res, not_found_page("no job " + req.matches[1]), 404);
-    const auto row = store.result(*id);
-    const json result = row ? orch::to_json(*row) : json();
-    reply_html(res,
-               job_page(*j, result, store.result_document(*id).value_or(json()), job_dir(ctx, *j)));
+    reply_html(res, job_page(*j, store.result(*id), store.result_document(*id), job_dir(ctx, *j)));
   });
   s.route("GET", "/campaigns/{name}", [ctx](const HttpRequest& req, HttpResponse& res) {
     auto& store = store_for(ctx.state);

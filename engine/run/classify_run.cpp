@@ -1,6 +1,7 @@
 // Classification of a run (see classify_run.hpp).
 #include "run/classify_run.hpp"
 #include "io/run_directory.hpp"
+#include "run/run_record.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -103,18 +104,13 @@ json classify_directory(const std::filesystem::path& dir, std::int64_t until_ste
   auto [s, trajectory] = read_run_directory(dir);
   std::optional<RunStatus> status;  // unknown: no result (yet), or one that cannot be read
   double gravity_scale = 1;
-  if (std::ifstream r(io::RunDirectory{dir}.result()); r) {
-    try {
-      const json result = json::parse(r);
-      status = enum_names(RunStatus{}).find(result.value("status", ""));
-      const char* key =
-          result.contains("gravity_window_mean") ? "gravity_window_mean" : "gravity_used";
-      if (result.contains(key) && s.gravity.norm() > 0) {
-        const auto& g = result[key];
-        gravity_scale = body::Vec3(g.at(0), g.at(1), g.at(2)).norm() / s.gravity.norm();
-      }
-    } catch (const json::exception&) {
+  try {
+    if (const auto record = read_run_record(dir)) {
+      status = record->status;
+      if (const auto g = record->label_gravity(); g && s.gravity.norm() > 0)
+        gravity_scale = g->norm() / s.gravity.norm();
     }
+  } catch (const std::invalid_argument&) {  // a record that cannot be read: state unknown
   }
   if (until_step > 0) trajectory.truncate_after(until_step);
   json c = classify_trajectory(s, trajectory, gravity_scale);

@@ -86,15 +86,12 @@ struct StartingPoint {
 // The rejections an earlier attempt in `dir` recorded (its result.json), so that a later
 // attempt that resumes does not drop them (it said checkpoint_rejected: null, issue 38).
 json earlier_rejections(const fs::path& dir) {
-  std::ifstream in(io::RunDirectory{dir}.result());
-  if (!in) return json::array();
-  const json j = json::parse(in, nullptr, false);
-  if (j.is_discarded()) return json::array();
-  if (j.contains("checkpoints_rejected") && j["checkpoints_rejected"].is_array())
-    return j["checkpoints_rejected"];
-  if (j.contains("checkpoint_rejected") && j["checkpoint_rejected"].is_object())
-    return json::array({j["checkpoint_rejected"]});
-  return json::array();
+  try {
+    const auto earlier = read_run_record(dir);
+    return earlier ? earlier->all_checkpoint_rejections() : json::array();
+  } catch (const std::invalid_argument&) {
+    return json::array();  // a damaged record: nothing to keep
+  }
 }
 
 // Why the checkpoint at `path` may not be resumed by a run of `s`: damaged, or written for
@@ -383,32 +380,26 @@ void record_exception(RunResult& r, std::int64_t done) {
 
 // The target Re and whether the run reached it: the controller's target, else the builder's
 // (a run without control still says how far its point landed from where it was aimed).
-void add_reynolds_target(json& result, const scene::Scene& s, double re) {
+std::optional<ReynoldsTarget> reynolds_target(const scene::Scene& s, double re) {
   double target = s.reynolds_control.target;
   if (!(target > 0) && s.parameters.contains("re") && s.parameters["re"].is_number())
     target = s.parameters["re"].get<double>();
-  if (!(target > 0)) return;
-  result["re_target"] = target;
-  result["re_tolerance"] = s.reynolds_control.tolerance;
-  result["re_on_target"] = std::isfinite(re)
-                               ? json(std::abs(re / target - 1) <= s.reynolds_control.tolerance)
-                               : json(nullptr);
+  if (!(target > 0)) return std::nullopt;
+  ReynoldsTarget t{target, s.reynolds_control.tolerance, std::nullopt};
+  if (std::isfinite(re)) t.on_target = std::abs(re / target - 1) <= *t.tolerance;
+  return t;
 }
 
-// The phase-diagram label into result.json, from everything recorded so far (unclassified,
-// with the reason, for runs that are not two settling disks or too short to tell).
-void add_classification(json& result, const scene::Scene& s, const io::Trajectory& trajectory,
-                        RunStatus status, double gravity_scale) {
+// The phase-diagram labels, from everything recorded so far (not decided, with the reason, for
+// runs that are not two settling disks or too short to tell).
+RunLabels labels_of(const scene::Scene& s, const io::Trajectory& trajectory, RunStatus status,
+                    double gravity_scale) {
   try {
     auto c = classify_trajectory(s, trajectory, gravity_scale);
     withhold_unless_done(c, status);
-    for (const char* k : {"pattern", "pattern_name", "contact_regime"}) result[k] = c[k];
-    if (c.contains("features")) result["features"] = c["features"];
-    c.erase("features");
-    result["classification"] = c;
+    return RunLabels::of_classification(std::move(c));
   } catch (const std::exception& e) {
-    result["pattern"] = result["contact_regime"] = analysis::kUnclassified;
-    result["classification"] = {{"reason", std::string("the classifier failed: ") + e.what()}};
+    return RunLabels::undecided(std::string("the classifier failed: ") + e.what());
   }
 }
 
@@ -519,7 +510,6 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
   out.finish();
   const double secs = out.seconds();
   r.steps = done;
-  const json effects = effects_report(sim);
   // The gravity the bodies fell under at the end (the Reynolds controller may have scaled it),
   // and its mean after the controller's early fall, which scales the forces for the labels.
   const auto& handed = sim.loop().world().shared.template get<scene::GravityScale>();
@@ -528,48 +518,44 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
   const body::Vec3 window_gravity = label_scale * s.gravity;
   const auto& trajectory = out.trajectory();
   const auto [re, settling_speed] = write_observables(s, sim, trajectory, window_gravity, o.out);
-  r.json = {
-      {"status", name_of(r.status)},
-      {"message", r.message},
-      {"scene", s.name},
-      {"scene_hash", scene_identity(s)},
-      {"code",
-       {{"version", build_version()},
-        {"commit", build_commit()},
-        {"simd_target", lattice::simd_target()}}},
-      {"parameters", s.parameters},
-      {"steps", done},
-      {"steps_requested", steps},
-      {"until_settled", watch.report(done, r.status)},
-      {"cells", s.shape.cells()},
-      {"seconds", secs},
-      {"mlups",
-       secs > 0 ? double(done - first + 1) * scene::cell_updates_per_step(s) / secs * 1e-6 : 0.0},
-      {"resumed_from", first > 1 ? json(first - 1) : json(nullptr)},
-      {"checkpoint_rejected", start.checkpoint_rejected},
-      {"checkpoints_rejected", start.rejections},
-      {"effects", effects},
-      {"precision", name_of(s.fidelity.precision)},
-      {"mass_drift", (fluid_mass() - mass0) / double(s.shape.cells())},
-      {"stability", monitor.summary()},
-      {"diverged_at", r.diverged},
-      {"re_measured", std::isfinite(re) ? json(re) : json(nullptr)},
-      {"re_method",
-       "eq 5.2: the mean velocity along gravity (-y without gravity) of the lowest body over the "
-       "second half, x d_eq / nu"},
-      {"settling_speed", std::isfinite(settling_speed) ? json(settling_speed) : json(nullptr)},
-      {"gravity_used", {gravity.x(), gravity.y(), gravity.z()}},
-      {"gravity_window_mean", {window_gravity.x(), window_gravity.y(), window_gravity.z()}},
-  };
+  RunRecord& rec = r.record;
+  rec.status = r.status;
+  rec.message = r.message;
+  rec.scene = s.name;
+  rec.scene_hash = scene_identity(s);
+  rec.code = CodeVersion{build_version(), build_commit(), lattice::simd_target()};
+  rec.parameters = s.parameters;
+  rec.steps = done;
+  rec.steps_requested = steps;
+  rec.until_settled = watch.report(done, r.status);
+  rec.cells = s.shape.cells();
+  rec.seconds = secs;
+  rec.mlups =
+      secs > 0 ? double(done - first + 1) * scene::cell_updates_per_step(s) / secs * 1e-6 : 0.0;
+  if (first > 1) rec.resumed_from = first - 1;
+  rec.checkpoint_rejected = start.checkpoint_rejected;
+  rec.checkpoints_rejected = start.rejections;
+  rec.effects = effects_report(sim);
+  rec.precision = name_of(s.fidelity.precision);
+  rec.mass_drift = (fluid_mass() - mass0) / double(s.shape.cells());
+  rec.stability = monitor.summary();
+  rec.diverged_at = r.diverged;
+  if (std::isfinite(re)) rec.re_measured = re;
+  rec.re_method =
+      "eq 5.2: the mean velocity along gravity (-y without gravity) of the lowest body over the "
+      "second half, x d_eq / nu";
+  if (std::isfinite(settling_speed)) rec.settling_speed = settling_speed;
+  rec.gravity_used = gravity;
+  rec.gravity_window_mean = window_gravity;
   // A scene written in SI: the conversion beside the lattice values, to read the run back.
   if (s.si.on) {
-    r.json["si_frame"] = scene::to_json(s)["si_frame"];
-    r.json["si"] = si_report(s, gravity, settling_speed, done);
+    rec.si_frame = scene::to_json(s)["si_frame"];
+    rec.si = si_report(s, gravity, settling_speed, done);
   }
-  if (auto flow = flow_report(s, trajectory); !flow.is_null()) r.json["flow"] = flow;
-  add_reynolds_target(r.json, s, re);
-  add_classification(r.json, s, trajectory, r.status, label_scale);
-  write_json(io::RunDirectory{o.out}.result(), r.json);
+  if (auto flow = flow_report(s, trajectory); !flow.is_null()) rec.flow = flow;
+  rec.reynolds = reynolds_target(s, re);
+  rec.labels = labels_of(s, trajectory, r.status, label_scale);
+  write_run_record(o.out, rec);
   stop_requested = 0;  // a later run in this process starts afresh
   return r;
 }

@@ -22,6 +22,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "run/run_record.hpp"
 #include "run/run_status.hpp"
 #include "scene/scene.hpp"
 
@@ -48,7 +49,7 @@ struct RunResult {
   RunStatus status = RunStatus::failed;
   std::string message;
   std::int64_t steps = 0;
-  nlohmann::json json;      // what result.json holds
+  RunRecord record;         // what result.json holds
   nlohmann::json diverged;  // {step, part, quantity, value} of a diverged run, else null
 };
 

@@ -206,12 +206,12 @@ TEST(Compare, AStoresResultsAndItsExportsScoreAlike) {
     Outcome o;
     o.kind = AttemptEnd::done;
     o.exit_code = 0;
-    o.result =
+    o.result = settler::run::run_record_from_json(
         json{{"status", "done"},
              {"re_measured", k == 0 ? 102.0 : 250.0},
              {"pattern", k == 0 ? json(1) : json("unclassified")},
              {"contact_regime", k == 0 ? "enduring" : "multiple"},
-             {"classification", {{"confidence", {{"pattern", 0.8}, {"contact_regime", 0.9}}}}}};
+             {"classification", {{"confidence", {{"pattern", 0.8}, {"contact_regime", 0.9}}}}}});
     store.finish(j->id, o);
   }
   const auto rows = store.results("c");

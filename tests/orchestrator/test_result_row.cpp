@@ -123,8 +123,9 @@ TEST(ResultRows, AResultWithAnUnknownLabelIsStoredAsNotDecidedAndTheTableStaysRe
     Outcome o;
     o.kind = AttemptEnd::done;
     o.exit_code = 0;
-    o.result = json{{"status", "done"}, {"re_measured", 31.0}};
-    o.result->update(labels);
+    json result = {{"status", "done"}, {"re_measured", 31.0}};
+    result.update(labels);
+    o.result = settler::run::run_record_from_json(result);
     store.finish(j->id, o);
   }
   auto rows = store.results();

@@ -64,7 +64,7 @@ Outcome done_with(json result) {
   Outcome o;
   o.kind = settler::orchestrator::AttemptEnd::done;
   o.exit_code = 0;
-  o.result = std::move(result);
+  o.result = settler::run::run_record_from_json(result);
   return o;
 }
 

@@ -159,10 +159,11 @@ TEST(HardCases, ADivergingRunStopsWithinTwentyStepsOfTheOnsetAndStoresNothingNon
   fs::remove_all(o.out);
   const auto r = run::run_scene(s, o);
   ASSERT_EQ(r.status, run::RunStatus::diverged);
-  const auto at = r.json["diverged_at"];
-  EXPECT_GE(at["step"].get<std::int64_t>(), onset.json["diverged_at"]["step"].get<std::int64_t>());
+  const auto at = (*r.record.diverged_at);
+  EXPECT_GE(at["step"].get<std::int64_t>(),
+            (*onset.record.diverged_at)["step"].get<std::int64_t>());
   EXPECT_LE(at["step"].get<std::int64_t>(),
-            onset.json["diverged_at"]["step"].get<std::int64_t>() + 20);
+            (*onset.record.diverged_at)["step"].get<std::int64_t>() + 20);
   EXPECT_FALSE(at["part"].get<std::string>().empty());
   EXPECT_FALSE(at["quantity"].get<std::string>().empty());
   EXPECT_NE(r.message.find(fmt::format("step {}", at["step"].get<std::int64_t>())),

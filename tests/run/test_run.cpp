@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <set>
 
 #include "common/build_info.hpp"
 #include "io/field_output.hpp"
@@ -100,9 +101,10 @@ TEST(Run, SmallSceneRunsToItsResults) {
     run::RunOptions p = o;
     p.out = scratch("results-other");
     const auto q = run::run_scene(other, p);
-    EXPECT_NE(q.json["scene_hash"], j["scene_hash"]);
+    EXPECT_NE(q.record.scene_hash, j["scene_hash"].get<std::string>());
     p.out = scratch("results-again");
-    EXPECT_EQ(run::run_scene(small_pair(), p).json["scene_hash"], j["scene_hash"]);
+    EXPECT_EQ(run::run_scene(small_pair(), p).record.scene_hash,
+              j["scene_hash"].get<std::string>());
   }
   std::vector<std::string> names;
   for (const auto& e : j["effects"]) names.push_back(e["name"]);
@@ -123,6 +125,16 @@ TEST(Run, SmallSceneRunsToItsResults) {
   EXPECT_NE(j["classification"]["reason"].get<std::string>().find("too short"), std::string::npos)
       << j["classification"];
   EXPECT_TRUE(j["features"]["bodies"].is_array());
+  // The record is the file, typed (run/run_record.hpp), and its keys are those the writer before
+  // the type wrote (a record of b1a88f4's build, tests/run/data).
+  EXPECT_EQ(run::to_json(r.record), j);
+  EXPECT_EQ(run::read_run_record(dir), r.record);
+  std::set<std::string> keys, keys_before;
+  for (const auto& [k, v] : j.items()) keys.insert(k);
+  const auto before =
+      read_json(fs::path(SETTLER_SOURCE_DIR) / "tests/run/data/result-by-b1a88f4.json");
+  for (const auto& [k, v] : before.items()) keys_before.insert(k);
+  EXPECT_EQ(keys, keys_before);
   // The scene as run is kept, and reads back.
   EXPECT_NO_THROW(scene::scene_from_json(read_json(dir / "scene.json")));
   for (const auto& entry : fs::directory_iterator(dir))

@@ -233,9 +233,9 @@ TEST(UntilSettled, ARealRunPastItsStepsResumesToTheSameEnd) {
   const auto a = run::run_scene(s, o);
   ASSERT_EQ(a.status, run::RunStatus::done) << a.message;
   EXPECT_EQ(a.steps, 80);
-  EXPECT_EQ(a.json["until_settled"]["ended_by"], "cap");
-  EXPECT_EQ(a.json["until_settled"]["checks"].size(), 6u);  // 30, 40, ..., 80
-  EXPECT_EQ(a.json["steps_requested"], 40);
+  EXPECT_EQ((*a.record.until_settled)["ended_by"], "cap");
+  EXPECT_EQ((*a.record.until_settled)["checks"].size(), 6u);  // 30, 40, ..., 80
+  EXPECT_EQ(a.record.steps_requested, 40);
   // Stopped at step 60, past its steps (checkpointed there, as a signal does): resumed, it
   // replays its checks from the trajectory and ends where the uninterrupted run did.
   o.out = root / "resumed";
@@ -246,9 +246,9 @@ TEST(UntilSettled, ARealRunPastItsStepsResumesToTheSameEnd) {
   o.resume = true;
   const auto b2 = run::run_scene(s, o);
   ASSERT_EQ(b2.status, run::RunStatus::done) << b2.message;
-  EXPECT_EQ(b2.json["resumed_from"], 60);
+  EXPECT_EQ(b2.record.resumed_from, 60);
   EXPECT_EQ(b2.steps, a.steps);
-  EXPECT_EQ(b2.json["until_settled"]["checks"], a.json["until_settled"]["checks"]);
+  EXPECT_EQ((*b2.record.until_settled)["checks"], (*a.record.until_settled)["checks"]);
   const auto ta = io::Trajectory::read(root / "straight" / "trajectory.h5");
   const auto tb = io::Trajectory::read(o.out / "trajectory.h5");
   ASSERT_EQ(ta.bodies()[1].size(), tb.bodies()[1].size());
@@ -267,7 +267,7 @@ TEST(UntilSettled, ARealRunAllowedToEndEarlyOnlyChecksEarlier) {
   o.out = root / "early";
   const auto a = run::run_scene(s, o);
   ASSERT_EQ(a.status, run::RunStatus::done) << a.message;
-  const auto& u = a.json["until_settled"];
+  const auto& u = (*a.record.until_settled);
   EXPECT_EQ(u["least_steps"], 20);
   EXPECT_EQ(u["checks"][0]["step"], 10);
   ASSERT_FALSE(u["checks"][0]["settled"].get<bool>()) << "a deq 4 run settled: pick another";

@@ -65,7 +65,7 @@ inline std::filesystem::path seeded_state(const std::string& name) {
     orch::Outcome o;
     o.kind = settler::orchestrator::AttemptEnd::done;
     o.exit_code = 0;
-    o.result = result;
+    o.result = settler::run::run_record_from_json(result);
     store.finish(j->id, o);
   }
   return state;

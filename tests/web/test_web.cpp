@@ -172,12 +172,12 @@ TEST_F(Fixture, TheResolutionCheckReachesTheApiAndTheDiagram) {
       ASSERT_TRUE(j);
       orchestrator::Outcome o;
       o.kind = orchestrator::AttemptEnd::done;
-      o.result = {
-          {"status", "done"},
-          {"pattern", 4},
-          {"contact_regime", regime},
-          {"re_measured", 50.0},
-          {"classification", {{"confidence", {{"pattern", 0.9}, {"contact_regime", 0.9}}}}}};
+      o.result = settler::run::run_record_from_json(
+          {{"status", "done"},
+           {"pattern", 4},
+           {"contact_regime", regime},
+           {"re_measured", 50.0},
+           {"classification", {{"confidence", {{"pattern", 0.9}, {"contact_regime", 0.9}}}}}});
       store.finish(j->id, o);
     }
   }

@@ -1,0 +1,266 @@
+// result.json to and from its type (see run_record.hpp): every key of the record is spelled here.
+#include "run/run_record.hpp"
+
+#include <fstream>
+#include <set>
+
+#include "common/field_error.hpp"
+#include "io/atomic_file.hpp"
+#include "io/run_directory.hpp"
+
+namespace settler::run {
+
+using nlohmann::json;
+
+namespace {
+
+// Takes the record's keys out of a copy of the document one by one, checking each one's type,
+// so that what is left at the end is what this build does not know.
+class KeyReader {
+ public:
+  explicit KeyReader(const json& j) : rest_(j) {
+    if (!j.is_object()) throw FieldError("", "a run record is a JSON object");
+  }
+
+  std::optional<json> any(const char* key) {
+    const auto it = rest_.find(key);
+    if (it == rest_.end()) return std::nullopt;
+    json v = std::move(*it);
+    rest_.erase(it);
+    return v;
+  }
+  // A value of the given kind; null reads as absent where `null_is_absent`.
+  template <class T>
+  std::optional<T> typed(const char* key, bool null_is_absent = false) {
+    auto v = any(key);
+    if (!v || (null_is_absent && v->is_null())) return std::nullopt;
+    if constexpr (std::is_same_v<T, std::string>) {
+      if (!v->is_string()) throw FieldError(key, "expected a string");
+    } else if constexpr (std::is_same_v<T, bool>) {
+      if (!v->is_boolean()) throw FieldError(key, "expected true or false");
+    } else if constexpr (std::is_integral_v<T>) {
+      if (!v->is_number_integer()) throw FieldError(key, "expected an integer");
+    } else {
+      if (!v->is_number()) throw FieldError(key, "expected a number");
+    }
+    return v->get<T>();
+  }
+  std::optional<body::Vec3> vector(const char* key) {
+    auto v = any(key);
+    if (!v) return std::nullopt;
+    if (!v->is_array() || v->size() != 3 || !(*v)[0].is_number() || !(*v)[1].is_number() ||
+        !(*v)[2].is_number())
+      throw FieldError(key, "expected three numbers");
+    return body::Vec3((*v)[0].get<double>(), (*v)[1].get<double>(), (*v)[2].get<double>());
+  }
+  json rest() && { return std::move(rest_); }
+
+ private:
+  json rest_;
+};
+
+template <class T>
+void put(json& j, const char* key, const std::optional<T>& v) {
+  if (v) j[key] = *v;
+}
+void put(json& j, const char* key, const std::optional<body::Vec3>& v) {
+  if (v) j[key] = {v->x(), v->y(), v->z()};
+}
+template <class T>
+json or_null(const std::optional<T>& v) {
+  return v ? json(*v) : json(nullptr);
+}
+
+// The classification's confidence for one label (null where it has none).
+std::optional<double> confidence_of(const json& classification, const char* label) {
+  const auto c = classification.find("confidence");
+  if (c == classification.end() || !c->is_object()) return std::nullopt;
+  const auto v = c->find(label);
+  return v != c->end() && v->is_number() ? std::optional<double>(v->get<double>()) : std::nullopt;
+}
+
+// A label no table knows (another build's) reads as not decided.
+analysis::Pattern lenient_pattern(const json& v) {
+  try {
+    return analysis::pattern_from_json(v);
+  } catch (const std::invalid_argument&) {
+    return {};
+  }
+}
+analysis::ContactLabel lenient_contact(const json& v) {
+  try {
+    return analysis::contact_from_json(v);
+  } catch (const std::invalid_argument&) {
+    return std::nullopt;
+  }
+}
+
+CodeVersion code_from_json(const json& j) {
+  if (!j.is_object()) throw FieldError("code", "expected an object");
+  CodeVersion c;
+  for (auto [key, field] : {std::pair{"version", &c.version}, std::pair{"commit", &c.commit},
+                            std::pair{"simd_target", &c.simd_target}}) {
+    const auto v = j.find(key);
+    if (v == j.end()) continue;
+    if (!v->is_string()) throw FieldError(std::string("code.") + key, "expected a string");
+    *field = v->get<std::string>();
+  }
+  return c;
+}
+
+json code_to_json(const CodeVersion& c) {
+  json j = json::object();
+  if (!c.version.empty()) j["version"] = c.version;
+  if (!c.commit.empty()) j["commit"] = c.commit;
+  if (!c.simd_target.empty()) j["simd_target"] = c.simd_target;
+  return j;
+}
+
+}  // namespace
+
+RunLabels RunLabels::of_classification(json c) {
+  RunLabels l;
+  if (!c.is_object()) c = json::object();
+  l.pattern = lenient_pattern(c.value("pattern", json()));
+  l.contact = lenient_contact(c.value("contact_regime", json()));
+  if (c.contains("pattern_name") && c["pattern_name"].is_string())
+    l.pattern_name = c["pattern_name"].get<std::string>();
+  if (c.contains("features")) l.features = c["features"];
+  c.erase("features");
+  l.classification = std::move(c);
+  return l;
+}
+
+RunLabels RunLabels::undecided(const std::string& reason) {
+  RunLabels l;
+  l.classification = {{"reason", reason}};
+  return l;
+}
+
+int RunLabels::classifier_version() const {
+  const auto v = classification.find("classifier_version");
+  return v != classification.end() && v->is_number_integer() ? v->get<int>() : 0;
+}
+
+std::optional<double> RunLabels::pattern_confidence() const {
+  return confidence_of(classification, "pattern");
+}
+
+std::optional<double> RunLabels::contact_confidence() const {
+  return confidence_of(classification, "contact_regime");
+}
+
+json RunRecord::all_checkpoint_rejections() const {
+  if (checkpoints_rejected && checkpoints_rejected->is_array()) return *checkpoints_rejected;
+  if (checkpoint_rejected && checkpoint_rejected->is_object())
+    return json::array({*checkpoint_rejected});
+  return json::array();
+}
+
+json to_json(const RunRecord& r) {
+  json j = r.other;
+  j["status"] = name_of(r.status);
+  j["message"] = r.message;
+  put(j, "scene", r.scene);
+  put(j, "scene_hash", r.scene_hash);
+  if (r.code) j["code"] = code_to_json(*r.code);
+  put(j, "parameters", r.parameters);
+  put(j, "steps", r.steps);
+  put(j, "steps_requested", r.steps_requested);
+  put(j, "until_settled", r.until_settled);
+  put(j, "cells", r.cells);
+  put(j, "seconds", r.seconds);
+  put(j, "mlups", r.mlups);
+  j["resumed_from"] = or_null(r.resumed_from);
+  put(j, "checkpoint_rejected", r.checkpoint_rejected);
+  put(j, "checkpoints_rejected", r.checkpoints_rejected);
+  put(j, "effects", r.effects);
+  put(j, "precision", r.precision);
+  put(j, "mass_drift", r.mass_drift);
+  put(j, "stability", r.stability);
+  put(j, "diverged_at", r.diverged_at);
+  j["re_measured"] = or_null(r.re_measured);
+  put(j, "re_method", r.re_method);
+  j["settling_speed"] = or_null(r.settling_speed);
+  put(j, "gravity_used", r.gravity_used);
+  put(j, "gravity_window_mean", r.gravity_window_mean);
+  put(j, "si_frame", r.si_frame);
+  put(j, "si", r.si);
+  put(j, "flow", r.flow);
+  if (r.reynolds) {
+    put(j, "re_target", r.reynolds->target);
+    put(j, "re_tolerance", r.reynolds->tolerance);
+    j["re_on_target"] = or_null(r.reynolds->on_target);
+  }
+  j["pattern"] = analysis::to_json(r.labels.pattern);
+  j["contact_regime"] = analysis::to_json(r.labels.contact);
+  put(j, "pattern_name", r.labels.pattern_name);
+  put(j, "features", r.labels.features);
+  if (!r.labels.classification.empty()) j["classification"] = r.labels.classification;
+  return j;
+}
+
+RunRecord run_record_from_json(const json& j) {
+  KeyReader k(j);
+  RunRecord r;
+  const auto status = k.typed<std::string>("status");
+  if (!status) throw FieldError("status", "missing: a run record says how its run ended");
+  r.status = enum_from_name<RunStatus>(*status, "status");
+  r.message = k.typed<std::string>("message").value_or("");
+  r.scene = k.typed<std::string>("scene");
+  r.scene_hash = k.typed<std::string>("scene_hash");
+  r.precision = k.typed<std::string>("precision");
+  if (auto c = k.any("code")) r.code = code_from_json(*c);
+  r.parameters = k.any("parameters");
+  r.steps = k.typed<std::int64_t>("steps");
+  r.steps_requested = k.typed<std::int64_t>("steps_requested");
+  r.cells = k.typed<std::int64_t>("cells");
+  r.resumed_from = k.typed<std::int64_t>("resumed_from", true);
+  r.seconds = k.typed<double>("seconds");
+  r.mlups = k.typed<double>("mlups");
+  r.mass_drift = k.typed<double>("mass_drift");
+  r.re_measured = k.typed<double>("re_measured", true);
+  r.settling_speed = k.typed<double>("settling_speed", true);
+  r.re_method = k.typed<std::string>("re_method");
+  r.gravity_used = k.vector("gravity_used");
+  r.gravity_window_mean = k.vector("gravity_window_mean");
+  const bool aimed = j.contains("re_target") || j.contains("re_on_target");
+  ReynoldsTarget t{k.typed<double>("re_target"), k.typed<double>("re_tolerance"),
+                   k.typed<bool>("re_on_target", true)};
+  if (aimed) r.reynolds = t;
+  r.until_settled = k.any("until_settled");
+  r.checkpoint_rejected = k.any("checkpoint_rejected");
+  r.checkpoints_rejected = k.any("checkpoints_rejected");
+  r.effects = k.any("effects");
+  r.stability = k.any("stability");
+  r.diverged_at = k.any("diverged_at");
+  r.si_frame = k.any("si_frame");
+  r.si = k.any("si");
+  r.flow = k.any("flow");
+  r.labels.pattern = lenient_pattern(k.any("pattern").value_or(json()));
+  r.labels.contact = lenient_contact(k.any("contact_regime").value_or(json()));
+  r.labels.pattern_name = k.typed<std::string>("pattern_name");
+  r.labels.features = k.any("features");
+  r.labels.classification = k.any("classification").value_or(json::object());
+  if (!r.labels.classification.is_object())
+    throw FieldError("classification", "expected an object");
+  r.other = std::move(k).rest();
+  return r;
+}
+
+std::optional<RunRecord> read_run_record(const std::filesystem::path& dir) {
+  const auto path = io::RunDirectory{dir}.result();
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
+  try {
+    return run_record_from_json(json::parse(in));
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(path.string() + ": " + e.what());
+  }
+}
+
+void write_run_record(const std::filesystem::path& dir, const RunRecord& r) {
+  io::write_atomically(io::RunDirectory{dir}.result(), to_json(r).dump(2) + "\n");
+}
+
+}  // namespace settler::run
