@@ -2,10 +2,15 @@
 // is stopped and recorded as diverged with the step and the effect; files are always complete.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <set>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "common/build_info.hpp"
 #include "io/field_output.hpp"
@@ -125,8 +130,8 @@ TEST(Run, SmallSceneRunsToItsResults) {
   EXPECT_NE(j["classification"]["reason"].get<std::string>().find("too short"), std::string::npos)
       << j["classification"];
   EXPECT_TRUE(j["features"]["bodies"].is_array());
-  // The record is the file, typed (run/run_record.hpp), and its keys are those the writer before
-  // the type wrote (a record of b1a88f4's build, tests/run/data).
+  // The record is the file, typed (run/run_record.hpp), and it has every key the writer before
+  // the type wrote (a record of b1a88f4's build, tests/run/data): none of them is lost.
   EXPECT_EQ(run::to_json(r.record), j);
   EXPECT_EQ(run::read_run_record(dir), r.record);
   std::set<std::string> keys, keys_before;
@@ -134,7 +139,11 @@ TEST(Run, SmallSceneRunsToItsResults) {
   const auto before =
       read_json(fs::path(SETTLER_SOURCE_DIR) / "tests/run/data/result-by-b1a88f4.json");
   for (const auto& [k, v] : before.items()) keys_before.insert(k);
-  EXPECT_EQ(keys, keys_before);
+  std::vector<std::string> lost;
+  std::set_difference(keys_before.begin(), keys_before.end(), keys.begin(), keys.end(),
+                      std::back_inserter(lost));
+  EXPECT_TRUE(lost.empty()) << fmt::format("{}", fmt::join(lost, ", "));
+  EXPECT_EQ(keys.size(), keys_before.size());  // and none added: a new key updates this count
   // The scene as run is kept, and reads back.
   EXPECT_NO_THROW(scene::scene_from_json(read_json(dir / "scene.json")));
   for (const auto& entry : fs::directory_iterator(dir))
