@@ -24,6 +24,7 @@
 #include "body/drag_correlation.hpp"
 #include "paper_setup.hpp"
 
+#include "scene/refinement.hpp"
 #include "scene/simulation.hpp"
 #include "scene/two_disk.hpp"
 
@@ -43,13 +44,16 @@ struct Options {
   std::string precision = "float";
   std::string refill = "neighbour";
   double bulk_rate = scene::Fidelity{}.bulk_rate;
+  // A fine box that follows the disk (fidelity.refinement): --deq is then the d_eq at the disk.
+  int refine_levels = 1;
+  double refine_margin = scene::Refinement{}.margin;
 };
 
 template <class T>
 int run(Options o) {
   auto& [deq, nu, g, ar, theta0, rho, re, u, average, steps, every, relaxation, tank_bottom,
          double_precision, no_average, conventional, cover, collision, interpolation, precision,
-         refill, bulk_rate] = o;
+         refill, bulk_rate, refine_levels, refine_margin] = o;
   (void)double_precision;
   try {
     const double dc = deq * std::cbrt(2.0 / (3.0 * ar)), lc = ar * dc;
@@ -82,6 +86,9 @@ int run(Options o) {
     f.refill = enum_from_name<coupling::Refill>(refill, "refill");
     f.bulk_rate = bulk_rate;
     f.force_averaging = !no_average;
+    f.refinement.levels = refine_levels;
+    f.refinement.margin = refine_margin;
+    f.refinement.wake = 2 * refine_margin;  // as the two-disk builder's --refine-margin
     scene::Simulation<T> sim(sc);
     auto& fluid = sim.fluid();
     const auto& cfg = fluid.config();
@@ -126,8 +133,10 @@ int run(Options o) {
     }
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // Every level's cell updates (a refined run's coarse level steps once per two fine steps).
+    const double updates = scene::cell_updates_per_step(sc);
     std::printf("\n%d steps in %.0f s (%.0f MLUPS including the coupling)\n", steps, secs,
-                double(steps) * double(cfg.shape.cells()) / secs * 1e-6);
+                double(steps) * updates / secs * 1e-6);
     // Terminal state: the weight is the mean drag once the fall is steady or periodic.
     const double ut = sum_uy / n_avg;
     const double spread = std::sqrt(std::max(0.0, sum_uy2 / n_avg - ut * ut)) / ut;
@@ -157,11 +166,11 @@ int run(Options o) {
         "\"u_t\": %.6f, \"spread\": %.5f, \"nu\": %.6f, \"g\": %.6e, \"deq\": %g, "
         "\"tank_bottom\": %s, \"steps\": %d, \"cells\": %lld, \"seconds\": %.2f, "
         "\"collision\": \"%s\", \"interpolation\": \"%s\", \"precision\": \"%s\", "
-        "\"refill\": \"%s\", \"bulk_rate\": %g}\n",
+        "\"refill\": \"%s\", \"bulk_rate\": %g, \"refine_levels\": %d}\n",
         re, re_measured, cd, cd_clift, cd_cycles, cd_sem, cyc.cycles, cyc.period,
         cyc.mean * dc / nu, ut, spread, nu, g, deq, tank_bottom ? "true" : "false", steps,
-        (long long)cfg.shape.cells(), secs, collision.c_str(), interpolation.c_str(),
-        precision.c_str(), refill.c_str(), bulk_rate);
+        (long long)updates, secs, collision.c_str(), interpolation.c_str(), precision.c_str(),
+        refill.c_str(), bulk_rate, refine_levels);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "settler-settle-disk: %s\n", e.what());
     return 2;
@@ -176,7 +185,7 @@ int main(int argc, char** argv) {
   Options o;
   auto& [deq, nu, g, ar, theta0, rho, re, u, average, steps, every, relaxation, tank_bottom,
          double_precision, no_average, conventional, cover, collision, interpolation, precision,
-         refill, bulk_rate] = o;
+         refill, bulk_rate, refine_levels, refine_margin] = o;
   app.add_option("--deq", deq, "Equivalent diameter in cells")->capture_default_str();
   app.add_option("--nu", nu, "Kinematic viscosity, lattice units")->capture_default_str();
   app.add_option("--g", g, "Gravity, lattice units")->capture_default_str();
@@ -215,6 +224,15 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--bulk-rate", bulk_rate, "MRT's s_e and rr's trace rate (the bulk viscosity)")
       ->check(CLI::Range(0.05, 1.95))
+      ->capture_default_str();
+  app.add_option("--refine-levels", refine_levels,
+                 "Lattice levels: 2 puts a box at --deq around the disk, following it, in a "
+                 "lattice of half that resolution")
+      ->check(CLI::Range(1, 2))
+      ->capture_default_str();
+  app.add_option("--refine-margin", refine_margin,
+                 "The box's fluid around the disk, in d_eq (twice that behind it)")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   if (double_precision) o.precision = "double";
