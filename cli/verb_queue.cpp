@@ -384,11 +384,15 @@ void add_reclassify(CLI::App& app) {
             fmt::format("job {} (I* {}, Re {}): {} -> {}", r.job, r.istar, r.re, before, after));
       changes.push_back({r.job, std::move(labels)});
     }
-    store->relabel(changes);
+    const auto kept = store->relabel(changes);
+    for (const auto job : kept)
+      std::fprintf(stderr, "job %lld: left as it is: its stored record cannot be read\n",
+                   static_cast<long long>(job));
+    unreadable += int(kept.size());
     std::printf(
         "reclassified %zu of %d result(s) with classifier version %d%s: %zu label(s) "
         "moved\n",
-        changes.size(), considered, analysis::kClassifierVersion,
+        changes.size() - kept.size(), considered, analysis::kClassifierVersion,
         unreadable ? fmt::format(" ({} left as they were: no readable run)", unreadable).c_str()
                    : "",
         moved.size());

@@ -69,11 +69,12 @@ int local_minute() {
   return tm.tm_hour * 60 + tm.tm_min;
 }
 
-// The record a worker left in `dir`, if it left a readable one.
-std::optional<run::RunRecord> record_in(const fs::path& dir) {
+// The record a worker left in `dir`, if it left a readable one; why not, into `why`.
+std::optional<run::RunRecord> record_in(const fs::path& dir, std::string& why) {
   try {
     return run::read_run_record(dir);
-  } catch (const std::invalid_argument&) {
+  } catch (const std::invalid_argument& e) {
+    why = e.what();
     return std::nullopt;
   }
 }
@@ -213,7 +214,9 @@ void Daemon::recover() {
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
       if (process_alive(*j.pid)) ::kill(pid_t(*j.pid), SIGKILL);
     }
-    const auto r = record_in(dir);
+    std::string unreadable;
+    const auto r = record_in(dir, unreadable);
+    if (!unreadable.empty()) log(fmt::format("job {}: {}", j.id, unreadable));
     const auto status = r ? std::optional(r->status) : std::nullopt;
     Outcome o;
     if (status == run::RunStatus::done || status == run::RunStatus::diverged) {
@@ -283,13 +286,8 @@ void Daemon::ingest(const Exit& e) {
   const auto j = store_->job(e.job);
   if (!j) return;
   const fs::path dir = job_directory(o_.state, j->key);
-  std::optional<run::RunRecord> r;
   std::string unreadable;  // why the worker's record cannot be read
-  try {
-    r = run::read_run_record(dir);
-  } catch (const std::invalid_argument& e) {
-    unreadable = e.what();
-  }
+  const auto r = record_in(dir, unreadable);
   Outcome o;
   o.exit_code = e.exit_code;
   o.signal = e.signal;
@@ -309,10 +307,10 @@ void Daemon::ingest(const Exit& e) {
     o.message = "drained: checkpointed and stopped";
   } else {
     o.kind = AttemptEnd::failed;
-    o.message = unreadable.empty() ? fmt::format("exit {}: {}", e.exit_code,
-                                                 log_tail(dir / "log.txt", log_start_[e.job]))
-                                   : fmt::format("exit {}: the worker's record is unreadable: {}",
-                                                 e.exit_code, unreadable);
+    o.message = fmt::format(
+        "exit {}: {}{}", e.exit_code,
+        unreadable.empty() ? "" : "the worker's record is unreadable (" + unreadable + "); ",
+        log_tail(dir / "log.txt", log_start_[e.job]));
     // A resume that failed may have met a damaged checkpoint: the retry starts afresh.
     if (resumed_[e.job] && fs::exists(io::RunDirectory{dir}.checkpoint()))
       fs::rename(io::RunDirectory{dir}.checkpoint(), io::RunDirectory{dir}.refused_checkpoint());

@@ -533,11 +533,15 @@ std::vector<ResultRow> Store::result_rows(const std::string& campaign, std::int6
   return out;
 }
 
-void Store::relabel(const std::vector<Relabel>& changes) {
+std::vector<std::int64_t> Store::relabel(const std::vector<Relabel>& changes) {
   Transaction t(db_);
+  std::vector<std::int64_t> unreadable;
   for (const auto& x : changes) {
     auto r = result_document(x.job);
-    if (!r) continue;
+    if (!r) {
+      unreadable.push_back(x.job);
+      continue;
+    }
     r->labels = x.labels;
     const StoredLabels l = stored_labels(r->labels);
     Statement up(db_,
@@ -549,6 +553,7 @@ void Store::relabel(const std::vector<Relabel>& changes) {
     up.run();
   }
   t.commit();
+  return unreadable;
 }
 
 }  // namespace settler::orchestrator

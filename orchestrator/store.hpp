@@ -115,7 +115,8 @@ class Store {
     std::int64_t job;
     run::RunLabels labels;
   };
-  void relabel(const std::vector<Relabel>& changes);
+  // Returns the jobs left as they were: their stored record cannot be read.
+  std::vector<std::int64_t> relabel(const std::vector<Relabel>& changes);
   // Mean wall seconds of the stored results and how many there are (for ETAs): a result's cell
   // updates over its speed where it has both, so a resumed run counts whole, else its seconds.
   std::pair<double, int> mean_seconds();

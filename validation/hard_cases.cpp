@@ -170,7 +170,7 @@ HardCaseOutcome run_hard_case(const HardCase& c, double deq, std::int64_t steps,
   fs::remove_all(out);
   fs::create_directories(out);
   const auto r = run::run_scene(s, ro);
-  o.result = run::to_json(r.record);
+  o.result = r.record;
   o.seconds = r.record.seconds.value_or(0.0);
   o.outcome = r.status == run::RunStatus::done ? "bounded" : name_of(r.status);
   o.message = r.message;
@@ -196,7 +196,7 @@ std::string hard_case_header() {
 std::string hard_case_row(const HardCaseOutcome& o) {
   if (o.outcome == "refused")
     return fmt::format("| {} | {:g} | - | refused: {} | | | | | | | |\n", o.name, o.deq, o.message);
-  const auto& st = o.result.value("stability", json::object());
+  const json st = o.result && o.result->stability ? *o.result->stability : json::object();
   auto g = [&](const char* k) {
     return st.contains(k) && st[k].is_number() ? fmt::format("{:.3g}", st[k].get<double>())
                                                : std::string("-");
@@ -207,9 +207,9 @@ std::string hard_case_row(const HardCaseOutcome& o) {
   const std::string gap =
       o.contacts > 0 ? fmt::format("{}, {:.3f}", o.contacts, o.min_gap) : std::string("0");
   return fmt::format("| {} | {:g} | {} | {} | {} | {} | {} | {} | {} | {} | {:.0f} |\n", o.name,
-                     o.deq, o.result.value("steps", 0), what, g("mass_drift_per_cell"),
-                     g("max_fluid_speed"), g("max_body_speed"), g("max_fluid_kinetic_energy"),
-                     g("max_body_kinetic_energy"), gap, o.seconds);
+                     o.deq, o.result ? o.result->steps.value_or(0) : 0, what,
+                     g("mass_drift_per_cell"), g("max_fluid_speed"), g("max_body_speed"),
+                     g("max_fluid_kinetic_energy"), g("max_body_kinetic_energy"), gap, o.seconds);
 }
 
 }  // namespace settler::validation

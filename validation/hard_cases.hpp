@@ -14,6 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "run/run_record.hpp"
+
 #include "scene/scene.hpp"
 
 namespace settler::validation {
@@ -33,8 +35,8 @@ struct HardCaseOutcome {
   std::string outcome;  // refused | bounded | diverged | failed
   std::string message;  // the refusal, the divergence or the failure
   std::vector<std::string> warnings;
-  nlohmann::json result;           // result.json of the run (null when refused)
-  bool stored_non_finite = false;  // a NaN or inf in result.json or observables.csv
+  std::optional<run::RunRecord> result;  // result.json of the run (none when refused)
+  bool stored_non_finite = false;        // a NaN or inf in result.json or observables.csv
   double seconds = 0;
   int contacts = 0;      // interaction episodes (pairs and walls) logged
   double min_gap = 1e9;  // the smallest gap in any of them, cells

@@ -29,11 +29,17 @@ class KeyReader {
     rest_.erase(it);
     return v;
   }
-  // A value of the given kind; null reads as absent where `null_is_absent`.
+  // A value of the given kind. Null reads as absent: a key that is always written (null where
+  // there is none) where `always_written`; else it is left among the unknown keys, so that it is
+  // written back as it was (a number that was not finite is written null).
   template <class T>
-  std::optional<T> typed(const char* key, bool null_is_absent = false) {
+  std::optional<T> typed(const char* key, bool always_written = false) {
     auto v = any(key);
-    if (!v || (null_is_absent && v->is_null())) return std::nullopt;
+    if (!v) return std::nullopt;
+    if (v->is_null()) {
+      if (!always_written) rest_[key] = nullptr;
+      return std::nullopt;
+    }
     if constexpr (std::is_same_v<T, std::string>) {
       if (!v->is_string()) throw FieldError(key, "expected a string");
     } else if constexpr (std::is_same_v<T, bool>) {
@@ -48,9 +54,13 @@ class KeyReader {
   std::optional<body::Vec3> vector(const char* key) {
     auto v = any(key);
     if (!v) return std::nullopt;
-    if (!v->is_array() || v->size() != 3 || !(*v)[0].is_number() || !(*v)[1].is_number() ||
-        !(*v)[2].is_number())
-      throw FieldError(key, "expected three numbers");
+    if (!v->is_array() || v->size() != 3) throw FieldError(key, "expected three numbers");
+    for (const auto& x : *v)
+      if (!x.is_number() && !x.is_null()) throw FieldError(key, "expected three numbers");
+    if (!(*v)[0].is_number() || !(*v)[1].is_number() || !(*v)[2].is_number()) {
+      rest_[key] = std::move(*v);  // a vector that was not finite: kept as written
+      return std::nullopt;
+    }
     return body::Vec3((*v)[0].get<double>(), (*v)[1].get<double>(), (*v)[2].get<double>());
   }
   json rest() && { return std::move(rest_); }
@@ -98,21 +108,23 @@ analysis::ContactLabel lenient_contact(const json& v) {
 CodeVersion code_from_json(const json& j) {
   if (!j.is_object()) throw FieldError("code", "expected an object");
   CodeVersion c;
+  c.other = j;
   for (auto [key, field] : {std::pair{"version", &c.version}, std::pair{"commit", &c.commit},
                             std::pair{"simd_target", &c.simd_target}}) {
     const auto v = j.find(key);
     if (v == j.end()) continue;
     if (!v->is_string()) throw FieldError(std::string("code.") + key, "expected a string");
     *field = v->get<std::string>();
+    c.other.erase(key);
   }
   return c;
 }
 
 json code_to_json(const CodeVersion& c) {
-  json j = json::object();
-  if (!c.version.empty()) j["version"] = c.version;
-  if (!c.commit.empty()) j["commit"] = c.commit;
-  if (!c.simd_target.empty()) j["simd_target"] = c.simd_target;
+  json j = c.other.is_object() ? c.other : json::object();
+  put(j, "version", c.version);
+  put(j, "commit", c.commit);
+  put(j, "simd_target", c.simd_target);
   return j;
 }
 
@@ -192,8 +204,10 @@ json to_json(const RunRecord& r) {
     put(j, "re_tolerance", r.reynolds->tolerance);
     j["re_on_target"] = or_null(r.reynolds->on_target);
   }
-  j["pattern"] = analysis::to_json(r.labels.pattern);
-  j["contact_regime"] = analysis::to_json(r.labels.contact);
+  if (r.labels.written) {
+    j["pattern"] = r.labels.pattern_as_written.value_or(analysis::to_json(r.labels.pattern));
+    j["contact_regime"] = r.labels.contact_as_written.value_or(analysis::to_json(r.labels.contact));
+  }
   put(j, "pattern_name", r.labels.pattern_name);
   put(j, "features", r.labels.features);
   if (!r.labels.classification.empty()) j["classification"] = r.labels.classification;
@@ -224,7 +238,8 @@ RunRecord run_record_from_json(const json& j) {
   r.re_method = k.typed<std::string>("re_method");
   r.gravity_used = k.vector("gravity_used");
   r.gravity_window_mean = k.vector("gravity_window_mean");
-  const bool aimed = j.contains("re_target") || j.contains("re_on_target");
+  const bool aimed =
+      j.contains("re_target") || j.contains("re_tolerance") || j.contains("re_on_target");
   ReynoldsTarget t{k.typed<double>("re_target"), k.typed<double>("re_tolerance"),
                    k.typed<bool>("re_on_target", true)};
   if (aimed) r.reynolds = t;
@@ -237,8 +252,17 @@ RunRecord run_record_from_json(const json& j) {
   r.si_frame = k.any("si_frame");
   r.si = k.any("si");
   r.flow = k.any("flow");
-  r.labels.pattern = lenient_pattern(k.any("pattern").value_or(json()));
-  r.labels.contact = lenient_contact(k.any("contact_regime").value_or(json()));
+  const auto pattern = k.any("pattern"), contact = k.any("contact_regime");
+  r.labels.written = pattern || contact;
+  r.labels.pattern = lenient_pattern(pattern.value_or(json()));
+  r.labels.contact = lenient_contact(contact.value_or(json()));
+  // A label no table knows is kept as written (until new labels replace it).
+  if (pattern && !pattern->is_null() && !r.labels.pattern.classified() &&
+      analysis::to_json(r.labels.pattern) != *pattern)
+    r.labels.pattern_as_written = pattern;
+  if (contact && !contact->is_null() && !r.labels.contact &&
+      analysis::to_json(r.labels.contact) != *contact)
+    r.labels.contact_as_written = contact;
   r.labels.pattern_name = k.typed<std::string>("pattern_name");
   r.labels.features = k.any("features");
   r.labels.classification = k.any("classification").value_or(json::object());

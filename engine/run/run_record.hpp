@@ -4,11 +4,12 @@
 //
 // Records of older builds and hand-made ones may lack any key but "status": a field they lack
 // stays absent (std::nullopt) and is not written back, so a record read and written again is
-// the document it was. Three values this build always writes, as null where there is none
-// (resumed_from, re_measured, settling_speed), read null and absent alike. Keys this build does
-// not know (a newer build's) are kept as read. A key of the wrong type is refused
+// the document it was. Four keys this build always writes read absent as "" or null and are
+// written so: message, and resumed_from, re_measured and settling_speed (null where there is
+// none). A number that was not finite is written null and kept so. Keys this build does not
+// know (a newer build's) are kept as read. A key of the wrong type is refused
 // (std::invalid_argument naming it); a label no table knows reads as not decided, so that one
-// record never makes a results table unreadable.
+// record never makes a results table unreadable, and is written back as it was.
 #pragma once
 
 #include <cstdint>
@@ -26,7 +27,8 @@ namespace settler::run {
 
 // The build behind a run (common/build_info.hpp): an exported row names the code behind it.
 struct CodeVersion {
-  std::string version, commit, simd_target;  // each written where known
+  std::optional<std::string> version, commit, simd_target;
+  nlohmann::json other = nlohmann::json::object();  // keys a newer build added, as read
   friend bool operator==(const CodeVersion&, const CodeVersion&) = default;
 };
 
@@ -47,6 +49,10 @@ struct RunLabels {
   // The classifier's output but the features: the labels again, reason, decisions, confidence,
   // classifier_version.
   nlohmann::json classification = nlohmann::json::object();
+  // A label no table knows (another build's), kept as it was written; and whether the record
+  // has labels at all (a hand-made one may not).
+  std::optional<nlohmann::json> pattern_as_written, contact_as_written;
+  bool written = true;
 
   // From what the classifier returns (analysis/classifier.hpp, run/classify_run.hpp).
   static RunLabels of_classification(nlohmann::json c);

@@ -144,6 +144,22 @@ TEST(ResultRows, AResultWithAnUnknownLabelIsStoredAsNotDecidedAndTheTableStaysRe
   EXPECT_FALSE(rows[0].pattern.classified());
   EXPECT_FALSE(rows[0].contact_regime.has_value());
   EXPECT_EQ(rows[1].pattern, Pattern::row(2));
+  // The stored record keeps the unknown label as it was written.
+  ASSERT_TRUE(store.result_document(rows[0].job));
+  EXPECT_EQ(settler::run::to_json(*store.result_document(rows[0].job))["pattern"], 42);
+  // A stored record another program broke reads as none, and new labels leave it as it is,
+  // saying so, while the other row takes them.
+  store.db_for_tests().exec("UPDATE results SET result = '{\"steps\": 1}' WHERE job_id = " +
+                            std::to_string(rows[0].job));
+  EXPECT_FALSE(store.result_document(rows[0].job));
+  const auto labels = settler::run::RunLabels::of_classification(
+      {{"pattern", 5}, {"contact_regime", "none"}, {"classifier_version", 7}});
+  EXPECT_EQ(store.relabel({{rows[0].job, labels}, {rows[1].job, labels}}),
+            std::vector<std::int64_t>{rows[0].job});
+  rows = store.results();
+  EXPECT_FALSE(rows[0].pattern.classified());
+  EXPECT_EQ(rows[1].pattern, Pattern::row(5));
+  EXPECT_EQ(rows[1].classifier_version, 7);
   fs::remove_all(dir);
 }
 

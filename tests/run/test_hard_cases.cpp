@@ -164,6 +164,11 @@ TEST(HardCases, ADivergingRunStopsWithinTwentyStepsOfTheOnsetAndStoresNothingNon
             (*onset.record.diverged_at)["step"].get<std::int64_t>());
   EXPECT_LE(at["step"].get<std::int64_t>(),
             (*onset.record.diverged_at)["step"].get<std::int64_t>() + 20);
+  // The record reads back as the daemon reads it (a value that was not finite is stored null).
+  std::optional<run::RunRecord> back;
+  ASSERT_NO_THROW(back = run::read_run_record(o.out));
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->status, run::RunStatus::diverged);
   EXPECT_FALSE(at["part"].get<std::string>().empty());
   EXPECT_FALSE(at["quantity"].get<std::string>().empty());
   EXPECT_NE(r.message.find(fmt::format("step {}", at["step"].get<std::int64_t>())),
@@ -194,7 +199,8 @@ TEST(HardCases, CoarseCasesAreRefusedNamingTheKnobOrStayBounded) {
       continue;
     }
     ASSERT_EQ(o.outcome, "bounded");
-    const auto& st = o.result["stability"];
+    ASSERT_TRUE(o.result && o.result->stability) << o.name;
+    const auto& st = *o.result->stability;
     EXPECT_LT(st["max_fluid_speed"].get<double>(), 0.35);
     EXPECT_LT(std::abs(st["mass_drift_per_cell"].get<double>()), 1e-3);
     EXPECT_TRUE(std::isfinite(st["max_body_kinetic_energy"].get<double>()));
@@ -220,7 +226,7 @@ TEST(HardCases, DisksThrownTogetherLoseEnergyAndADiskThrownOntoAWallStaysInside)
   ASSERT_EQ(o.outcome, "bounded") << o.message;
   EXPECT_GT(o.contacts, 0) << "they never met";
   // No gravity: the bodies can only lose the energy they were thrown with.
-  EXPECT_LE(o.result["stability"]["max_body_kinetic_energy"].get<double>(), thrown);
+  EXPECT_LE((*o.result->stability)["max_body_kinetic_energy"].get<double>(), thrown);
   const auto w = validation::run_hard_case(find(all, "onto-wall"), 4, 1500, scratch("wall"));
   ASSERT_EQ(w.outcome, "bounded") << w.message;
   EXPECT_GT(w.contacts, 0) << "it never reached the floor";

@@ -89,11 +89,53 @@ TEST(RunRecord, AKeyOfTheWrongTypeIsRefusedByName) {
   EXPECT_EQ(refusal({{"status", "done"}, {"re_measured", nullptr}}), "(accepted)");
 }
 
-TEST(RunRecord, ALabelNoTableKnowsReadsAsNotDecided) {
-  const auto r =
-      run::run_record_from_json({{"status", "done"}, {"pattern", 42}, {"contact_regime", "glued"}});
+TEST(RunRecord, ALabelNoTableKnowsReadsAsNotDecidedAndIsWrittenBackAsItWas) {
+  const json j = {{"status", "done"}, {"pattern", 42}, {"contact_regime", "glued"}};
+  auto r = run::run_record_from_json(j);
   EXPECT_FALSE(r.labels.pattern.classified());
   EXPECT_FALSE(r.labels.contact);
+  json back = run::to_json(r);
+  EXPECT_EQ(back["pattern"], 42);
+  EXPECT_EQ(back["contact_regime"], "glued");
+  // New labels replace it.
+  r.labels = run::RunLabels::of_classification({{"pattern", 4}, {"contact_regime", "none"}});
+  back = run::to_json(r);
+  EXPECT_EQ(back["pattern"], 4);
+  EXPECT_EQ(back["contact_regime"], "none");
+}
+
+// What a diverged run may store: a mass drift and a gravity that were not finite, written null.
+TEST(RunRecord, ValuesThatWereNotFiniteReadAsAbsentAndAreWrittenBackNull) {
+  const json j = {{"status", "diverged"},
+                  {"message", "step 9: the fluid's speed"},
+                  {"resumed_from", nullptr},
+                  {"re_measured", nullptr},
+                  {"settling_speed", nullptr},
+                  {"mass_drift", nullptr},
+                  {"seconds", nullptr},
+                  {"gravity_used", {nullptr, nullptr, nullptr}},
+                  {"gravity_window_mean", {0, nullptr, 0}}};
+  run::RunRecord r;
+  ASSERT_NO_THROW(r = run::run_record_from_json(j));
+  EXPECT_FALSE(r.mass_drift);
+  EXPECT_FALSE(r.gravity_used);
+  EXPECT_FALSE(r.label_gravity());
+  EXPECT_EQ(run::to_json(r), j);
+}
+
+// Keys that come alone, or that a newer build added inside a known one, are not lost; nor is a
+// record without labels given any.
+TEST(RunRecord, PartsOfKnownKeysAreKept) {
+  for (const json& j :
+       {json{{"status", "done"}, {"re_tolerance", 0.05}},
+        json{{"status", "done"}, {"code", {{"commit", "abc"}, {"compiler", "gcc 12"}}}},
+        json{{"status", "done"}, {"code", {{"commit", ""}}}}, json{{"status", "failed"}}}) {
+    json back = run::to_json(run::run_record_from_json(j));
+    for (const char* k : {"message", "resumed_from", "re_measured", "settling_speed"})
+      back.erase(k);
+    if (j.contains("re_tolerance")) back.erase("re_on_target");  // null with the target's block
+    EXPECT_EQ(back, j);
+  }
 }
 
 TEST(RunRecord, NewLabelsChangeTheLabelsAndNothingElse) {
