@@ -146,3 +146,9 @@ set_tests_properties(campaign_report PROPERTIES TIMEOUT 600)
 # No committed result row names a dirty or unknown build (issue 40).
 add_test(NAME committed_rows_rebuildable COMMAND /usr/bin/python3
   ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_committed_rows.py ${CMAKE_SOURCE_DIR})
+# The single disk through a refined run (bench/refined-disk-drag.sh's program): it runs and
+# reports the refined lattice (issue 36).
+add_test(NAME settle_disk_refined COMMAND settler-settle-disk --deq 16 --re 30 --steps 100
+  --every 50 --tank-bottom --refine-levels 2)
+set_tests_properties(settle_disk_refined PROPERTIES
+  PASS_REGULAR_EXPRESSION "RESULT .*\"refine_levels\": 2}" TIMEOUT 300)
