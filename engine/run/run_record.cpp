@@ -128,6 +128,56 @@ json code_to_json(const CodeVersion& c) {
   return j;
 }
 
+// The plain members, one line each: read and written through the same table, so the two
+// cannot drift apart. `always` keys are written null where there is none.
+struct StringKey {
+  const char* key;
+  std::optional<std::string> RunRecord::*member;
+};
+constexpr StringKey kStrings[] = {{"scene", &RunRecord::scene},
+                                  {"scene_hash", &RunRecord::scene_hash},
+                                  {"precision", &RunRecord::precision},
+                                  {"re_method", &RunRecord::re_method}};
+struct IntegerKey {
+  const char* key;
+  std::optional<std::int64_t> RunRecord::*member;
+  bool always;
+};
+constexpr IntegerKey kIntegers[] = {{"steps", &RunRecord::steps, false},
+                                    {"steps_requested", &RunRecord::steps_requested, false},
+                                    {"cells", &RunRecord::cells, false},
+                                    {"resumed_from", &RunRecord::resumed_from, true}};
+struct NumberKey {
+  const char* key;
+  std::optional<double> RunRecord::*member;
+  bool always;
+};
+constexpr NumberKey kNumbers[] = {{"seconds", &RunRecord::seconds, false},
+                                  {"mlups", &RunRecord::mlups, false},
+                                  {"mass_drift", &RunRecord::mass_drift, false},
+                                  {"re_measured", &RunRecord::re_measured, true},
+                                  {"settling_speed", &RunRecord::settling_speed, true}};
+struct VectorKey {
+  const char* key;
+  std::optional<body::Vec3> RunRecord::*member;
+};
+constexpr VectorKey kVectors[] = {{"gravity_used", &RunRecord::gravity_used},
+                                  {"gravity_window_mean", &RunRecord::gravity_window_mean}};
+struct ReportKey {
+  const char* key;
+  std::optional<json> RunRecord::*member;
+};
+constexpr ReportKey kReports[] = {{"parameters", &RunRecord::parameters},
+                                  {"until_settled", &RunRecord::until_settled},
+                                  {"checkpoint_rejected", &RunRecord::checkpoint_rejected},
+                                  {"checkpoints_rejected", &RunRecord::checkpoints_rejected},
+                                  {"effects", &RunRecord::effects},
+                                  {"stability", &RunRecord::stability},
+                                  {"diverged_at", &RunRecord::diverged_at},
+                                  {"si_frame", &RunRecord::si_frame},
+                                  {"si", &RunRecord::si},
+                                  {"flow", &RunRecord::flow}};
+
 }  // namespace
 
 RunLabels RunLabels::of_classification(json c) {
@@ -173,32 +223,14 @@ json to_json(const RunRecord& r) {
   json j = r.other;
   j["status"] = name_of(r.status);
   j["message"] = r.message;
-  put(j, "scene", r.scene);
-  put(j, "scene_hash", r.scene_hash);
+  for (const auto& k : kStrings) put(j, k.key, r.*k.member);
+  for (const auto& k : kIntegers)
+    if (k.always || r.*k.member) j[k.key] = or_null(r.*k.member);
+  for (const auto& k : kNumbers)
+    if (k.always || r.*k.member) j[k.key] = or_null(r.*k.member);
+  for (const auto& k : kVectors) put(j, k.key, r.*k.member);
+  for (const auto& k : kReports) put(j, k.key, r.*k.member);
   if (r.code) j["code"] = code_to_json(*r.code);
-  put(j, "parameters", r.parameters);
-  put(j, "steps", r.steps);
-  put(j, "steps_requested", r.steps_requested);
-  put(j, "until_settled", r.until_settled);
-  put(j, "cells", r.cells);
-  put(j, "seconds", r.seconds);
-  put(j, "mlups", r.mlups);
-  j["resumed_from"] = or_null(r.resumed_from);
-  put(j, "checkpoint_rejected", r.checkpoint_rejected);
-  put(j, "checkpoints_rejected", r.checkpoints_rejected);
-  put(j, "effects", r.effects);
-  put(j, "precision", r.precision);
-  put(j, "mass_drift", r.mass_drift);
-  put(j, "stability", r.stability);
-  put(j, "diverged_at", r.diverged_at);
-  j["re_measured"] = or_null(r.re_measured);
-  put(j, "re_method", r.re_method);
-  j["settling_speed"] = or_null(r.settling_speed);
-  put(j, "gravity_used", r.gravity_used);
-  put(j, "gravity_window_mean", r.gravity_window_mean);
-  put(j, "si_frame", r.si_frame);
-  put(j, "si", r.si);
-  put(j, "flow", r.flow);
   if (r.reynolds) {
     put(j, "re_target", r.reynolds->target);
     put(j, "re_tolerance", r.reynolds->tolerance);
@@ -221,37 +253,17 @@ RunRecord run_record_from_json(const json& j) {
   if (!status) throw FieldError("status", "missing: a run record says how its run ended");
   r.status = enum_from_name<RunStatus>(*status, "status");
   r.message = k.typed<std::string>("message").value_or("");
-  r.scene = k.typed<std::string>("scene");
-  r.scene_hash = k.typed<std::string>("scene_hash");
-  r.precision = k.typed<std::string>("precision");
+  for (const auto& key : kStrings) r.*key.member = k.typed<std::string>(key.key);
+  for (const auto& key : kIntegers) r.*key.member = k.typed<std::int64_t>(key.key, key.always);
+  for (const auto& key : kNumbers) r.*key.member = k.typed<double>(key.key, key.always);
+  for (const auto& key : kVectors) r.*key.member = k.vector(key.key);
+  for (const auto& key : kReports) r.*key.member = k.any(key.key);
   if (auto c = k.any("code")) r.code = code_from_json(*c);
-  r.parameters = k.any("parameters");
-  r.steps = k.typed<std::int64_t>("steps");
-  r.steps_requested = k.typed<std::int64_t>("steps_requested");
-  r.cells = k.typed<std::int64_t>("cells");
-  r.resumed_from = k.typed<std::int64_t>("resumed_from", true);
-  r.seconds = k.typed<double>("seconds");
-  r.mlups = k.typed<double>("mlups");
-  r.mass_drift = k.typed<double>("mass_drift");
-  r.re_measured = k.typed<double>("re_measured", true);
-  r.settling_speed = k.typed<double>("settling_speed", true);
-  r.re_method = k.typed<std::string>("re_method");
-  r.gravity_used = k.vector("gravity_used");
-  r.gravity_window_mean = k.vector("gravity_window_mean");
   const bool aimed =
       j.contains("re_target") || j.contains("re_tolerance") || j.contains("re_on_target");
   ReynoldsTarget t{k.typed<double>("re_target"), k.typed<double>("re_tolerance"),
                    k.typed<bool>("re_on_target", true)};
   if (aimed) r.reynolds = t;
-  r.until_settled = k.any("until_settled");
-  r.checkpoint_rejected = k.any("checkpoint_rejected");
-  r.checkpoints_rejected = k.any("checkpoints_rejected");
-  r.effects = k.any("effects");
-  r.stability = k.any("stability");
-  r.diverged_at = k.any("diverged_at");
-  r.si_frame = k.any("si_frame");
-  r.si = k.any("si");
-  r.flow = k.any("flow");
   const auto pattern = k.any("pattern"), contact = k.any("contact_regime");
   r.labels.written = pattern || contact;
   r.labels.pattern = lenient_pattern(pattern.value_or(json()));
