@@ -414,6 +414,8 @@ std::size_t itself(std::uint32_t i) {
   return i;
 }
 
+constexpr std::size_t kPrefetchAhead = 16;  // entries of a source list read ahead
+
 }  // namespace
 
 // The loops below run direction by direction, each thread over its own share of the shell
@@ -492,6 +494,9 @@ void TwoLevelLattice<T>::gather(int k, std::pair<std::size_t, std::size_t> shell
         d.fine, [](const FromFine& x) { return x.shell; }, shells);
     for (std::size_t i = fb; i < fe; ++i) {
       const FromFine& src = d.fine[i];
+      // The sources lie on the box's faces, one population array at a time: most reads miss
+      // the cache (perf: the load was half of this loop), so they are asked for ahead.
+      if (i + kPrefetchAhead < fe) __builtin_prefetch(&f[d.fine[i + kPrefetchAhead].cell]);
       double v = double(f[src.cell]);
       if (shifted && q != 0) {
         // Leaving the box: half a fine cell forward. The second fine step takes back what the
