@@ -63,6 +63,10 @@ void add_two_disk(CLI::App* scene) {
                   "0 or 1: exactly --steps")
       ->check(CLI::Range(0.0, 100.0))
       ->capture_default_str();
+  two->add_option("--friction", p->friction,
+                  "Coulomb coefficient of the disks' solid contacts (0: the paper's normal law)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
   two->add_flag("!--no-re-control", p->re_control,
                 "Keep the Clift-based gravity (default: scale it during the early fall until the "
                 "leading disk is at --re)");

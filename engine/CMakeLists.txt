@@ -23,6 +23,7 @@ add_library(settler_engine
   contact/contact_geometry.cpp
   contact/contact_model.cpp
   contact/face_film.cpp
+  contact/friction.cpp
   contact/interaction_law.cpp
   coupling/body_coupling.cpp
   analysis/classifier.cpp

@@ -40,7 +40,8 @@ set_source_files_properties(lattice/test_collision.cpp body/test_shape.cpp body/
   body/test_hard_cases.cpp body/test_refill.cpp PROPERTIES
   COMPILE_OPTIONS -Wno-maybe-uninitialized)
 settler_test(test_contact contact/test_contact_geometry.cpp contact/test_contact_law.cpp
-  contact/test_lubrication_flow.cpp contact/test_near_contact.cpp contact/test_face_film.cpp)
+  contact/test_lubrication_flow.cpp contact/test_near_contact.cpp contact/test_face_film.cpp
+  contact/test_friction.cpp)
 set_source_files_properties(contact/test_contact_geometry.cpp contact/test_contact_law.cpp
   contact/test_lubrication_flow.cpp contact/test_near_contact.cpp contact/test_face_film.cpp PROPERTIES
   COMPILE_OPTIONS -Wno-maybe-uninitialized)

@@ -3,6 +3,7 @@
 #include "contact/contact_model.hpp"
 
 #include "contact/face_film.hpp"
+#include "contact/friction.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -169,13 +170,19 @@ void ContactModel::interact(const std::vector<RigidBody>& bodies, Candidate& c,
     // A cheap bound first: bounding spheres out of reach need no narrow phase.
     const double apart = (b.pose().position - a->pose().position).norm() -
                          a->shape().bounding_radius() - b.shape().bounding_radius();
-    if (apart >= c.reach) return;
+    if (apart >= c.reach) {
+      slips_.erase({c.a, c.b});
+      return;
+    }
     auto hint = normals_.find({c.a, c.b});
     g = between(a->shape(), a->pose(), b.shape(), b.pose(), kFlatTolerance,
                 hint == normals_.end() ? nullptr : &hint->second);
     normals_[{c.a, c.b}] = g.normal;
   }
-  if (g.gap >= c.reach) return;
+  if (g.gap >= c.reach) {
+    slips_.erase({c.a, c.b});
+    return;
+  }
   const LawSettings& law = wall ? settings_.wall : settings_.pair;
   const double rcb = b.shape().characteristic_size();
   const double rca = wall ? rcb : a->shape().characteristic_size();
@@ -193,7 +200,15 @@ void ContactModel::interact(const std::vector<RigidBody>& bodies, Candidate& c,
       g.gap < law.face_handoff_cells && g.gap >= law.layers.eps2 * rc)
     squeeze_film(law, wall ? &settings_.walls[-1 - c.a] : nullptr, a, b, c.a, c.b, g, out, sub_dt_,
                  rc, lub_n, lub_at);
-  const Vec3 lub = lub_n * g.normal, solid = f.solid * g.normal;
+  // Friction acts with the solid contact, at its point; its spring lives while the pair touches.
+  Vec3 solid = f.solid * g.normal;
+  if (f.touching && law.solid_contact && law.friction > 0)
+    solid += friction_force(law, me, g.normal, b.velocity_at(g.point) - va, f.solid, slip_dt_,
+                            slips_.try_emplace({c.a, c.b}, Vec3::Zero()).first->second)
+                 .force;
+  else
+    slips_.erase({c.a, c.b});
+  const Vec3 lub = lub_n * g.normal;
   const auto apply = [&](const RigidBody& body, int index, double sign) {
     const Vec3 r_lub = lub_at - body.pose().position, r_solid = g.point - body.pose().position;
     out[index].force += sign * (lub + solid);
@@ -235,6 +250,21 @@ void ContactModel::restore_normals(const std::vector<double>& rows) {
     normals_[{int(rows[i]), int(rows[i + 1])}] = Vec3(rows[i + 2], rows[i + 3], rows[i + 4]);
 }
 
+std::vector<double> ContactModel::saved_slips() const {
+  std::vector<double> out;
+  for (const auto& [pair, x] : slips_) {
+    const double row[5] = {double(pair.first), double(pair.second), x.x(), x.y(), x.z()};
+    out.insert(out.end(), row, row + 5);
+  }
+  return out;
+}
+
+void ContactModel::restore_slips(const std::vector<double>& rows) {
+  slips_.clear();
+  for (std::size_t i = 0; i + 5 <= rows.size(); i += 5)
+    slips_[{int(rows[i]), int(rows[i + 1])}] = Vec3(rows[i + 2], rows[i + 3], rows[i + 4]);
+}
+
 void ContactModel::add_interactions(const std::vector<RigidBody>& bodies, std::vector<Wrench>& out,
                                     double weight) {
   lubrication_on_.resize(bodies.size());
@@ -248,9 +278,16 @@ void ContactModel::advance(std::vector<RigidBody>& bodies, const std::vector<Wre
   lubrication_on_.assign(bodies.size(), Wrench{});
   contact_on_.assign(bodies.size(), Wrench{});
   const int n = broad_phase(bodies, dt);
+  // A spring outlives its contact only while the pair stays a candidate.
+  std::erase_if(slips_, [&](const auto& kv) {
+    return std::none_of(candidates_.begin(), candidates_.end(), [&](const Candidate& c) {
+      return c.a == kv.first.first && c.b == kv.first.second;
+    });
+  });
   last_substeps_ = candidates_.empty() ? 0 : n;
   if (candidates_.empty()) {
     // Nothing within reach: the plain integrator, exactly as a scene without contacts.
+    slips_.clear();
     for (std::size_t i = 0; i < bodies.size(); ++i)
       bodies[i].advance(base[i].force, base[i].torque, dt, t);
     return;
@@ -265,7 +302,10 @@ void ContactModel::advance(std::vector<RigidBody>& bodies, const std::vector<Wre
   const double h = dt / n;
   sub_dt_ = h;
   std::vector<Wrench> w = base;
+  // The springs move with the sub-steps' drifts: the first evaluation is at last step's poses.
+  slip_dt_ = 0;
   add_interactions(bodies, w, 0.5 / n);
+  slip_dt_ = h;
   for (int s = 0; s < n; ++s) {
     for (std::size_t i = 0; i < bodies.size(); ++i)
       bodies[i].kick(w[i].force, w[i].torque, 0.5 * h);

@@ -70,6 +70,9 @@ class ContactModel {
   // (a, b, nx, ny, nz) rows.
   std::vector<double> saved_normals() const;
   void restore_normals(const std::vector<double>& rows);
+  // The same for the friction springs of the contacts that hold one: (a, b, sx, sy, sz) rows.
+  std::vector<double> saved_slips() const;
+  void restore_slips(const std::vector<double>& rows);
 
   // The interaction wrenches for the current state, added into `out` (used by advance; public
   // for tests). `weight` scales what is added to the step's records.
@@ -92,6 +95,8 @@ class ContactModel {
   std::vector<InteractionRecord> records_;
   std::vector<body::Wrench> lubrication_on_, contact_on_;
   std::map<std::pair<int, int>, Vec3> normals_;  // last normal per pair: seeds the narrow phase
+  std::map<std::pair<int, int>, Vec3> slips_;    // friction spring per touching pair (friction.hpp)
+  double slip_dt_ = 0;  // time since the springs last moved: 0 at a step's first evaluation
   int last_substeps_ = 0;
   double sub_dt_ = 1;  // the current sub-step: the squeeze film's implicit damping needs it
 };

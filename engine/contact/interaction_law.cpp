@@ -30,6 +30,7 @@ void LawSettings::validate() const {
   if (!(contact_steps > 0) || !std::isfinite(contact_steps))
     bad("contact_steps", contact_steps, "> 0");
   if (!(dt > 0)) bad("dt", dt, "> 0");
+  if (!(friction >= 0) || !std::isfinite(friction)) bad("friction", friction, ">= 0 (0: none)");
   if (!(handoff_cells >= 0) || !std::isfinite(handoff_cells))
     bad("handoff_cells", handoff_cells, ">= 0 (0: the paper's eps0)");
   if (!(face_handoff_cells >= 0) || !std::isfinite(face_handoff_cells))

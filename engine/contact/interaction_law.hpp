@@ -40,6 +40,7 @@ struct LawSettings {
   double viscosity = 0;           // dynamic viscosity mu_f (rho_f nu); 0 turns lubrication off
   double restitution = 0.97;      // e_d
   double contact_steps = 8;       // N_c: contact duration in fluid steps
+  double friction = 0;            // Coulomb mu of a solid contact (contact/friction); 0: none
   double dt = 1;                  // the fluid time step
   bool lubrication = true;
   bool solid_contact = true;

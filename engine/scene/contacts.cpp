@@ -68,6 +68,7 @@ contact::ContactSettings contact_settings(const Scene& s) {
     law->contact_steps = s.contacts.contact_steps;
     law->lubrication = s.contacts.lubrication;
     law->solid_contact = s.contacts.solid_contact;
+    law->friction = s.contacts.friction;
   }
   cs.pair.handoff_cells = s.contacts.handoff_body;
   cs.wall.handoff_cells = s.contacts.handoff_wall;

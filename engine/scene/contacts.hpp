@@ -40,10 +40,14 @@ class ContactIntegrator final : public BodyIntegrator<T> {
   void save(State& s) const override {
     BodyIntegrator<T>::save(s);
     s["contact_normals"] = model_.saved_normals();
+    if (const auto slips = model_.saved_slips(); !slips.empty()) s["contact_slips"] = slips;
   }
   void restore(const State& s) override {
     BodyIntegrator<T>::restore(s);
     model_.restore_normals(s.at("contact_normals"));
+    // Written only while a friction spring is loaded (and never before friction existed).
+    const auto slips = s.find("contact_slips");
+    model_.restore_slips(slips == s.end() ? std::vector<double>{} : slips->second);
   }
 
  private:

@@ -221,6 +221,9 @@ const Section<Contacts>& contacts_table() {
         .number("restitution", &Contacts::restitution, Range::above(0).up_to(1), "e_d")
         .number("contact_steps", &Contacts::contact_steps,
                 Range::between(1e-3, 1e4).in("fluid steps"), "")
+        .number("friction", &Contacts::friction, Range::between(0, 10),
+                "Coulomb coefficient mu of a solid contact, with a tangential spring of 2/7 the "
+                "normal stiffness (docs/CONTACTS.md); 0: none, the paper's normal law alone")
         .number("handoff_body", &Contacts::handoff_body, Range::between(0, 100).in("cells"),
                 "the gap between two bodies below which lubrication adds what the lattice no "
                 "longer resolves; 0: the paper's eps0 of layers_body (in body sizes)")

@@ -98,6 +98,7 @@ struct Contacts {
   ContactsMode mode = ContactsMode::automatic;
   bool lubrication = true, solid_contact = true;
   double restitution = 0.97, contact_steps = 8;
+  double friction = 0;  // Coulomb mu of a solid contact (contact/friction.hpp); 0: the paper's law
   double handoff_body = kDefaultHandoffBodyCells;  // cells; 0: the paper's eps0 (body sizes)
   double handoff_wall = kDefaultHandoffWallCells;
   double handoff_face = kDefaultHandoffFaceCells;  // cells; 0: no squeeze film (the paper's law)

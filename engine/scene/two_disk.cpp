@@ -66,6 +66,7 @@ Scene two_disk_scene(const TwoDiskParameters& p) {
   s.faces = paper_faces();
   s.gravity = body::Vec3(0, -g, 0);
   s.tank_bottom = p.tank_bottom;
+  s.contacts.friction = p.friction;
   s.perturbation = p.perturbation;
   const body::Quat pitch = pitch_orientation(p.theta0);
   const double y_top = s.shape.ny - 6.27 * deq;
@@ -107,6 +108,7 @@ Scene two_disk_scene(const TwoDiskParameters& p) {
                   {"re_dc", re_dc},
                   {"drag_correlation", "Clift et al. 1978, broadside disk"}};
   if (scale > 1) s.parameters["coarse_deq"] = p.deq;  // deq is the resolution at the disks
+  if (p.friction > 0) s.parameters["friction"] = p.friction;
   return s;
 }
 

@@ -40,6 +40,8 @@ struct TwoDiskParameters {
   // weight, so the periodic column does not accelerate downwards as a whole (without it a disk
   // at Re 50 speeds up by a further 2 % of its speed over a run, docs/SCENES.md).
   bool tank_bottom = true;
+  // Coulomb friction of the disks' solid contacts (contact/friction.hpp); 0: the paper's law.
+  double friction = 0;
   // A seeded tilt of each disk's axis out of the plane of release (scene/perturbation.hpp), so
   // that planar or 3D motion is the physics' answer, reproducible from the seed.
   ReleasePerturbation perturbation = kDefaultReleasePerturbation;

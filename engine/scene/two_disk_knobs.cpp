@@ -170,6 +170,10 @@ const Section<P>& two_disk_release_table() {
                  "periodic column does not fall as a whole (settler's reading of the paper's "
                  "'very deep tank')")
         .baseline(false)
+        .number("friction", &P::friction, Range::between(0, 10),
+                "Coulomb coefficient of the disks' solid contacts (contacts.friction); 0: the "
+                "paper's normal law alone")
+        .baseline(0.0)
         // An identity names a perturbation only when there is one, and an until-settled rule
         // only when it is on (with its early end only when it has one): the forms jobs were
         // stored in before these keys were tables.

@@ -6,7 +6,7 @@
 //   fidelity  preset, deq, u_ref, collision, precision, interpolation, mrt_magic_q, trt_magic,
 //             bulk_rate, refill
 //   run       steps, checkpoint_every, trajectory_every
-//   release   re_control, tank_bottom, perturbation, until_settled
+//   release   re_control, tank_bottom, friction, perturbation, until_settled
 //
 // A sweep reads "fidelity" and "run" as its sections of those names and the release keys at
 // its top level (orchestrator/sweep.cpp); the CLI's flags are generated from point, fidelity

@@ -30,6 +30,7 @@ scene::TwoDiskParameters off_baseline() {
   p.fidelity.refinement.levels = 2;
   p.fidelity.refinement.margin = 1.5;
   p.re_control = true, p.tank_bottom = true;
+  p.friction = 0.3;
   p.perturbation = {0.001, 0.01, 7};
   p.until_settled.cap = 3, p.until_settled.least = 0.5;
   return p;
