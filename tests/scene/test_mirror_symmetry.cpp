@@ -32,7 +32,7 @@ json disk(const std::string& name, double y, double vy, double pitch_deg, double
 // `speed`.
 scene::Scene symmetric_pair(double upper_density, double speed, double lower_pitch = -90,
                             double upper_pitch = 0, double upper_y = 23.5,
-                            json fidelity = json::object()) {
+                            json fidelity = json::object(), json contacts = json::object()) {
   return scene::scene_from_json(
       {{"settler_scene", 1},
        {"domain", {{"cells", {25, 48, 25}}}},
@@ -42,6 +42,7 @@ scene::Scene symmetric_pair(double upper_density, double speed, double lower_pit
        {"bodies", json::array({disk("leading", 16, 0, lower_pitch, 1.5),
                                disk("trailing", upper_y, -speed, upper_pitch, upper_density)})},
        {"fidelity", fidelity},
+       {"contacts", contacts},
        {"run", {{"steps", 10}}}});
 }
 
@@ -82,6 +83,7 @@ struct Case {
   bool touches;  // solid contact (else lubrication only, gap under a cell)
   double lower_pitch = -90, upper_pitch = 0, upper_y = 23.5;
   json fidelity = json::object();
+  json contacts = json::object();
 };
 
 void PrintTo(const Case& c, std::ostream* os) {
@@ -99,7 +101,7 @@ class MirrorSymmetry : public ::testing::TestWithParam<Case> {};
 template <class T>
 void run_pair(const Case& c) {
   scene::Simulation<T> sim(symmetric_pair(c.upper_density, c.speed, c.lower_pitch, c.upper_pitch,
-                                          c.upper_y, c.fidelity));
+                                          c.upper_y, c.fidelity, c.contacts));
   ASSERT_NE(sim.contacts(), nullptr);
   double closest = 1e9, worst_body = 0, worst_field = 0;
   bool touched = false;
@@ -129,9 +131,9 @@ TEST_P(MirrorSymmetry, APairThatComesCloseOrTouchesStaysSymmetricToRoundOff) {
     run_pair<double>(c);
 }
 
-// The tilted pair under another fidelity.
-Case tilted(const char* name, json fidelity) {
-  return Case{name, 10, 0.05, 600, true, -80, -30, 22.6, std::move(fidelity)};
+// The tilted pair under another fidelity or contact law.
+Case tilted(const char* name, json fidelity, json contacts = json::object()) {
+  return Case{name, 10, 0.05, 600, true, -80, -30, 22.6, std::move(fidelity), std::move(contacts)};
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -145,5 +147,19 @@ INSTANTIATE_TEST_SUITE_P(
                       tilted("tilted_trt_float", {{"collision", "trt"}, {"precision", "float"}}),
                       tilted("tilted_bgk_float", {{"collision", "bgk"}, {"precision", "float"}}),
                       tilted("tilted_rr", {{"collision", "rr"}}),
-                      tilted("tilted_rr_float", {{"collision", "rr"}, {"precision", "float"}})),
+                      tilted("tilted_rr_float", {{"collision", "rr"}, {"precision", "float"}}),
+                      // The rim sliding on the face under Coulomb friction (contact/friction).
+                      tilted("tilted_friction", json::object(), {{"friction", 0.5}})),
     [](const auto& info) { return std::string(info.param.name); });
+
+// The friction case above is not the frictionless one again: the tangential force acts.
+TEST(MirrorSymmetry, FrictionChangesTheTiltedPairsSlide) {
+  const auto run = [](double mu) {
+    scene::Simulation<double> sim(
+        symmetric_pair(10, 0.05, -80, -30, 22.6, json::object(), {{"friction", mu}}));
+    for (int step = 0; step < 600; ++step) sim.step();
+    return sim.bodies()[1].pose().angular_velocity.x();
+  };
+  const double dry = run(0), rough = run(0.5);
+  EXPECT_GT(std::abs(rough - dry), 1e-3 * std::abs(dry)) << dry << " " << rough;
+}
