@@ -59,6 +59,24 @@ std::string deq_of(const ResultRow& row) {
   return c ? fmt::format("{:g}/{:g}", *d, *c) : fmt::format("{:g}", *d);
 }
 
+// How a row's pair was released, from its identity: "exact" (no perturbation: the paper's
+// protocol) or the seeded tilt and offset (the robustness check); and its lattice velocity
+// u_ref, whose Mach number decides the Fig 12 pair's swing (docs/VALIDATION.md). Null where an
+// export carries no params (CSV rows). Issue 35: the diagram says which release a label rests on.
+json release_of(const ResultRow& r) {
+  if (!r.params.is_object() || !r.params.contains("deq")) return nullptr;
+  const json p = r.params.value("perturbation", json::object());
+  const double tilt = p.value("tilt", 0.0), offset = p.value("offset", 0.0);
+  if (tilt == 0 && offset == 0) return "exact";
+  std::string out;
+  if (tilt != 0) out = fmt::format("tilt {:g} deg", tilt);
+  if (offset != 0) out += fmt::format("{}offset {:g} d_eq", out.empty() ? "" : ", ", offset);
+  return out;
+}
+json u_ref_of(const ResultRow& r) {
+  return r.params.is_object() && r.params.contains("u_ref") ? r.params["u_ref"] : json(nullptr);
+}
+
 // A row's job and key as the comparison names them (null: an export without them).
 json row_job(const ResultRow& r) {
   return r.job > 0 ? json(r.job) : json(nullptr);
@@ -101,6 +119,8 @@ json scored_match(const json& e, const ResultRow& r, double re, const CompareOpt
   json m = {{"job", row_job(r)},
             {"key", row_key(r)},
             {"deq", deq_of(r)},
+            {"release", release_of(r)},
+            {"u_ref", u_ref_of(r)},
             {"re_measured", re},
             {"re_on_target", r.re_on_target ? json(*r.re_on_target) : json(nullptr)},
             {"pattern", pattern},
@@ -242,12 +262,17 @@ std::string comparison_text(const json& c, bool matched_only) {
       };
       const std::string pattern =
           m["pattern"].is_string() ? m["pattern"].get<std::string>() : m["pattern"].dump();
+      std::string how;
+      if (m.value("u_ref", json()).is_number())
+        how += fmt::format(", u_ref {:g}", m["u_ref"].get<double>());
+      if (m.value("release", json()).is_string())
+        how += fmt::format(", {} release", m["release"].get<std::string>());
       out += fmt::format(
-          "    job {} (d_eq {}, Re {:.1f}{}): pattern {}{}{}, contacts {}{}{}\n",
+          "    job {} (d_eq {}, Re {:.1f}{}{}): pattern {}{}{}, contacts {}{}{}\n",
           m["job"].is_null() ? std::string("?") : m["job"].dump(), m["deq"].get<std::string>(),
           m["re_measured"].get<double>(),
           m["re_on_target"].is_boolean() && !m["re_on_target"].get<bool>() ? ", off target" : "",
-          pattern, mark(m["pattern_agrees"]),
+          how, pattern, mark(m["pattern_agrees"]),
           m["pattern_confidence"].get<double>() < c["matching"]["low_confidence"].get<double>()
               ? " [low confidence]"
               : "",

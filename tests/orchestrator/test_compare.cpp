@@ -118,6 +118,27 @@ TEST(Compare, AgreeingDisagreeingAndUnmatchedWithTheEdgesOfCloseEnough) {
   EXPECT_NE(text.find("patterns: 2 agree of 5 compared"), std::string::npos) << text;
   EXPECT_NE(text.find("no finished job matches"), std::string::npos) << text;
   EXPECT_NE(text.find("[low confidence]"), std::string::npos) << text;
+  // Which release each label rests on (issue 35): these rows name no perturbation.
+  EXPECT_EQ((*match(c, "p", 1))["release"], "exact");
+  EXPECT_NE(text.find("exact release"), std::string::npos) << text;
+}
+
+TEST(Compare, AMatchSaysHowItsPairWasReleasedAndAtWhichUref) {
+  json seeded = row(1, 5.97e-3, 100, 3, "multiple");
+  seeded["params"] = {{"deq", 12}, {"u_ref", 0.04}, {"perturbation", {{"tilt", 0.5}, {"seed", 1}}}};
+  json exact = row(2, 5.97e-3, 101, 1, "enduring");
+  exact["params"] = {{"deq", 12}, {"u_ref", 0.01}, {"perturbation", {{"tilt", 0}, {"offset", 0}}}};
+  json csv = row(3, 5.97e-3, 99, 1, "enduring");
+  csv.erase("params");
+  csv["deq"] = 12;
+  const json c = compare_with_reference(reference(), result_rows_from_json({seeded, exact, csv}));
+  EXPECT_EQ((*match(c, "p", 1))["release"], "tilt 0.5 deg");
+  EXPECT_EQ((*match(c, "p", 1))["u_ref"], 0.04);
+  EXPECT_EQ((*match(c, "p", 2))["release"], "exact");
+  EXPECT_TRUE((*match(c, "p", 3))["release"].is_null());  // an export without params
+  const std::string text = comparison_text(c);
+  EXPECT_NE(text.find("u_ref 0.04, tilt 0.5 deg release"), std::string::npos) << text;
+  EXPECT_NE(text.find("u_ref 0.01, exact release"), std::string::npos) << text;
 }
 
 TEST(Compare, RunsThatDidNotFinishAreListedUnderTheirTargetAndNotCounted) {
