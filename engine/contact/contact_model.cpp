@@ -235,34 +235,40 @@ void ContactModel::interact(const std::vector<RigidBody>& bodies, Candidate& c,
   r.feature_b = g.second;
 }
 
+namespace {
+
+// A vector per pair as checkpoint rows (a, b, x, y, z), and back.
+using PairVectors = std::map<std::pair<int, int>, Vec3>;
+
+std::vector<double> rows_of(const PairVectors& m) {
+  std::vector<double> out;
+  for (const auto& [pair, v] : m) {
+    const double row[5] = {double(pair.first), double(pair.second), v.x(), v.y(), v.z()};
+    out.insert(out.end(), row, row + 5);
+  }
+  return out;
+}
+
+PairVectors pair_vectors_of(const std::vector<double>& rows) {
+  PairVectors m;
+  for (std::size_t i = 0; i + 5 <= rows.size(); i += 5)
+    m[{int(rows[i]), int(rows[i + 1])}] = Vec3(rows[i + 2], rows[i + 3], rows[i + 4]);
+  return m;
+}
+
+}  // namespace
+
 std::vector<double> ContactModel::saved_normals() const {
-  std::vector<double> out;
-  for (const auto& [pair, n] : normals_) {
-    const double row[5] = {double(pair.first), double(pair.second), n.x(), n.y(), n.z()};
-    out.insert(out.end(), row, row + 5);
-  }
-  return out;
+  return rows_of(normals_);
 }
-
 void ContactModel::restore_normals(const std::vector<double>& rows) {
-  normals_.clear();
-  for (std::size_t i = 0; i + 5 <= rows.size(); i += 5)
-    normals_[{int(rows[i]), int(rows[i + 1])}] = Vec3(rows[i + 2], rows[i + 3], rows[i + 4]);
+  normals_ = pair_vectors_of(rows);
 }
-
 std::vector<double> ContactModel::saved_slips() const {
-  std::vector<double> out;
-  for (const auto& [pair, x] : slips_) {
-    const double row[5] = {double(pair.first), double(pair.second), x.x(), x.y(), x.z()};
-    out.insert(out.end(), row, row + 5);
-  }
-  return out;
+  return rows_of(slips_);
 }
-
 void ContactModel::restore_slips(const std::vector<double>& rows) {
-  slips_.clear();
-  for (std::size_t i = 0; i + 5 <= rows.size(); i += 5)
-    slips_[{int(rows[i]), int(rows[i + 1])}] = Vec3(rows[i + 2], rows[i + 3], rows[i + 4]);
+  slips_ = pair_vectors_of(rows);
 }
 
 void ContactModel::add_interactions(const std::vector<RigidBody>& bodies, std::vector<Wrench>& out,

@@ -76,35 +76,27 @@ TEST(Friction, NoneLeavesTheSphereSlidingUnspun) {
 }
 
 TEST(Friction, TheSpringResumesFromItsSavedRows) {
-  // A model rebuilt from the saved normals and springs continues as the uninterrupted one.
+  // A model rebuilt from the saved normals and springs continues as the uninterrupted one, and
+  // one rebuilt without the springs does not (the test can tell).
   const ContactSettings s = floor_with(0.3);
   ContactModel whole(s);
   std::vector<RigidBody> a{launched_sphere(s)};
   const auto load = weight_of(a[0]);
   for (int step = 0; step < 200; ++step) whole.advance(a, load, step, 1.0);
   ASSERT_FALSE(whole.saved_slips().empty());
-  std::vector<RigidBody> b = a;
-  ContactModel resumed(s);
-  resumed.restore_normals(whole.saved_normals());
-  resumed.restore_slips(whole.saved_slips());
-  for (int step = 200; step < 400; ++step) {
-    whole.advance(a, load, step, 1.0);
-    resumed.advance(b, load, step, 1.0);
-  }
-  EXPECT_EQ(a[0].pose().velocity, b[0].pose().velocity);
-  EXPECT_EQ(a[0].pose().angular_velocity, b[0].pose().angular_velocity);
-  // Without the springs the restart differs: the test can tell.
-  std::vector<RigidBody> c = a;
-  ContactModel forgetful(s), reference(s);
-  std::vector<RigidBody> d = a;
-  reference.restore_normals(whole.saved_normals());
-  reference.restore_slips(whole.saved_slips());
-  forgetful.restore_normals(whole.saved_normals());
-  for (int step = 400; step < 410; ++step) {
-    reference.advance(d, load, step, 1.0);
-    forgetful.advance(c, load, step, 1.0);
-  }
-  EXPECT_NE(c[0].pose().angular_velocity, d[0].pose().angular_velocity);
+  const auto continued = [&](bool with_springs) {
+    ContactModel m(s);
+    m.restore_normals(whole.saved_normals());
+    if (with_springs) m.restore_slips(whole.saved_slips());
+    std::vector<RigidBody> b = a;
+    for (int step = 200; step < 400; ++step) m.advance(b, load, step, 1.0);
+    return b[0].pose();
+  };
+  const body::Pose resumed = continued(true), forgetful = continued(false);
+  for (int step = 200; step < 400; ++step) whole.advance(a, load, step, 1.0);
+  EXPECT_EQ(a[0].pose().velocity, resumed.velocity);
+  EXPECT_EQ(a[0].pose().angular_velocity, resumed.angular_velocity);
+  EXPECT_NE(a[0].pose().angular_velocity, forgetful.angular_velocity);
 }
 
 TEST(Friction, AnObliqueDiskCollisionLosesTangentialSpeedNotMomentum) {
