@@ -293,7 +293,6 @@ void ContactModel::advance(std::vector<RigidBody>& bodies, const std::vector<Wre
   last_substeps_ = candidates_.empty() ? 0 : n;
   if (candidates_.empty()) {
     // Nothing within reach: the plain integrator, exactly as a scene without contacts.
-    slips_.clear();
     for (std::size_t i = 0; i < bodies.size(); ++i)
       bodies[i].advance(base[i].force, base[i].torque, dt, t);
     return;
