@@ -65,6 +65,17 @@ std::uint64_t steady_steps(int n, double nu) {
   return static_cast<std::uint64_t>(std::ceil(2.5 * n * n / nu)) + 200;
 }
 
+// A regrid of the cases: the box moved a cell along axis towards dir, or with o.resize grown by
+// a cell on both sides (dir 1) or shrunk back (dir -1).
+template <class L>
+void regrid(L& two, const RefineOptions& o, int axis, int dir) {
+  if (!o.resize) return two.move_box(axis, dir);
+  auto b = two.box();
+  b.lo[axis] -= dir;
+  b.hi[axis] += dir;
+  two.resize_box(b);
+}
+
 // Runs a steady case and measures component `comp` of the velocity against exact(centre).
 // With move_axis >= 0 the box moves one cell along it and back, every move_every steps, and the
 // error is measured on the step after a move.
@@ -79,7 +90,7 @@ RefinedProfileError profile_error(L& two, int n, double peak, int comp, double n
   for (std::uint64_t s = 0; s < r.steps; ++s) {
     two.step();
     if (moving && s % o.move_every == std::uint64_t(o.move_every) - 1)
-      two.move_box(o.move_axis, (s / o.move_every) % 2 == 0 ? 1 : -1);
+      regrid(two, o, o.move_axis, (s / o.move_every) % 2 == 0 ? 1 : -1);
   }
   double num = 0, den = 0;
   for_each_leaf(two, [&](const Leaf& l) {
@@ -151,7 +162,7 @@ DecayResult refined_taylor_green(int n, const RefineOptions& o) {
       two.step();
       if (o.move_every > 0 && s % o.move_every == o.move_every - 1) {
         const auto& m = moves[(s / o.move_every) % 4];
-        two.move_box(m[0], m[1]);
+        regrid(two, o, m[0], m[1]);
       }
     };
     for (int s = 0; s < t1; ++s) advance(s);

@@ -21,6 +21,9 @@ struct RefineOptions : CaseOptions {
   // channels one cell along move_axis and back.
   int move_every = 0;
   int move_axis = -1;
+  // Instead of moving, the box grows by a cell on both sides along the axis, and shrinks back
+  // at the next regrid (TwoLevelLattice::resize_box).
+  bool resize = false;
 };
 
 struct RefinedProfileError {

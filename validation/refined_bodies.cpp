@@ -117,6 +117,23 @@ scene::Scene falling_disk_scene(int d, int steps, const CaseOptions& o) {
   return with_falling_body(sc, b, d, 0.015);
 }
 
+scene::Scene parting_spheres_scene(int steps) {
+  CaseOptions o;
+  auto s = falling_sphere_scene(6, steps, o);
+  s.name = "parting spheres";
+  s.shape = {96, 48, 36};
+  s.gravity = body::Vec3::Zero();
+  s.tank_bottom = false;
+  s.bodies[0].density = 10;
+  s.bodies.push_back(s.bodies[0]);
+  s.bodies[1].name = "sphere_2";
+  s.bodies[0].initial.position = body::Vec3(42.2, 24.3, 18.1);
+  s.bodies[1].initial.position = body::Vec3(53.8, 24.3, 18.1);
+  s.bodies[0].initial.velocity = body::Vec3(-0.05, 0, 0);
+  s.bodies[1].initial.velocity = body::Vec3(0.05, 0, 0);
+  return s;
+}
+
 RefinedFall refined_fall(const scene::Scene& s) {
   RefinedFall r;
   scene::Scene uniform = s, refined = s;

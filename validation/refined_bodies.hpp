@@ -41,4 +41,9 @@ scene::Scene falling_disk_scene(int d, int steps, const CaseOptions& o);
 // The scene run both ways (its fidelity.refinement margins as given, levels 1 and 2).
 RefinedFall refined_fall(const scene::Scene& s);
 
+// Two heavy spheres (d 6, density 10) launched apart sideways at 0.05, no gravity, in a 96 x 48
+// x 36 periodic box: their spread grows by about 12 cells, more than a refined box's first
+// size holds with its margin, so the box must grow with them.
+scene::Scene parting_spheres_scene(int steps);
+
 }  // namespace settler::validation

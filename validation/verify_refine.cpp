@@ -151,6 +151,30 @@ void decay_table(const char* title, RefineOptions o, bool quick) {
   }
 }
 
+// The box resized (TwoLevelLattice::resize_box): a cell more on both sides and back.
+void resize_tables(bool quick, RefineOptions o) {
+  o.move_every = 10;
+  o.resize = true;
+  decay_table(
+      "\nTaylor-Green, the box growing by a cell on both sides and shrinking back every 10 coarse "
+      "steps (x, y, then back)",
+      o, quick);
+  RefineOptions m = o;
+  m.kind = lattice::CollisionKind::trt;
+  m.move_every = 50;
+  const std::vector<int> sizes = quick ? std::vector<int>{16} : std::vector<int>{16, 32};
+  m.move_axis = 2;
+  profile_table(
+      "Couette, the box growing by a cell across the shear on both sides and back every "
+      "50 steps",
+      refined_couette, sizes, m);
+  m.move_axis = 0;
+  profile_table(
+      "Poiseuille, the box growing by a cell across the shear on both sides and back "
+      "every 50 steps",
+      refined_poiseuille, sizes, m);
+}
+
 // The tables of docs/VERIFICATION.md, "Refinement".
 void tables(bool quick, double tau, refine::Coupling coupling,
             const std::vector<lattice::CollisionKind>& kinds) {
@@ -184,6 +208,7 @@ void tables(bool quick, double tau, refine::Coupling coupling,
   m.move_axis = 0;
   profile_table("Poiseuille, the box moving one cell across the shear and back every 50 steps",
                 refined_poiseuille, moving_sizes, m);
+  resize_tables(quick, o);
   const int steps = 10000;
   const auto mass = refined_closed_box_mass(16, steps, o);
   fmt::print(
@@ -194,6 +219,12 @@ void tables(bool quick, double tau, refine::Coupling coupling,
 
 int main(int argc, char** argv) {
   const std::string mode = argc > 1 ? argv[1] : "";
+  if (mode == "resize") {
+    RefineOptions o;
+    o.tau = argc > 2 ? std::stod(argv[2]) : 0.6;
+    resize_tables(argc > 3 && std::string(argv[3]) == "quick", o);
+    return 0;
+  }
   if (mode == "bodies") {
     bodies(argc > 2 ? argv[2] : "sphere", argc > 3 ? std::stoi(argv[3]) : 8,
            argc > 4 ? std::stoi(argv[4]) : 3000, argc > 5 ? argv[5] : nullptr);

@@ -193,6 +193,7 @@ void BodyCoupler<T>::update_geometry(const std::vector<body::RigidBody>& bodies)
   // call from the cells recorded then (before solid_ is resized: a body dropped from the list
   // must not leave its bits), so the cost follows the bodies' cells, not the domain.
   solid_mark_.resize(fluid_.layout().padded_cells() / 64 + 1, 0);
+  marked_on_ = fluid_.shape();
   for (const auto& cells : solid_)
     for (const auto& c : cells) solid_mark_[c.index / 64] = 0;
   solid_.resize(bodies.size());
@@ -371,12 +372,21 @@ void BodyCoupler<T>::reframe(const LatticeFrame& frame,
     frame_ = frame;  // nothing placed yet: the next update_geometry() places the bodies
     return;
   }
-  // The old marks are on cells that now hold the fluid moved in from further along.
-  for (const auto& cells : solid_)
-    for (const auto& c : cells) {
-      solid_mark_[c.index / 64] = 0;
-      fluid_.set_fluid_index(c.index, true);
-    }
+  const auto& n = fluid_.shape();
+  if (n.nx == marked_on_.nx && n.ny == marked_on_.ny && n.nz == marked_on_.nz) {
+    // The old marks are on cells that now hold the fluid moved in from further along.
+    for (const auto& cells : solid_)
+      for (const auto& c : cells) {
+        solid_mark_[c.index / 64] = 0;
+        fluid_.set_fluid_index(c.index, true);
+      }
+  } else {
+    // A lattice built anew at another size (a refined box resized): its cells are all fluid
+    // but for its shell, and the old marks name cells of the old one.
+    solid_mark_.assign(fluid_.layout().padded_cells() / 64 + 1, 0);
+    link_mark_.assign(solid_mark_.size(), 0);
+    marked_on_ = n;
+  }
   frame_ = frame;
   std::vector<std::vector<Cell>> now(bodies.size());
   for (std::size_t b = 0; b < bodies.size(); ++b) now[b] = cells_inside(bodies[b], placed_at_[b]);

@@ -121,7 +121,9 @@ class BodyCoupler {
   // The lattice moved under the bodies by whole cells, its populations with it (a refined
   // level's window following them): the cells the bodies were placed on are marked solid where
   // they now lie and the links rebuilt. Nothing is covered or refilled, since no body moved;
-  // the next update_geometry() goes on from that placement.
+  // the next update_geometry() goes on from that placement. A lattice of another shape is one
+  // built anew (a refined box resized), which holds no solid cell yet: its cells are marked
+  // afresh.
   void reframe(const LatticeFrame& frame, const std::vector<body::RigidBody>& bodies);
   const LatticeFrame& frame() const { return frame_; }
   void set_refill(Refill r) { refill_ = r; }
@@ -157,6 +159,7 @@ class BodyCoupler {
   std::vector<double> mass_debt_;         // per body: covered minus refilled since the last apply()
   std::vector<std::vector<Cell>> solid_;  // per body, cells covered now
   std::vector<std::uint64_t> solid_mark_;  // bit per padded cell: solid at the last update
+  lattice::GridShape marked_on_;           // the lattice's shape solid_mark_ was made for
   std::vector<std::uint64_t> link_mark_;   // bit per padded cell: scratch, all clear between uses
   std::vector<std::vector<Link>> links_;   // per body
   std::vector<std::vector<std::size_t>> link_cells_;  // per body: distinct cells of its links

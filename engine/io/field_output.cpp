@@ -191,6 +191,9 @@ fs::path FieldSeriesWriter::write(const lattice::MacroFields& m, std::uint64_t s
     if (file.id < 0) throw std::runtime_error(fmt::format("HDF5: cannot create {}", tmp.string()));
     write_attribute(file.id, "step", double(step));
     write_attribute(file.id, "time", time);
+    write_attribute(file.id, "nx", double(m.shape.nx));
+    write_attribute(file.id, "ny", double(m.shape.ny));
+    write_attribute(file.id, "nz", double(m.shape.nz));
     const auto w = vorticity(m);
     const Placement at{origin_, cell_, dx_};
     if (volume_) write_region(file.id, tmp, "/volume", m, w, region_of(m.shape, nullptr), at);
@@ -199,7 +202,7 @@ fs::path FieldSeriesWriter::write(const lattice::MacroFields& m, std::uint64_t s
     for (const auto& b : bodies) write_body(file.id, tmp, b, dx_);
     check(H5Fflush(file.id, H5F_SCOPE_GLOBAL), tmp, "flush");
   });
-  entries_.push_back({name, step, time, !bodies.empty()});
+  entries_.push_back({name, step, time, !bodies.empty(), m.shape});
   write_index(m.shape);
   return final_path;
 }
@@ -211,11 +214,11 @@ void FieldSeriesWriter::set_grid(const std::array<double, 3>& origin, double cel
 
 void FieldSeriesWriter::write_index(const lattice::GridShape& shape) const {
   std::string x = "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n  <Domain>\n";
-  auto collection = [&](const std::string& group, const Region& r) {
-    const auto d = r.dims();
+  auto collection = [&](const std::string& group, const SliceSpec* slice) {
     x += fmt::format("    <Grid Name=\"{}\" GridType=\"Collection\" CollectionType=\"Temporal\">\n",
                      group);
     for (const auto& e : entries_) {
+      const auto d = region_of(e.shape.nx > 0 ? e.shape : shape, slice).dims();
       auto item = [&](const std::string& dims, const char* type, int prec, const std::string& ds) {
         return fmt::format(
             "<DataItem Dimensions=\"{}\" NumberType=\"{}\" Precision=\"{}\" "
@@ -250,8 +253,8 @@ void FieldSeriesWriter::write_index(const lattice::GridShape& shape) const {
     }
     x += "    </Grid>\n";
   };
-  if (volume_) collection("volume", region_of(shape, nullptr));
-  for (const auto& s : slices_) collection(s.name(), region_of(shape, &s));
+  if (volume_) collection("volume", nullptr);
+  for (const auto& s : slices_) collection(s.name(), &s);
   for (const auto& b : bodies_) {
     x += fmt::format(
         "    <Grid Name=\"body_{}\" GridType=\"Collection\" CollectionType=\"Temporal\">\n",
@@ -312,12 +315,24 @@ void FieldSeriesWriter::adopt_existing(std::uint64_t step) {
     if (k > step) continue;
     // A snapshot from before the body surfaces existed is listed without them.
     bool has_bodies = false;
+    lattice::GridShape shape{};
     const hid_t f = H5Fopen(e.path().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     if (f >= 0) {
       has_bodies = H5Lexists(f, "bodies", H5P_DEFAULT) > 0;
+      int* n[3] = {&shape.nx, &shape.ny, &shape.nz};
+      const char* names[3] = {"nx", "ny", "nz"};
+      for (int a = 0; a < 3; ++a) {
+        double v = 0;
+        if (H5Aexists(f, names[a]) > 0) {
+          const hid_t at = H5Aopen(f, names[a], H5P_DEFAULT);
+          if (at >= 0 && H5Aread(at, H5T_NATIVE_DOUBLE, &v) >= 0) *n[a] = int(v);
+          if (at >= 0) H5Aclose(at);
+        }
+      }
+      if (shape.nx <= 0 || shape.ny <= 0 || shape.nz <= 0) shape = {};
       H5Fclose(f);
     }
-    entries_.push_back({name, k, double(k), has_bodies});
+    entries_.push_back({name, k, double(k), has_bodies, shape});
   }
   std::sort(entries_.begin(), entries_.end(),
             [](const Entry& a, const Entry& b) { return a.step < b.step; });

@@ -73,6 +73,9 @@ class FieldSeriesWriter {
     std::uint64_t step;
     double time;
     bool bodies = true;  // holds /bodies (snapshots written before the surfaces did not)
+    // Its lattice's cells (a refined run's window grows with the bodies' spread); all 0 for an
+    // adopted snapshot written before files said it: the index then gives it the next one's.
+    lattice::GridShape shape{};
   };
   struct BodyGrid {
     std::string name;

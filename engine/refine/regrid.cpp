@@ -39,7 +39,7 @@ void TwoLevelLattice<T>::move_box(int axis, int dir) {
   validate(next, coarse_.config());
   const FineField field{fine_};
   const int left = dir > 0 ? box_.lo[axis] : box_.hi[axis] - 1;
-  restrict_layer(axis, left, field);
+  restrict_cells([&](const std::array<int, 3>& c) { return c[axis] == left; }, field);
   // The cells both boxes hold keep their fine field, moved with the box: each population array
   // shifted by two fine cells along the axis, in place. The cells between the box's first and
   // last (shell cells and row padding among them) shift too: the shell's slots are written
@@ -56,9 +56,60 @@ void TwoLevelLattice<T>::move_box(int axis, int dir) {
     T* f = fine_.slot_base(q);
     std::memmove(f + first, f + first + offset, (last - first + 1) * sizeof(T));
   }
-  prolong_layer(axis, dir > 0 ? box_.hi[axis] : box_.lo[axis] - 1, left, next, field);
+  const int entered = dir > 0 ? box_.hi[axis] : box_.lo[axis] - 1;
+  prolong_cells(
+      next, [&](const std::array<int, 3>& c) { return c[axis] == entered; },
+      [&](const std::array<int, 3>& c) { return !refined(c[0], c[1], c[2]) || c[axis] == left; },
+      field);
   box_ = wrapped(next, coarse_.config());
   shift_tables(axis, dir);
+}
+
+template <class T>
+void TwoLevelLattice<T>::resize_box(const RefinedBox& box) {
+  if (fine_phase() != 0)
+    throw std::logic_error("refined box: resized between the two fine steps of a coarse step");
+  validate(box, coarse_.config());
+  const RefinedBox next = wrapped(box, coarse_.config()), old = box_;
+  const auto in_next = [&](const std::array<int, 3>& c) { return contains(next, c); };
+  restrict_cells([&](const std::array<int, 3>& c) { return !in_next(c); }, FineField{fine_});
+  // The fine lattice at the new size: the scene's tau and the force it holds now, its step
+  // count (so the parity of the in-place storage), the cells both boxes hold copied.
+  lattice::FluidConfig cfg = fine_.config();
+  cfg.shape = fine_config(coarse_.config(), next).shape;
+  lattice::FluidLattice<T> grown(cfg);
+  grown.restore_raw_steps(fine_.steps());
+  grown.set_walls_in_sweep(fine_.walls_in_sweep());
+  const FineField from{fine_}, to{grown};
+  for (int z = next.lo[2]; z < next.hi[2]; ++z)
+    for (int y = next.lo[1]; y < next.hi[1]; ++y)
+      for (int x = next.lo[0]; x < next.hi[0]; ++x) {
+        const std::array<int, 3> c{x, y, z};
+        if (!contains(old, c)) continue;
+        std::array<int, 3> in_old, in_new;
+        for (int a = 0; a < 3; ++a) {
+          const int n = coarse_cells(a);
+          in_new[a] = c[a] - next.lo[a];
+          in_old[a] = coarse_.periodic(a) ? ((c[a] - old.lo[a]) % n + n) % n : c[a] - old.lo[a];
+        }
+        for (int d = 0; d < 8; ++d) {
+          const std::size_t i = from.index(in_old, d), j = to.index(in_new, d);
+          for (int q = 0; q < kQ; ++q) grown.slot(q, j) = fine_.slot(q, i);
+        }
+      }
+  fine_ = std::move(grown);
+  // Entered cells take their slopes from coarse cells that hold their fluid: those outside
+  // both boxes, those just restricted and the other entered ones.
+  prolong_cells(
+      next, [&](const std::array<int, 3>& c) { return !contains(old, c); },
+      [&](const std::array<int, 3>& c) { return !(contains(old, c) && in_next(c)); },
+      FineField{fine_});
+  box_ = next;
+  clear_tables();
+  build_tables();
+  content_.assign(shell_fine_index_.size() * kQ, C(0));
+  leave_ = content_;
+  next_ = content_;
 }
 
 template <class T>
@@ -123,14 +174,14 @@ void TwoLevelLattice<T>::shift_tables(int axis, int dir) {
 // fine cell forward along each direction (the change over a fine cell from the difference
 // between the cell's two halves along each axis); the mass the shift moves, from its rest.
 template <class T>
-void TwoLevelLattice<T>::restrict_layer(int axis, int layer, const FineField& old) {
+void TwoLevelLattice<T>::restrict_cells(const CellTest& leaving, const FineField& old) {
   // Before the move: read from the fine field as it stands.
   const bool shifted = coupling_ == Coupling::shifted;
   for (int z = box_.lo[2]; z < box_.hi[2]; ++z)
     for (int y = box_.lo[1]; y < box_.hi[1]; ++y)
       for (int x = box_.lo[0]; x < box_.hi[0]; ++x) {
         const std::array<int, 3> c{x, y, z}, in{x - box_.lo[0], y - box_.lo[1], z - box_.lo[2]};
-        if (c[axis] != layer) continue;
+        if (!leaving(c)) continue;
         std::array<double, kQ> v{};
         double moved = 0;
         for (int q = 0; q < kQ; ++q) {
@@ -155,16 +206,14 @@ void TwoLevelLattice<T>::restrict_layer(int axis, int layer, const FineField& ol
       }
 }
 
-// The layer the box enters: each coarse cell's sub-cells reconstructed from it and its coarse
-// neighbours (the layer just restored among them), shifted half a fine cell back.
+// The cells the box enters: each coarse cell's sub-cells reconstructed from it and its coarse
+// neighbours whose coarse populations hold their fluid (those just restored among them),
+// shifted half a fine cell back.
 template <class T>
-void TwoLevelLattice<T>::prolong_layer(int axis, int layer, int restored, const RefinedBox& next,
-                                       const FineField& fresh) {
+void TwoLevelLattice<T>::prolong_cells(const RefinedBox& next, const CellTest& entering,
+                                       const CellTest& usable, const FineField& fresh) {
   // After the move: the field's box coordinates are those of the next box.
   const bool shifted = coupling_ == Coupling::shifted;
-  const auto usable = [&](const std::array<int, 3>& c) {
-    return !refined(c[0], c[1], c[2]) || c[axis] == restored;
-  };
   const auto f = [&](int q, const std::array<int, 3>& c) {
     return double(coarse_.slot(q, coarse_index(c)));
   };
@@ -172,7 +221,7 @@ void TwoLevelLattice<T>::prolong_layer(int axis, int layer, int restored, const 
     for (int y = next.lo[1]; y < next.hi[1]; ++y)
       for (int x = next.lo[0]; x < next.hi[0]; ++x) {
         const std::array<int, 3> c{x, y, z}, in{x - next.lo[0], y - next.lo[1], z - next.lo[2]};
-        if (c[axis] != layer) continue;
+        if (!entering(c)) continue;
         std::array<std::array<double, 3>, kQ> slope{};
         for (int q = 0; q < kQ; ++q)
           for (int a = 0; a < 3; ++a) {
@@ -247,6 +296,9 @@ template void TwoLevelLattice<float>::move_box(int, int);
 template void TwoLevelLattice<double>::move_box(int, int);
 template void TwoLevelLattice<lattice::Fp16s>::move_box(int, int);
 template int TwoLevelLattice<float>::follow(const RefinedBox&);
+template void TwoLevelLattice<float>::resize_box(const RefinedBox&);
+template void TwoLevelLattice<double>::resize_box(const RefinedBox&);
+template void TwoLevelLattice<lattice::Fp16s>::resize_box(const RefinedBox&);
 template void TwoLevelLattice<float>::place_box(const RefinedBox&);
 template std::vector<double> TwoLevelLattice<float>::in_flight() const;
 template void TwoLevelLattice<float>::restore_in_flight(const std::vector<double>&);

@@ -123,15 +123,19 @@ std::array<int, 3> TwoLevelLattice<T>::fine_extent() const {
 }
 
 template <class T>
-bool TwoLevelLattice<T>::refined(int x, int y, int z) const {
-  const std::array<int, 3> c{x, y, z};
+bool TwoLevelLattice<T>::contains(const RefinedBox& b, const std::array<int, 3>& c) const {
   for (int a = 0; a < 3; ++a) {
-    const int size = box_.hi[a] - box_.lo[a];
+    const int size = b.hi[a] - b.lo[a];
     const int from_lo =
-        coarse_.periodic(a) ? wrap(c[a] - box_.lo[a], coarse_cells(a)) : c[a] - box_.lo[a];
+        coarse_.periodic(a) ? wrap(c[a] - b.lo[a], coarse_cells(a)) : c[a] - b.lo[a];
     if (from_lo < 0 || from_lo >= size) return false;
   }
   return true;
+}
+
+template <class T>
+bool TwoLevelLattice<T>::refined(int x, int y, int z) const {
+  return contains(box_, {x, y, z});
 }
 
 template <class T>

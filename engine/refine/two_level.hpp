@@ -119,6 +119,12 @@ class TwoLevelLattice {
   // Moves the box one coarse cell along each axis on which it differs from `target` (of the same
   // size), towards it; returns the number of moves made (0 once there).
   int follow(const RefinedBox& target);
+  // Gives the box another size, and a place that may differ too, between coarse steps
+  // (regrid.cpp): the fine lattice is built anew at the new size, the cells both boxes hold keep
+  // their fine field, the cells left are restricted to the coarse level and those entered
+  // filled from it as move_box() does, each coarse cell's mass kept. Throws
+  // std::invalid_argument where the new box would not be valid (validate()).
+  void resize_box(const RefinedBox& next);
 
   // Checkpoints: the box placed where a checkpoint had it (the levels' populations and fluid
   // flags are the checkpoint's: only the coupling's tables follow), and, between the two fine
@@ -206,9 +212,12 @@ class TwoLevelLattice {
   // coarse cells they name, whose indices are found again (wrapped across periodic faces).
   void shift_tables(int axis, int dir);
   struct FineField;
-  void restrict_layer(int axis, int layer, const FineField& old);
-  void prolong_layer(int axis, int layer, int restored, const RefinedBox& next,
+  using CellTest = std::function<bool(const std::array<int, 3>&)>;  // of a coarse cell
+  void restrict_cells(const CellTest& leaving, const FineField& old);
+  void prolong_cells(const RefinedBox& next, const CellTest& entering, const CellTest& usable,
                      const FineField& fresh);
+  // Whether coarse cell c (unwrapped) lies in box b, wrapped across periodic faces.
+  bool contains(const RefinedBox& b, const std::array<int, 3>& c) const;
   void build_shell(Geometry& g);
   void build_interfaces(Geometry& g);
   void build_sources(Geometry& g);

@@ -144,6 +144,12 @@ void write_checkpoint(const fs::path& path, scene::Simulation<T>& sim, std::int6
                             coarse.raw_array(q), stored<T>(), native<T>());
         h5::write_dataset(file.id, tmp, "/coarse/mask", {hsize_t(coarse.raw_fluid_bytes())},
                           coarse.raw_fluid_bits(), H5T_STD_U8LE, H5T_NATIVE_UINT8, true);
+        // The box, whose size sets the fine level's (it grows with the bodies' spread).
+        const auto& b = levels->box();
+        const std::vector<double> box{double(b.lo[0]), double(b.lo[1]), double(b.lo[2]),
+                                      double(b.hi[0]), double(b.hi[1]), double(b.hi[2])};
+        h5::write_dataset(file.id, tmp, "/coarse/box", {hsize_t(box.size())}, box.data(),
+                          H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, true);
       }
       std::vector<double> poses;
       for (const auto& b : sim.bodies()) {
@@ -188,6 +194,21 @@ std::int64_t read_checkpoint(const fs::path& path, scene::Simulation<T>& sim) {
     throw std::runtime_error(
         fmt::format("{}: written in another precision than the scene's", path.string()));
   const auto step = std::int64_t(read_attribute(file.id, path, "step"));
+  if (auto* levels = sim.levels(); levels && H5Lexists(file.id, "/coarse", H5P_DEFAULT) > 0 &&
+                                   H5Lexists(file.id, "/coarse/box", H5P_DEFAULT) > 0) {
+    // A box that grew: the fine level is built at its size before its populations are read
+    // (what the resize puts in it is overwritten; the masks come from the checkpoint too).
+    std::vector<double> box(6);
+    read_exact(file.id, path, "/coarse/box", H5T_NATIVE_DOUBLE, box.data(), box.size());
+    refine::RefinedBox b;
+    for (int a = 0; a < 3; ++a) b.lo[a] = int(box[a]), b.hi[a] = int(box[3 + a]);
+    const auto& now = levels->box();
+    for (int a = 0; a < 3; ++a)
+      if (b.hi[a] - b.lo[a] != now.hi[a] - now.lo[a]) {
+        levels->resize_box(b);
+        break;
+      }
+  }
   auto& fluid = sim.fluid();
   for (int q = 0; q < lattice::d3q19::kQ; ++q)
     read_exact(file.id, path, fmt::format("/fluid/f{:02d}", q), native<T>(), fluid.raw_array(q),

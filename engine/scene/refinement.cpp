@@ -72,8 +72,9 @@ void check_inside(const refine::RefinedBox& box, const lattice::FluidConfig& coa
       if (d - r < 0 || d + r > box.hi[a] - box.lo[a])
         throw std::runtime_error(fmt::format(
             "refinement: body {} at ({:.2f}, {:.2f}, {:.2f}) left the refined box along {} "
-            "(coarse cells {} to {}): the box is held 2 coarse cells from walls and keeps its "
-            "first size; a larger fidelity.refinement.margin gives it more room",
+            "(coarse cells {} to {}): the box is held 2 coarse cells from walls and grows "
+            "with the bodies' spread only as far as the domain allows; a larger "
+            "fidelity.refinement.margin gives it more room",
             i, p.x(), p.y(), p.z(), axis_name(a), box.lo[a], box.hi[a]));
     }
   }
@@ -217,19 +218,25 @@ class RefinementEffect final : public Effect<T> {
   void save(State& s) const override {
     const auto& b = levels_.box();
     s["box_lo"] = {double(b.lo[0]), double(b.lo[1]), double(b.lo[2])};
-    s["moves"] = {double(moves_)};
+    s["box_hi"] = {double(b.hi[0]), double(b.hi[1]), double(b.hi[2])};
+    s["moves"] = {double(moves_), double(resizes_)};
     s["in_flight"] = levels_.in_flight();
   }
   void restore(const State& s) override {
     const auto& lo = s.at("box_lo");
+    // A checkpoint from before the box could grow holds its first size.
+    const auto hi = s.find("box_hi");
     refine::RefinedBox b;
     for (int a = 0; a < 3; ++a) {
       b.lo[a] = static_cast<int>(lo.at(a));
-      b.hi[a] = b.lo[a] + size_[a];
+      b.hi[a] = hi != s.end() ? static_cast<int>(hi->second.at(a)) : b.lo[a] + size_[a];
+      size_[a] = b.hi[a] - b.lo[a];
     }
     levels_.place_box(b);
     levels_.restore_in_flight(s.at("in_flight"));
-    moves_ = static_cast<std::uint64_t>(s.at("moves").at(0));
+    const auto& moves = s.at("moves");
+    moves_ = static_cast<std::uint64_t>(moves.at(0));
+    resizes_ = moves.size() > 1 ? static_cast<std::uint64_t>(moves[1]) : 0;
     resumed_ = true;
   }
   nlohmann::json report() const override {
@@ -238,6 +245,7 @@ class RefinementEffect final : public Effect<T> {
             {"box_lo", b.lo},
             {"box_hi", b.hi},
             {"moves", moves_},
+            {"resizes", resizes_},
             // Where its time went: moving the box (tables rebuilt), the shell's contents around
             // the fine sweeps, and the coalescence with the coarse sweep.
             {"seconds_regrid", regrid_s_},
@@ -248,11 +256,30 @@ class RefinementEffect final : public Effect<T> {
   }
 
  private:
+  // The box follows the bodies by a coarse cell per axis; where they have spread so that the
+  // box no longer holds their margins, it grows (by the spread and a coarse cell on each side,
+  // so that it is not resized at every step of a slow spread), as far as the domain allows.
+  // It does not shrink: a run whose bodies never spread keeps its first box, bit for bit.
   void follow(World<T>& w) {
     const auto& coarse = levels_.coarse().config();
     const Extent e = extent_of(scene_, w.bodies);
+    bool grows = false;
+    for (int a = 0; a < 3; ++a) {
+      const double spread = (e.hi[a] - e.lo[a]) / 2;  // coarse cells
+      const int largest = cells_along(coarse.shape, a) - 4;
+      if (spread <= size_[a] || size_[a] >= largest) continue;
+      size_[a] = std::min(largest, static_cast<int>(std::ceil(spread)) + 2);
+      grows = true;
+    }
     const refine::RefinedBox target = box_of_size(e, size_, coarse);
-    const int moved = levels_.follow(target);
+    int moved = 0;
+    if (grows) {
+      levels_.resize_box(target);
+      ++resizes_;
+      moved = 1;
+    } else {
+      moved = levels_.follow(target);
+    }
     check_inside(levels_.box(), coarse, w.bodies);
     if (moved == 0) return;
     moves_ += moved;
@@ -265,7 +292,7 @@ class RefinementEffect final : public Effect<T> {
   refine::TwoLevelLattice<T>& levels_;
   std::array<int, 3> size_{};
   bool forced_ = false;
-  std::uint64_t moves_ = 0;
+  std::uint64_t moves_ = 0, resizes_ = 0;
   double regrid_s_ = 0, coupling_s_ = 0, coarse_s_ = 0;
   bool resumed_ = false;  // restored from a checkpoint: the frame is set at the next step
 };

@@ -12,8 +12,9 @@
 //   boundaries  the shell's contents for the coming fine sweep (before_fine_step)
 //   levels      after it; every second fine step ends a coarse step: coalescence and the
 //               coarse sweep, with the tank bottom's force of the step scaled to the coarse level
-// The box is sized at the start around every body with its margin and wake (Refinement) and
-// keeps that size; it must stay 2 coarse cells from walls.
+// The box is sized at the start around every body with its margin and wake (Refinement); it
+// grows when the bodies spread beyond that (never shrinks) and must stay 2 coarse cells from
+// walls.
 #pragma once
 
 #include <memory>

@@ -367,6 +367,135 @@ TEST(RefineMoving, TheBoxFollowsItsTargetOneCellPerAxisAndStep) {
   EXPECT_THROW(two.follow(RefinedBox{{4, 4, 4}, {9, 8, 8}}), std::invalid_argument);
 }
 
+// The box resized (TwoLevelLattice::resize_box): the fine lattice built anew at another size,
+// with the conversions of a move at the faces that change.
+
+// The fine field over the whole box: every fine cell's moments, in box order.
+std::vector<std::array<double, 4>> fine_field(const TwoLevelLattice<double>& two) {
+  const auto& b = two.box();
+  std::vector<std::array<double, 4>> v;
+  for (int z = 0; z < 2 * (b.hi[2] - b.lo[2]); ++z)
+    for (int y = 0; y < 2 * (b.hi[1] - b.lo[1]); ++y)
+      for (int x = 0; x < 2 * (b.hi[0] - b.lo[0]); ++x) v.push_back(two.fine_moments(x, y, z));
+  return v;
+}
+
+std::array<double, 4> swirl_at(int n, double x, double y, double z) {
+  const double k = 2 * M_PI / n;
+  return {0.01 * std::sin(k * z), 0.02 * std::sin(k * x) * std::cos(k * y),
+          -0.02 * std::cos(k * x) * std::sin(k * y), 0.01 * std::cos(k * z)};
+}
+
+// A box given the same size one cell along is a move: the general resize (a new fine lattice,
+// the shared cells copied, the tables built afresh) must give move_box's fields to the bit,
+// across a periodic face too. This holds the copy's index mapping and the choice of the coarse
+// cells the entered ones take their slopes from.
+TEST(RefineResizing, AResizeToTheSameSizeOneCellAlongIsAMoveBitForBit) {
+  const int n = 12;
+  FluidConfig c = periodic_box(n);
+  c.collision.tau = 0.6;
+  TwoLevelLattice<double> moved(c, RefinedBox{{3, 8, 4}, {8, 11, 8}});
+  TwoLevelLattice<double> resized(c, RefinedBox{{3, 8, 4}, {8, 11, 8}});
+  const auto swirl = [n](double x, double y, double z) { return swirl_at(n, x, y, z); };
+  moved.initialize(swirl);
+  resized.initialize(swirl);
+  const int steps[][2] = {{1, 1}, {1, 1}, {0, -1}, {2, 1}, {1, 1}, {1, -1}};
+  for (const auto& m : steps) {
+    for (int k = 0; k < 4; ++k) moved.step(), resized.step();
+    moved.move_box(m[0], m[1]);
+    RefinedBox b = resized.box();
+    b.lo[m[0]] += m[1];
+    b.hi[m[0]] += m[1];
+    resized.resize_box(b);
+    ASSERT_EQ(moved.box().lo, resized.box().lo);
+    ASSERT_EQ(moved.box().hi, resized.box().hi);
+  }
+  EXPECT_GE(moved.box().hi[1], n);  // the last moves went across the face
+  for (int k = 0; k < 4; ++k) moved.step(), resized.step();
+  EXPECT_EQ(fine_field(moved), fine_field(resized));
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x)
+        if (!moved.refined(x, y, z)) {
+          ASSERT_EQ(moved.coarse().macroscopic_at(x, y, z),
+                    resized.coarse().macroscopic_at(x, y, z))
+              << x << " " << y << " " << z;
+        }
+}
+
+// Growing keeps the fine field of the cells both boxes hold, fills each entered coarse cell's
+// sub-cells with its mass exactly, and shrinking back returns the restricted cells' mass.
+TEST(RefineResizing, TheSharedCellsKeepTheirFineFieldAndEachCoarseCellItsMass) {
+  const int n = 14;
+  FluidConfig c = periodic_box(n);
+  c.collision.tau = 0.6;
+  TwoLevelLattice<double> two(c, RefinedBox{{4, 4, 4}, {8, 8, 8}});
+  two.initialize([n](double x, double y, double z) { return swirl_at(n, x, y, z); });
+  for (int k = 0; k < 6; ++k) two.step();
+  const auto before = fine_field(two);
+  std::array<double, 4> coarse_cell = two.coarse().macroscopic_at(3, 8, 5);
+  const double mass = two.total_mass();
+  two.resize_box(RefinedBox{{3, 4, 4}, {9, 10, 8}});  // grown by 1 in -x, +x, and 2 in +y
+  EXPECT_EQ(two.fine().shape().nx, 2 * 6 + 4);
+  EXPECT_EQ(two.fine().shape().ny, 2 * 6 + 4);
+  EXPECT_NEAR(two.total_mass(), mass, 1e-13);  // a sum over 14^3 cells of |drho| ~ 0.01
+  // Old box cell (bx, by, bz) lies one cell further along x in the new box.
+  std::size_t i = 0;
+  for (int z = 0; z < 8; ++z)
+    for (int y = 0; y < 8; ++y)
+      for (int x = 0; x < 8; ++x, ++i) ASSERT_EQ(two.fine_moments(x + 2, y, z), before[i]);
+  // The entered cell (3, 8, 5): its sub-cells' mean density is the coarse cell's.
+  double mean = 0;
+  for (int d = 0; d < 8; ++d)
+    mean += two.fine_moments(0 + (d & 1), 8 + ((d >> 1) & 1), 2 + (d >> 2))[0] / 8;
+  EXPECT_NEAR(mean, coarse_cell[0], 1e-15);
+  EXPECT_GT(std::abs(coarse_cell[0]), 1e-4);  // the field is not uniform there
+  two.resize_box(RefinedBox{{4, 4, 4}, {8, 8, 8}});
+  EXPECT_NEAR(two.total_mass(), mass, 1e-13);  // a sum over 14^3 cells of |drho| ~ 0.01
+  EXPECT_THROW(two.resize_box(RefinedBox{{4, 4, 4}, {8, 8, 4}}), std::invalid_argument);
+  EXPECT_THROW(two.resize_box(RefinedBox{{0, 4, 4}, {11, 8, 8}}), std::invalid_argument);
+}
+
+TEST(RefineResizing, MassIsConservedToRoundOffWhileTheBoxGrowsAndShrinks) {
+  FluidConfig c;
+  c.shape = {14, 14, 14};
+  c.collision.tau = 0.6;
+  c.boundaries = lattice::DomainBoundaries::closed_box();
+  c.boundaries.faces[lattice::z_hi].velocity = {0.05, 0.02, 0};
+  TwoLevelLattice<double> two(c, RefinedBox{{5, 5, 5}, {9, 9, 9}});
+  two.initialize([](double x, double y, double z) {
+    const double k = M_PI / 14;
+    return std::array<double, 4>{0.01 * std::cos(k * x) * std::cos(k * y),
+                                 0.03 * std::sin(k * x) * std::cos(k * y) * std::sin(k * z),
+                                 -0.03 * std::cos(k * x) * std::sin(k * y) * std::sin(k * z), 0};
+  });
+  const RefinedBox boxes[] = {{{4, 5, 5}, {10, 9, 9}},
+                              {{4, 3, 5}, {10, 9, 12}},
+                              {{2, 2, 2}, {12, 12, 12}},
+                              {{6, 4, 5}, {9, 8, 7}},
+                              {{5, 5, 5}, {9, 9, 9}}};
+  const double m0 = two.total_mass();
+  double drift = 0;
+  for (int s = 0; s < 250; ++s) {
+    two.step();
+    if (s % 50 == 49) two.resize_box(boxes[s / 50]);
+    drift = std::max(drift, std::abs(two.total_mass() - m0));
+  }
+  EXPECT_LT(drift, 1e-13);
+  EXPECT_TRUE(two.fine().check_health().ok);
+}
+
+TEST(RefineResizing, TaylorGreenDecaysAtTheViscousRateWhileTheBoxGrowsAndShrinks) {
+  const auto still = validation::refined_taylor_green(16, trt_at(0.6));
+  auto o = trt_at(0.6);
+  o.move_every = 10;
+  o.resize = true;
+  const auto resized = validation::refined_taylor_green(16, o);
+  EXPECT_LT(resized.rel_error, 1e-2)
+      << resized.measured_rate << " against " << resized.expected_rate;
+  EXPECT_LT(std::abs(resized.measured_rate - still.measured_rate), 2e-3 * still.measured_rate);
+}
+
 }  // namespace
 }  // namespace settler
 
@@ -429,6 +558,45 @@ TEST(RefinedBodies, TheRefinedSceneRunsTheRefinementEffectAndRefusesWhatItCannot
   auto fixed = s;
   fixed.bodies[0].motion = body::Motion::fixed;
   EXPECT_THROW(scene::Simulation<float>{fixed}, std::invalid_argument);
+}
+
+template <class T>
+nlohmann::json refinement_report(scene::Simulation<T>& sim) {
+  for (const auto& e : sim.loop().effects())
+    if (e->name() == "refinement") return e->report();
+  return nullptr;
+}
+
+TEST(RefinedBodies, TheBoxGrowsWithPartingBodiesAndGivesTheUniformLatticesMotion) {
+  auto s = validation::parting_spheres_scene(600);
+  auto refined = s;
+  refined.fidelity.refinement.levels = 2;
+  scene::Simulation<float> uniform(s), two(refined);
+  const int first = two.levels()->box().hi[0] - two.levels()->box().lo[0];
+  int resized_at = -1;
+  for (int k = 0; k < 600; ++k) {
+    uniform.step();
+    ASSERT_NO_THROW(two.step()) << "step " << k;
+    if (resized_at < 0 && two.levels()->box().hi[0] - two.levels()->box().lo[0] != first)
+      resized_at = k;
+  }
+  const auto& box = two.levels()->box();
+  EXPECT_GE(resized_at, 0);
+  EXPECT_GT(box.hi[0] - box.lo[0], first + 5);
+  const auto report = refinement_report(two);
+  EXPECT_GT(report["resizes"].get<int>(), 1);
+  EXPECT_EQ(report["fine_cells"].get<std::size_t>(), two.fluid().shape().cells());
+  // Each sphere travelled about 10 cells; the refined run agrees with the uniform lattice at
+  // the spheres' resolution.
+  for (int b = 0; b < 2; ++b) {
+    const double xu = uniform.bodies()[b].pose().position.x() - s.bodies[b].initial.position.x();
+    const double xr = two.bodies()[b].pose().position.x() - s.bodies[b].initial.position.x();
+    EXPECT_GT(std::abs(xu), 6.0) << b;
+    EXPECT_NEAR(xr, xu, 0.01 * std::abs(xu)) << b;
+    EXPECT_NEAR(two.bodies()[b].pose().position.y(), uniform.bodies()[b].pose().position.y(), 0.02);
+  }
+  EXPECT_TRUE(two.fluid().check_health().ok);
+  EXPECT_TRUE(two.levels()->coarse().check_health().ok);
 }
 
 // A refined run's fine window has no boundary pass: its faces touch only the shell, which the

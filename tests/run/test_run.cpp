@@ -15,6 +15,7 @@
 #include "common/build_info.hpp"
 #include "io/field_output.hpp"
 #include "io/trajectory.hpp"
+#include "refined_bodies.hpp"
 #include "run/checkpoint.hpp"
 #include "run/run.hpp"
 #include "scene/two_disk.hpp"
@@ -482,6 +483,81 @@ TEST(Run, ARefinedRunWritesFieldSnapshotsOfBothLevels) {
   EXPECT_EQ(count(coarse, "<Grid Name=\"" + coarse_slice.name() + "_"), 3) << coarse;
   for (const char* f : {"fields_000000060.h5", "coarse_000000020.h5", "coarse_000000060.h5"})
     EXPECT_TRUE(fs::exists(out / "fields" / f)) << f;
+}
+
+// A box that grew before the checkpoint: the fine level is rebuilt at the checkpoint's size
+// before its populations are read, and the run goes on bit for bit (it failed on a size
+// mismatch before the checkpoint held the box).
+TEST(Run, ARefinedRunWhoseBoxGrewResumesBitForBit) {
+  auto s = validation::parting_spheres_scene(300);
+  s.fidelity.refinement.levels = 2;
+  s.output.trajectory_every = 1;
+  s.checkpoint_every = 151;
+  run::RunOptions o;
+  o.progress = false;
+  o.out = scratch("grown-straight");
+  ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
+  const auto straight = read_json(o.out / "result.json");
+  const auto straight_dir = o.out;
+  o.out = scratch("grown-resumed");
+  o.steps = 152;
+  ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
+  o.steps = 0;
+  o.resume = true;
+  ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
+  const auto resumed = read_json(o.out / "result.json");
+  EXPECT_EQ(resumed["resumed_from"], 151);
+  const auto report = [](const nlohmann::json& r) {
+    for (const auto& e : r["effects"])
+      if (e["name"] == "refinement") return e["report"];
+    return nlohmann::json();
+  };
+  EXPECT_GT(report(straight)["resizes"].get<int>(), 0);
+  EXPECT_EQ(report(resumed)["resizes"], report(straight)["resizes"]);
+  EXPECT_EQ(report(resumed)["box_hi"], report(straight)["box_hi"]);
+  const auto a = io::Trajectory::read(straight_dir / "trajectory.h5");
+  const auto b = io::Trajectory::read(o.out / "trajectory.h5");
+  for (std::size_t k = 0; k < 2; ++k) {
+    ASSERT_EQ(a.bodies()[k].size(), b.bodies()[k].size());
+    for (std::size_t i = 140; i < a.bodies()[k].size(); ++i) {
+      const auto &x = a.bodies()[k][i], &y = b.bodies()[k][i];
+      ASSERT_EQ(x.pose.position, y.pose.position) << "body " << k << " step " << x.step;
+      ASSERT_EQ(x.pose.velocity, y.pose.velocity) << "body " << k << " step " << x.step;
+    }
+  }
+}
+
+// The fine level's snapshots of a box that grew: each is indexed at its own size, so ParaView
+// reads the first at the box's first size and the last at its grown one.
+TEST(Run, TheSnapshotsOfAGrowingBoxAreIndexedEachAtItsOwnSize) {
+  auto s = validation::parting_spheres_scene(60);
+  s.fidelity.refinement.levels = 2;
+  s.output.fields_every = 20;  // the box first grows at step 34
+  s.output.volume = true;
+  s.output.slices.clear();
+  run::RunOptions o;
+  o.progress = false;
+  o.out = scratch("grown-fields");
+  ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
+  std::ifstream in(o.out / "fields" / "fields.xmf");
+  const std::string x(std::istreambuf_iterator<char>(in), {});
+  // The volume grids' topologies, in step order (20, 40, 60).
+  std::vector<std::string> dims;
+  const std::string topo = "<Topology TopologyType=\"3DRectMesh\" Dimensions=\"";
+  for (std::size_t at = 0; (at = x.find(topo, at)) != std::string::npos;) {
+    at += topo.size();
+    dims.push_back(x.substr(at, x.find('"', at) - at));
+  }
+  ASSERT_EQ(dims.size(), 3u) << x;
+  EXPECT_NE(dims.front(), dims.back());
+  // z y x, as the files' datasets: the last is the grown window's.
+  const auto report = read_json(o.out / "result.json");
+  for (const auto& e : report["effects"])
+    if (e["name"] == "refinement") {
+      const auto lo = e["report"]["box_lo"], hi = e["report"]["box_hi"];
+      const int nx = 2 * (hi[0].get<int>() - lo[0].get<int>()) + 4;
+      EXPECT_EQ(dims.back().substr(dims.back().rfind(' ') + 1), std::to_string(nx)) << dims.back();
+    }
 }
 
 // Issue 36: a refined run's checkpoint holds both levels, the box and, between the two fine steps
