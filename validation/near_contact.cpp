@@ -79,6 +79,7 @@ ApproachRun run_approach(const ApproachSetup& s) {
   run.viscosity = lattice::viscosity_from_tau(s.tau);
   sc.viscosity = run.viscosity;
   sc.fidelity.mrt_magic_q = s.magic_q;
+  sc.fidelity.collision = settler::enum_from_name<lattice::CollisionKind>(s.collision, "collision");
   sc.fidelity.interpolation =
       settler::enum_from_name<coupling::Interpolation>(s.interpolation, "interpolation");
   sc.fidelity.force_averaging = false;

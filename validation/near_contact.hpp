@@ -24,7 +24,7 @@ struct ApproachSetup {
   double size = 6;                // sphere radius, or disk diameter d_c, cells
   double aspect = 0.1;            // disks: l / d_c
   double speed = 0.001;           // U: towards the wall, or half a pair's closing speed
-  double tau = 2;                 // MRT relaxation time of the shear modes
+  double tau = 2;                 // relaxation time of the shear modes
   double box = 10;                // the periodic sides of the box, in sphere radii (disk d_c / 2)
   double start_gap = 2.5;         // in sphere radii (disk d_c / 2)
   double end_gap = 0.005;         // in sphere radii (disk d_c / 2)
@@ -33,6 +33,7 @@ struct ApproachSetup {
   bool lubrication = true;        // the model on (its force is recorded apart from the lattice's)
   bool magic_q = false;  // MRT's s_q tied to tau (Lambda = 3/16): walls mid-link at any tau
   std::string interpolation = "quadratic";  // of the bodies' bounce-back: simple, linear, ...
+  std::string collision = "mrt";            // the operator: mrt, trt, bgk, rr
 };
 
 // One fluid step of the approach; forces are those resisting it (positive), on one body.

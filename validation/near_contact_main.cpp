@@ -222,6 +222,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--interpolation", s.interpolation, "simple, linear or quadratic bounce-back")
       ->capture_default_str();
+  app.add_option("--collision", s.collision, "The collision operator: mrt, trt, bgk or rr")
+      ->capture_default_str();
   app.add_flag("--magic-q", s.magic_q, "Tie MRT's s_q to tau (Lambda = 3/16)");
   app.add_flag("--json", as_json, "One JSON document instead of the tables");
   CLI11_PARSE(app, argc, argv);
@@ -236,6 +238,7 @@ int main(int argc, char** argv) {
       doc["speed"] = s.speed;
       doc["tau"] = s.tau;
       doc["magic_q"] = s.magic_q;
+      doc["collision"] = s.collision;
       doc["interpolation"] = s.interpolation;
       doc["handoff_cells"] = s.handoff_cells;
       doc["face_handoff_cells"] = s.face_handoff_cells;

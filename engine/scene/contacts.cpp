@@ -63,7 +63,7 @@ bool wants_contacts(const Scene& s) {
 contact::ContactSettings contact_settings(const Scene& s) {
   contact::ContactSettings cs;
   for (auto* law : {&cs.pair, &cs.wall}) {
-    law->viscosity = s.viscosity;
+    law->viscosity = s.viscosity * s.contacts.lubrication_scale;
     law->restitution = s.contacts.restitution;
     law->contact_steps = s.contacts.contact_steps;
     law->lubrication = s.contacts.lubrication;

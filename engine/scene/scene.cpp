@@ -224,6 +224,10 @@ const Section<Contacts>& contacts_table() {
         .number("friction", &Contacts::friction, Range::between(0, 10),
                 "Coulomb coefficient mu of a solid contact, with a tangential spring of 2/7 the "
                 "normal stiffness (docs/CONTACTS.md); 0: none, the paper's normal law alone")
+        .number("lubrication_scale", &Contacts::lubrication_scale, Range::between(0, 1000),
+                "a diagnostic: the lubrication and squeeze film computed with this multiple of "
+                "the fluid's viscosity (1: the physical one), to ask what more resistance in a "
+                "gap does (docs/VALIDATION.md)")
         .number("handoff_body", &Contacts::handoff_body, Range::between(0, 100).in("cells"),
                 "the gap between two bodies below which lubrication adds what the lattice no "
                 "longer resolves; 0: the paper's eps0 of layers_body (in body sizes)")

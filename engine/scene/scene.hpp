@@ -99,6 +99,9 @@ struct Contacts {
   bool lubrication = true, solid_contact = true;
   double restitution = 0.97, contact_steps = 8;
   double friction = 0;  // Coulomb mu of a solid contact (contact/friction.hpp); 0: the paper's law
+  // A diagnostic: the model's lubrication and squeeze film with this multiple of the fluid's
+  // viscosity (1: the physical value), to emulate a lattice that resists a gap more.
+  double lubrication_scale = 1;
   double handoff_body = kDefaultHandoffBodyCells;  // cells; 0: the paper's eps0 (body sizes)
   double handoff_wall = kDefaultHandoffWallCells;
   double handoff_face = kDefaultHandoffFaceCells;  // cells; 0: no squeeze film (the paper's law)

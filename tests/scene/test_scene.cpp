@@ -9,6 +9,8 @@
 #include <numbers>
 #include <set>
 
+#include "contact/interaction_law.hpp"
+#include "scene/contacts.hpp"
 #include "scene/effects.hpp"
 #include "scene/scene.hpp"
 #include "scene/two_disk.hpp"
@@ -62,6 +64,26 @@ TEST(Scene, MinimalDocumentReadsWithDefaults) {
   EXPECT_EQ(s.fidelity.impulse_relaxation, 16);
   EXPECT_EQ(s.contacts.mode, scene::ContactsMode::automatic);
   EXPECT_EQ(s.output.trajectory_every, 100);
+}
+
+// contacts.lubrication_scale (a diagnostic): the model's lubrication with that multiple of the
+// viscosity, so its force scales with it; the fluid's own viscosity is untouched.
+TEST(Scene, TheLubricationScaleMultipliesTheModelsLubricationOnly) {
+  auto doc = minimal();
+  const auto plain = scene::scene_from_json(doc);
+  doc["contacts"] = {{"lubrication_scale", 3.0}};
+  const auto scaled = scene::scene_from_json(doc);
+  EXPECT_EQ(scaled.viscosity, plain.viscosity);
+  const auto a = scene::contact_settings(plain), b = scene::contact_settings(scaled);
+  EXPECT_DOUBLE_EQ(b.pair.viscosity, 3 * a.pair.viscosity);
+  EXPECT_DOUBLE_EQ(b.wall.viscosity, 3 * a.wall.viscosity);
+  const double gap = 0.3, vn = -0.01, rc = 5, r_star = 2.5, me = 100;
+  const auto fa = contact::normal_force(contact::Partner::body, a.pair, gap, vn, rc, r_star, me);
+  const auto fb = contact::normal_force(contact::Partner::body, b.pair, gap, vn, rc, r_star, me);
+  EXPECT_GT(fa.lubrication, 0);
+  EXPECT_NEAR(fb.lubrication, 3 * fa.lubrication, 1e-12 * fb.lubrication);
+  doc["contacts"] = {{"lubrication_scale", -1.0}};
+  refused(doc, "scene.contacts.lubrication_scale");
 }
 
 TEST(Scene, WrittenDocumentReadsBackTheSame) {
