@@ -292,6 +292,7 @@ class RunOutputs {
   }
 
   const io::Trajectory& trajectory() const { return trajectory_; }
+  double updates_done() const { return updates_done_; }
   double seconds() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
   }
@@ -310,7 +311,15 @@ class RunOutputs {
       trajectory_.record(k, double(k), sim_.bodies(), sim_.loop().world().hydro, sim_.contacts());
   }
 
+  // Every level's cell updates of the step just done: a refined box that grew has more.
+  double live_updates_per_step() {
+    const auto* levels = sim_.levels();
+    if (!levels) return updates_per_step_;
+    return double(levels->fine().shape().cells()) + 0.5 * double(levels->coarse().shape().cells());
+  }
+
   void report_progress(std::int64_t k) {
+    updates_done_ += live_updates_per_step();
     const std::int64_t planned = k <= steps_ ? steps_ : cap_;  // "until settled, at most"
     const auto now = std::chrono::steady_clock::now();
     const double secs = std::chrono::duration<double>(now - t0_).count();
@@ -322,13 +331,13 @@ class RunOutputs {
                                     {"steps", planned},
                                     {"least_steps", steps_},
                                     {"cap_steps", cap_},
-                                    {"mlups", run * updates_per_step_ / secs * 1e-6},
+                                    {"mlups", updates_done_ / secs * 1e-6},
                                     {"eta_seconds", secs / run * double(planned - k)}});
     }
     if (o_.progress &&
         (std::chrono::duration<double>(now - last_print_).count() > 1 || k == planned)) {
       last_print_ = now;
-      const double mlups = run * updates_per_step_ / secs * 1e-6;
+      const double mlups = updates_done_ / secs * 1e-6;
       std::fprintf(stderr, "\rstep %lld/%lld%s  t %.0f  %.0f MLUPS  ETA %s   ", (long long)k,
                    (long long)planned, planned > steps_ ? " (until settled, at most)" : "",
                    double(k), mlups, eta(secs / run * double(planned - k)).c_str());
@@ -342,7 +351,8 @@ class RunOutputs {
   std::int64_t steps_, cap_, first_ = 1;
   io::Trajectory trajectory_;
   std::unique_ptr<io::FieldSeriesWriter> fields_, coarse_fields_;
-  double updates_per_step_ = 0;  // every level's cell updates per step (MLUPS)
+  double updates_per_step_ = 0;  // every level's cell updates per step (MLUPS), at the start
+  double updates_done_ = 0;      // every level's cell updates of this leg's steps so far
   std::chrono::steady_clock::time_point t0_, last_print_, last_file_;
 };
 
@@ -530,8 +540,7 @@ RunResult run_typed(const scene::Scene& s, const RunOptions& o) {
   rec.until_settled = watch.report(done, r.status);
   rec.cells = s.shape.cells();
   rec.seconds = secs;
-  rec.mlups =
-      secs > 0 ? double(done - first + 1) * scene::cell_updates_per_step(s) / secs * 1e-6 : 0.0;
+  rec.mlups = secs > 0 ? out.updates_done() / secs * 1e-6 : 0.0;
   if (first > 1) rec.resumed_from = first - 1;
   rec.checkpoint_rejected = start.checkpoint_rejected;
   rec.checkpoints_rejected = start.rejections;

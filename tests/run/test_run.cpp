@@ -18,6 +18,7 @@
 #include "refined_bodies.hpp"
 #include "run/checkpoint.hpp"
 #include "run/run.hpp"
+#include "scene/refinement.hpp"
 #include "scene/two_disk.hpp"
 
 using namespace settler;
@@ -515,6 +516,16 @@ TEST(Run, ARefinedRunWhoseBoxGrewResumesBitForBit) {
   EXPECT_GT(report(straight)["resizes"].get<int>(), 0);
   EXPECT_EQ(report(resumed)["resizes"], report(straight)["resizes"]);
   EXPECT_EQ(report(resumed)["box_hi"], report(straight)["box_hi"]);
+  // The cell updates behind the MLUPS count the box as it grew: more per step than its first
+  // size's, fewer than its last's.
+  const auto first = scene::level_cells(s);
+  const double least = first[0] + first[1] / 2;
+  const double most = report(straight)["fine_cells"].get<double>() +
+                      report(straight)["coarse_cells"].get<double>() / 2;
+  const double per_step =
+      straight["mlups"].get<double>() * 1e6 * straight["seconds"].get<double>() / 300;
+  EXPECT_GT(per_step, least * 1.01);
+  EXPECT_LT(per_step, most);
   const auto a = io::Trajectory::read(straight_dir / "trajectory.h5");
   const auto b = io::Trajectory::read(o.out / "trajectory.h5");
   for (std::size_t k = 0; k < 2; ++k) {
