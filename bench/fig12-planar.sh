@@ -22,7 +22,8 @@ for base in "100 0.04" "90 0.04" "80 0.04" "100 0.06" "100 0.02"; do
   "$bin" scene two-disk --istar 5.97e-3 --re "$1" --theta0 60 --d2 2.82 --deq "$deq" --tilt 0 \
     --settle-cap 1 --u-ref "$2" --steps "$n" > "$out/base-re$1-u$2.json" 2>/dev/null
 done
-# name=base:edit (s: the scene, f: its fidelity, c: its contacts); SETTLER_VARIANTS replaces it.
+# name=base:edit (s: the scene, f: its fidelity, c: its contacts); SETTLER_VARIANTS replaces it
+# (bench/*.variants hold other sets, one variant a line: SETTLER_VARIANTS="$(cat FILE)").
 variants="default=re100-u0.04:pass
 re_90=re90-u0.04:pass
 re_80=re80-u0.04:pass

@@ -236,19 +236,26 @@ TEST(RefineMoving, AUniformFlowStaysUniformWhileTheBoxMoves) {
   EXPECT_EQ(two.box().lo[0], 4);  // the moves come back
 }
 
-TEST(RefineMoving, MassIsConservedToRoundOffWhileTheBoxMoves) {
+// A closed n^3 box with a lid moving along x and y, tau 0.6, a box of coarse cells refined in
+// it, and a swirl with a density wave in the fluid: where the mass tests start.
+TwoLevelLattice<double> closed_box_with_swirl(int n, const RefinedBox& box) {
   FluidConfig c;
-  c.shape = {12, 12, 12};
+  c.shape = {n, n, n};
   c.collision.tau = 0.6;
   c.boundaries = lattice::DomainBoundaries::closed_box();
   c.boundaries.faces[lattice::z_hi].velocity = {0.05, 0.02, 0};
-  TwoLevelLattice<double> two(c, RefinedBox{{4, 4, 4}, {8, 8, 8}});
-  two.initialize([](double x, double y, double z) {
-    const double k = M_PI / 12;
+  TwoLevelLattice<double> two(c, box);
+  two.initialize([n](double x, double y, double z) {
+    const double k = M_PI / n;
     return std::array<double, 4>{0.01 * std::cos(k * x) * std::cos(k * y),
                                  0.03 * std::sin(k * x) * std::cos(k * y) * std::sin(k * z),
                                  -0.03 * std::cos(k * x) * std::sin(k * y) * std::sin(k * z), 0};
   });
+  return two;
+}
+
+TEST(RefineMoving, MassIsConservedToRoundOffWhileTheBoxMoves) {
+  auto two = closed_box_with_swirl(12, RefinedBox{{4, 4, 4}, {8, 8, 8}});
   const double m0 = two.total_mass();
   double drift = 0;
   for (int s = 0; s < 300; ++s) {
@@ -457,18 +464,7 @@ TEST(RefineResizing, TheSharedCellsKeepTheirFineFieldAndEachCoarseCellItsMass) {
 }
 
 TEST(RefineResizing, MassIsConservedToRoundOffWhileTheBoxGrowsAndShrinks) {
-  FluidConfig c;
-  c.shape = {14, 14, 14};
-  c.collision.tau = 0.6;
-  c.boundaries = lattice::DomainBoundaries::closed_box();
-  c.boundaries.faces[lattice::z_hi].velocity = {0.05, 0.02, 0};
-  TwoLevelLattice<double> two(c, RefinedBox{{5, 5, 5}, {9, 9, 9}});
-  two.initialize([](double x, double y, double z) {
-    const double k = M_PI / 14;
-    return std::array<double, 4>{0.01 * std::cos(k * x) * std::cos(k * y),
-                                 0.03 * std::sin(k * x) * std::cos(k * y) * std::sin(k * z),
-                                 -0.03 * std::cos(k * x) * std::sin(k * y) * std::sin(k * z), 0};
-  });
+  auto two = closed_box_with_swirl(14, RefinedBox{{5, 5, 5}, {9, 9, 9}});
   const RefinedBox boxes[] = {{{4, 5, 5}, {10, 9, 9}},
                               {{4, 3, 5}, {10, 9, 12}},
                               {{2, 2, 2}, {12, 12, 12}},
