@@ -134,6 +134,16 @@ scene::Scene parting_spheres_scene(int steps) {
   return s;
 }
 
+scene::Scene closing_spheres_scene(int steps) {
+  auto s = parting_spheres_scene(steps);
+  s.name = "closing spheres";
+  s.bodies[0].initial.position.x() = 36.2;
+  s.bodies[1].initial.position.x() = 59.8;
+  s.bodies[0].initial.velocity.x() = 0.05;
+  s.bodies[1].initial.velocity.x() = -0.05;
+  return s;
+}
+
 RefinedFall refined_fall(const scene::Scene& s) {
   RefinedFall r;
   scene::Scene uniform = s, refined = s;

@@ -45,5 +45,8 @@ RefinedFall refined_fall(const scene::Scene& s);
 // x 36 periodic box: their spread grows by about 12 cells, more than a refined box's first
 // size holds with its margin, so the box must grow with them.
 scene::Scene parting_spheres_scene(int steps);
+// The same spheres launched towards each other from 23.6 cells apart: they close by about 12
+// cells, so the box, sized for them at the start, becomes wider than they need.
+scene::Scene closing_spheres_scene(int steps);
 
 }  // namespace settler::validation

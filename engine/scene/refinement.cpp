@@ -256,24 +256,28 @@ class RefinementEffect final : public Effect<T> {
   }
 
  private:
-  // The box follows the bodies by a coarse cell per axis; where they have spread so that the
-  // box no longer holds their margins, it grows (by the spread and a coarse cell on each side,
-  // so that it is not resized at every step of a slow spread), as far as the domain allows.
-  // It does not shrink: a run whose bodies never spread keeps its first box, bit for bit.
+  // The box follows the bodies by a coarse cell per axis. Where they have spread so that the
+  // box no longer holds their margins, it grows to their extent and a coarse cell more on each
+  // side (so that a slow spread does not resize it at every step), as far as the domain
+  // allows; where they have closed in so that it is 2 cells wider than that, it shrinks to it.
+  // A box's first size is at most a cell wider than the bodies' extent, so a run whose bodies
+  // neither spread nor close keeps its first box, bit for bit.
   void follow(World<T>& w) {
     const auto& coarse = levels_.coarse().config();
     const Extent e = extent_of(scene_, w.bodies);
-    bool grows = false;
+    bool resized = false;
     for (int a = 0; a < 3; ++a) {
       const double spread = (e.hi[a] - e.lo[a]) / 2;  // coarse cells
       const int largest = cells_along(coarse.shape, a) - 4;
-      if (spread <= size_[a] || size_[a] >= largest) continue;
-      size_[a] = std::min(largest, static_cast<int>(std::ceil(spread)) + 2);
-      grows = true;
+      const int fitted = std::min(largest, static_cast<int>(std::ceil(spread)) + 2);
+      const bool grow = spread > size_[a] && size_[a] < largest, shrink = fitted + 2 <= size_[a];
+      if (!grow && !shrink) continue;
+      size_[a] = fitted;
+      resized = true;
     }
     const refine::RefinedBox target = box_of_size(e, size_, coarse);
     int moved = 0;
-    if (grows) {
+    if (resized) {
       levels_.resize_box(target);
       ++resizes_;
       moved = 1;

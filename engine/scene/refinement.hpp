@@ -13,8 +13,8 @@
 //   levels      after it; every second fine step ends a coarse step: coalescence and the
 //               coarse sweep, with the tank bottom's force of the step scaled to the coarse level
 // The box is sized at the start around every body with its margin and wake (Refinement); it
-// grows when the bodies spread beyond that (never shrinks) and must stay 2 coarse cells from
-// walls.
+// grows when the bodies spread beyond that, shrinks when they close in (with 2 coarse cells of
+// slack between the two), and must stay 2 coarse cells from walls.
 #pragma once
 
 #include <memory>

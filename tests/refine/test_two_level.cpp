@@ -595,6 +595,32 @@ TEST(RefinedBodies, TheBoxGrowsWithPartingBodiesAndGivesTheUniformLatticesMotion
   EXPECT_TRUE(two.levels()->coarse().check_health().ok);
 }
 
+// Spheres closing in: the box, sized for them at the start, shrinks (2 coarse cells of slack
+// kept against growing back), and the motion is still the uniform lattice's.
+TEST(RefinedBodies, TheBoxShrinksWhenBodiesCloseInAndGivesTheUniformLatticesMotion) {
+  auto s = validation::closing_spheres_scene(600);
+  auto refined = s;
+  refined.fidelity.refinement.levels = 2;
+  scene::Simulation<float> uniform(s), two(refined);
+  const auto& start = two.levels()->box();
+  const int first = start.hi[0] - start.lo[0], first_y = start.hi[1] - start.lo[1];
+  for (int k = 0; k < 600; ++k) {
+    uniform.step();
+    ASSERT_NO_THROW(two.step()) << "step " << k;
+  }
+  const auto& box = two.levels()->box();
+  EXPECT_LT(box.hi[0] - box.lo[0], first - 2);
+  EXPECT_EQ(box.hi[1] - box.lo[1], first_y);  // nothing closed in along y
+  const auto report = refinement_report(two);
+  EXPECT_GE(report["resizes"].get<int>(), 1);
+  for (int b = 0; b < 2; ++b) {
+    const double xu = uniform.bodies()[b].pose().position.x() - s.bodies[b].initial.position.x();
+    const double xr = two.bodies()[b].pose().position.x() - s.bodies[b].initial.position.x();
+    EXPECT_GT(std::abs(xu), 5.0) << b;
+    EXPECT_NEAR(xr, xu, 0.01 * std::abs(xu)) << b;
+  }
+}
+
 // A refined run's fine window has no boundary pass: its faces touch only the shell, which the
 // refinement fills, and nothing streams from the ghosts beyond. Held by running the same scene
 // with the pass put back where it ran before (last of the boundaries stage): bit for bit alike.
