@@ -370,6 +370,16 @@ void BodyCoupler<T>::reframe(const LatticeFrame& frame,
                              const std::vector<body::RigidBody>& bodies) {
   if (!placed_ || placed_at_.size() != bodies.size()) {
     frame_ = frame;  // nothing placed yet: the next update_geometry() places the bodies
+    const auto& n = fluid_.shape();
+    if (n.nx != marked_on_.nx || n.ny != marked_on_.ny || n.nz != marked_on_.nz) {
+      // Cells recorded on a lattice of another shape name nothing in this one.
+      solid_.clear();
+      link_cells_.clear();
+      links_.clear();
+      solid_mark_.clear();
+      link_mark_.clear();
+      placed_ = false;
+    }
     return;
   }
   const auto& n = fluid_.shape();

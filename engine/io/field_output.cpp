@@ -298,6 +298,47 @@ void FieldSeriesWriter::expect_bodies(const std::vector<BodySnapshot>& bodies) {
     bodies_.push_back({b.name, b.surface.points.size(), b.surface.triangles.size()});
 }
 
+// The grid a snapshot was written on: its nx, ny, nz attributes, or, in a file written before
+// it had them, the longest coordinate axis of its volume and slices (a slice's own axis is one
+// cell, and only that slice's collection needs it); all 0 if neither says.
+namespace {
+
+lattice::GridShape snapshot_shape(hid_t f, bool volume, const std::vector<SliceSpec>& slices) {
+  lattice::GridShape shape{};
+  int* n[3] = {&shape.nx, &shape.ny, &shape.nz};
+  const char* names[3] = {"nx", "ny", "nz"};
+  std::vector<std::string> groups;
+  if (volume) groups.push_back("volume");
+  for (const auto& sl : slices) groups.push_back(sl.name());
+  for (int a = 0; a < 3; ++a) {
+    double v = 0;
+    if (H5Aexists(f, names[a]) > 0) {
+      const hid_t at = H5Aopen(f, names[a], H5P_DEFAULT);
+      if (at >= 0 && H5Aread(at, H5T_NATIVE_DOUBLE, &v) >= 0) *n[a] = int(v);
+      if (at >= 0) H5Aclose(at);
+      continue;
+    }
+    const char* axis = a == 0 ? "x" : (a == 1 ? "y" : "z");
+    for (const auto& g : groups) {
+      const std::string path = "/" + g + "/" + axis;
+      if (H5Lexists(f, ("/" + g).c_str(), H5P_DEFAULT) <= 0 ||
+          H5Lexists(f, path.c_str(), H5P_DEFAULT) <= 0)
+        continue;
+      const hid_t set = H5Dopen2(f, path.c_str(), H5P_DEFAULT);
+      if (set < 0) continue;
+      const hid_t space = H5Dget_space(set);
+      const hssize_t points = space >= 0 ? H5Sget_simple_extent_npoints(space) : 0;
+      if (space >= 0) H5Sclose(space);
+      H5Dclose(set);
+      *n[a] = std::max(*n[a], int(points));
+    }
+  }
+  if (shape.nx <= 0 || shape.ny <= 0 || shape.nz <= 0) shape = {};
+  return shape;
+}
+
+}  // namespace
+
 void FieldSeriesWriter::adopt_existing(std::uint64_t step) {
   entries_.clear();
   std::error_code ec;
@@ -319,17 +360,7 @@ void FieldSeriesWriter::adopt_existing(std::uint64_t step) {
     const hid_t f = H5Fopen(e.path().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     if (f >= 0) {
       has_bodies = H5Lexists(f, "bodies", H5P_DEFAULT) > 0;
-      int* n[3] = {&shape.nx, &shape.ny, &shape.nz};
-      const char* names[3] = {"nx", "ny", "nz"};
-      for (int a = 0; a < 3; ++a) {
-        double v = 0;
-        if (H5Aexists(f, names[a]) > 0) {
-          const hid_t at = H5Aopen(f, names[a], H5P_DEFAULT);
-          if (at >= 0 && H5Aread(at, H5T_NATIVE_DOUBLE, &v) >= 0) *n[a] = int(v);
-          if (at >= 0) H5Aclose(at);
-        }
-      }
-      if (shape.nx <= 0 || shape.ny <= 0 || shape.nz <= 0) shape = {};
+      shape = snapshot_shape(f, volume_, slices_);
       H5Fclose(f);
     }
     entries_.push_back({name, k, double(k), has_bodies, shape});

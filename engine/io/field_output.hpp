@@ -74,7 +74,8 @@ class FieldSeriesWriter {
     double time;
     bool bodies = true;  // holds /bodies (snapshots written before the surfaces did not)
     // Its lattice's cells (a refined run's window grows with the bodies' spread); all 0 for an
-    // adopted snapshot written before files said it: the index then gives it the next one's.
+    // adopted snapshot whose file says neither (snapshot_shape in the .cpp): the index then gives
+    // it the shape of the write that rewrites the index.
     lattice::GridShape shape{};
   };
   struct BodyGrid {

@@ -72,14 +72,15 @@ void TwoLevelLattice<T>::resize_box(const RefinedBox& box) {
   validate(box, coarse_.config());
   const RefinedBox next = wrapped(box, coarse_.config()), old = box_;
   const auto in_next = [&](const std::array<int, 3>& c) { return contains(next, c); };
-  restrict_cells([&](const std::array<int, 3>& c) { return !in_next(c); }, FineField{fine_});
-  // The fine lattice at the new size: the scene's tau and the force it holds now, its step
-  // count (so the parity of the in-place storage), the cells both boxes hold copied.
+  // The fine lattice at the new size, allocated before anything changes (a failed allocation
+  // leaves both levels as they were): the scene's tau and the force it holds now, its step
+  // count (so the parity of the in-place storage); the cells both boxes hold are copied.
   lattice::FluidConfig cfg = fine_.config();
   cfg.shape = fine_config(coarse_.config(), next).shape;
   lattice::FluidLattice<T> grown(cfg);
   grown.restore_raw_steps(fine_.steps());
   grown.set_walls_in_sweep(fine_.walls_in_sweep());
+  restrict_cells([&](const std::array<int, 3>& c) { return !in_next(c); }, FineField{fine_});
   const FineField from{fine_}, to{grown};
   for (int z = next.lo[2]; z < next.hi[2]; ++z)
     for (int y = next.lo[1]; y < next.hi[1]; ++y)

@@ -260,8 +260,8 @@ class RefinementEffect final : public Effect<T> {
   // box no longer holds their margins, it grows to their extent and a coarse cell more on each
   // side (so that a slow spread does not resize it at every step), as far as the domain
   // allows; where they have closed in so that it is 2 cells wider than that, it shrinks to it.
-  // A box's first size is at most a cell wider than the bodies' extent, so a run whose bodies
-  // neither spread nor close keeps its first box, bit for bit.
+  // A box's first size is less than 2 cells wider than the bodies' extent, so a run whose
+  // bodies neither spread nor close keeps its first box, bit for bit.
   void follow(World<T>& w) {
     const auto& coarse = levels_.coarse().config();
     const Extent e = extent_of(scene_, w.bodies);

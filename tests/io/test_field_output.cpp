@@ -189,3 +189,45 @@ TEST(FieldSeries, AdoptedSnapshotsWithoutBodiesAreIndexedWithoutThem) {
   EXPECT_NE(bodies.find("fields_000000030.h5:/bodies/ball/points"), std::string::npos);
   EXPECT_NE(xmf.find("fields_000000010.h5:/slice_z2/velocity"), std::string::npos);
 }
+
+namespace settler {
+namespace {
+
+// A series whose grid changes (a refined run's window that grows): each snapshot is indexed at
+// its own size, the adopted ones of a resume too, also when their files predate the nx, ny, nz
+// attributes (the size is then read from their coordinates).
+TEST(FieldSeries, EachSnapshotIsIndexedAtItsOwnGridAcrossAResume) {
+  const auto dir = fresh_dir("fields-grown");
+  const lattice::GridShape small{8, 6, 5}, large{12, 6, 7};
+  {
+    io::FieldSeriesWriter before(dir, "fields", true, {});
+    before.write(rotation(small, {0.0, 0.0, 0.01}), 10, 10.0);
+    before.write(rotation(small, {0.0, 0.0, 0.01}), 20, 20.0);
+  }
+  // The snapshot at 20 as an older build wrote it: without the attributes.
+  {
+    const auto f = (dir / "fields_000000020.h5").string();
+    const hid_t h = H5Fopen(f.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(h, 0);
+    for (const char* a : {"nx", "ny", "nz"}) EXPECT_GE(H5Adelete(h, a), 0) << a;
+    H5Fclose(h);
+  }
+  io::FieldSeriesWriter after(dir, "fields", true, {});
+  after.adopt_existing(20);
+  after.write(rotation(large, {0.0, 0.0, 0.01}), 30, 30.0);
+  std::ifstream in(after.index_path());
+  const std::string xmf((std::istreambuf_iterator<char>(in)), {});
+  std::vector<std::string> dims;
+  const std::string topo = "<Topology TopologyType=\"3DRectMesh\" Dimensions=\"";
+  for (std::size_t at = 0; (at = xmf.find(topo, at)) != std::string::npos;) {
+    at += topo.size();
+    dims.push_back(xmf.substr(at, xmf.find('"', at) - at));
+  }
+  ASSERT_EQ(dims.size(), 3u) << xmf;
+  EXPECT_EQ(dims[0], "5 6 8");   // z y x
+  EXPECT_EQ(dims[1], "5 6 8");   // read from its coordinates
+  EXPECT_EQ(dims[2], "7 6 12");  // the grown grid
+}
+
+}  // namespace
+}  // namespace settler
