@@ -20,7 +20,7 @@ settler_test(test_lattice
   lattice/test_half.cpp
   lattice/test_walls_in_sweep.cpp)
 settler_test(test_flows lattice/test_flows.cpp)
-settler_test(test_refine refine/test_two_level.cpp)
+settler_test(test_refine refine/test_two_level.cpp refine/test_refine_walls.cpp)
 settler_test(test_body body/test_shape.cpp body/test_rigid_body.cpp body/test_drag.cpp
   body/test_thin_bodies.cpp body/test_free_body.cpp body/test_settling.cpp
   body/test_hard_cases.cpp body/test_drag_correlation.cpp body/test_surface_mesh.cpp

@@ -110,7 +110,8 @@ RefinedProfileError refined_poiseuille(int n, const RefineOptions& o) {
   const Channel ch = poiseuille_channel(o, n, {n, 8, 8});
   const FluidConfig& c = ch.config;
   const double nu = ch.nu, umax = ch.peak, force = c.body_force[1];
-  const RefinedBox box{{n / 4, 2, 2}, {3 * n / 4, 6, 6}};
+  const RefinedBox box = o.wall_gap < 0 ? RefinedBox{{n / 4, 2, 2}, {3 * n / 4, 6, 6}}
+                                        : RefinedBox{{o.wall_gap, 2, 2}, {n / 2, 6, 6}};
   auto r = with_two_levels(o, c, box, [&](auto& two) {
     two.initialize([](double, double, double) { return std::array<double, 4>{}; });
     return profile_error(
@@ -178,7 +179,9 @@ MassResult refined_closed_box_mass(int n, int steps, const RefineOptions& o) {
   c.boundaries = lattice::DomainBoundaries::closed_box();
   c.boundaries.faces[lattice::z_hi].velocity = {0.05, 0.02, 0};
   const double k = std::numbers::pi / n;
-  const RefinedBox box{{n / 4, n / 4, n / 4}, {3 * n / 4, 3 * n / 4, 3 * n / 4}};
+  const bool given = o.box.hi[0] > o.box.lo[0];
+  const RefinedBox box =
+      given ? o.box : RefinedBox{{n / 4, n / 4, n / 4}, {3 * n / 4, 3 * n / 4, 3 * n / 4}};
   return with_two_levels(o, c, box, [&](auto& two) {
     two.initialize([&](double x, double y, double z) {
       const double X = k * x, Y = k * y, Z = k * z;
@@ -192,9 +195,12 @@ MassResult refined_closed_box_mass(int n, int steps, const RefineOptions& o) {
     r.steps = steps;
     r.initial = two.total_mass();
     for_each_leaf(two, [&](const Leaf& l) { r.sum_abs_f += l.volume * std::abs(l.m[0]); });
+    const bool moving = o.move_every > 0 && o.move_axis >= 0;
     for (int s = 0; s < steps; ++s) {
       two.step();
-      if (s % 100 == 99)
+      if (moving && s % o.move_every == o.move_every - 1)
+        regrid(two, o, o.move_axis, (s / o.move_every) % 2 == 0 ? 1 : -1);
+      if (moving || s % 100 == 99)
         r.max_abs_drift = std::max(r.max_abs_drift, std::abs(two.total_mass() - r.initial));
     }
     r.final = two.total_mass();

@@ -24,6 +24,11 @@ struct RefineOptions : CaseOptions {
   // Instead of moving, the box grows by a cell on both sides along the axis, and shrinks back
   // at the next regrid (TwoLevelLattice::resize_box).
   bool resize = false;
+  // The Poiseuille channel's box reaches this near its x_lo wall (0: against it) instead of
+  // spanning the middle half (-1).
+  int wall_gap = -1;
+  // The closed box's refined box instead of the middle one (empty: the middle).
+  refine::RefinedBox box{};
 };
 
 struct RefinedProfileError {
@@ -37,14 +42,16 @@ struct RefinedProfileError {
 
 // Channel between walls in x, periodic in y and z, driven along y; the fine box spans the middle
 // half of the width and the middle of y and z, so the flow crosses two of its faces (y) and
-// shears across two others (x).
+// shears across two others (x). With o.wall_gap >= 0 it spans from that many cells off the x_lo
+// wall to the middle: the fine level holds the wall.
 RefinedProfileError refined_poiseuille(int n, const RefineOptions& o);
 // Shear flow between a resting wall (z_lo) and one moving along x (z_hi), the fine box in the
 // middle half of the gap: the shear crosses the interface planes z = const.
 RefinedProfileError refined_couette(int n, const RefineOptions& o);
 // 2D Taylor-Green vortex in a periodic n x n box, the fine box over its middle quarter.
 DecayResult refined_taylor_green(int n, const RefineOptions& o);
-// Closed box of walls with a sliding lid and a swirl, the fine box in the middle.
+// Closed box of walls with a sliding lid (z_hi) and a swirl, the fine box in the middle or
+// o.box; with o.move_every and o.move_axis the box moves a cell along the axis and back.
 MassResult refined_closed_box_mass(int n, int steps, const RefineOptions& o);
 
 double convergence_order(const std::vector<RefinedProfileError>& runs);

@@ -49,6 +49,9 @@ FallRun run_fall(const scene::Scene& s) {
     const auto& b = sim.bodies()[0];
     r.speed.push_back(b.pose().velocity.dot(down));
     r.force.push_back(-sim.loop().world().hydro[0].force.dot(down));
+    if (sim.levels())
+      r.least_box_x = r.least_box_x < 0 ? sim.levels()->box().lo[0]
+                                        : std::min(r.least_box_x, sim.levels()->box().lo[0]);
     if (sim.levels() && (sim.levels()->box().lo != last.lo)) {
       r.moves.push_back(static_cast<std::uint64_t>(k));
       last = sim.levels()->box();
@@ -115,6 +118,14 @@ scene::Scene falling_disk_scene(int d, int steps, const CaseOptions& o) {
   // The axis along y: broadside to the fall.
   b.initial.orientation = body::Quat(Eigen::AngleAxisd(std::numbers::pi / 2, body::Vec3::UnitX()));
   return with_falling_body(sc, b, d, 0.015);
+}
+
+scene::Scene sphere_beside_wall_scene(int d, int steps, const CaseOptions& o) {
+  scene::Scene sc = falling_sphere_scene(d, steps, o);
+  sc.name = "sphere beside a wall";
+  sc.faces[lattice::x_lo] = sc.faces[lattice::x_hi] = lattice::FaceKind::wall;
+  sc.bodies[0].initial.position.x() = 1.25 * d + 0.21;
+  return sc;
 }
 
 scene::Scene parting_spheres_scene(int steps) {

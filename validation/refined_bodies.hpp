@@ -18,6 +18,7 @@ struct FallRun {
   std::string health;                // empty while healthy
   std::vector<double> speed, force;  // per step: fall speed, hydrodynamic force against gravity
   std::vector<std::uint64_t> moves;  // steps after which the refined box had moved
+  int least_box_x = -1;              // the refined box's least lo along x over the run
   double travelled = 0;              // cells fallen
   double seconds = 0;
 };
@@ -38,6 +39,9 @@ struct RefinedFall {
 scene::Scene falling_sphere_scene(int d, int steps, const CaseOptions& o);
 // A disk (aspect ratio 1/6, the paper's thick disk) falling broadside in the same box.
 scene::Scene falling_disk_scene(int d, int steps, const CaseOptions& o);
+// The falling sphere between resting walls in x, released with its centre 1.25 d from the x_lo
+// wall (its surface 0.75 d from it): the refined box, its margin 1 d, reaches the wall.
+scene::Scene sphere_beside_wall_scene(int d, int steps, const CaseOptions& o);
 // The scene run both ways (its fidelity.refinement margins as given, levels 1 and 2).
 RefinedFall refined_fall(const scene::Scene& s);
 

@@ -2,6 +2,8 @@
 // "Refinement"). Prints one table per case; sizes are coarse cells across.
 //   settler-verify-refine [quick|full] [TAU] [plain|linear|shifted] [COLLISION]
 //   settler-verify-refine cost N      what a coarse step of an N^3 box costs, levels apart
+//   settler-verify-refine wall [quick] [TAU]   the box against a wall: channel and mass
+//   settler-verify-refine bodies [sphere|disk|wall] [D] [STEPS] [CSV]   refined against uniform
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -98,8 +100,9 @@ void bodies(const std::string& kind, int d, int steps, const char* csv) {
   CaseOptions o;
   o.tau = 0.6;
   o.precision = lattice::Precision::single;
-  const auto s =
-      kind == "disk" ? falling_disk_scene(d, steps, o) : falling_sphere_scene(d, steps, o);
+  const auto s = kind == "disk"   ? falling_disk_scene(d, steps, o)
+                 : kind == "wall" ? sphere_beside_wall_scene(d, steps, o)
+                                  : falling_sphere_scene(d, steps, o);
   const auto r = refined_fall(s);
   fmt::print("{} d {} ({}x{}x{} cells at the bodies), {} steps, float, MRT, tau 0.6\n", kind, d,
              s.shape.nx, s.shape.ny, s.shape.nz, steps);
@@ -175,6 +178,49 @@ void resize_tables(bool quick, RefineOptions o) {
       refined_poiseuille, sizes, m);
 }
 
+// docs/VERIFICATION.md, "The box at a wall": the channel with the box against its wall, the
+// closed box's mass with the box against one, two and three walls and moving to and from one.
+void wall_tables(bool quick, double tau) {
+  RefineOptions o;
+  o.kind = lattice::CollisionKind::trt;
+  o.tau = tau;
+  const std::vector<int> sizes = quick ? std::vector<int>{8, 16} : std::vector<int>{8, 16, 32};
+  profile_table("Poiseuille, the box in the middle half", refined_poiseuille, sizes, o);
+  o.wall_gap = 0;
+  profile_table("Poiseuille, the box from the x_lo wall to the middle", refined_poiseuille, sizes,
+                o);
+  o.wall_gap = 2;
+  profile_table("Poiseuille, the box from 2 cells off the wall to the middle", refined_poiseuille,
+                sizes, o);
+  RefineOptions m;
+  m.tau = tau;
+  fmt::print("\nMass in the closed box (12^3, a moving lid, MRT, double), 600 coarse steps\n\n");
+  fmt::print("| box | largest drift / sum of abs(delta rho) |\n|---|---|\n");
+  const struct {
+    const char* what;
+    refine::RefinedBox box;
+    int axis;
+    bool resize;
+  } cases[] = {
+      {"against x_lo", {{0, 3, 2}, {6, 9, 7}}, -1, false},
+      {"against x_lo and z_lo (an edge)", {{0, 3, 0}, {6, 9, 7}}, -1, false},
+      {"in the corner of x_lo, y_lo and z_lo", {{0, 0, 0}, {5, 5, 5}}, -1, false},
+      {"to x_lo and back every 7 steps (lo 0, 2, 0, ...)", {{0, 3, 3}, {5, 8, 8}}, 0, false},
+      {"against x_lo, growing and shrinking along y every 7 steps",
+       {{0, 3, 3}, {5, 8, 8}},
+       1,
+       true}};
+  for (const auto& c : cases) {
+    m.box = c.box;
+    m.move_axis = c.axis;
+    m.move_every = c.axis >= 0 ? 7 : 0;
+    m.resize = c.resize;
+    const auto r = refined_closed_box_mass(12, 600, m);
+    fmt::print("| {} | {:.2e} |\n", c.what, r.max_abs_drift / std::max(1.0, r.sum_abs_f));
+    std::fflush(stdout);
+  }
+}
+
 // The tables of docs/VERIFICATION.md, "Refinement".
 void tables(bool quick, double tau, refine::Coupling coupling,
             const std::vector<lattice::CollisionKind>& kinds) {
@@ -230,6 +276,10 @@ int main(int argc, char** argv) {
            argc > 4 ? std::stoi(argv[4]) : 3000, argc > 5 ? argv[5] : nullptr);
     return 0;
   }
+  if (mode == "wall")
+    return wall_tables(argc > 2 && std::string(argv[2]) == "quick",
+                       argc > 3 ? std::stod(argv[3]) : 0.6),
+           0;
   if (mode == "digits") return digits(), 0;
   if (mode == "cost" && argc > 2) return cost(std::stoi(argv[2])), 0;
   const auto coupling =

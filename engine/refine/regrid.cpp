@@ -36,6 +36,13 @@ void TwoLevelLattice<T>::move_box(int axis, int dir) {
   RefinedBox next = box_;
   next.lo[axis] += dir;
   next.hi[axis] += dir;
+  if (!coarse_.periodic(axis) && (next.lo[axis] == 1 || next.hi[axis] == coarse_cells(axis) - 1)) {
+    // One cell from a wall is not allowed (validate()): the box goes on to the wall, or from it
+    // to 2 cells away, in one regrid.
+    next.lo[axis] += dir;
+    next.hi[axis] += dir;
+    return resize_box(next);
+  }
   validate(next, coarse_.config());
   const FineField field{fine_};
   const int left = dir > 0 ? box_.lo[axis] : box_.hi[axis] - 1;
@@ -62,7 +69,18 @@ void TwoLevelLattice<T>::move_box(int axis, int dir) {
       [&](const std::array<int, 3>& c) { return !refined(c[0], c[1], c[2]) || c[axis] == left; },
       field);
   box_ = wrapped(next, coarse_.config());
-  shift_tables(axis, dir);
+  // Beside a wall the tables depend on where the box is, not only on its shape.
+  bool near_wall = near_wall_;
+  for (int a = 0; a < 3; ++a)
+    near_wall =
+        near_wall || (!coarse_.periodic(a) && (box_.lo[a] < 2 || box_.hi[a] > coarse_cells(a) - 2));
+  if (!near_wall) return shift_tables(axis, dir);
+  // There the shell has fewer cells (none beyond a wall).
+  clear_tables();
+  build_tables();
+  content_.assign(shell_fine_index_.size() * kQ, C(0));
+  leave_ = content_;
+  next_ = content_;
 }
 
 template <class T>
@@ -129,6 +147,9 @@ void TwoLevelLattice<T>::place_box(const RefinedBox& box) {
   box_ = next;
   clear_tables();
   build_tables();
+  content_.assign(shell_fine_index_.size() * kQ, C(0));
+  leave_ = content_;
+  next_ = content_;
 }
 
 template <class T>
@@ -218,6 +239,8 @@ void TwoLevelLattice<T>::prolong_cells(const RefinedBox& next, const CellTest& e
   const auto f = [&](int q, const std::array<int, 3>& c) {
     return double(coarse_.slot(q, coarse_index(c)));
   };
+  // A neighbour beyond a wall holds no fluid: the slope is one-sided there.
+  const auto usable_here = [&](const std::array<int, 3>& c) { return in_domain(c) && usable(c); };
   for (int z = next.lo[2]; z < next.hi[2]; ++z)
     for (int y = next.lo[1]; y < next.hi[1]; ++y)
       for (int x = next.lo[0]; x < next.hi[0]; ++x) {
@@ -229,7 +252,7 @@ void TwoLevelLattice<T>::prolong_cells(const RefinedBox& next, const CellTest& e
             std::array<int, 3> lo = c, hi = c;
             --lo[a];
             ++hi[a];
-            const bool ul = usable(lo), uh = usable(hi);
+            const bool ul = usable_here(lo), uh = usable_here(hi);
             const double vl = ul ? f(q, lo) : f(q, c), vh = uh ? f(q, hi) : f(q, c);
             slope[q][a] = (ul && uh) ? (vh - vl) / 2 : (vh - vl);
           }
@@ -282,12 +305,19 @@ RefinedBox box_around(const std::array<double, 3>& centre, const std::array<int,
   RefinedBox b;
   for (int a = 0; a < 3; ++a) {
     const bool periodic = coarse.boundaries.faces[2 * a].kind == lattice::FaceKind::periodic;
-    if (size[a] < 1 || size[a] > n[a] - 4)
-      throw std::invalid_argument(
-          fmt::format("refined box: {} cells along axis {} do not fit in {} with 2 on each side",
-                      size[a], a, n[a]));
+    const int room =
+        periodic ? n[a] - 4 : n[a] - least_gap(coarse, 2 * a) - least_gap(coarse, 2 * a + 1);
+    if (size[a] < 1 || size[a] > room)
+      throw std::invalid_argument(fmt::format(
+          "refined box: {} cells along axis {} do not fit in {} ({} at most, with 2 cells from "
+          "each face that is not a resting wall)",
+          size[a], a, n[a], room));
     const int lo = static_cast<int>(std::lround(centre[a] - size[a] / 2.0));
-    b.lo[a] = periodic ? lo : std::clamp(lo, 2, n[a] - 2 - size[a]);
+    const int gap_lo = least_gap(coarse, 2 * a), gap_hi = least_gap(coarse, 2 * a + 1);
+    b.lo[a] = periodic ? lo : std::clamp(lo, gap_lo, n[a] - gap_hi - size[a]);
+    // Not one cell from a wall (validate()): at it.
+    if (!periodic && b.lo[a] == 1) b.lo[a] = 0;
+    if (!periodic && b.lo[a] + size[a] == n[a] - 1) b.lo[a] = n[a] - size[a];
     b.hi[a] = b.lo[a] + size[a];
   }
   return wrapped(b, coarse);

@@ -41,6 +41,13 @@ bool periodic_axis(const lattice::FluidConfig& c, int axis) {
 }
 }  // namespace
 
+int least_gap(const lattice::FluidConfig& coarse, int face) {
+  const lattice::FaceCondition& f = coarse.boundaries.faces[face];
+  const bool resting =
+      f.kind == lattice::FaceKind::wall && !f.profile && f.velocity == lattice::Vec3{0, 0, 0};
+  return resting ? 0 : 2;
+}
+
 void validate(const RefinedBox& box, const lattice::FluidConfig& coarse) {
   for (int a = 0; a < 3; ++a) {
     const int n = axis_cells(coarse.shape, a), size = box.hi[a] - box.lo[a];
@@ -57,12 +64,21 @@ void validate(const RefinedBox& box, const lattice::FluidConfig& coarse) {
             size, axis_name(a), n, n - 4));
       continue;
     }
-    // The shell of interface cells and the cells it draws from must be interior coarse cells.
-    if (box.lo[a] < 2 || box.hi[a] > n - 2)
+    // The shell of interface cells and the cells it draws from must be interior coarse cells,
+    // but at a resting wall, which the fine level holds itself.
+    const int lo = least_gap(coarse, 2 * a), hi = least_gap(coarse, 2 * a + 1);
+    if (box.lo[a] < lo || box.hi[a] > n - hi)
       throw std::invalid_argument(fmt::format(
-          "refined box: along {} it spans cells {} to {} of {}; it must stay 2 cells from the "
-          "faces (from 2 to {})",
-          axis_name(a), box.lo[a], box.hi[a], n, n - 2));
+          "refined box: along {} it spans cells {} to {} of {}; it must stay within {} to {} "
+          "(2 cells from a face that is not a resting wall)",
+          axis_name(a), box.lo[a], box.hi[a], n, lo, n - hi));
+    // One cell from a wall the shell would lie along the wall over a whole face of the box,
+    // where its contents turn (two_level.cpp, "walls"): measured first order there.
+    if (box.lo[a] == 1 || box.hi[a] == n - 1)
+      throw std::invalid_argument(fmt::format(
+          "refined box: along {} it spans cells {} to {} of {}, one cell from a wall; it reaches "
+          "the wall or keeps 2 cells from it",
+          axis_name(a), box.lo[a], box.hi[a], n));
   }
 }
 
@@ -134,6 +150,13 @@ bool TwoLevelLattice<T>::contains(const RefinedBox& b, const std::array<int, 3>&
 }
 
 template <class T>
+bool TwoLevelLattice<T>::in_domain(const std::array<int, 3>& c) const {
+  for (int a = 0; a < 3; ++a)
+    if (!coarse_.periodic(a) && (c[a] < 0 || c[a] >= coarse_cells(a))) return false;
+  return true;
+}
+
+template <class T>
 bool TwoLevelLattice<T>::refined(int x, int y, int z) const {
   return contains(box_, {x, y, z});
 }
@@ -155,6 +178,8 @@ std::size_t TwoLevelLattice<T>::coarse_index(const std::array<int, 3>& c) const 
 template <class T>
 struct TwoLevelLattice<T>::Geometry {
   std::array<int, 3> n, lo;
+  std::array<int, 3> coarse_n;     // coarse cells per axis
+  std::array<bool, 3> periodic{};  // per axis, of the coarse lattice
   bool inside(const std::array<int, 3>& f) const {
     for (int a = 0; a < 3; ++a)
       if (f[a] < 0 || f[a] >= n[a]) return false;
@@ -168,13 +193,40 @@ struct TwoLevelLattice<T>::Geometry {
   std::array<int, 3> coarse_cell(const std::array<int, 3>& f) const {
     return {coarse_of(f[0], lo[0]), coarse_of(f[1], lo[1]), coarse_of(f[2], lo[2])};
   }
+  // Whether fine position f (within the fine lattice or not) lies beyond a wall: outside the
+  // coarse lattice along an axis that is not periodic. validate() lets only resting walls come
+  // so near.
+  bool beyond(const std::array<int, 3>& f) const {
+    const auto c = coarse_cell(f);
+    for (int a = 0; a < 3; ++a)
+      if (!periodic[a] && (c[a] < 0 || c[a] >= coarse_n[a])) return true;
+    return false;
+  }
+  bool in_shell(const std::array<int, 3>& f) const { return inside(f) && shell_of[flat(f)] >= 0; }
   std::size_t flat(const std::array<int, 3>& f) const {
     return static_cast<std::size_t>(f[0]) +
            static_cast<std::size_t>(n[0]) * (f[1] + static_cast<std::size_t>(n[1]) * f[2]);
   }
+  // A content: where it is, and its direction. One fine step moves it along its direction, or,
+  // where that would take it beyond a wall, turns it round in place (half-way bounce-back).
+  struct State {
+    std::array<int, 3> at;
+    int q;
+  };
+  State forward(const State& s) const {
+    State t{s.at, s.q};
+    for (int a = 0; a < 3; ++a) t.at[a] += d3q19::kE[s.q][a];
+    return beyond(t.at) ? State{s.at, d3q19::opposite(s.q)} : t;
+  }
+  // Where a content was one fine step earlier.
+  State back(const State& s) const {
+    State t{s.at, s.q};
+    for (int a = 0; a < 3; ++a) t.at[a] -= d3q19::kE[s.q][a];
+    return beyond(t.at) ? State{s.at, d3q19::opposite(s.q)} : t;
+  }
   // A fine cell's centre from its coarse cell's, in coarse units, per axis.
   static double offset_of(int f) { return ((f % 2) + 2) % 2 == 0 ? -0.25 : 0.25; }
-  std::vector<std::int64_t> shell_of;  // shell index by flat(), -1 in the box
+  std::vector<std::int64_t> shell_of;  // shell index by flat(), -1 in the box and beyond walls
   std::vector<std::array<int, 3>> shell;
   std::map<std::size_t, std::uint32_t> slope_id;  // slope cell by padded coarse index
 };
@@ -192,11 +244,19 @@ void TwoLevelLattice<T>::clear_tables() {
   slope_cells_.clear();
   coarse_sources_.clear();
   for (auto& st : stencils_) st.clear();
+  for (auto& w : walls_) w.clear();
 }
 
 template <class T>
 void TwoLevelLattice<T>::build_tables() {
-  Geometry g{fine_extent(), box_.lo, {}, {}, {}};
+  Geometry g{fine_extent(), box_.lo, {}, {}, {}, {}, {}};
+  near_wall_ = false;
+  for (int a = 0; a < 3; ++a) {
+    g.coarse_n[a] = coarse_cells(a);
+    g.periodic[a] = coarse_.periodic(a);
+    near_wall_ =
+        near_wall_ || (!g.periodic[a] && (box_.lo[a] < 2 || box_.hi[a] > g.coarse_n[a] - 2));
+  }
   build_shell(g);
   build_interfaces(g);
   build_sources(g);
@@ -212,13 +272,14 @@ std::uint32_t TwoLevelLattice<T>::slope_cell_of(Geometry& g, const std::array<in
       std::array<int, 3> nb = c;
       nb[a] += side == 0 ? -1 : 1;
       cell.neighbour[a][side] = coarse_index(nb);
-      cell.usable[a][side] = !refined(nb[0], nb[1], nb[2]);
+      cell.usable[a][side] = in_domain(nb) && !refined(nb[0], nb[1], nb[2]);
     }
   slope_cells_.push_back(cell);
   return g.slope_id[own] = static_cast<std::uint32_t>(slope_cells_.size() - 1);
 }
 
-// Shell cells, numbered in x-fastest order; they are not fluid on the fine level.
+// Shell cells, numbered in x-fastest order; they are not fluid on the fine level, nor are the
+// fine cells beyond a wall.
 template <class T>
 void TwoLevelLattice<T>::build_shell(Geometry& g) {
   const auto& n = g.n;
@@ -228,6 +289,11 @@ void TwoLevelLattice<T>::build_shell(Geometry& g) {
       for (int x = 0; x < n[0]; ++x) {
         const std::array<int, 3> f{x, y, z};
         if (g.in_box(f)) continue;
+        if (g.beyond(f)) {
+          // The shell's place beyond a wall: solid, the box's cells bounce back off it.
+          fine_.set_fluid(x, y, z, false);
+          continue;
+        }
         g.shell_of[g.flat(f)] = static_cast<std::int64_t>(g.shell.size());
         g.shell.push_back(f);
         fine_.set_fluid(x, y, z, false);
@@ -245,13 +311,16 @@ void TwoLevelLattice<T>::build_interfaces(Geometry& g) {
   for (int z = box_.lo[2] - 1; z <= box_.hi[2]; ++z)
     for (int y = box_.lo[1] - 1; y <= box_.hi[1]; ++y)
       for (int x = box_.lo[0] - 1; x <= box_.hi[0]; ++x) {
-        if (refined(x, y, z)) continue;
+        if (refined(x, y, z) || !in_domain({x, y, z})) continue;
         Interface c{};
         c.at = {x, y, z};
         slope_cell_of(g, {x, y, z});
         for (int q = 0; q < kQ; ++q) {
           const auto& e = d3q19::kE[q];
-          c.coarse_index[q] = coarse_index({x - e[0], y - e[1], z - e[2]});
+          const std::array<int, 3> from{x - e[0], y - e[1], z - e[2]};
+          const bool wall = !in_domain(from);
+          c.coarse_index[q] = coarse_index(wall ? c.at : from);
+          c.into[q] = static_cast<std::uint8_t>(wall ? d3q19::opposite(q) : q);
         }
         int k = 0;
         for (int dz = 0; dz < 2; ++dz)
@@ -273,109 +342,198 @@ void TwoLevelLattice<T>::build_interfaces(Geometry& g) {
 // is crossed a box cell one or two fine cells behind it (the rest population too, where any
 // direction is followed, for the mass the shifts book there). Before that: what feeds the box,
 // and what the next fine step follows further.
+//
+// Walls. A content that a fine step would take beyond a wall turns round in place (half-way
+// bounce-back), in the shell as in the box. The coarse lattice bounces an interface cell X's
+// population towards the wall back into X, and coalescence writes what X gathers from the wall
+// into that population's slot (Interface::into), so mass is kept as long as X's sub-cells gather
+// what X's own population sent to the wall. Bounced back beside the wall, though, a fine content
+// also moves along it, by a fine cell forward or back, and so may end in the coarse cell beside
+// X, whose own population the coarse lattice bounces back in it; in the edge where two walls
+// meet it may turn twice and end in X along the direction it started with, where the coarse
+// lattice turns it once. Such a content would count twice, and the one it stands in for not at
+// all. So a content that ends in X along q but started where the coarse lattice does not take
+// it to X along q (and did not come from the box) is X's own content against q, where it is,
+// bounced back in place over the coarse step ("in place"), which the coarse lattice does take
+// there. It differs from the content it replaces by the change over a fine cell, and the
+// exchange between the two coarse populations (in both directions: the step is its own
+// reverse) is made none; an error only along the lines where the box's faces meet a wall,
+// measured in docs/VERIFICATION.md ("The box at a wall").
 template <class T>
-std::array<std::vector<std::array<bool, kQ>>, 3> TwoLevelLattice<T>::followed(
-    const Geometry& g) const {
+struct TwoLevelLattice<T>::Followed {
+  std::array<std::vector<std::array<bool, kQ>>, 3> at;  // by stage, shell cell and direction
+  std::vector<std::array<bool, kQ>> in_place;           // after the second step
+};
+
+template <class T>
+typename TwoLevelLattice<T>::Followed TwoLevelLattice<T>::followed(const Geometry& g) const {
+  using State = typename Geometry::State;
   const std::size_t shells = g.shell.size();
-  std::array<std::vector<std::array<bool, kQ>>, 3> f;
-  for (auto& v : f) v.assign(shells, {});
-  const auto plus = [](const std::array<int, 3>& at, int q, int times) {
-    std::array<int, 3> r = at;
-    for (int a = 0; a < 3; ++a) r[a] += times * d3q19::kE[q][a];
-    return r;
-  };
+  Followed f;
+  for (auto& v : f.at) v.assign(shells, {});
+  f.in_place.assign(shells, {});
   for (const Interface& c : interface_) {
     std::array<bool, kQ> need{};
     for (int q = 1; q < kQ; ++q)
-      for (const std::uint32_t s : c.shell)
-        need[q] = need[q] || g.in_box(plus(g.shell[s], q, -1)) || g.in_box(plus(g.shell[s], q, -2));
+      for (const std::uint32_t s : c.shell) {
+        State st{g.shell[s], q};
+        for (int k = 0; k < 2 && !need[q]; ++k) {
+          st = g.back(st);
+          need[q] = g.in_box(st.at);
+        }
+      }
     for (int q = 1; q < kQ; ++q) need[0] = need[0] || need[q];
-    for (const std::uint32_t s : c.shell) f[2][s] = need;
+    for (const std::uint32_t s : c.shell) f.at[2][s] = need;
+    if (!near_wall_) continue;
+    const auto own = g.coarse_cell(g.shell[c.shell[0]]);
+    for (int q = 1; q < kQ; ++q) {
+      if (!need[q]) continue;
+      for (const std::uint32_t s : c.shell) {
+        const State s1 = g.back({g.shell[s], q});
+        if (g.in_box(s1.at)) continue;
+        const State s0 = g.back(s1);
+        if (g.in_box(s0.at)) continue;
+        // Where the coarse lattice takes the population the content started in: along its
+        // direction to the next cell, or turned back in its cell at a wall.
+        const auto from = g.coarse_cell(s0.at);
+        auto to = from;
+        for (int a = 0; a < 3; ++a) to[a] += d3q19::kE[s0.q][a];
+        const bool turns = !in_domain(to);
+        const int dir = turns ? d3q19::opposite(s0.q) : s0.q;
+        f.in_place[s][q] = (turns ? from : to) != own || dir != q;
+      }
+    }
   }
   for (int k = 1; k >= 0; --k)
     for (std::size_t s = 0; s < shells; ++s)
       for (int q = 0; q < kQ; ++q) {
-        const auto to = plus(g.shell[s], q, 1);
-        f[k][s][q] = q == 0 ? f[2][s][0]
-                            : g.in_box(to) || (g.inside(to) && f[k + 1][g.shell_of[g.flat(to)]][q]);
+        if (q == 0) {
+          f.at[k][s][0] = f.at[2][s][0];
+          continue;
+        }
+        const State to = g.forward({g.shell[s], q});
+        bool next = g.in_box(to.at);
+        if (!next && g.in_shell(to.at)) {
+          const auto t = static_cast<std::size_t>(g.shell_of[g.flat(to.at)]);
+          next = f.at[k + 1][t][to.q] && !(k == 1 && f.in_place[t][to.q]);
+        }
+        f.at[k][s][q] = next;
       }
   return f;
 }
 
-// Where each followed shell content comes from along each direction, and which shell cells
-// feed the box.
+// The stencil of the change along e_q at a box cell p that content leaves: per axis where e_q
+// moves, the difference from its neighbour against e_q, or to the one along it where that one
+// is outside the box.
+template <class T>
+typename TwoLevelLattice<T>::Stencil TwoLevelLattice<T>::stencil_at(const Geometry& g,
+                                                                    const std::array<int, 3>& p,
+                                                                    int q) const {
+  const auto& e = d3q19::kE[q];
+  Stencil st{};
+  for (int a = 0; a < 3; ++a) {
+    if (e[a] == 0) continue;
+    std::array<int, 3> back = p, fwd = p;
+    back[a] -= e[a];
+    fwd[a] += e[a];
+    const bool use_back = g.in_box(back);
+    const auto& hi = use_back ? p : fwd;
+    const auto& lo = use_back ? back : p;
+    if (!use_back && !g.in_box(fwd)) continue;
+    st.plus[a] = fine_.cell_index(hi[0], hi[1], hi[2]);
+    st.minus[a] = fine_.cell_index(lo[0], lo[1], lo[2]);
+  }
+  return st;
+}
+
+// The box's cells beside a wall pull from the cells beyond it: their own populations turned.
+template <class T>
+void TwoLevelLattice<T>::build_wall_links(const Geometry& g) {
+  if (!near_wall_) return;
+  for (int z = 2; z < g.n[2] - 2; ++z)
+    for (int y = 2; y < g.n[1] - 2; ++y)
+      for (int x = 2; x < g.n[0] - 2; ++x)
+        for (int q = 1; q < kQ; ++q) {
+          const auto& e = d3q19::kE[q];
+          const std::array<int, 3> nb{x - e[0], y - e[1], z - e[2]};
+          if (g.beyond(nb))
+            walls_[q].push_back(
+                WallLink{fine_.cell_index(nb[0], nb[1], nb[2]), fine_.cell_index(x, y, z)});
+        }
+}
+
+// Where each followed shell content comes from along each direction, which shell cells feed
+// the box, and the box's links to the cells beyond a wall.
 template <class T>
 void TwoLevelLattice<T>::build_sources(Geometry& g) {
-  const auto follow = followed(g);
+  using State = typename Geometry::State;
+  const Followed follow = followed(g);
+  const auto offsets = [](const std::array<int, 3>& f) {
+    return std::array<double, 3>{Geometry::offset_of(f[0]), Geometry::offset_of(f[1]),
+                                 Geometry::offset_of(f[2])};
+  };
   for (std::size_t s = 0; s < g.shell.size(); ++s)
     for (int q = 0; q < kQ; ++q) {
       const auto& e = d3q19::kE[q];
-      std::array<int, 3> p, p2, to;
-      for (int a = 0; a < 3; ++a) {
-        p[a] = g.shell[s][a] - e[a];
-        p2[a] = g.shell[s][a] - 2 * e[a];
-        to[a] = g.shell[s][a] + e[a];
-      }
+      std::array<int, 3> to;
+      for (int a = 0; a < 3; ++a) to[a] = g.shell[s][a] + e[a];
       const auto shell = static_cast<std::uint32_t>(s);
-      if (follow[0][s][q]) exploded_[q].push_back(shell);
+      if (follow.at[0][s][q]) exploded_[q].push_back(shell);
       if (q != 0 && g.in_box(to)) feeds_[q].push_back(shell);
-      if (!follow[1][s][q] && !follow[2][s][q]) continue;
-      const auto into = [&](auto member, const auto& entry) {
-        for (int k = 0; k < 2; ++k)
-          if (follow[k + 1][s][q]) (sources_[k][q].*member).push_back(entry);
-      };
-      if (!g.inside(p)) {
-        // From beyond the shell: the coarse cell the content started the coarse step in.
-        CoarseSource cs;
-        const std::array<int, 3>* at[2] = {&p, &p2};
-        for (int k = 0; k < 2; ++k) {
-          cs.cell[k] = slope_cell_of(g, g.coarse_cell(*at[k]));
-          for (int a = 0; a < 3; ++a) cs.offset[k][a] = Geometry::offset_of((*at[k])[a]);
+      const State from = g.back({g.shell[s], q});
+      for (int k = 0; k < 2; ++k) {
+        if (!follow.at[k + 1][s][q]) continue;
+        ByDirection& d = sources_[k][q];
+        const auto coarse_source = [&](std::uint32_t cell, const std::array<double, 3>& offset,
+                                       int dir) {
+          CoarseSource cs{};
+          cs.cell[k] = cell;
+          cs.offset[k] = offset;
+          cs.dir[k] = static_cast<std::uint8_t>(dir);
+          d.coarse.push_back(FromCoarse{shell, static_cast<std::uint32_t>(coarse_sources_.size())});
+          coarse_sources_.push_back(cs);
+        };
+        if (k == 1 && follow.in_place[s][q]) {
+          // Bounced back in place over the coarse step (see followed()).
+          coarse_source(shell_interface_[s], shell_offset_[s], d3q19::opposite(q));
+        } else if (from.q != q) {
+          d.wall.push_back(shell);
+        } else if (!g.inside(from.at)) {
+          // From beyond the shell: the coarse cell the content started the coarse step in.
+          const State origin = k == 0 ? from : g.back(from);
+          coarse_source(slope_cell_of(g, g.coarse_cell(origin.at)), offsets(origin.at), origin.q);
+        } else if (g.in_box(from.at)) {
+          const auto& p = from.at;
+          d.fine.push_back(FromFine{shell, fine_.cell_index(p[0], p[1], p[2])});
+          // Beside the first fine step's entries, in the same order.
+          if (k == 0) stencils_[q].push_back(stencil_at(g, p, q));
+        } else {
+          d.shell.push_back(
+              FromShell{shell, static_cast<std::uint32_t>(g.shell_of[g.flat(from.at)])});
         }
-        into(&ByDirection::coarse,
-             FromCoarse{shell, static_cast<std::uint32_t>(coarse_sources_.size())});
-        coarse_sources_.push_back(cs);
-      } else if (g.in_box(p)) {
-        // The stencil of the change along e_q at the leaving cell: per axis where e_q moves,
-        // the difference from its neighbour against e_q, or to the one along it where that one
-        // is outside the box.
-        Stencil st{};
-        for (int a = 0; a < 3; ++a) {
-          if (e[a] == 0) continue;
-          std::array<int, 3> back = p, fwd = p;
-          back[a] -= e[a];
-          fwd[a] += e[a];
-          const bool use_back = g.in_box(back);
-          const auto& hi = use_back ? p : fwd;
-          const auto& lo = use_back ? back : p;
-          if (!use_back && !g.in_box(fwd)) continue;
-          st.plus[a] = fine_.cell_index(hi[0], hi[1], hi[2]);
-          st.minus[a] = fine_.cell_index(lo[0], lo[1], lo[2]);
-        }
-        into(&ByDirection::fine, FromFine{shell, fine_.cell_index(p[0], p[1], p[2])});
-        // Beside the first fine step's entries, in the same order: read as they are.
-        if (follow[1][s][q]) stencils_[q].push_back(st);
-      } else {
-        into(&ByDirection::shell,
-             FromShell{shell, static_cast<std::uint32_t>(g.shell_of[g.flat(p)])});
       }
     }
   for (std::size_t i = 0; i < interface_.size(); ++i)
     for (int q = 0; q < kQ; ++q)
-      if (follow[2][interface_[i].shell[0]][q])
+      if (follow.at[2][interface_[i].shell[0]][q])
         coalesced_[q].push_back(static_cast<std::uint32_t>(i));
   // The slopes the followed contents use: those of the exploded cells' interface cells (which
-  // feeding uses too) and of the cells beyond the shell content comes from.
-  for (int q = 0; q < kQ; ++q) {
-    auto& cells = sloped_[q];
-    for (const std::uint32_t s : exploded_[q]) cells.push_back(shell_interface_[s]);
-    for (int k = 0; k < 2; ++k)
-      for (const FromCoarse& c : sources_[k][q].coarse)
-        cells.push_back(coarse_sources_[c.source].cell[k]);
+  // feeding uses too) and of the cells content comes from beyond the shell (or in place), in
+  // the direction it had there.
+  for (int q = 0; q < kQ; ++q)
+    for (const std::uint32_t s : exploded_[q]) sloped_[q].push_back(shell_interface_[s]);
+  for (int k = 0; k < 2; ++k)
+    for (int q = 0; q < kQ; ++q)
+      for (const FromCoarse& c : sources_[k][q].coarse) {
+        const CoarseSource& cs = coarse_sources_[c.source];
+        sloped_[cs.dir[k]].push_back(cs.cell[k]);
+      }
+  for (auto& cells : sloped_) {
     std::sort(cells.begin(), cells.end());
     cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
   }
   slope_.assign(slope_cells_.size() * kQ * 3, 0.0);
+  build_wall_links(g);
 }
 
 template <class T>
@@ -528,8 +686,14 @@ void TwoLevelLattice<T>::gather(int k, std::pair<std::size_t, std::size_t> shell
         d.coarse, [](const FromCoarse& x) { return x.shell; }, shells);
     for (std::size_t i = cb; i < ce; ++i) {
       const CoarseSource& cs = coarse_sources_[d.coarse[i].source];
-      out[d.coarse[i].shell] = reconstructed(coarse, cs.cell[k], q, cs.offset[k]);
+      const int dir = cs.dir[k];
+      out[d.coarse[i].shell] =
+          reconstructed(dir == q ? coarse : coarse_.slot_base(dir), cs.cell[k], dir, cs.offset[k]);
     }
+    // Bounced back off a wall: the same shell cell's content against q as it stood.
+    const C* turned = &content_[at(d3q19::opposite(q), 0)];
+    const auto [wb, we] = within(d.wall, itself, shells);
+    for (std::size_t i = wb; i < we; ++i) out[d.wall[i]] = turned[d.wall[i]];
   }
 }
 
@@ -553,6 +717,11 @@ void TwoLevelLattice<T>::feed(int k, std::pair<std::size_t, std::size_t> shells)
       }
       f[shell_fine_index_[s]] = T(v);
     }
+    // The box's cells beside a wall: their own populations against q, turned.
+    const T* own = fine_.slot_base(d3q19::opposite(q));
+    const std::vector<WallLink>& links = walls_[q];
+    const auto [lb, le] = my_share(links.size());
+    for (std::size_t i = lb; i < le; ++i) f[links[i].dst] = own[links[i].src];
   }
 }
 
@@ -592,14 +761,16 @@ void TwoLevelLattice<T>::coalesce() {
     const auto cells = my_share(interface_.size());
     for (int q = 0; q < kQ; ++q) {
       T* f = coarse_.slot_base(q);
+      T* towards_wall = coarse_.slot_base(d3q19::opposite(q));
       const C* in = &content_[at(q, 0)];
       const auto [begin, end] = within(coalesced_[q], itself, cells);
       for (std::size_t j = begin; j < end; ++j) {
         const Interface& c = interface_[coalesced_[q][j]];
         double sum = 0;
         for (const std::uint32_t s : c.shell) sum += in[s];
-        // The slot interface cell X pulls along q from: f*_q of X - e_q.
-        f[c.coarse_index[q]] = T(sum / 8);
+        // The slot interface cell X pulls along q from: f*_q of X - e_q, or beside a wall
+        // X's own f* against q, which the wall turns into X's along q.
+        (c.into[q] == q ? f : towards_wall)[c.coarse_index[q]] = T(sum / 8);
       }
     }
   }

@@ -21,9 +21,13 @@
 // corrections that make the coupling second order change single populations, and keep the mass by
 // putting what they change into the rest population (docs/VERIFICATION.md, "Refinement").
 //
-// Stage (a) keeps the box and its shell at least one coarse cell away from every face of the
-// coarse box. Populations are reached only through FluidLattice::slot(), so the in-place (AA)
-// storage's two parities are handled by the lattice, not here.
+// The box keeps 2 coarse cells from every face of the coarse box but a resting wall, which it may
+// reach (least_gap()). There the fine level holds the wall: its cells beyond the wall (the
+// shell's place on that side) are solid, the box's fine cells bounce back off it, the shell's
+// contents do too, and an interface cell beside the wall coalesces its populations from the
+// wall into the slot the coarse wall bounces back (see two_level.cpp, "walls"). Populations are
+// reached only through FluidLattice::slot(), so the in-place (AA) storage's two parities are
+// handled by the lattice, not here.
 #pragma once
 
 #include <array>
@@ -70,8 +74,13 @@ inline const EnumNames<Coupling>& enum_names(Coupling) {
   return t;
 }
 
+// How near the box may come to a face of the coarse lattice, in coarse cells: 0 at a resting
+// wall (the fine level then holds the wall), 2 at any other face that is not periodic (the
+// shell and the cells it draws from must be interior coarse cells).
+int least_gap(const lattice::FluidConfig& coarse, int face);
+
 // The box of `size` coarse cells per axis whose centre is nearest `centre` (coarse units), held
-// where validate() allows it (2 cells from a face that is not periodic; wrapped across one
+// where validate() allows it (least_gap() from a face that is not periodic; wrapped across one
 // that is): where a refined region following bodies should be. Throws std::invalid_argument
 // if no box of that size fits.
 RefinedBox box_around(const std::array<double, 3>& centre, const std::array<int, 3>& size,
@@ -113,8 +122,9 @@ class TwoLevelLattice {
   // next), and 2 after the second fine sweep until after_fine_step() ends the coarse step.
   int fine_phase() const;
   // Moves the box by one coarse cell along axis (0-2), towards +axis for dir 1 and -axis for -1,
-  // between coarse steps (regrid.cpp). Throws std::invalid_argument where the moved box would not
-  // be valid (validate()).
+  // between coarse steps (regrid.cpp); by two where one would leave it one cell from a wall,
+  // which validate() refuses. Throws std::invalid_argument where the moved box would not be
+  // valid.
   void move_box(int axis, int dir);
   // Moves the box one coarse cell along each axis on which it differs from `target` (of the same
   // size), towards it; returns the number of moves made (0 once there).
@@ -145,7 +155,11 @@ class TwoLevelLattice {
   struct Interface {
     std::array<int, 3> at;                         // the coarse cell X (unwrapped)
     std::size_t coarse_index[lattice::d3q19::kQ];  // slot cell X - e_q of its incoming along q
-    std::array<std::uint32_t, 8> shell;            // its sub-cells
+    // The population array of that slot: q, or the opposite of q where X - e_q lies beyond a
+    // wall: X's own post-collision population towards the wall, which only the wall's
+    // bounce-back reads.
+    std::array<std::uint8_t, lattice::d3q19::kQ> into;
+    std::array<std::uint32_t, 8> shell;  // its sub-cells
   };
   // A coarse cell whose populations are reconstructed linearly: an interface cell or a cell
   // beyond the shell that content comes from.
@@ -160,10 +174,13 @@ class TwoLevelLattice {
   struct Stencil {
     std::size_t plus[3], minus[3];
   };
-  // Content from beyond the shell, for each fine step: its coarse cell and its position there.
+  // Content from beyond the shell, for each fine step: its coarse cell, its position there and
+  // its direction (that of the content, or the opposite where it is a shell cell's own content
+  // bounced back in place: two_level.cpp, "walls").
   struct CoarseSource {
     std::uint32_t cell[2];
     std::array<double, 3> offset[2];
+    std::uint8_t dir[2];
   };
   // The hot path's tables, by direction (built by build_sources()). Only the contents that
   // reach the box, or come from it, are followed: the rest of an interface cell's coalesced
@@ -189,8 +206,16 @@ class TwoLevelLattice {
     std::vector<FromFine> fine;
     std::vector<FromShell> shell;
     std::vector<FromCoarse> coarse;
+    std::vector<std::uint32_t> wall;  // bounced back off a wall: the shell cell's opposite content
   };
   std::array<std::array<ByDirection, lattice::d3q19::kQ>, 2> sources_;
+  // By direction, the box's fine cells whose neighbour against e_q lies beyond a wall: that
+  // neighbour's slot along q (dst) takes the cell's own post-collision population against it.
+  struct WallLink {
+    std::size_t dst, src;
+  };
+  std::array<std::vector<WallLink>, lattice::d3q19::kQ> walls_;
+  bool near_wall_ = false;  // the box within 2 cells of a wall: the tables depend on where it is
   // By direction, sorted: shell cells exploded (content followed from the start), shell cells
   // that feed a fine cell, interface cells coalesced, slope cells whose slopes are used.
   std::array<std::vector<std::uint32_t>, lattice::d3q19::kQ> exploded_, feeds_, coalesced_, sloped_;
@@ -218,11 +243,15 @@ class TwoLevelLattice {
                      const FineField& fresh);
   // Whether coarse cell c (unwrapped) lies in box b, wrapped across periodic faces.
   bool contains(const RefinedBox& b, const std::array<int, 3>& c) const;
+  // Whether coarse cell c lies within the lattice along every axis that is not periodic.
+  bool in_domain(const std::array<int, 3>& c) const;
   void build_shell(Geometry& g);
   void build_interfaces(Geometry& g);
   void build_sources(Geometry& g);
-  std::array<std::vector<std::array<bool, lattice::d3q19::kQ>>, 3> followed(
-      const Geometry& g) const;
+  Stencil stencil_at(const Geometry& g, const std::array<int, 3>& p, int q) const;
+  void build_wall_links(const Geometry& g);
+  struct Followed;
+  Followed followed(const Geometry& g) const;
   std::uint32_t slope_cell_of(Geometry& g, const std::array<int, 3>& coarse_cell);
   void explode();
   double slope_along(std::size_t slope_cell, int q) const;

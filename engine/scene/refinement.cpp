@@ -72,9 +72,9 @@ void check_inside(const refine::RefinedBox& box, const lattice::FluidConfig& coa
       if (d - r < 0 || d + r > box.hi[a] - box.lo[a])
         throw std::runtime_error(fmt::format(
             "refinement: body {} at ({:.2f}, {:.2f}, {:.2f}) left the refined box along {} "
-            "(coarse cells {} to {}): the box is held 2 coarse cells from walls and grows "
-            "with the bodies' spread only as far as the domain allows; a larger "
-            "fidelity.refinement.margin gives it more room",
+            "(coarse cells {} to {}): the box reaches a resting wall, keeps 2 coarse cells from "
+            "any other face, and grows with the bodies' spread only as far as the domain "
+            "allows; a larger fidelity.refinement.margin gives it more room",
             i, p.x(), p.y(), p.z(), axis_name(a), box.lo[a], box.hi[a]));
     }
   }
@@ -268,8 +268,15 @@ class RefinementEffect final : public Effect<T> {
     bool resized = false;
     for (int a = 0; a < 3; ++a) {
       const double spread = (e.hi[a] - e.lo[a]) / 2;  // coarse cells
-      const int largest = cells_along(coarse.shape, a) - 4;
-      const int fitted = std::min(largest, static_cast<int>(std::ceil(spread)) + 2);
+      const int largest = cells_along(coarse.shape, a) -
+                          (periodic_along(coarse, a) ? 4
+                                                     : refine::least_gap(coarse, 2 * a) +
+                                                           refine::least_gap(coarse, 2 * a + 1));
+      int fitted = std::min(largest, static_cast<int>(std::ceil(spread)) + 2);
+      // A box one cell short of the space between two walls would lie one cell from one of them.
+      if (!periodic_along(coarse, a) && fitted == cells_along(coarse.shape, a) - 1 &&
+          largest == cells_along(coarse.shape, a))
+        fitted = largest;
       const bool grow = spread > size_[a] && size_[a] < largest, shrink = fitted + 2 <= size_[a];
       if (!grow && !shrink) continue;
       size_[a] = fitted;

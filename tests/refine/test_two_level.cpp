@@ -68,15 +68,27 @@ FluidConfig walled_in_x(int n) {
   return c;
 }
 
-TEST(Refine, ABoxTooNearAWallTooLargeOrEmptyIsRefusedWithTheAxisNamed) {
-  const FluidConfig c = walled_in_x(12);
+TEST(Refine, ABoxTooNearAFaceOtherThanARestingWallTooLargeOrEmptyIsRefusedWithTheAxisNamed) {
+  FluidConfig c = walled_in_x(12);
+  c.boundaries.faces[lattice::x_hi].velocity = {0, 0.01, 0};  // a moving wall
+  // The fine level holds a resting wall itself (test_refine_walls.cpp): the box may reach it.
+  EXPECT_NO_THROW(refine::validate(RefinedBox{{0, 4, 4}, {8, 8, 8}}, c));
+  EXPECT_THROW(refine::validate(RefinedBox{{-1, 4, 4}, {8, 8, 8}}, c), std::invalid_argument);
+  // One cell from it, the shell would lie along it over a whole face of the box.
   try {
     refine::validate(RefinedBox{{1, 4, 4}, {8, 8, 8}}, c);
-    FAIL() << "a box 1 cell from the x wall was accepted";
+    FAIL() << "a box 1 cell from the resting x wall was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("one cell from a wall"), std::string::npos) << e.what();
+  }
+  // A moving wall it must keep 2 cells from.
+  try {
+    refine::validate(RefinedBox{{4, 4, 4}, {11, 8, 8}}, c);
+    FAIL() << "a box 1 cell from the moving x wall was accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("along x"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("resting wall"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(refine::validate(RefinedBox{{4, 4, 4}, {11, 8, 8}}, c), std::invalid_argument);
   EXPECT_THROW(refine::validate(RefinedBox{{4, 4, 6}, {8, 8, 6}}, c), std::invalid_argument);
   EXPECT_NO_THROW(refine::validate(RefinedBox{{2, 2, 2}, {10, 10, 10}}, c));
   // Along a periodic axis the box may cross the face, but it must leave room for its shell
@@ -265,8 +277,17 @@ TEST(RefineMoving, MassIsConservedToRoundOffWhileTheBoxMoves) {
   }
   EXPECT_LT(drift, 1e-13);
   EXPECT_THROW(two.move_box(0, 7), std::invalid_argument);
-  for (int s = 0; s < 2; ++s) two.move_box(0, -1);  // to lo 2, the last place allowed
+  // The x_lo wall rests: the box goes to it (lo 0) and no further. The lid (z_hi) moves: the
+  // box keeps 2 cells from it.
+  for (int s = 0; s < 2; ++s) two.move_box(0, -1);
+  EXPECT_EQ(two.box().lo[0], 2);
+  two.move_box(0, -1);  // not to 1 but on to the wall
+  EXPECT_EQ(two.box().lo[0], 0);
+  EXPECT_EQ(two.box().hi[0], 4);
   EXPECT_THROW(two.move_box(0, -1), std::invalid_argument);
+  for (int s = 0; s < 2; ++s) two.move_box(2, 1);
+  EXPECT_EQ(two.box().hi[2], 10);
+  EXPECT_THROW(two.move_box(2, 1), std::invalid_argument);
 }
 
 TEST(RefineMoving, TaylorGreenDecaysAtTheViscousRateWhileTheBoxMoves) {
@@ -278,7 +299,7 @@ TEST(RefineMoving, TaylorGreenDecaysAtTheViscousRateWhileTheBoxMoves) {
   EXPECT_LT(std::abs(moving.measured_rate - still.measured_rate), 2e-3 * still.measured_rate);
 }
 
-TEST(RefineMoving, TheBoxAroundAPointIsCentredHeldFromWallsAndWrappedAcrossPeriodicFaces) {
+TEST(RefineMoving, TheBoxAroundAPointIsCentredHeldWithinTheWallsAndWrappedAcrossPeriodicFaces) {
   FluidConfig c = walled_in_x(20);
   c.shape = {20, 30, 20};
   const auto b = refine::box_around({10.0, 15.2, 3.0}, {6, 8, 6}, c);
@@ -286,11 +307,16 @@ TEST(RefineMoving, TheBoxAroundAPointIsCentredHeldFromWallsAndWrappedAcrossPerio
   EXPECT_EQ(b.hi[0], 13);
   EXPECT_EQ(b.lo[1], 11);
   EXPECT_EQ(b.lo[2], 0);  // z is periodic: centred on 3, cells 0 to 5
-  EXPECT_EQ(refine::box_around({19.5, 15, 10}, {6, 8, 6}, c).hi[0], 18);  // held off the wall
+  // Held within the lattice at the resting wall x_hi, 2 cells from x_lo once it moves.
+  EXPECT_EQ(refine::box_around({19.5, 15, 10}, {6, 8, 6}, c).hi[0], 20);
+  EXPECT_EQ(refine::box_around({4.4, 15, 10}, {6, 8, 6}, c).lo[0], 0);  // not 1: at the wall
+  c.boundaries.faces[lattice::x_lo].velocity = {0, 0.01, 0};
+  EXPECT_EQ(refine::box_around({0.5, 15, 10}, {6, 8, 6}, c).lo[0], 2);
   const auto across = refine::box_around({10, 1.0, 10}, {6, 8, 6}, c);
   EXPECT_EQ(across.lo[1], 27);  // cells 27 .. 34, that is 27 .. 29 and 0 .. 4
   EXPECT_EQ(across.hi[1], 35);
-  EXPECT_THROW(refine::box_around({10, 15, 10}, {17, 8, 6}, c), std::invalid_argument);
+  EXPECT_NO_THROW(refine::box_around({10, 15, 10}, {18, 8, 6}, c));
+  EXPECT_THROW(refine::box_around({10, 15, 10}, {19, 8, 6}, c), std::invalid_argument);
 }
 
 // A periodic lattice shifted by whole cells is the same problem: with the box across the face
