@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fall_checks.hpp"
 #include "refine/two_level.hpp"
 #include "refine_cases.hpp"
 #include "refined_bodies.hpp"
@@ -75,18 +76,10 @@ TEST(RefineWalls, PoiseuilleWithTheBoxAtTheWallConvergesAtSecondOrder) {
 }
 
 TEST(RefinedBodies, ASphereFallingBesideAWallFallsAsOnTheUniformLattice) {
-  validation::CaseOptions o;
-  o.tau = 0.6;
-  o.precision = lattice::Precision::single;
-  const auto s = validation::sphere_beside_wall_scene(6, 2000, o);
+  const auto s = validation::sphere_beside_wall_scene(6, 2000, testing::fall_options());
   const auto r = validation::refined_fall(s);
-  ASSERT_TRUE(r.uniform.health.empty()) << r.uniform.health;
-  ASSERT_TRUE(r.refined.health.empty()) << r.refined.health;
+  testing::expect_falls_as_on_the_uniform_lattice(r);
   EXPECT_EQ(r.refined.least_box_x, 0);  // the box reached the wall
-  EXPECT_GE(r.refined.moves.size(), 5u);
-  EXPECT_LT(r.rel_speed, 0.01) << r.speed_refined << " against " << r.speed_uniform;
-  EXPECT_LT(r.rel_drag, 0.01) << r.drag_refined << " against " << r.drag_uniform;
-  EXPECT_LE(r.jump_at_moves, std::max(r.ripple, r.uniform_ripple));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include <omp.h>
 
+#include "fall_checks.hpp"
 #include "refine/two_level.hpp"
 #include "refine_cases.hpp"
 #include "refined_bodies.hpp"
@@ -527,20 +528,11 @@ namespace settler {
 namespace {
 
 TEST(RefinedBodies, ASphereFallsThroughItsMovingBoxAsOnTheUniformLattice) {
-  validation::CaseOptions o;
-  o.tau = 0.6;
-  o.precision = lattice::Precision::single;
   // d 6 in 36 x 72 x 36: 2 000 steps fall about 30 cells, across the periodic y face.
-  const auto s = validation::falling_sphere_scene(6, 2000, o);
+  const auto s = validation::falling_sphere_scene(6, 2000, testing::fall_options());
   const auto r = validation::refined_fall(s);
-  ASSERT_TRUE(r.uniform.health.empty()) << r.uniform.health;
-  ASSERT_TRUE(r.refined.health.empty()) << r.refined.health;
+  testing::expect_falls_as_on_the_uniform_lattice(r);
   EXPECT_GT(r.refined.travelled, s.bodies[0].initial.position.y());  // it crossed y = 0
-  EXPECT_GE(r.refined.moves.size(), 5u);
-  EXPECT_LT(r.rel_speed, 0.01) << r.speed_refined << " against " << r.speed_uniform;
-  EXPECT_LT(r.rel_drag, 0.01) << r.drag_refined << " against " << r.drag_uniform;
-  // No jump at a move beyond the force's own step-to-step ripple.
-  EXPECT_LE(r.jump_at_moves, std::max(r.ripple, r.uniform_ripple));
 }
 
 TEST(RefinedBodies, TheRefinedSceneRunsTheRefinementEffectAndRefusesWhatItCannotHold) {
