@@ -36,11 +36,17 @@ void TwoLevelLattice<T>::move_box(int axis, int dir) {
   RefinedBox next = box_;
   next.lo[axis] += dir;
   next.hi[axis] += dir;
-  if (!coarse_.periodic(axis) && (next.lo[axis] == 1 || next.hi[axis] == coarse_cells(axis) - 1)) {
+  const auto one_from_a_wall = [&](const RefinedBox& b) {
+    return !coarse_.periodic(axis) && (b.lo[axis] == 1 || b.hi[axis] == coarse_cells(axis) - 1);
+  };
+  if (one_from_a_wall(next)) {
     // One cell from a wall is not allowed (validate()): the box goes on to the wall, or from it
-    // to 2 cells away, in one regrid.
-    next.lo[axis] += dir;
-    next.hi[axis] += dir;
+    // to 2 cells away, in one regrid (between two walls a box 3 cells narrower than the space
+    // goes from one wall to the other).
+    while (one_from_a_wall(next)) {
+      next.lo[axis] += dir;
+      next.hi[axis] += dir;
+    }
     return resize_box(next);
   }
   validate(next, coarse_.config());
@@ -171,6 +177,8 @@ void TwoLevelLattice<T>::restore_in_flight(const std::vector<double>& v) {
   std::copy(v.begin() + 2 * n, v.end(), slope_.begin());
 }
 
+// Only away from walls (move_box rebuilds the tables near one): there every slope cell's
+// neighbours lie in the lattice, so which of them are usable does not change with the shift.
 template <class T>
 void TwoLevelLattice<T>::shift_tables(int axis, int dir) {
   for (SlopeCell& c : slope_cells_) {
@@ -318,6 +326,11 @@ RefinedBox box_around(const std::array<double, 3>& centre, const std::array<int,
     // Not one cell from a wall (validate()): at it.
     if (!periodic && b.lo[a] == 1) b.lo[a] = 0;
     if (!periodic && b.lo[a] + size[a] == n[a] - 1) b.lo[a] = n[a] - size[a];
+    if (!periodic && (b.lo[a] == 1 || b.lo[a] + size[a] == n[a] - 1))
+      throw std::invalid_argument(fmt::format(
+          "refined box: {} cells along axis {} of {} lie one cell from a wall wherever they are; "
+          "make it {}",
+          size[a], a, n[a], n[a]));
     b.hi[a] = b.lo[a] + size[a];
   }
   return wrapped(b, coarse);

@@ -69,7 +69,11 @@ void check_inside(const refine::RefinedBox& box, const lattice::FluidConfig& coa
     const double r = (bodies[i].shape().bounding_radius() + 3) / 2;  // coarse cells
     for (int a = 0; a < 3; ++a) {
       const double d = from_box(box, coarse, a, p[a]);
-      if (d - r < 0 || d + r > box.hi[a] - box.lo[a])
+      // Where the box reaches a wall the body cannot leave it that way (contacts hold it off
+      // the wall, and the fine level holds the wall).
+      const bool wall_lo = !periodic_along(coarse, a) && box.lo[a] == 0;
+      const bool wall_hi = !periodic_along(coarse, a) && box.hi[a] == cells_along(coarse.shape, a);
+      if ((!wall_lo && d - r < 0) || (!wall_hi && d + r > box.hi[a] - box.lo[a]))
         throw std::runtime_error(fmt::format(
             "refinement: body {} at ({:.2f}, {:.2f}, {:.2f}) left the refined box along {} "
             "(coarse cells {} to {}): the box reaches a resting wall, keeps 2 coarse cells from "
@@ -78,6 +82,15 @@ void check_inside(const refine::RefinedBox& box, const lattice::FluidConfig& coa
             i, p.x(), p.y(), p.z(), axis_name(a), box.lo[a], box.hi[a]));
     }
   }
+}
+
+// A size the box can take along axis a: between two resting walls one cell short of the space
+// would lie one cell from a wall wherever it is (refine::validate()), so it takes the space.
+int placeable(int size, const lattice::FluidConfig& coarse, int a) {
+  const int n = cells_along(coarse.shape, a);
+  const bool walls = !periodic_along(coarse, a) && refine::least_gap(coarse, 2 * a) == 0 &&
+                     refine::least_gap(coarse, 2 * a + 1) == 0;
+  return walls && size == n - 1 ? n : size;
 }
 
 refine::RefinedBox box_of_size(const Extent& e, const std::array<int, 3>& size,
@@ -115,7 +128,8 @@ refine::RefinedBox refined_box(const Scene& s, const std::vector<body::RigidBody
   const Extent e = extent_of(s, bodies);
   std::array<int, 3> size;
   for (int a = 0; a < 3; ++a)
-    size[a] = static_cast<int>(std::ceil(e.hi[a] / 2) - std::floor(e.lo[a] / 2));
+    size[a] =
+        placeable(static_cast<int>(std::ceil(e.hi[a] / 2) - std::floor(e.lo[a] / 2)), coarse, a);
   refine::RefinedBox box;
   try {
     box = box_of_size(e, size, coarse);
@@ -272,11 +286,8 @@ class RefinementEffect final : public Effect<T> {
                           (periodic_along(coarse, a) ? 4
                                                      : refine::least_gap(coarse, 2 * a) +
                                                            refine::least_gap(coarse, 2 * a + 1));
-      int fitted = std::min(largest, static_cast<int>(std::ceil(spread)) + 2);
-      // A box one cell short of the space between two walls would lie one cell from one of them.
-      if (!periodic_along(coarse, a) && fitted == cells_along(coarse.shape, a) - 1 &&
-          largest == cells_along(coarse.shape, a))
-        fitted = largest;
+      const int fitted =
+          placeable(std::min(largest, static_cast<int>(std::ceil(spread)) + 2), coarse, a);
       const bool grow = spread > size_[a] && size_[a] < largest, shrink = fitted + 2 <= size_[a];
       if (!grow && !shrink) continue;
       size_[a] = fitted;

@@ -30,10 +30,11 @@ double relative_drift(const validation::MassResult& r) {
 
 TEST(RefineWalls, MassIsConservedToRoundOffWithTheBoxAgainstTheWalls) {
   // Against x_lo, 2 cells from z_lo; against x_lo and z_lo (an edge of two walls, where a
-  // content may turn twice); in the corner of three walls. The lid (z_hi) moves along x and y,
-  // and keeps the flow alive.
+  // content may turn twice); in the corner of three walls; against x_hi; across the whole
+  // width, wall to wall. The lid (z_hi) moves along x and y, and keeps the flow alive.
   for (const RefinedBox& box : {RefinedBox{{0, 3, 2}, {6, 9, 7}}, RefinedBox{{0, 3, 0}, {6, 9, 7}},
-                                RefinedBox{{0, 0, 0}, {5, 5, 5}}}) {
+                                RefinedBox{{0, 0, 0}, {5, 5, 5}}, RefinedBox{{7, 3, 2}, {12, 9, 7}},
+                                RefinedBox{{0, 3, 2}, {12, 9, 7}}}) {
     const auto r = validation::refined_closed_box_mass(12, 400, in_closed_box(box));
     EXPECT_GT(r.final_max_speed, 1e-3);
     EXPECT_LT(relative_drift(r), 1e-13)
@@ -48,9 +49,31 @@ TEST(RefineWalls, MassIsConservedToRoundOffWhileTheBoxMovesToAndFromTheWall) {
   o.move_every = 7;
   o.move_axis = 0;
   EXPECT_LT(relative_drift(validation::refined_closed_box_mass(12, 300, o)), 1e-13);
-  o.move_axis = 1;
+  o.move_axis = 1;  // along the wall, the fine field shifted in place
+  EXPECT_LT(relative_drift(validation::refined_closed_box_mass(12, 300, o)), 1e-13);
   o.resize = true;
   EXPECT_LT(relative_drift(validation::refined_closed_box_mass(12, 300, o)), 1e-13);
+}
+
+TEST(RefineWalls, BetweenTwoWallsTheBoxJumpsOverThePlacesOneCellFromEither) {
+  lattice::FluidConfig c;
+  c.shape = {12, 12, 12};
+  c.collision.tau = 0.6;
+  c.boundaries = lattice::DomainBoundaries::closed_box();
+  // 9 cells of 12 between resting walls: only lo 0 and lo 3 keep it off "one cell from a wall".
+  refine::TwoLevelLattice<double> two(c, RefinedBox{{0, 3, 3}, {9, 8, 8}});
+  two.initialize([](double, double, double) { return std::array<double, 4>{0.001, 0, 0, 0}; });
+  const double m0 = two.total_mass();
+  two.move_box(0, 1);
+  EXPECT_EQ(two.box().lo[0], 3);
+  two.step();
+  two.move_box(0, -1);
+  EXPECT_EQ(two.box().lo[0], 0);
+  EXPECT_NEAR(two.total_mass(), m0, 1e-15);
+  // 11 of 12 fit nowhere, and box_around says so; 10 fit at lo 0 or 2.
+  EXPECT_THROW(refine::box_around({6, 6, 6}, {11, 4, 4}, c), std::invalid_argument);
+  EXPECT_EQ(refine::box_around({6, 6, 6}, {10, 4, 4}, c).lo[0], 0);  // lo 1 snapped to the wall
+  EXPECT_EQ(refine::box_around({7, 6, 6}, {10, 4, 4}, c).lo[0], 2);
 }
 
 validation::RefineOptions trt_from_wall(int gap) {
