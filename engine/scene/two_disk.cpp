@@ -186,8 +186,8 @@ void check_fluid(const Scene& s, const Survey& v, const ValidityLimits& lim,
                    built ? "fidelity.deq" : "fluid.viscosity"});
   else if (tau < lim.tau_warn)
     out.push_back({false,
-                   fmt::format("tau = {:.4f} is close to 1/2; light thin disks were "
-                               "unstable at 0.502 (docs/VALIDATION.md): consider a larger "
+                   fmt::format("tau = {:.4f} is close to 1/2; light thin disks diverged "
+                               "at 0.502 to 0.5036 (docs/VALIDATION.md): consider a larger "
                                "d_eq or u_ref",
                                tau),
                    built ? "fidelity.deq" : "fluid.viscosity"});
