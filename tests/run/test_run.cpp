@@ -616,3 +616,48 @@ TEST(Run, ARefinedRunResumesBitForBitAtAnOddAndAnEvenStep) {
     EXPECT_EQ(moves(resumed), moves(straight));
   }
 }
+
+// The same with the box against a side wall (its wall links, the contents turned at the wall
+// and the substituted ones in flight between the fine steps), resumed at an odd and an even step.
+TEST(Run, ARefinedRunWithItsBoxAgainstAWallResumesBitForBitAtAnOddAndAnEvenStep) {
+  validation::CaseOptions c;
+  c.tau = 0.6;
+  c.precision = lattice::Precision::single;
+  auto s = validation::sphere_beside_wall_scene(6, 600, c);
+  s.fidelity.refinement.levels = 2;
+  s.output.trajectory_every = 1;
+  const auto report = [](const nlohmann::json& r) {
+    for (const auto& e : r["effects"])
+      if (e["name"] == "refinement") return e["report"];
+    return nlohmann::json();
+  };
+  const auto straight_dir = scratch("wall-straight");
+  for (const int at : {301, 300}) {
+    s.checkpoint_every = at;
+    run::RunOptions o;
+    o.progress = false;
+    o.out = straight_dir;
+    ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
+    const auto straight = read_json(o.out / "result.json");
+    EXPECT_EQ(report(straight)["box_lo"][0], 0);  // against the wall at x = 0
+    EXPECT_GT(report(straight)["moves"].get<int>(), 0);
+    o.out = scratch(fmt::format("wall-resumed-{}", at).c_str());
+    o.steps = at + 1;
+    ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
+    o.steps = 0;
+    o.resume = true;
+    ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
+    const auto resumed = read_json(o.out / "result.json");
+    EXPECT_EQ(resumed["resumed_from"], at);
+    EXPECT_EQ(report(resumed)["moves"], report(straight)["moves"]);
+    const auto a = io::Trajectory::read(straight_dir / "trajectory.h5");
+    const auto b = io::Trajectory::read(o.out / "trajectory.h5");
+    ASSERT_EQ(a.bodies()[0].size(), 600u);
+    ASSERT_EQ(b.bodies()[0].size(), 600u);
+    for (std::size_t i = std::size_t(at) - 5; i < 600; ++i) {
+      const auto &x = a.bodies()[0][i], &y = b.bodies()[0][i];
+      ASSERT_EQ(x.pose.position, y.pose.position) << "step " << x.step;
+      ASSERT_EQ(x.pose.velocity, y.pose.velocity) << "step " << x.step;
+    }
+  }
+}
