@@ -571,6 +571,56 @@ TEST(Run, TheSnapshotsOfAGrowingBoxAreIndexedEachAtItsOwnSize) {
     }
 }
 
+namespace {
+
+// The refinement effect's report in a run's result.json.
+nlohmann::json refinement_report(const nlohmann::json& result) {
+  for (const auto& e : result["effects"])
+    if (e["name"] == "refinement") return e["report"];
+  return nlohmann::json();
+}
+
+// Runs s straight and, in `name`, stopped one step after a checkpoint at step `at` and
+// resumed; the resumed run goes on bit for bit (every body's trajectory from a few rows before
+// the checkpoint to the end), its box moving as the uninterrupted run's did. Returns the
+// straight run's result.json.
+nlohmann::json expect_refined_resume_bit_for_bit(scene::Scene s, int at, const char* name) {
+  s.checkpoint_every = at;
+  run::RunOptions o;
+  o.progress = false;
+  o.out = scratch(fmt::format("{}-straight", name).c_str());
+  EXPECT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
+  const auto straight = read_json(o.out / "result.json");
+  const auto straight_dir = o.out;
+  o.out = scratch(fmt::format("{}-resumed-{}", name, at).c_str());
+  o.steps = at + 1;
+  EXPECT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
+  o.steps = 0;
+  o.resume = true;
+  EXPECT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
+  const auto resumed = read_json(o.out / "result.json");
+  EXPECT_EQ(resumed["resumed_from"], at);
+  EXPECT_GT(refinement_report(straight)["moves"].get<int>(), 0);
+  EXPECT_EQ(refinement_report(resumed)["moves"], refinement_report(straight)["moves"]);
+  const auto a = io::Trajectory::read(straight_dir / "trajectory.h5");
+  const auto b = io::Trajectory::read(o.out / "trajectory.h5");
+  const std::size_t steps = static_cast<std::size_t>(s.steps);
+  for (std::size_t k = 0; k < s.bodies.size(); ++k) {
+    EXPECT_EQ(a.bodies()[k].size(), steps);
+    EXPECT_EQ(b.bodies()[k].size(), steps);
+    for (std::size_t i = std::size_t(at) - 5;
+         i < std::min(a.bodies()[k].size(), b.bodies()[k].size()); ++i) {
+      const auto &x = a.bodies()[k][i], &y = b.bodies()[k][i];
+      EXPECT_EQ(x.pose.position, y.pose.position) << "body " << k << " step " << x.step;
+      EXPECT_EQ(x.pose.velocity, y.pose.velocity) << "body " << k << " step " << x.step;
+      if (x.pose.position != y.pose.position) break;
+    }
+  }
+  return straight;
+}
+
+}  // namespace
+
 // Issue 36: a refined run's checkpoint holds both levels, the box and, between the two fine steps
 // of a coarse step, the coupling's contents in flight; resumed at an odd step and at an even
 // one, it goes on bit for bit, its box moving as the uninterrupted run's did.
@@ -578,47 +628,12 @@ TEST(Run, ARefinedRunResumesBitForBitAtAnOddAndAnEvenStep) {
   auto p = coarse_pair(400);
   p.trajectory_every = 1;
   p.fidelity.refinement.levels = 2;
-  const auto straight_dir = scratch("refined-straight");
-  for (const int at : {201, 200}) {
-    p.checkpoint_every = at;
-    const auto s = scene::two_disk_scene(p);
-    run::RunOptions o;
-    o.progress = false;
-    o.out = straight_dir;
-    ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
-    const auto straight = read_json(o.out / "result.json");
-    o.out = scratch(fmt::format("refined-resumed-{}", at).c_str());
-    o.steps = at + 1;
-    ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
-    o.steps = 0;
-    o.resume = true;
-    ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
-    const auto resumed = read_json(o.out / "result.json");
-    EXPECT_EQ(resumed["resumed_from"], at);
-    const auto a = io::Trajectory::read(straight_dir / "trajectory.h5");
-    const auto b = io::Trajectory::read(o.out / "trajectory.h5");
-    for (std::size_t k = 0; k < 2; ++k) {
-      ASSERT_EQ(a.bodies()[k].size(), 400u);
-      ASSERT_EQ(b.bodies()[k].size(), 400u);
-      for (std::size_t i = std::size_t(at) - 5; i < 400; ++i) {
-        const auto &x = a.bodies()[k][i], &y = b.bodies()[k][i];
-        ASSERT_EQ(x.pose.position, y.pose.position) << "body " << k << " step " << x.step;
-        ASSERT_EQ(x.pose.velocity, y.pose.velocity) << "body " << k << " step " << x.step;
-      }
-    }
-    // The box moved, before and after the checkpoint, as in the uninterrupted run.
-    const auto moves = [](const nlohmann::json& r) {
-      for (const auto& e : r["effects"])
-        if (e["name"] == "refinement") return e["report"]["moves"].get<int>();
-      return -1;
-    };
-    EXPECT_GT(moves(straight), 0);
-    EXPECT_EQ(moves(resumed), moves(straight));
-  }
+  for (const int at : {201, 200})
+    expect_refined_resume_bit_for_bit(scene::two_disk_scene(p), at, "refined");
 }
 
 // The same with the box against a side wall (its wall links, the contents turned at the wall
-// and the substituted ones in flight between the fine steps), resumed at an odd and an even step.
+// and the substituted ones in flight between the fine steps).
 TEST(Run, ARefinedRunWithItsBoxAgainstAWallResumesBitForBitAtAnOddAndAnEvenStep) {
   validation::CaseOptions c;
   c.tau = 0.6;
@@ -626,38 +641,8 @@ TEST(Run, ARefinedRunWithItsBoxAgainstAWallResumesBitForBitAtAnOddAndAnEvenStep)
   auto s = validation::sphere_beside_wall_scene(6, 600, c);
   s.fidelity.refinement.levels = 2;
   s.output.trajectory_every = 1;
-  const auto report = [](const nlohmann::json& r) {
-    for (const auto& e : r["effects"])
-      if (e["name"] == "refinement") return e["report"];
-    return nlohmann::json();
-  };
-  const auto straight_dir = scratch("wall-straight");
   for (const int at : {301, 300}) {
-    s.checkpoint_every = at;
-    run::RunOptions o;
-    o.progress = false;
-    o.out = straight_dir;
-    ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
-    const auto straight = read_json(o.out / "result.json");
-    EXPECT_EQ(report(straight)["box_lo"][0], 0);  // against the wall at x = 0
-    EXPECT_GT(report(straight)["moves"].get<int>(), 0);
-    o.out = scratch(fmt::format("wall-resumed-{}", at).c_str());
-    o.steps = at + 1;
-    ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
-    o.steps = 0;
-    o.resume = true;
-    ASSERT_EQ(run::run_scene(s, o).status, run::RunStatus::done);
-    const auto resumed = read_json(o.out / "result.json");
-    EXPECT_EQ(resumed["resumed_from"], at);
-    EXPECT_EQ(report(resumed)["moves"], report(straight)["moves"]);
-    const auto a = io::Trajectory::read(straight_dir / "trajectory.h5");
-    const auto b = io::Trajectory::read(o.out / "trajectory.h5");
-    ASSERT_EQ(a.bodies()[0].size(), 600u);
-    ASSERT_EQ(b.bodies()[0].size(), 600u);
-    for (std::size_t i = std::size_t(at) - 5; i < 600; ++i) {
-      const auto &x = a.bodies()[0][i], &y = b.bodies()[0][i];
-      ASSERT_EQ(x.pose.position, y.pose.position) << "step " << x.step;
-      ASSERT_EQ(x.pose.velocity, y.pose.velocity) << "step " << x.step;
-    }
+    const auto straight = expect_refined_resume_bit_for_bit(s, at, "wall");
+    EXPECT_EQ(refinement_report(straight)["box_lo"][0], 0);  // against the wall at x = 0
   }
 }
