@@ -1,8 +1,9 @@
 """One row per run of bench/fig12-frame.sh, in the lab frame: a boosted run's parameters name
 its frame velocity V (cells per step along +y), taken off the bodies' velocity. Re from the
 leading disk's mean fall over the second half of the steps; the half ranges of both pitches and
-the range of D* over that half; the labels of `settler classify` (RUN.class.json) for a run in
-the lab frame only: the classifier reads the fall in the lattice's frame."""
+the range of D* over that half; the labels of `settler classify` (RUN.class.json): for a boosted
+run the contact regime only, which does not depend on the frame (the pattern reads the fall in
+the lattice's frame)."""
 import json
 import sys
 
@@ -22,13 +23,12 @@ for run in sys.argv[1:]:
     step = lead["step"][:]
     m = step > step.max() / 2
     re = -(lead["velocity"][:][m, 1] - v).mean() * deq / nu
-    label = "(boosted: not classified)"
-    if v == 0:
-        try:
-            c = json.load(open(run.rstrip("/") + ".class.json"))
-            label = f"{c.get('pattern')}, {c.get('contact_regime')}"
-        except (OSError, ValueError):
-            label = "-"
+    try:
+        c = json.load(open(run.rstrip("/") + ".class.json"))
+        label = (f"{c.get('pattern')}, {c.get('contact_regime')}" if v == 0 else
+                 f"(contact {c.get('contact_regime')})")
+    except (OSError, ValueError):
+        label = "-"
     print(f"| {run.rstrip('/').split('/')[-1]} | {v:.4f} | {re:.1f} | +-{half('theta_leading'):.0f} | "
           f"+-{half('theta_trailing'):.0f} | {late['D*'].min():.2f}-{late['D*'].max():.2f} | "
           f"{label} |")
