@@ -187,8 +187,9 @@ void check_fluid(const Scene& s, const Survey& v, const ValidityLimits& lim,
   else if (tau < lim.tau_warn)
     out.push_back({false,
                    fmt::format("tau = {:.4f} is close to 1/2; light thin disks diverged "
-                               "at 0.502 to 0.5036 (docs/VALIDATION.md): consider a larger "
-                               "d_eq or u_ref",
+                               "at 0.502 to 0.5036 with the quadratic rule, and ran at 0.5024 "
+                               "with rr and the linear rule (docs/VALIDATION.md): use those, "
+                               "or a larger d_eq or u_ref",
                                tau),
                    built ? "fidelity.deq" : "fluid.viscosity"});
   const double mach = u * std::sqrt(3.0);

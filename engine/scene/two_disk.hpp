@@ -79,7 +79,7 @@ struct Finding {
 // The limits behind those findings, each with its evidence (the messages cite it).
 struct ValidityLimits {
   double tau_min = 0.5 + 1e-3;  // error at or below: the stability edge tau = 1/2
-  double tau_warn = 0.505;      // warning below: light thin disks diverged at 0.502-0.5036
+  double tau_warn = 0.505;      // warning below: thin disks diverged at 0.502-0.5036 (quadratic)
   double mach_max = 0.3;        // error above: compressible flow
   double mach_warn = 0.17;      // warning above: Ma^2 errors grow past ~3 %
   double grid_re_warn = 40;     // u/nu above: past the paper's own 31 (Re 1000 at d_eq 31.88)
