@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 #include <fmt/format.h>
 
@@ -408,15 +409,37 @@ void BodyCoupler<T>::reframe(const LatticeFrame& frame,
 }
 
 // What a body's covering, refilling and links took from the fluid this step, back into the
-// fluid cells next to it (those its links start from) as rest population: it stays in the cell
-// through streaming, adds that mass and no momentum.
+// fluid cells next to it (those its links start from), with no momentum. rest: as rest
+// population, which stays in the cell through streaming. equilibrium: spread as the
+// equilibrium spreads a density, w_q in direction q, but only along the pairs of directions
+// that stay in the fluid: a population heading into a body has been read by its link already
+// (apply), so mass put there would be lost, and leaving out whole pairs keeps the momentum zero.
 template <class T>
 void BodyCoupler<T>::return_mass(const std::vector<double>& debt) {
+  std::unordered_map<std::size_t, std::uint32_t> into_bodies;  // per link cell, lost directions
+  if (mass_return_ == MassReturn::equilibrium)
+    for (const auto& links : links_)
+      for (const Link& l : links)
+        into_bodies[l.cell] |= (1u << l.q) | (1u << lattice::d3q19::opposite(l.q));
   for (std::size_t b = 0; b < debt.size() && b < link_cells_.size(); ++b) {
     const auto& cells = link_cells_[b];
     if (debt[b] == 0 || cells.empty()) continue;
     const double dm = debt[b] / double(cells.size());
-    for (const std::size_t i : cells) fluid_.slot(0, i) = T(double(fluid_.slot(0, i)) + dm);
+    if (mass_return_ == MassReturn::rest) {
+      for (const std::size_t i : cells) fluid_.slot(0, i) = T(double(fluid_.slot(0, i)) + dm);
+    } else {
+      for (const std::size_t i : cells) {
+        const std::uint32_t lost = into_bodies[i];
+        double kept = 0;  // the weights of the directions that stay in the fluid
+        for (int q = 0; q < lattice::d3q19::kQ; ++q)
+          if (!(lost >> q & 1u)) kept += lattice::d3q19::weight(q);
+        for (int q = 0; q < lattice::d3q19::kQ; ++q) {
+          if (lost >> q & 1u) continue;
+          T& f = fluid_.slot(q, i);
+          f = T(double(f) + lattice::d3q19::weight(q) / kept * dm);
+        }
+      }
+    }
     stats_.mass_returned += debt[b];
   }
 }

@@ -54,6 +54,19 @@ inline const EnumNames<CoverImpulses>& enum_names(CoverImpulses) {
   return t;
 }
 
+// How the step's mass balance at a body goes back into the fluid (conserve_mass). The lattice is
+// in incompressible form (u = j, rho0 = 1), so mass added without momentum leaves the cells'
+// velocity as it was in any frame either way. rest: all of it in the rest population, which
+// leaves the cell off equilibrium in its pressure (a trace of the stress that the bulk rate
+// relaxes). equilibrium: w_q of it in direction q, the equilibrium's own share of a density, over
+// the pairs of directions that stay in the fluid (the rest, at a cell next to a body).
+enum class MassReturn { rest, equilibrium };
+inline const EnumNames<MassReturn>& enum_names(MassReturn) {
+  static const EnumNames<MassReturn> t{{MassReturn::rest, "rest"},
+                                       {MassReturn::equilibrium, "equilibrium"}};
+  return t;
+}
+
 // How a cell that a moving body uncovers is filled. neighbour: eq 2.14, the equilibrium at the
 // wall velocity plus the non-equilibrium of the neighbour along the outward normal (the paper);
 // equilibrium: that equilibrium alone. Near tau 1/2 the copied non-equilibrium is what blows up
@@ -116,8 +129,9 @@ class BodyCoupler {
   // link, and a moving body covers and refills cells of different densities (the net drifted
   // by -5.5e-5 per cell over 2 500 steps of a sphere settling in a closed box). On (the
   // default), each apply() puts the step's balance back into the fluid cells next to the body
-  // as rest population: no momentum, and the fluid's mass kept to round-off.
+  // without momentum (MassReturn says how), and the fluid's mass is kept to round-off.
   void set_conserve_mass(bool on) { conserve_mass_ = on; }
+  void set_mass_return(MassReturn m) { mass_return_ = m; }
   // The lattice moved under the bodies by whole cells, its populations with it (a refined
   // level's window following them): the cells the bodies were placed on are marked solid where
   // they now lie and the links rebuilt. Nothing is covered or refilled, since no body moved;
@@ -155,6 +169,7 @@ class BodyCoupler {
   std::vector<Placement> placed_at_;  // the poses it ran with last
   LatticeFrame frame_;
   bool conserve_mass_ = true;
+  MassReturn mass_return_ = MassReturn::rest;
   Refill refill_ = Refill::neighbour;
   std::vector<double> mass_debt_;         // per body: covered minus refilled since the last apply()
   std::vector<std::vector<Cell>> solid_;  // per body, cells covered now

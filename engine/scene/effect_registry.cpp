@@ -33,7 +33,7 @@ std::unique_ptr<Effect<T>> bounce_back_for(const Assembly<T>& a) {
   const auto& f = a.scene.fidelity;
   return make_bounce_back<T>(a.fluid, f.interpolation, f.exchange, f.impulse_relaxation,
                              a.moving ? "bounce_back+refill" : "bounce_back", f.cover_impulses,
-                             f.conserve_mass, f.refill);
+                             f.conserve_mass, f.refill, f.mass_return);
 }
 
 // A refined run's domain faces are its coarse level's, which fills them within its own step;
@@ -95,7 +95,8 @@ const std::vector<EffectRegistration<T>>& effect_registry() {
       {"bounce_back",
        bounce_back_for<T>,
        {"fidelity.interpolation", "fidelity.momentum_exchange", "fidelity.impulse_relaxation",
-        "fidelity.cover_impulses", "fidelity.conserve_mass", "fidelity.refill"},
+        "fidelity.cover_impulses", "fidelity.conserve_mass", "fidelity.mass_return",
+        "fidelity.refill"},
        {}},
       {"walls", walls_for<T>, {"boundaries"}, {}},
       {"collide_stream",

@@ -162,7 +162,7 @@ class BounceBack final : public Effect<T> {
  public:
   BounceBack(lattice::FluidLattice<T>& fluid, coupling::Interpolation i,
              coupling::MomentumExchange e, int relaxation, std::string name, CoverImpulses cover,
-             bool conserve_mass, coupling::Refill refill)
+             bool conserve_mass, coupling::Refill refill, coupling::MassReturn mass_return)
       : coupler_(fluid, i, e),
         relaxation_(relaxation),
         name_(std::move(name)),
@@ -172,6 +172,7 @@ class BounceBack final : public Effect<T> {
       throw std::invalid_argument(
           fmt::format("coupling.impulse_relaxation: {} (allowed: >= 1 steps)", relaxation));
     coupler_.set_conserve_mass(conserve_mass);
+    coupler_.set_mass_return(mass_return);
     coupler_.set_refill(refill);
   }
   std::string name() const override { return name_; }
@@ -342,9 +343,10 @@ std::unique_ptr<Effect<T>> make_bounce_back(lattice::FluidLattice<T>& fluid,
                                             coupling::Interpolation i, coupling::MomentumExchange e,
                                             int relaxation, const std::string& name,
                                             CoverImpulses cover, bool conserve_mass,
-                                            coupling::Refill refill) {
+                                            coupling::Refill refill,
+                                            coupling::MassReturn mass_return) {
   return std::make_unique<BounceBack<T>>(fluid, i, e, relaxation, name, cover, conserve_mass,
-                                         refill);
+                                         refill, mass_return);
 }
 template <class T>
 std::unique_ptr<Effect<T>> make_gravity_buoyancy(const body::Vec3& g, double rho_f,
@@ -424,7 +426,7 @@ std::vector<contact::Wall> domain_walls(const lattice::FluidConfig& cfg) {
   template std::unique_ptr<Effect<T>> make_walls<T>(const std::string&);                   \
   template std::unique_ptr<Effect<T>> make_bounce_back<T>(                                 \
       lattice::FluidLattice<T>&, coupling::Interpolation, coupling::MomentumExchange, int, \
-      const std::string&, CoverImpulses, bool, coupling::Refill);                          \
+      const std::string&, CoverImpulses, bool, coupling::Refill, coupling::MassReturn);    \
   template std::unique_ptr<Effect<T>> make_gravity_buoyancy<T>(                            \
       const body::Vec3&, double, const lattice::Vec3&, const lattice::Vec3&);              \
   template class BodyIntegrator<T>;                                                        \

@@ -40,7 +40,8 @@ std::unique_ptr<Effect<T>> make_bounce_back(
     lattice::FluidLattice<T>& fluid, coupling::Interpolation interpolation,
     coupling::MomentumExchange exchange, int impulse_relaxation = 1,
     const std::string& name = "bounce_back", CoverImpulses cover = CoverImpulses::automatic,
-    bool conserve_mass = true, coupling::Refill refill = coupling::Refill::neighbour);
+    bool conserve_mass = true, coupling::Refill refill = coupling::Refill::neighbour,
+    coupling::MassReturn mass_return = coupling::MassReturn::rest);
 
 // (rho_s - rho_f) V g on every free body: the fluid carries no hydrostatic gradient. Gravity is
 // scaled by the Reynolds controller's GravityScale (scene/reynolds_control.hpp); tank_force, the

@@ -182,6 +182,10 @@ const Section<Fidelity>& fidelity_table() {
         .boolean("conserve_mass", &Fidelity::conserve_mass,
                  "put back, around a moving body, the fluid mass its covering and refilling "
                  "take (off: the fluid loses mass with every cell a body travels)")
+        .choice("mass_return", &Fidelity::mass_return,
+                "how conserve_mass puts the mass back, without momentum: rest (all in the rest "
+                "population, off equilibrium in pressure) or equilibrium (w_q of it in each "
+                "direction that stays in the fluid)")
         .object("refinement", &Fidelity::refinement, refinement_table());
     return s;
   }();

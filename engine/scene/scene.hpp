@@ -75,6 +75,8 @@ struct Fidelity {
   double max_surface_speed = 0.25;
   // Put back the fluid mass moving bodies take by covering and refilling (body_coupling.hpp).
   bool conserve_mass = true;
+  // How it is put back: as rest population or at the cells' velocity (coupling::MassReturn).
+  coupling::MassReturn mass_return = coupling::MassReturn::rest;
   Refinement refinement;
 };
 

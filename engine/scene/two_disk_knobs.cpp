@@ -124,6 +124,12 @@ const Section<P>& two_disk_fidelity_table() {
          "copied non-equilibrium: stable at a falling pair's rear surface near tau 1/2)")
         .fidelity_knob()
         .baseline("neighbour");
+    s.choice(
+         "mass_return", [](auto& p) -> auto& { return p.fidelity.mass_return; },
+         "how the mass balance at a disk goes back into the fluid: rest (all in the rest "
+         "population) or equilibrium (w_q of it in each direction that stays in the fluid)")
+        .fidelity_knob()
+        .baseline("rest");
     s.integer(
          "refine_levels", [](auto& p) -> auto& { return p.fidelity.refinement.levels; }, 1, 2,
          "lattice levels: 1 a uniform lattice at d_eq; 2 a box around the disks at 2 d_eq, "

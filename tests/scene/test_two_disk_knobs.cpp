@@ -27,6 +27,7 @@ scene::TwoDiskParameters off_baseline() {
   p.fidelity.trt_magic = 0.25;
   p.fidelity.bulk_rate = 0.5;
   p.fidelity.refill = coupling::Refill::equilibrium;
+  p.fidelity.mass_return = coupling::MassReturn::equilibrium;
   p.fidelity.refinement.levels = 2;
   p.fidelity.refinement.margin = 1.5;
   p.re_control = true, p.tank_bottom = true;
