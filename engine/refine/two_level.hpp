@@ -106,6 +106,7 @@ class TwoLevelLattice {
   const lattice::FluidLattice<T>& coarse() const { return coarse_; }
   const lattice::FluidLattice<T>& fine() const { return fine_; }
   const RefinedBox& box() const { return box_; }
+  Coupling coupling() const { return coupling_; }
   std::uint64_t steps() const { return coarse_.steps(); }
 
   // Both levels at the equilibrium of init(x, y, z) -> {drho, ux, uy, uz}, with (x, y, z) a

@@ -135,7 +135,10 @@ const Section<Refinement>& refinement_table() {
         .number("margin", &Refinement::margin, Range::between(0.5, 10),
                 "fine fluid around each body, in its volume-equivalent diameters")
         .number("wake", &Refinement::wake, Range::between(0, 20),
-                "more fine fluid behind each body (against gravity), in the same unit");
+                "more fine fluid behind each body (against gravity), in the same unit")
+        .choice("coupling", &Refinement::coupling,
+                "how populations cross the levels' interface: shifted (second order), linear "
+                "or plain (refine/two_level.hpp)");
     return s;
   }();
   return t;

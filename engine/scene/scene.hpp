@@ -23,6 +23,7 @@
 #include "coupling/body_coupling.hpp"
 #include "io/field_output.hpp"
 #include "lattice/fluid_lattice.hpp"
+#include "refine/two_level.hpp"
 #include "scene/lattice_keys.hpp"
 #include "scene/perturbation.hpp"
 #include "scene/until_settled.hpp"
@@ -47,6 +48,9 @@ struct Refinement {
   int levels = 1;
   double margin = 1;  // fine fluid around each body, in its volume-equivalent diameters
   double wake = 2;    // more behind it (against gravity), in the same unit
+  // How populations cross the interface (refine::Coupling): shifted is second order; plain and
+  // linear are there to compare with, near tau 1/2 in particular.
+  refine::Coupling coupling = refine::Coupling::shifted;
 };
 
 struct Fidelity {

@@ -61,7 +61,8 @@ std::unique_ptr<refine::TwoLevelLattice<T>> make_levels(const Scene& s,
                                                         const std::vector<body::RigidBody>& b) {
   if (s.fidelity.refinement.levels < 2) return nullptr;
   const lattice::FluidConfig coarse = coarse_config(config_with_tank(s));
-  return std::make_unique<refine::TwoLevelLattice<T>>(coarse, refined_box(s, b, coarse));
+  return std::make_unique<refine::TwoLevelLattice<T>>(coarse, refined_box(s, b, coarse),
+                                                      s.fidelity.refinement.coupling);
 }
 
 }  // namespace

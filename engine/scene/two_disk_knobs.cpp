@@ -143,6 +143,12 @@ const Section<P>& two_disk_fidelity_table() {
         .fidelity_knob()
         .baseline(1.0)
         .after_read([](P& p) { p.fidelity.refinement.wake = 2 * p.fidelity.refinement.margin; });
+    s.choice(
+         "refine_coupling", [](auto& p) -> auto& { return p.fidelity.refinement.coupling; },
+         "how populations cross the levels' interface: shifted (second order; diverged at a "
+         "coarse tau of 0.5012) or linear (first order at the interface; ran there)")
+        .fidelity_knob()
+        .baseline("shifted");
     return s;
   }();
   return t;

@@ -19,6 +19,7 @@
 #include "run/checkpoint.hpp"
 #include "run/run.hpp"
 #include "scene/refinement.hpp"
+#include "scene/simulation.hpp"
 #include "scene/two_disk.hpp"
 
 using namespace settler;
@@ -484,6 +485,30 @@ TEST(Run, ARefinedRunWritesFieldSnapshotsOfBothLevels) {
   EXPECT_EQ(count(coarse, "<Grid Name=\"" + coarse_slice.name() + "_"), 3) << coarse;
   for (const char* f : {"fields_000000060.h5", "coarse_000000020.h5", "coarse_000000060.h5"})
     EXPECT_TRUE(fs::exists(out / "fields" / f)) << f;
+}
+
+// fidelity.refinement.coupling reaches the levels, and a scene carries it through its JSON: near
+// tau 1/2 the shifted coupling diverged where linear and plain ran (docs/VERIFICATION.md).
+TEST(Run, ARefinedScenesInterfaceCouplingIsTheOneItNames) {
+  auto p = coarse_pair(20);
+  p.fidelity.refinement.levels = 2;
+  std::vector<double> falls;
+  for (auto c : {refine::Coupling::shifted, refine::Coupling::linear, refine::Coupling::plain}) {
+    auto s = scene::two_disk_scene(p);
+    s.fidelity.refinement.coupling = c;
+    const auto back = scene::scene_from_json(scene::to_json(s));
+    EXPECT_EQ(back.fidelity.refinement.coupling, c);
+    scene::Simulation<double> sim(back);
+    ASSERT_NE(sim.levels(), nullptr);
+    EXPECT_EQ(sim.levels()->coupling(), c);
+    for (int k = 0; k < 20; ++k) sim.step();
+    falls.push_back(sim.bodies()[1].pose().velocity.y());
+  }
+  EXPECT_NE(falls[0], falls[1]);  // the interface is not the same
+  EXPECT_NE(falls[1], falls[2]);
+  EXPECT_EQ(
+      scene::scene_from_json(scene::to_json(scene::two_disk_scene(p))).fidelity.refinement.coupling,
+      refine::Coupling::shifted);  // the default
 }
 
 // A box that grew before the checkpoint: the fine level is rebuilt at the checkpoint's size

@@ -30,6 +30,7 @@ scene::TwoDiskParameters off_baseline() {
   p.fidelity.mass_return = coupling::MassReturn::equilibrium;
   p.fidelity.refinement.levels = 2;
   p.fidelity.refinement.margin = 1.5;
+  p.fidelity.refinement.coupling = refine::Coupling::linear;
   p.re_control = true, p.tank_bottom = true;
   p.friction = 0.3;
   p.perturbation = {0.001, 0.01, 7};
