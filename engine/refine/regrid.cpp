@@ -206,7 +206,7 @@ void TwoLevelLattice<T>::shift_tables(int axis, int dir) {
 template <class T>
 void TwoLevelLattice<T>::restrict_cells(const CellTest& leaving, const FineField& old) {
   // Before the move: read from the fine field as it stands.
-  const bool shifted = coupling_ == Coupling::shifted;
+  const bool shifted = shifts();
   for (int z = box_.lo[2]; z < box_.hi[2]; ++z)
     for (int y = box_.lo[1]; y < box_.hi[1]; ++y)
       for (int x = box_.lo[0]; x < box_.hi[0]; ++x) {
@@ -243,7 +243,7 @@ template <class T>
 void TwoLevelLattice<T>::prolong_cells(const RefinedBox& next, const CellTest& entering,
                                        const CellTest& usable, const FineField& fresh) {
   // After the move: the field's box coordinates are those of the next box.
-  const bool shifted = coupling_ == Coupling::shifted;
+  const bool shifted = shifts();
   const auto f = [&](int q, const std::array<int, 3>& c) {
     return double(coarse_.slot(q, coarse_index(c)));
   };

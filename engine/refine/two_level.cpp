@@ -637,11 +637,20 @@ double TwoLevelLattice<T>::slope_along(std::size_t i, int q) const {
   return 0.5 * (e[0] * g[0] + e[1] * g[1] + e[2] * g[2]);
 }
 
+template <class T>
+double TwoLevelLattice<T>::fine_equilibrium(std::size_t i, int q) const {
+  const auto m = fine_.moments(i);
+  const auto& e = d3q19::kE[q];
+  const double eu = e[0] * m[1] + e[1] * m[2] + e[2] * m[3];
+  const double uu = m[1] * m[1] + m[2] * m[2] + m[3] * m[3];
+  return d3q19::weight(q) * (m[0] + 3 * eu + 4.5 * eu * eu - 1.5 * uu);
+}
+
 // Where each followed shell content comes from, read before the fine sweep overwrites the
 // fine cells' populations; for this thread's share of the shell cells.
 template <class T>
 void TwoLevelLattice<T>::gather(int k, std::pair<std::size_t, std::size_t> shells) {
-  const bool shifted = coupling_ == Coupling::shifted;
+  const bool shifted = shifts(), from_equilibria = coupling_ == Coupling::shifted_eq;
   C* rest = &next_[at(0, 0)];
   for (int q = 0; q < kQ; ++q) {
     const ByDirection& d = sources_[k][q];
@@ -671,7 +680,10 @@ void TwoLevelLattice<T>::gather(int k, std::pair<std::size_t, std::size_t> shell
           const Stencil& st = stencils_[q][i];
           shift = 0;
           for (int a = 0; a < 3; ++a)
-            if (st.plus[a] != 0) shift += 0.5 * (double(f[st.plus[a]]) - double(f[st.minus[a]]));
+            if (st.plus[a] != 0)
+              shift += 0.5 * (from_equilibria ? fine_equilibrium(st.plus[a], q) -
+                                                    fine_equilibrium(st.minus[a], q)
+                                              : double(f[st.plus[a]]) - double(f[st.minus[a]]));
         }
         const double dk = k == 0 ? shift : -shift;
         rest[src.shell] -= dk;
@@ -700,7 +712,7 @@ void TwoLevelLattice<T>::gather(int k, std::pair<std::size_t, std::size_t> shell
 // What the shell sends into the box this fine step: its content as it stood.
 template <class T>
 void TwoLevelLattice<T>::feed(int k, std::pair<std::size_t, std::size_t> shells) {
-  const bool shifted = coupling_ == Coupling::shifted;
+  const bool shifted = shifts();
   C* rest = &next_[at(0, 0)];
   for (int q = 1; q < kQ; ++q) {
     const std::vector<std::uint32_t>& feeds = feeds_[q];

@@ -67,10 +67,18 @@ struct RefinedBox {
 //            the first one's taken back, so that over a coarse step the shifts move no
 //            momentum. The mass a shift changes stays in the sub-cell's rest population, which
 //            remains in the shell and returns to its coarse cell. Second order (measured).
-enum class Coupling { plain, linear, shifted };
+//   shifted_eq  shifted, with the leaving shift taken from the change of the fine cells'
+//            equilibria instead of their populations. The two differ by the change of the
+//            non-equilibrium, a higher order for a smooth flow; but near tau 1/2 the
+//            populations' own difference fed what the fine level no longer damps, and the
+//            shifted coupling diverged within 2 000 fine steps (coarse tau 0.5012) where
+//            leaving this one shift out ran (docs/VERIFICATION.md, "Refinement").
+enum class Coupling { plain, linear, shifted, shifted_eq };
 inline const EnumNames<Coupling>& enum_names(Coupling) {
-  static const EnumNames<Coupling> t{
-      {Coupling::plain, "plain"}, {Coupling::linear, "linear"}, {Coupling::shifted, "shifted"}};
+  static const EnumNames<Coupling> t{{Coupling::plain, "plain"},
+                                     {Coupling::linear, "linear"},
+                                     {Coupling::shifted, "shifted"},
+                                     {Coupling::shifted_eq, "shifted_eq"}};
   return t;
 }
 
@@ -256,6 +264,11 @@ class TwoLevelLattice {
   std::uint32_t slope_cell_of(Geometry& g, const std::array<int, 3>& coarse_cell);
   void explode();
   double slope_along(std::size_t slope_cell, int q) const;
+  // The incompressible equilibrium of population q at fine cell i (padded), from its moments.
+  double fine_equilibrium(std::size_t i, int q) const;
+  bool shifts() const {
+    return coupling_ == Coupling::shifted || coupling_ == Coupling::shifted_eq;
+  }
   void gather(int k, std::pair<std::size_t, std::size_t> shells);
   void feed(int k, std::pair<std::size_t, std::size_t> shells);
   void coalesce();

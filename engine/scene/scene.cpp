@@ -137,8 +137,9 @@ const Section<Refinement>& refinement_table() {
         .number("wake", &Refinement::wake, Range::between(0, 20),
                 "more fine fluid behind each body (against gravity), in the same unit")
         .choice("coupling", &Refinement::coupling,
-                "how populations cross the levels' interface: shifted (second order), linear "
-                "or plain (refine/two_level.hpp)");
+                "how populations cross the levels' interface: shifted (second order), "
+                "shifted_eq (second order, stable nearer tau 1/2), linear or plain "
+                "(refine/two_level.hpp)");
     return s;
   }();
   return t;

@@ -128,9 +128,13 @@ TEST(Refine, AUniformFlowCrossesTheInterfaceUnchanged) {
 }
 
 TEST(Refine, MassIsConservedToRoundOffInAClosedBox) {
-  const auto r = validation::refined_closed_box_mass(8, 600, validation::RefineOptions{});
-  EXPECT_GT(r.final_max_speed, 1e-3);  // the lid keeps the flow alive
-  EXPECT_LT(r.max_abs_drift, 1e-13 * std::max(1.0, r.sum_abs_f)) << r.max_abs_drift;
+  for (auto c : {refine::Coupling::shifted, refine::Coupling::shifted_eq}) {
+    validation::RefineOptions o;
+    o.coupling = c;
+    const auto r = validation::refined_closed_box_mass(8, 600, o);
+    EXPECT_GT(r.final_max_speed, 1e-3);  // the lid keeps the flow alive
+    EXPECT_LT(r.max_abs_drift, 1e-13 * std::max(1.0, r.sum_abs_f)) << r.max_abs_drift;
+  }
 }
 
 TEST(Refine, AFlowMirroredAboutTheBoxsMidplaneStaysMirrored) {
@@ -201,16 +205,25 @@ validation::RefineOptions trt_at(double tau) {
   return o;
 }
 
+// shifted_eq, whose leaving shift comes from the fine cells' equilibria, too.
 TEST(Refine, PoiseuilleAcrossTheInterfaceConvergesAtSecondOrder) {
-  const auto runs = two_resolutions(validation::refined_poiseuille, trt_at(0.6));
-  EXPECT_GE(validation::convergence_order(runs), 1.8) << runs[0].l2 << " " << runs[1].l2;
-  EXPECT_LT(runs[1].l2, 2e-3);
+  for (auto c : {refine::Coupling::shifted, refine::Coupling::shifted_eq}) {
+    auto o = trt_at(0.6);
+    o.coupling = c;
+    const auto runs = two_resolutions(validation::refined_poiseuille, o);
+    EXPECT_GE(validation::convergence_order(runs), 1.8) << runs[0].l2 << " " << runs[1].l2;
+    EXPECT_LT(runs[1].l2, 2e-3) << name_of(c);
+  }
 }
 
 TEST(Refine, CouetteAcrossTheInterfaceConvergesAtSecondOrder) {
-  const auto runs = two_resolutions(validation::refined_couette, trt_at(0.6));
-  EXPECT_GE(validation::convergence_order(runs), 1.8) << runs[0].l2 << " " << runs[1].l2;
-  EXPECT_LT(runs[1].l2, 5e-4);
+  for (auto c : {refine::Coupling::shifted, refine::Coupling::shifted_eq}) {
+    auto o = trt_at(0.6);
+    o.coupling = c;
+    const auto runs = two_resolutions(validation::refined_couette, o);
+    EXPECT_GE(validation::convergence_order(runs), 1.8) << runs[0].l2 << " " << runs[1].l2;
+    EXPECT_LT(runs[1].l2, 5e-4) << name_of(c);
+  }
 }
 
 TEST(Refine, WithoutTheHalfCellShiftTheInterfaceDoesNotConverge) {
