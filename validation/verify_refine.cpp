@@ -1,6 +1,6 @@
 // settler-verify-refine: the two-level lattice against analytic flows (docs/VERIFICATION.md,
 // "Refinement"). Prints one table per case; sizes are coarse cells across.
-//   settler-verify-refine [quick|full] [TAU] [plain|linear|shifted] [COLLISION]
+//   settler-verify-refine [quick|full] [TAU] [plain|linear|shifted|shifted_eq] [COLLISION]
 //   settler-verify-refine cost N      what a coarse step of an N^3 box costs, levels apart
 //   settler-verify-refine wall [quick] [TAU]   the box against a wall: channel and mass
 //   settler-verify-refine bodies [sphere|disk|wall] [D] [STEPS] [CSV]   refined against uniform

@@ -206,7 +206,7 @@ void TwoLevelLattice<T>::shift_tables(int axis, int dir) {
 template <class T>
 void TwoLevelLattice<T>::restrict_cells(const CellTest& leaving, const FineField& old) {
   // Before the move: read from the fine field as it stands.
-  const bool shifted = shifts();
+  const bool shifted = shifts(), from_equilibria = coupling_ == Coupling::shifted_eq;
   for (int z = box_.lo[2]; z < box_.hi[2]; ++z)
     for (int y = box_.lo[1]; y < box_.hi[1]; ++y)
       for (int x = box_.lo[0]; x < box_.hi[0]; ++x) {
@@ -219,7 +219,9 @@ void TwoLevelLattice<T>::restrict_cells(const CellTest& leaving, const FineField
           for (int d = 0; d < 8; ++d) {
             const double f = double(fine_.slot(q, old.index(in, d)));
             v[q] += f / 8;
-            for (int a = 0; a < 3; ++a) half_diff[a] += ((d >> a) & 1 ? f : -f) / 4;
+            // shifted_eq: the change of the sub-cells' equilibria, as gather() takes it.
+            const double g = from_equilibria ? fine_equilibrium(old.index(in, d), q) : f;
+            for (int a = 0; a < 3; ++a) half_diff[a] += ((d >> a) & 1 ? g : -g) / 4;
           }
           const auto& e = d3q19::kE[q];
           const double d =

@@ -67,8 +67,9 @@ struct RefinedBox {
 //            the first one's taken back, so that over a coarse step the shifts move no
 //            momentum. The mass a shift changes stays in the sub-cell's rest population, which
 //            remains in the shell and returns to its coarse cell. Second order (measured).
-//   shifted_eq  shifted, with the leaving shift taken from the change of the fine cells'
-//            equilibria instead of their populations. The two differ by the change of the
+//   shifted_eq  shifted, with the leaving shift (and the shift of the layer a moving box
+//            leaves) taken from the change of the fine cells' equilibria instead of their
+//            populations. The two differ by the change of the
 //            non-equilibrium, a higher order for a smooth flow; but near tau 1/2 the
 //            populations' own difference fed what the fine level no longer damps, and the
 //            shifted coupling diverged within 2 000 fine steps (coarse tau 0.5012) where

@@ -147,7 +147,7 @@ const Section<P>& two_disk_fidelity_table() {
          "refine_coupling", [](auto& p) -> auto& { return p.fidelity.refinement.coupling; },
          "how populations cross the levels' interface: shifted (second order; diverged at a "
          "coarse tau of 0.5012), shifted_eq (second order, its leaving shift from the fine "
-         "equilibria; ran there) or linear (first order at the interface)")
+         "equilibria; ran 2 600 steps there) or linear (first order at the interface)")
         .fidelity_knob()
         .baseline("shifted");
     return s;

@@ -140,54 +140,58 @@ TEST(Refine, MassIsConservedToRoundOffInAClosedBox) {
 TEST(Refine, AFlowMirroredAboutTheBoxsMidplaneStaysMirrored) {
   // The coupling's tables are built by loops; a choice made in loop order would break a
   // symmetry the geometry has. A swirl odd in x about the box's centre plane must stay so.
-  TwoLevelLattice<double> two(periodic_box(12), RefinedBox{{4, 3, 5}, {8, 9, 8}});
-  two.initialize([](double x, double y, double z) {
-    const double X = (x - 6) / 12 * 2 * M_PI, Y = y / 12 * 2 * M_PI, Z = z / 12 * 2 * M_PI;
-    return std::array<double, 4>{
-        0.002 * std::cos(X) * std::sin(Z), 0.02 * std::sin(X) * std::cos(Y),
-        0.02 * std::cos(X) * std::sin(Y) * std::cos(Z), 0.01 * std::cos(X)};
-  });
-  for (int s = 0; s < 40; ++s) two.step();
-  double worst = 0;
-  for (int z = 0; z < 6; ++z)
-    for (int y = 0; y < 12; ++y)
-      for (int x = 0; x < 4; ++x) {
-        const auto a = two.fine_moments(x, y, z), b = two.fine_moments(7 - x, y, z);
-        worst = std::max({worst, std::abs(a[0] - b[0]), std::abs(a[1] + b[1]),
-                          std::abs(a[2] - b[2]), std::abs(a[3] - b[3])});
-      }
-  EXPECT_LT(worst, 1e-15);
+  for (auto coupling : {refine::Coupling::shifted, refine::Coupling::shifted_eq}) {
+    TwoLevelLattice<double> two(periodic_box(12), RefinedBox{{4, 3, 5}, {8, 9, 8}}, coupling);
+    two.initialize([](double x, double y, double z) {
+      const double X = (x - 6) / 12 * 2 * M_PI, Y = y / 12 * 2 * M_PI, Z = z / 12 * 2 * M_PI;
+      return std::array<double, 4>{
+          0.002 * std::cos(X) * std::sin(Z), 0.02 * std::sin(X) * std::cos(Y),
+          0.02 * std::cos(X) * std::sin(Y) * std::cos(Z), 0.01 * std::cos(X)};
+    });
+    for (int s = 0; s < 40; ++s) two.step();
+    double worst = 0;
+    for (int z = 0; z < 6; ++z)
+      for (int y = 0; y < 12; ++y)
+        for (int x = 0; x < 4; ++x) {
+          const auto a = two.fine_moments(x, y, z), b = two.fine_moments(7 - x, y, z);
+          worst = std::max({worst, std::abs(a[0] - b[0]), std::abs(a[1] + b[1]),
+                            std::abs(a[2] - b[2]), std::abs(a[3] - b[3])});
+        }
+    EXPECT_LT(worst, 1e-15) << name_of(coupling);
+  }
 }
 
 TEST(Refine, TheThreadCountChangesNoDigit) {
   // Each thread takes a share of the shell's cells for every direction: a cell's rest
   // population must gather the conversions in the same order whatever the shares.
-  const auto run = [](int threads) {
-    omp_set_num_threads(threads);
-    TwoLevelLattice<double> two(periodic_box(12), RefinedBox{{3, 4, 3}, {9, 8, 7}});
-    two.initialize([](double x, double y, double z) {
-      const double k = 2 * M_PI / 12;
-      return std::array<double, 4>{0.01 * std::sin(k * z), 0.02 * std::sin(k * x) * std::cos(k * y),
-                                   -0.02 * std::cos(k * x) * std::sin(k * y),
-                                   0.01 * std::cos(k * z)};
-    });
-    for (int s = 0; s < 12; ++s) two.step();
-    std::vector<double> f;
-    for (const auto* level : {&two.coarse(), &two.fine()}) {
-      const auto& g = level->shape();
-      for (int z = 0; z < g.nz; ++z)
-        for (int y = 0; y < g.ny; ++y)
-          for (int x = 0; x < g.nx; ++x)
-            for (int q = 0; q < lattice::d3q19::kQ; ++q)
-              f.push_back(level->post_collision(x, y, z, q));
-    }
-    return f;
-  };
-  const int before = omp_get_max_threads();
-  const auto one = run(1), two = run(2), three = run(3);
-  omp_set_num_threads(before);
-  EXPECT_TRUE(one == two);
-  EXPECT_TRUE(one == three);
+  for (auto coupling : {refine::Coupling::shifted, refine::Coupling::shifted_eq}) {
+    const auto run = [coupling](int threads) {
+      omp_set_num_threads(threads);
+      TwoLevelLattice<double> two(periodic_box(12), RefinedBox{{3, 4, 3}, {9, 8, 7}}, coupling);
+      two.initialize([](double x, double y, double z) {
+        const double k = 2 * M_PI / 12;
+        return std::array<double, 4>{
+            0.01 * std::sin(k * z), 0.02 * std::sin(k * x) * std::cos(k * y),
+            -0.02 * std::cos(k * x) * std::sin(k * y), 0.01 * std::cos(k * z)};
+      });
+      for (int s = 0; s < 12; ++s) two.step();
+      std::vector<double> f;
+      for (const auto* level : {&two.coarse(), &two.fine()}) {
+        const auto& g = level->shape();
+        for (int z = 0; z < g.nz; ++z)
+          for (int y = 0; y < g.ny; ++y)
+            for (int x = 0; x < g.nx; ++x)
+              for (int q = 0; q < lattice::d3q19::kQ; ++q)
+                f.push_back(level->post_collision(x, y, z, q));
+      }
+      return f;
+    };
+    const int before = omp_get_max_threads();
+    const auto one = run(1), two = run(2), three = run(3);
+    omp_set_num_threads(before);
+    EXPECT_TRUE(one == two) << name_of(coupling);
+    EXPECT_TRUE(one == three) << name_of(coupling);
+  }
 }
 
 // The channel flows of issue 36's stage a: second order across the interface (>= 1.8), with

@@ -493,7 +493,8 @@ TEST(Run, ARefinedScenesInterfaceCouplingIsTheOneItNames) {
   auto p = coarse_pair(20);
   p.fidelity.refinement.levels = 2;
   std::vector<double> falls;
-  for (auto c : {refine::Coupling::shifted, refine::Coupling::linear, refine::Coupling::plain}) {
+  for (auto c : {refine::Coupling::shifted, refine::Coupling::linear, refine::Coupling::plain,
+                 refine::Coupling::shifted_eq}) {
     auto s = scene::two_disk_scene(p);
     s.fidelity.refinement.coupling = c;
     const auto back = scene::scene_from_json(scene::to_json(s));
@@ -506,6 +507,7 @@ TEST(Run, ARefinedScenesInterfaceCouplingIsTheOneItNames) {
   }
   EXPECT_NE(falls[0], falls[1]);  // the interface is not the same
   EXPECT_NE(falls[1], falls[2]);
+  EXPECT_NE(falls[3], falls[0]);  // shifted_eq's leaving shift is not shifted's
   EXPECT_EQ(
       scene::scene_from_json(scene::to_json(scene::two_disk_scene(p))).fidelity.refinement.coupling,
       refine::Coupling::shifted);  // the default
