@@ -209,25 +209,25 @@ validation::RefineOptions trt_at(double tau) {
   return o;
 }
 
-// shifted_eq, whose leaving shift comes from the fine cells' equilibria, too.
-TEST(Refine, PoiseuilleAcrossTheInterfaceConvergesAtSecondOrder) {
+// Both shifted couplings (shifted_eq's leaving shift comes from the fine cells' equilibria).
+void expect_second_order(validation::RefinedProfileError (*run)(int,
+                                                                const validation::RefineOptions&),
+                         double largest_l2_at_16) {
   for (auto c : {refine::Coupling::shifted, refine::Coupling::shifted_eq}) {
     auto o = trt_at(0.6);
     o.coupling = c;
-    const auto runs = two_resolutions(validation::refined_poiseuille, o);
+    const auto runs = two_resolutions(run, o);
     EXPECT_GE(validation::convergence_order(runs), 1.8) << runs[0].l2 << " " << runs[1].l2;
-    EXPECT_LT(runs[1].l2, 2e-3) << name_of(c);
+    EXPECT_LT(runs[1].l2, largest_l2_at_16) << name_of(c);
   }
 }
 
+TEST(Refine, PoiseuilleAcrossTheInterfaceConvergesAtSecondOrder) {
+  expect_second_order(validation::refined_poiseuille, 2e-3);
+}
+
 TEST(Refine, CouetteAcrossTheInterfaceConvergesAtSecondOrder) {
-  for (auto c : {refine::Coupling::shifted, refine::Coupling::shifted_eq}) {
-    auto o = trt_at(0.6);
-    o.coupling = c;
-    const auto runs = two_resolutions(validation::refined_couette, o);
-    EXPECT_GE(validation::convergence_order(runs), 1.8) << runs[0].l2 << " " << runs[1].l2;
-    EXPECT_LT(runs[1].l2, 5e-4) << name_of(c);
-  }
+  expect_second_order(validation::refined_couette, 5e-4);
 }
 
 TEST(Refine, WithoutTheHalfCellShiftTheInterfaceDoesNotConverge) {
