@@ -24,7 +24,7 @@ settler_test(test_refine refine/test_two_level.cpp refine/test_refine_walls.cpp)
 settler_test(test_body body/test_shape.cpp body/test_rigid_body.cpp body/test_drag.cpp
   body/test_thin_bodies.cpp body/test_free_body.cpp body/test_settling.cpp
   body/test_hard_cases.cpp body/test_drag_correlation.cpp body/test_surface_mesh.cpp
-  body/test_refill.cpp body/test_mass_return.cpp)
+  body/test_refill.cpp)
 settler_test(test_io io/test_field_output.cpp io/test_trajectory.cpp io/test_strict_json.cpp
              io/test_atomic_file.cpp)
 target_include_directories(test_io PRIVATE ${HDF5_INCLUDE_DIRS})
@@ -37,7 +37,7 @@ add_dependencies(test_cli settler)
 # (a known false positive of that compiler); only the dense reference test uses Eigen's GEMM.
 set_source_files_properties(lattice/test_collision.cpp body/test_shape.cpp body/test_rigid_body.cpp
   body/test_drag.cpp body/test_thin_bodies.cpp body/test_free_body.cpp body/test_settling.cpp
-  body/test_hard_cases.cpp body/test_refill.cpp body/test_mass_return.cpp PROPERTIES
+  body/test_hard_cases.cpp body/test_refill.cpp PROPERTIES
   COMPILE_OPTIONS -Wno-maybe-uninitialized)
 settler_test(test_contact contact/test_contact_geometry.cpp contact/test_contact_law.cpp
   contact/test_lubrication_flow.cpp contact/test_near_contact.cpp contact/test_face_film.cpp

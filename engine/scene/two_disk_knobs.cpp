@@ -64,6 +64,30 @@ const Section<P>& two_disk_point_table() {
   return t;
 }
 
+// The refined region's knobs (fidelity.refinement), part of the fidelity table.
+static void add_refinement_knobs(Section<P>& s) {
+  s.integer(
+       "refine_levels", [](auto& p) -> auto& { return p.fidelity.refinement.levels; }, 1, 2,
+       "lattice levels: 1 a uniform lattice at d_eq; 2 a box around the disks at 2 d_eq, "
+       "following them, and d_eq outside (fidelity.refinement)")
+      .fidelity_knob()
+      .baseline(1);
+  s.number(
+       "refine_margin", [](auto& p) -> auto& { return p.fidelity.refinement.margin; },
+       Range::between(0.5, 10),
+       "fine fluid around each disk, in d_eq (and twice that behind it, its wake)")
+      .fidelity_knob()
+      .baseline(1.0)
+      .after_read([](P& p) { p.fidelity.refinement.wake = 2 * p.fidelity.refinement.margin; });
+  s.choice(
+       "refine_coupling", [](auto& p) -> auto& { return p.fidelity.refinement.coupling; },
+       "how populations cross the levels' interface: shifted (second order; diverged at a "
+       "coarse tau of 0.5012), shifted_eq (second order, its leaving shift from the fine "
+       "equilibria; ran 2 600 steps there) or linear (first order at the interface)")
+      .fidelity_knob()
+      .baseline("shifted");
+}
+
 const Section<P>& two_disk_fidelity_table() {
   static const Section<P> t = [] {
     Section<P> s;
@@ -130,26 +154,7 @@ const Section<P>& two_disk_fidelity_table() {
          "population) or equilibrium (w_q of it in each direction that stays in the fluid)")
         .fidelity_knob()
         .baseline("rest");
-    s.integer(
-         "refine_levels", [](auto& p) -> auto& { return p.fidelity.refinement.levels; }, 1, 2,
-         "lattice levels: 1 a uniform lattice at d_eq; 2 a box around the disks at 2 d_eq, "
-         "following them, and d_eq outside (fidelity.refinement)")
-        .fidelity_knob()
-        .baseline(1);
-    s.number(
-         "refine_margin", [](auto& p) -> auto& { return p.fidelity.refinement.margin; },
-         Range::between(0.5, 10),
-         "fine fluid around each disk, in d_eq (and twice that behind it, its wake)")
-        .fidelity_knob()
-        .baseline(1.0)
-        .after_read([](P& p) { p.fidelity.refinement.wake = 2 * p.fidelity.refinement.margin; });
-    s.choice(
-         "refine_coupling", [](auto& p) -> auto& { return p.fidelity.refinement.coupling; },
-         "how populations cross the levels' interface: shifted (second order; diverged at a "
-         "coarse tau of 0.5012), shifted_eq (second order, its leaving shift from the fine "
-         "equilibria; ran 2 600 steps there) or linear (first order at the interface)")
-        .fidelity_knob()
-        .baseline("shifted");
+    add_refinement_knobs(s);
     return s;
   }();
   return t;
