@@ -48,8 +48,8 @@ struct Refinement {
   int levels = 1;
   double margin = 1;  // fine fluid around each body, in its volume-equivalent diameters
   double wake = 2;    // more behind it (against gravity), in the same unit
-  // How populations cross the interface (refine::Coupling): shifted is second order; plain and
-  // linear are there to compare with, near tau 1/2 in particular.
+  // How populations cross the interface (refine::Coupling): shifted and shifted_eq are second
+  // order, shifted_eq also ran where shifted diverged near tau 1/2; plain and linear compare.
   refine::Coupling coupling = refine::Coupling::shifted;
 };
 
@@ -79,7 +79,8 @@ struct Fidelity {
   double max_surface_speed = 0.25;
   // Put back the fluid mass moving bodies take by covering and refilling (body_coupling.hpp).
   bool conserve_mass = true;
-  // How it is put back: as rest population or at the cells' velocity (coupling::MassReturn).
+  // How it is put back, without momentum: as rest population or in equilibrium shares
+  // (coupling::MassReturn).
   coupling::MassReturn mass_return = coupling::MassReturn::rest;
   Refinement refinement;
 };
